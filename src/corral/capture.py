@@ -1,0 +1,536 @@
+"""The capture condition: when a cycle of disc robots provably captures an object.
+
+Sudsang [1]_ gives a sufficient condition, and corral checks it rule by rule.
+Robots are discs of a common radius ``r`` with centers ``p_1 ... p_n`` taken as a
+cycle; ``A`` is the object and ``B`` a convex subset of it with width ``W``.
+
+a. **Cycle** (Lemma 2): ``n >= 3`` and the centers form a simple polygon.
+b. **No overlap** (Lemma 3): no robot overlaps ``A``: ``distance(p_i, A) >= r``
+   (touching allowed).  Then whatever blocks ``B`` blocks ``A``.
+c. **Gaps** (Lemma 2 with Fig. 7): every consecutive center distance
+   ``|p_i p_{i+1}| < W + 2r``.
+d. **Convex cycle**: the centers are in convex position (collinear allowed).
+   The half-plane argument of Lemma 2 uses that the wall beyond robot
+   ``i + 1`` on the line of gap ``i`` leaves through the outer side of the
+   next gap; at a reflex robot it does not, so corral does not claim capture
+   for a reflex cycle (use :func:`corral.verify` for those).
+e. **Surrounding** (Definition 3, Lemma 1): disc robots of radius ``r`` block
+   ``B`` exactly as point robots at their centers block ``B_r = B + D(r)``,
+   the object grown by ``r``, whose width is ``W + 2r``.  For every gap line
+   ``L_i``, ``B_r`` meets ``L_i`` only inside the gap between the two centers
+   (touching a center allowed), and ``B_r`` lies on the inner side of the
+   gap: either entirely, or it straddles the gap with its outer part the
+   small cap, i.e. the normals of ``B_r`` at the two chord endpoints turn by
+   less than ``pi`` across the outer side (Lemma 1's proof: they turn by
+   exactly ``pi`` only when the chord is at least ``W + 2r`` long, which the
+   gap bound rules out).  For a convex cycle the inner sides intersect in
+   the robot polygon, non-empty and bounded.
+
+Every comparison goes through one :class:`~corral.tolerance.Tolerance`:
+strict inequalities (rules c, e's turning) are conservative, contacts
+(rules b, e's chord ends) are tolerant; see :mod:`corral.tolerance`.
+
+References
+----------
+.. [1] A. Sudsang, "A sufficient condition for capturing an object in the
+   plane with disc-shaped robots", IEEE ICRA 2002.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .errors import InvalidParameterError
+from .shapes import Shape, as_shape
+from .tolerance import Tolerance, as_tolerance
+from .width import convex_hull, width
+
+__all__ = [
+    "REASONS",
+    "CaptureResult",
+    "as_radius",
+    "as_robots",
+    "check_capture",
+    "check_capture_batch",
+]
+
+#: Reason codes of :class:`CaptureResult`, in the order the rules are checked.
+REASONS = (
+    "captured",
+    "too-few-robots",
+    "not-simple",
+    "not-convex",
+    "robot-overlaps-object",
+    "gap-too-wide",
+    "not-surrounding",
+)
+_CODE = {name: k for k, name in enumerate(REASONS)}
+
+
+@dataclass(frozen=True, eq=False)
+class CaptureResult:
+    """The verdict of :func:`check_capture`; truthy iff captured.
+
+    Attributes
+    ----------
+    captured : bool
+        True when every rule holds: the robots provably capture the object.
+    reason : str
+        ``"captured"`` or the first failed rule: ``"too-few-robots"``,
+        ``"not-simple"``, ``"not-convex"``, ``"robot-overlaps-object"``,
+        ``"gap-too-wide"``, ``"not-surrounding"``.
+    detail : str
+        A sentence naming the robot or gap and by how much it fails.
+    width : float
+        ``W``, the width of the convex subset used.
+    radius : float
+        The robot radius ``r``.
+    gaps : (n,) float array
+        ``|p_i p_{i+1}|`` in the given cycle order (gap ``i`` joins robot
+        ``i`` and robot ``i + 1 mod n``).
+    margins : (n,) float array
+        ``W + 2r - gaps``; all must be positive (beyond the tolerance).
+    worst : int
+        Index of the tightest gap (smallest margin).
+    index : int or None
+        The robot or gap the failed rule names, if any.
+    subset : (m, 2) float array
+        The convex subset ``B`` the condition was checked with.
+    """
+
+    captured: bool
+    reason: str
+    detail: str
+    width: float
+    radius: float
+    gaps: np.ndarray
+    margins: np.ndarray
+    worst: int
+    index: int | None
+    subset: np.ndarray = field(repr=False)
+
+    def __bool__(self) -> bool:
+        return bool(self.captured)
+
+    def to_dict(self) -> dict:
+        """Plain-JSON form."""
+        return {
+            "captured": bool(self.captured),
+            "reason": self.reason,
+            "detail": self.detail,
+            "width": float(self.width),
+            "radius": float(self.radius),
+            "gaps": np.asarray(self.gaps).tolist(),
+            "margins": np.asarray(self.margins).tolist(),
+            "worst": int(self.worst),
+            "index": None if self.index is None else int(self.index),
+            "subset": np.asarray(self.subset).tolist(),
+        }
+
+
+# ----------------------------------------------------------------------------- inputs
+
+
+def as_radius(radius, *, name: str = "radius") -> float:
+    """Validate a robot radius: a finite number >= 0."""
+    try:
+        r = float(radius)
+    except (TypeError, ValueError):
+        raise InvalidParameterError(f"{name} must be a number >= 0, got {radius!r}") from None
+    if not np.isfinite(r) or r < 0:
+        raise InvalidParameterError(f"{name} must be a finite number >= 0, got {radius!r}")
+    return r
+
+
+def as_robots(robots, *, name: str = "robots", batch: bool = False) -> np.ndarray:
+    """Validate robot centers: (n, 2), or (k, n, 2) with ``batch=True``."""
+    try:
+        arr = np.asarray(robots, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise InvalidParameterError(f"{name} must be numbers of shape (n, 2)") from None
+    want = 3 if batch else 2
+    shape_txt = "(k, n, 2)" if batch else "(n, 2)"
+    if arr.ndim != want or arr.shape[-1] != 2:
+        raise InvalidParameterError(f"{name} must have shape {shape_txt}, got {arr.shape}")
+    if not np.isfinite(arr).all():
+        bad = np.argwhere(~np.isfinite(arr))[0]
+        raise InvalidParameterError(f"{name}: entry {tuple(int(b) for b in bad[:-1])} is not finite")
+    return arr
+
+
+def _resolve_subset(shape: Shape, subset) -> np.ndarray:
+    """The convex subset B as a CCW hull array, checked to lie inside A."""
+    if subset is None:
+        if shape.is_convex:
+            return convex_hull(shape.exterior)
+        try:
+            from .subsets import convex_subset
+        except ImportError:
+            raise InvalidParameterError(
+                "shape is not convex: pass subset=, a convex polygon inside it "
+                "(Lemma 3 captures a nonconvex object through a convex subset)"
+            ) from None
+        return convex_hull(convex_subset(shape, method="best").polygon)
+    poly = getattr(subset, "polygon", subset)  # accept a ConvexSubset result
+    b = as_shape(poly, name="subset")
+    if not b.is_convex:
+        raise InvalidParameterError("subset must be convex (Lemma 2 needs a convex B)")
+    if not shape.geometry.covers(b.geometry):
+        raise InvalidParameterError("subset must lie inside the object (Lemma 3)")
+    return convex_hull(b.exterior)
+
+
+# ----------------------------------------------------------------------------- geometry
+
+
+def _ccw_angle(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Counter-clockwise angle from vectors a to b, in [0, 2 pi)."""
+    ang = np.arctan2(a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0], (a * b).sum(-1))
+    return np.where(ang < 0, ang + 2 * np.pi, ang)
+
+
+def _point_segment_distance(pts: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Distances from pts (..., 2) to segments a -> b (m, 2): (..., m)."""
+    e = b - a
+    ee = np.maximum((e * e).sum(-1), np.finfo(float).tiny)
+    d = pts[..., None, :] - a
+    t = np.clip((d * e).sum(-1) / ee, 0.0, 1.0)
+    q = d - t[..., None] * e
+    return np.hypot(q[..., 0], q[..., 1])
+
+
+def _nearest_on_convex(pts: np.ndarray, hull: np.ndarray) -> np.ndarray:
+    """Nearest points of the convex polygon's boundary to pts (..., 2)."""
+    a, b = hull, np.roll(hull, -1, axis=0)
+    e = b - a
+    ee = (e * e).sum(-1)
+    d = pts[..., None, :] - a
+    t = np.clip((d * e).sum(-1) / ee, 0.0, 1.0)
+    q = a + t[..., None] * e
+    dist = ((pts[..., None, :] - q) ** 2).sum(-1)
+    k = np.argmin(dist, axis=-1)
+    return np.take_along_axis(q, k[..., None, None], axis=-2)[..., 0, :]
+
+
+def _chords(hull: np.ndarray, r: float, p: np.ndarray, d: np.ndarray, nu: np.ndarray):
+    """Chord of B_r = hull + D(r) on lines p + t d (inner normal nu).
+
+    Returns t0, t1 (nan where the line misses B_r), and the signed inner
+    distances h (..., m) of the hull vertices.
+    """
+    rel = hull - p[..., None, :]  # (..., m, 2)
+    h = (rel * nu[..., None, :]).sum(-1)
+    s = (rel * d[..., None, :]).sum(-1)
+    lo = np.full(h.shape[:-1], np.inf)
+    hi = np.full(h.shape[:-1], -np.inf)
+    # vertex discs
+    if r > 0:
+        w2 = r * r - h * h
+        ok = w2 >= 0
+        w = np.sqrt(np.where(ok, w2, 0.0))
+        lo = np.minimum(lo, np.where(ok, s - w, np.inf).min(-1))
+        hi = np.maximum(hi, np.where(ok, s + w, -np.inf).max(-1))
+    # outward-offset edges (the edges themselves when r == 0)
+    e = np.roll(hull, -1, axis=0) - hull
+    o = np.stack([e[:, 1], -e[:, 0]], -1) / np.hypot(e[:, 0], e[:, 1])[:, None]
+    oh = (o * nu[..., None, :]).sum(-1) * r
+    os_ = (o * d[..., None, :]).sum(-1) * r
+    hu, hw = h + oh, np.roll(h, -1, axis=-1) + oh
+    su, sw = s + os_, np.roll(s, -1, axis=-1) + os_
+    cross = (hu <= 0) != (hw <= 0)
+    touch = (hu == 0) | (hw == 0)
+    hit = cross | touch
+    denom = np.where(hu != hw, hu - hw, 1.0)
+    lam = np.clip(np.where(hu != hw, hu / denom, 0.0), 0.0, 1.0)
+    t = su + lam * (sw - su)
+    lo = np.minimum(lo, np.where(hit, t, np.inf).min(-1))
+    hi = np.maximum(hi, np.where(hit, t, -np.inf).max(-1))
+    miss = ~np.isfinite(lo)
+    return np.where(miss, np.nan, lo), np.where(miss, np.nan, hi), h
+
+
+def _outer_turn_polygon(hull: np.ndarray, h: np.ndarray) -> np.ndarray:
+    """Turning of the outward normal of polygon B over its outer cap (r = 0).
+
+    Conservative at vertices on the line: the cap's first normal is the most
+    clockwise of the entry vertex's normal cone, the last the most
+    counter-clockwise of the exit vertex's cone.
+    """
+    m = len(hull)
+    e = np.roll(hull, -1, axis=0) - hull
+    o = np.stack([e[:, 1], -e[:, 0]], -1)
+    o = o / np.hypot(o[:, 0], o[:, 1])[:, None]
+    outer = h < 0  # (..., m) vertices strictly on the outer side
+    prev_in = ~np.roll(outer, 1, axis=-1)
+    # first outer vertex k (previous vertex not outer); entry edge k-1 -> k
+    k = np.argmax(outer & prev_in, axis=-1)
+    nxt_in = ~np.roll(outer, -1, axis=-1)
+    last = np.argmax(outer & nxt_in, axis=-1)
+    kprev = (k - 1) % m
+    hprev = np.take_along_axis(h, kprev[..., None], -1)[..., 0]
+    entry = np.where(hprev == 0, (k - 2) % m, kprev)
+    lnext = (last + 1) % m
+    hnext = np.take_along_axis(h, lnext[..., None], -1)[..., 0]
+    exit_ = np.where(hnext == 0, lnext, last)
+    n_a, n_b = o[entry], o[exit_]
+    return n_a, n_b
+
+
+def _evaluate(A: Shape, B: np.ndarray, P: np.ndarray, r: float, tol: Tolerance):
+    """All rules for k robot cycles P (k, n, 2).
+
+    Returns (code (k,), index (k,), gaps (k, n), W).  Gaps follow the given
+    order; the geometry inside works on counter-clockwise cycles.
+    """
+    k, n, _ = P.shape
+    W = float(width(B).value)
+    scale = W + 2 * r
+    code = np.zeros(k, dtype=np.int8)
+    index = np.full(k, -1, dtype=np.int64)
+    nxt = np.roll(P, -1, axis=1)
+    gap_vec = nxt - P
+    gaps = np.hypot(gap_vec[..., 0], gap_vec[..., 1])
+    if n < 3:
+        code[:] = _CODE["too-few-robots"]
+        return code, index, gaps, W
+
+    def fail(mask, name, idx):
+        new = mask & (code == 0)
+        code[new] = _CODE[name]
+        index[new] = np.asarray(idx)[new] if np.ndim(idx) else idx
+
+    # a. simple cycle: positive gaps, no fold-backs, total turning +-2 pi
+    prev = np.roll(gap_vec, 1, axis=1)
+    crs = prev[..., 0] * gap_vec[..., 1] - prev[..., 1] * gap_vec[..., 0]
+    dot = (prev * gap_vec).sum(-1)
+    zero_gap = gaps <= 0
+    fail(zero_gap.any(1), "not-simple", np.argmax(zero_gap, 1))
+    turn = np.arctan2(crs, dot)
+    total = turn.sum(1)
+    orient = np.sign(total)
+    lens = gaps * np.roll(gaps, 1, axis=1)
+    foldback = (np.abs(crs) <= tol.collinear * lens) & (dot < 0)
+    fail(foldback.any(1), "not-simple", np.argmax(foldback, 1))
+    # d. convex position; with all turns one way, turning +-2 pi <=> simple
+    reflex = orient[:, None] * crs < -tol.collinear * lens
+    winding = np.abs(total) / (2 * np.pi)
+    fail(np.abs(winding - 1) >= 0.5, "not-simple", 0)
+    fail(reflex.any(1), "not-convex", np.argmax(reflex, 1))
+
+    # b. no robot overlaps A (touching allowed)
+    live = code == 0
+    if live.any():
+        pts = P[live].reshape(-1, 2)
+        import shapely
+
+        inside = shapely.contains_xy(A.geometry, pts[:, 0], pts[:, 1])
+        rings = [A.exterior, *A.holes]
+        seg_a = np.concatenate(rings)
+        seg_b = np.concatenate([np.roll(x, -1, axis=0) for x in rings])
+        if len(pts) * len(seg_a) <= 20_000_000:
+            dist = np.concatenate(
+                [_point_segment_distance(c, seg_a, seg_b).min(-1)
+                 for c in np.array_split(pts, max(1, len(pts) * len(seg_a) // 2_000_000))]
+            )
+        else:
+            dist = shapely.distance(A.geometry.boundary, shapely.points(pts))
+        m = tol.margin(scale)
+        overlap = (inside & (dist > m)) | (~inside & (dist < r - m))
+        overlap = overlap.reshape(-1, n)
+        bad = np.zeros(k, dtype=bool)
+        which = np.zeros(k, dtype=np.int64)
+        bad[live] = overlap.any(1)
+        which[live] = np.argmax(overlap, 1)
+        fail(bad, "robot-overlaps-object", which)
+
+    # c. gaps < W + 2r (strict, conservative)
+    wide = ~tol.less(gaps, scale, scale)
+    fail(wide.any(1), "gap-too-wide", np.argmax(np.where(wide, gaps, -1.0), 1))
+
+    # e. surrounding, on counter-clockwise cycles
+    live = code == 0
+    if live.any():
+        Q = P[live]
+        flip = orient[live] < 0
+        Q = np.where(flip[:, None, None], Q[:, ::-1], Q)
+        q0, q1 = Q, np.roll(Q, -1, axis=1)
+        g = np.hypot(*(q1 - q0).transpose(2, 0, 1))
+        d = (q1 - q0) / g[..., None]
+        nu = np.stack([-d[..., 1], d[..., 0]], -1)
+        t0, t1, h = _chords(B, r, q0, d, nu)
+        m = tol.margin(scale)
+        hit = np.isfinite(t0)
+        outside_gap = hit & ((t0 < -m) | (t1 > g + m))
+        hmin, hmax = h.min(-1), h.max(-1)
+        crosses = (hmin - r < 0) & (hmax + r > 0)
+        wrong_side = hmax + r <= 0
+        # side of a straddled gap: turning of the normal over the outer cap
+        if r > 0:
+            a = q0 + np.nan_to_num(t0)[..., None] * d
+            b = q0 + np.nan_to_num(t1)[..., None] * d
+            n_a = a - _nearest_on_convex(a, B)
+            n_b = b - _nearest_on_convex(b, B)
+        else:
+            n_a, n_b = _outer_turn_polygon(B, h)
+        out = -nu
+        phi = _ccw_angle(n_a, out) + _ccw_angle(out, n_b)
+        big_cap = crosses & hit & ~(phi < np.pi - tol.angle)
+        bad_gap = outside_gap | wrong_side | big_cap
+        # report gap indices in the given order
+        n_idx = np.argmax(bad_gap, 1)
+        n_idx = np.where(flip, (n - 2 - n_idx) % n, n_idx)
+        bad = np.zeros(k, dtype=bool)
+        which = np.zeros(k, dtype=np.int64)
+        bad[live] = bad_gap.any(1)
+        which[live] = n_idx
+        fail(bad, "not-surrounding", which)
+    return code, index, gaps, W
+
+
+def check_capture(shape, robots, radius=0.0, *, subset=None, tolerance=None) -> CaptureResult:
+    """Check the sufficient capture condition for one robot cycle.
+
+    Parameters
+    ----------
+    shape : (m, 2) array_like, shapely.Polygon or Shape
+        The object ``A``.
+    robots : (n, 2) array_like
+        Robot centers in cycle order (either orientation).
+    radius : float
+        Common robot radius ``r >= 0``.
+    subset : (k, 2) array_like, optional
+        A convex subset ``B`` of ``A``.  Default: ``A`` itself when convex;
+        for a nonconvex ``A`` the widest convex subset corral finds.
+    tolerance : Tolerance or float, optional
+        The tolerance policy (a float is a relative margin).
+
+    Returns
+    -------
+    CaptureResult
+        Truthy iff captured; otherwise ``reason`` and ``detail`` say which
+        rule failed where.
+
+    Raises
+    ------
+    InvalidShapeError, InvalidParameterError
+        Bad shape, robots, radius or subset.
+
+    Examples
+    --------
+    >>> square = [[0, 0], [1, 0], [1, 1], [0, 1]]
+    >>> ring = [[0.5 + 0.9 * np.cos(a), 0.5 + 0.9 * np.sin(a)]
+    ...         for a in np.linspace(0, 2 * np.pi, 8, endpoint=False)]
+    >>> res = check_capture(square, ring, radius=0.1)
+    >>> bool(res), res.reason, round(float(res.margins.min()), 4)
+    (True, 'captured', 0.5112)
+    >>> check_capture(square, ring[:4], radius=0.1).reason
+    'gap-too-wide'
+    """
+    A = as_shape(shape)
+    P = as_robots(robots)
+    r = as_radius(radius)
+    tol = as_tolerance(tolerance)
+    B = _resolve_subset(A, subset)
+    code, index, gaps, W = _evaluate(A, B, P[None], r, tol)
+    c, i, g = int(code[0]), int(index[0]), gaps[0]
+    if REASONS[c] == "not-convex":
+        from ._simple import find_self_intersection
+
+        if find_self_intersection([P]) is not None:
+            c = _CODE["not-simple"]
+    margins = W + 2 * r - g
+    worst = int(np.argmin(margins)) if len(g) else 0
+    reason = REASONS[c]
+    n = len(P)
+    detail = _detail(reason, i, n, g, W, r)
+    return CaptureResult(
+        captured=c == 0,
+        reason=reason,
+        detail=detail,
+        width=W,
+        radius=r,
+        gaps=g,
+        margins=margins,
+        worst=worst,
+        index=None if c == 0 or i < 0 else i,
+        subset=B,
+    )
+
+
+def _detail(reason: str, i: int, n: int, gaps: np.ndarray, W: float, r: float) -> str:
+    lim = W + 2 * r
+    if reason == "captured":
+        return (
+            f"{n} robots capture the object: every gap < W + 2r = {lim:.6g} "
+            f"(largest {gaps.max():.6g})"
+        )
+    if reason == "too-few-robots":
+        return f"{n} robots, need >= 3 for a cycle"
+    if reason == "not-simple":
+        return f"the robot cycle is not a simple polygon (at robot {i})"
+    if reason == "not-convex":
+        return (
+            f"the robot cycle turns the wrong way at robot {i}; the capture rule "
+            "covers convex cycles only (use verify for this placement)"
+        )
+    if reason == "robot-overlaps-object":
+        return f"robot {i} overlaps the object (its disc of radius {r:.6g} meets the interior)"
+    if reason == "gap-too-wide":
+        return (
+            f"gap {i} (robots {i} -> {(i + 1) % n}) is {gaps[i]:.6g}, "
+            f"not < W + 2r = {lim:.6g}"
+        )
+    return (
+        f"gap {i} (robots {i} -> {(i + 1) % n}) does not keep the object inside: "
+        "the object meets its line outside the gap or lies mostly beyond it"
+    )
+
+
+def check_capture_batch(shape, robots, radius=0.0, *, subset=None, tolerance=None,
+                        chunk: int = 65536) -> np.ndarray:
+    """Check many robot cycles against one object at once.
+
+    Parameters
+    ----------
+    shape, radius, subset, tolerance
+        As in :func:`check_capture`.
+    robots : (k, n, 2) array_like
+        ``k`` robot cycles of ``n`` robots each.
+    chunk : int
+        Cycles evaluated per vectorized pass (memory bound).
+
+    Returns
+    -------
+    (k,) bool array
+        True where captured; the same verdicts as :func:`check_capture`.
+
+    Examples
+    --------
+    >>> a = np.linspace(0, 2 * np.pi, 8, endpoint=False)
+    >>> ring = np.c_[0.5 + 0.9 * np.cos(a), 0.5 + 0.9 * np.sin(a)]
+    >>> check_capture_batch([[0, 0], [1, 0], [1, 1], [0, 1]],
+    ...                     [ring, ring * 3.0], radius=0.1).tolist()
+    [True, False]
+    """
+    A = as_shape(shape)
+    P = as_robots(robots, batch=True)
+    r = as_radius(radius)
+    tol = as_tolerance(tolerance)
+    B = _resolve_subset(A, subset)
+    out = np.empty(len(P), dtype=bool)
+    for s in range(0, len(P), max(1, int(chunk))):
+        code, _, _, _ = _evaluate(A, B, P[s:s + chunk], r, tol)
+        out[s:s + chunk] = code == 0
+    return out
+
+
+def reason_codes(shape, robots, radius=0.0, *, subset=None, tolerance=None) -> np.ndarray:
+    """Reason codes (indices into :data:`REASONS`) for a batch (k, n, 2)."""
+    A = as_shape(shape)
+    P = as_robots(robots, batch=True)
+    B = _resolve_subset(A, subset)
+    code, _, _, _ = _evaluate(A, B, P, as_radius(radius), as_tolerance(tolerance))
+    return code
+

@@ -1,0 +1,104 @@
+"""The one tolerance policy of corral.
+
+Every comparison between computed lengths or angles goes through a
+:class:`Tolerance`.  The policy has two halves, chosen so that rounding can
+only ever turn an answer into "not captured", never into "captured":
+
+* **Strict inequalities are conservative.**  A rule ``a < b`` (a gap below
+  ``W + 2r``, a turning angle below ``pi``) holds only when
+  ``a < b - margin``.  Equality within the margin counts as a failure.
+* **Contacts are tolerant.**  A rule ``a >= b`` that describes physical
+  contact (a robot touching the object: ``distance >= r``) holds when
+  ``a >= b - margin``.  A contact that rounding pushed a hair inside still
+  counts as touching; anything deeper is an overlap.
+
+The margin is relative to the length scale of the question (``W + 2r`` for the
+capture condition): ``margin = max(abs, rel * scale)``.
+
+Examples
+--------
+>>> tol = Tolerance()
+>>> tol.less(0.999, 1.0, scale=1.0)
+True
+>>> tol.less(1.0 - 1e-12, 1.0, scale=1.0)   # too close to call: not "less"
+False
+>>> tol.at_least(1.0 - 1e-12, 1.0, scale=1.0)  # a contact within tolerance
+True
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+__all__ = ["DEFAULT_TOLERANCE", "Tolerance", "as_tolerance"]
+
+
+@dataclass(frozen=True)
+class Tolerance:
+    """Relative and absolute margins for every length comparison.
+
+    Parameters
+    ----------
+    rel : float
+        Margin relative to the scale of the question.  Default ``1e-9``.
+    abs : float
+        Smallest margin in absolute length units.  Default ``0.0``.
+    angle : float
+        Margin for comparisons of angles, in radians.  Default ``1e-9``.
+    collinear : float
+        Three points whose turn has ``|sin| <= collinear`` count as
+        collinear (rounding cannot decide their side).  Default ``1e-12``.
+    """
+
+    rel: float = 1e-9
+    abs: float = 0.0
+    angle: float = 1e-9
+    collinear: float = 1e-12
+
+    def __post_init__(self) -> None:
+        for name in ("rel", "abs", "angle", "collinear"):
+            value = getattr(self, name)
+            if not (np.isfinite(value) and value >= 0):
+                from .errors import InvalidParameterError
+
+                raise InvalidParameterError(
+                    f"tolerance.{name} must be a finite number >= 0, got {value!r}"
+                )
+
+    def margin(self, scale: float) -> float:
+        """The margin for a question of length ``scale``."""
+        return max(self.abs, self.rel * abs(float(scale)))
+
+    def less(self, a, b, scale: float):
+        """Conservative ``a < b``: true only when ``a < b - margin``."""
+        return np.less(a, np.subtract(b, self.margin(scale)))
+
+    def at_least(self, a, b, scale: float):
+        """Contact-tolerant ``a >= b``: true when ``a >= b - margin``."""
+        return np.greater_equal(a, np.subtract(b, self.margin(scale)))
+
+    def to_dict(self) -> dict:
+        """The fields as a plain dict."""
+        return asdict(self)
+
+
+DEFAULT_TOLERANCE = Tolerance()
+
+
+def as_tolerance(tol: Tolerance | float | None) -> Tolerance:
+    """Accept a :class:`Tolerance`, a relative margin as a float, or None."""
+    if tol is None:
+        return DEFAULT_TOLERANCE
+    if isinstance(tol, Tolerance):
+        return tol
+    try:
+        value = float(tol)
+    except (TypeError, ValueError):
+        from .errors import InvalidParameterError
+
+        raise InvalidParameterError(
+            f"tolerance must be a Tolerance or a float, got {type(tol).__name__}"
+        ) from None
+    return Tolerance(rel=value)
