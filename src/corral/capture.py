@@ -60,9 +60,9 @@ __all__ = [
 REASONS = (
     "captured",
     "too-few-robots",
+    "robot-overlaps-object",
     "not-simple",
     "not-convex",
-    "robot-overlaps-object",
     "gap-too-wide",
     "not-surrounding",
 )
@@ -192,26 +192,26 @@ def _ccw_angle(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 def _point_segment_distance(pts: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Distances from pts (..., 2) to segments a -> b (m, 2): (..., m)."""
-    e = b - a
-    ee = np.maximum((e * e).sum(-1), np.finfo(float).tiny)
-    d = pts[..., None, :] - a
-    t = np.clip((d * e).sum(-1) / ee, 0.0, 1.0)
-    q = d - t[..., None] * e
-    return np.hypot(q[..., 0], q[..., 1])
+    """Distances from pts (k, 2) to segments a -> b (m, 2): (k, m)."""
+    ex, ey = (b - a).T
+    ee = np.maximum(ex * ex + ey * ey, np.finfo(float).tiny)
+    dx = pts[:, 0, None] - a[:, 0]
+    dy = pts[:, 1, None] - a[:, 1]
+    t = np.clip((dx * ex + dy * ey) / ee, 0.0, 1.0)
+    return np.hypot(dx - t * ex, dy - t * ey)
 
 
-def _nearest_on_convex(pts: np.ndarray, hull: np.ndarray) -> np.ndarray:
-    """Nearest points of the convex polygon's boundary to pts (..., 2)."""
-    a, b = hull, np.roll(hull, -1, axis=0)
-    e = b - a
-    ee = (e * e).sum(-1)
-    d = pts[..., None, :] - a
-    t = np.clip((d * e).sum(-1) / ee, 0.0, 1.0)
-    q = a + t[..., None] * e
-    dist = ((pts[..., None, :] - q) ** 2).sum(-1)
-    k = np.argmin(dist, axis=-1)
-    return np.take_along_axis(q, k[..., None, None], axis=-2)[..., 0, :]
+def _nearest_on_convex(px: np.ndarray, py: np.ndarray, hull: np.ndarray):
+    """Nearest points (x, y) of the convex polygon's boundary to (px, py)."""
+    ax, ay = hull[:, 0], hull[:, 1]
+    ex, ey = (np.roll(hull, -1, axis=0) - hull).T
+    ee = ex * ex + ey * ey
+    dx = px[..., None] - ax
+    dy = py[..., None] - ay
+    t = np.clip((dx * ex + dy * ey) / ee, 0.0, 1.0)
+    qx, qy = ax + t * ex, ay + t * ey
+    k = np.argmin((px[..., None] - qx) ** 2 + (py[..., None] - qy) ** 2, axis=-1)[..., None]
+    return (np.take_along_axis(qx, k, -1)[..., 0], np.take_along_axis(qy, k, -1)[..., 0])
 
 
 def _chords(hull: np.ndarray, r: float, p: np.ndarray, d: np.ndarray, nu: np.ndarray):
@@ -220,30 +220,30 @@ def _chords(hull: np.ndarray, r: float, p: np.ndarray, d: np.ndarray, nu: np.nda
     Returns t0, t1 (nan where the line misses B_r), and the signed inner
     distances h (..., m) of the hull vertices.
     """
-    rel = hull - p[..., None, :]  # (..., m, 2)
-    h = (rel * nu[..., None, :]).sum(-1)
-    s = (rel * d[..., None, :]).sum(-1)
+    relx = hull[:, 0] - p[..., 0, None]  # (..., m)
+    rely = hull[:, 1] - p[..., 1, None]
+    dx, dy = d[..., 0, None], d[..., 1, None]
+    nx, ny = nu[..., 0, None], nu[..., 1, None]
+    h = relx * nx + rely * ny
+    s = relx * dx + rely * dy
     lo = np.full(h.shape[:-1], np.inf)
     hi = np.full(h.shape[:-1], -np.inf)
-    # vertex discs
-    if r > 0:
+    if r > 0:  # vertex discs
         w2 = r * r - h * h
         ok = w2 >= 0
         w = np.sqrt(np.where(ok, w2, 0.0))
-        lo = np.minimum(lo, np.where(ok, s - w, np.inf).min(-1))
-        hi = np.maximum(hi, np.where(ok, s + w, -np.inf).max(-1))
+        lo = np.where(ok, s - w, np.inf).min(-1)
+        hi = np.where(ok, s + w, -np.inf).max(-1)
     # outward-offset edges (the edges themselves when r == 0)
     e = np.roll(hull, -1, axis=0) - hull
-    o = np.stack([e[:, 1], -e[:, 0]], -1) / np.hypot(e[:, 0], e[:, 1])[:, None]
-    oh = (o * nu[..., None, :]).sum(-1) * r
-    os_ = (o * d[..., None, :]).sum(-1) * r
+    ox, oy = (np.stack([e[:, 1], -e[:, 0]]) / np.hypot(e[:, 0], e[:, 1])) * r
+    oh = ox * nx + oy * ny
+    os_ = ox * dx + oy * dy
     hu, hw = h + oh, np.roll(h, -1, axis=-1) + oh
     su, sw = s + os_, np.roll(s, -1, axis=-1) + os_
-    cross = (hu <= 0) != (hw <= 0)
-    touch = (hu == 0) | (hw == 0)
-    hit = cross | touch
-    denom = np.where(hu != hw, hu - hw, 1.0)
-    lam = np.clip(np.where(hu != hw, hu / denom, 0.0), 0.0, 1.0)
+    hit = ((hu <= 0) != (hw <= 0)) | (hu == 0) | (hw == 0)
+    diff = hu - hw
+    lam = np.clip(np.divide(hu, diff, out=np.zeros_like(hu), where=diff != 0), 0.0, 1.0)
     t = su + lam * (sw - su)
     lo = np.minimum(lo, np.where(hit, t, np.inf).min(-1))
     hi = np.maximum(hi, np.where(hit, t, -np.inf).max(-1))
@@ -278,6 +278,30 @@ def _outer_turn_polygon(hull: np.ndarray, h: np.ndarray) -> np.ndarray:
     return n_a, n_b
 
 
+def _gap_fails(B, r, q0, d, nu, g, m, tol) -> np.ndarray:
+    """Rule e for gap lines q0 + t d, t in [0, g] (L,): True where it fails."""
+    t0, t1, h = _chords(B, r, q0, d, nu)
+    hit = np.isfinite(t0)
+    outside_gap = hit & ((t0 < -m) | (t1 > g + m))
+    hmin, hmax = h.min(-1), h.max(-1)
+    crosses = (hmin - r < 0) & (hmax + r > 0)
+    wrong_side = hmax + r <= 0
+    # side of a straddled gap: turning of the normal over the outer cap
+    if r > 0:
+        normals = []
+        for t in (np.nan_to_num(t0), np.nan_to_num(t1)):
+            ax, ay = q0[:, 0] + t * d[:, 0], q0[:, 1] + t * d[:, 1]
+            nx, ny = _nearest_on_convex(ax, ay, B)
+            normals.append(np.stack([ax - nx, ay - ny], -1))
+        n_a, n_b = normals
+    else:
+        n_a, n_b = _outer_turn_polygon(B, h)
+    out = -nu
+    phi = _ccw_angle(n_a, out) + _ccw_angle(out, n_b)
+    big_cap = crosses & hit & ~(phi < np.pi - tol.angle)
+    return outside_gap | wrong_side | big_cap
+
+
 def _evaluate(A: Shape, B: np.ndarray, P: np.ndarray, r: float, tol: Tolerance):
     """All rules for k robot cycles P (k, n, 2).
 
@@ -301,6 +325,37 @@ def _evaluate(A: Shape, B: np.ndarray, P: np.ndarray, r: float, tol: Tolerance):
         code[new] = _CODE[name]
         index[new] = np.asarray(idx)[new] if np.ndim(idx) else idx
 
+    # b. no robot overlaps A (touching allowed)
+    m = tol.margin(scale)
+    live = code == 0
+    if live.any():
+        pts = P[live].reshape(-1, 2)
+        overlap = np.zeros(len(pts), dtype=bool)
+        # exact test only for centers near A's bounding circle
+        c0 = 0.5 * (A.exterior.min(0) + A.exterior.max(0))
+        rho = float(np.hypot(*(A.exterior - c0).T).max())
+        near = np.hypot(pts[:, 0] - c0[0], pts[:, 1] - c0[1]) <= rho + r
+        if near.any():
+            import shapely
+
+            q = pts[near]
+            inside = shapely.contains_xy(A.geometry, q[:, 0], q[:, 1])
+            rings = [A.exterior, *A.holes]
+            seg_a = np.concatenate(rings)
+            seg_b = np.concatenate([np.roll(x, -1, axis=0) for x in rings])
+            parts = max(1, len(q) * len(seg_a) // 2_000_000)
+            dist = np.concatenate(
+                [_point_segment_distance(c, seg_a, seg_b).min(-1)
+                 for c in np.array_split(q, parts)]
+            )
+            overlap[near] = (inside & (dist > m)) | (~inside & (dist < r - m))
+        overlap = overlap.reshape(-1, n)
+        bad = np.zeros(k, dtype=bool)
+        which = np.zeros(k, dtype=np.int64)
+        bad[live] = overlap.any(1)
+        which[live] = np.argmax(overlap, 1)
+        fail(bad, "robot-overlaps-object", which)
+
     # a. simple cycle: positive gaps, no fold-backs, total turning +-2 pi
     prev = np.roll(gap_vec, 1, axis=1)
     crs = prev[..., 0] * gap_vec[..., 1] - prev[..., 1] * gap_vec[..., 0]
@@ -319,31 +374,91 @@ def _evaluate(A: Shape, B: np.ndarray, P: np.ndarray, r: float, tol: Tolerance):
     fail(np.abs(winding - 1) >= 0.5, "not-simple", 0)
     fail(reflex.any(1), "not-convex", np.argmax(reflex, 1))
 
+    # c. gaps < W + 2r (strict, conservative)
+    wide = ~tol.less(gaps, scale, scale)
+    fail(wide.any(1), "gap-too-wide", np.argmax(np.where(wide, gaps, -1.0), 1))
+
+    # e. surrounding, on counter-clockwise cycles
+    live = code == 0
+    if live.any():
+        Q = P[live]
+        flip = orient[live] < 0
+        Q = np.where(flip[:, None, None], Q[:, ::-1], Q)
+        q0 = Q.reshape(-1, 2)
+        vec = np.roll(Q, -1, axis=1).reshape(-1, 2) - q0
+        g = np.hypot(vec[:, 0], vec[:, 1])
+        d = vec / g[:, None]
+        nu = np.stack([-d[:, 1], d[:, 0]], -1)
+        # fast path: gap lines that keep B_r strictly on their inner side
+        c = q0[:, 0] * nu[:, 0] + q0[:, 1] * nu[:, 1]
+        near = (nu @ B.T).min(1) - c <= r
+        bad_gap = np.zeros(len(q0), dtype=bool)
+        if near.any():
+            bad_gap[near] = _gap_fails(B, r, q0[near], d[near], nu[near], g[near], m, tol)
+        bad_gap = bad_gap.reshape(-1, n)
+        # report gap indices in the given order
+        n_idx = np.argmax(bad_gap, 1)
+        n_idx = np.where(flip, (n - 2 - n_idx) % n, n_idx)
+        bad = np.zeros(k, dtype=bool)
+        which = np.zeros(k, dtype=np.int64)
+        bad[live] = bad_gap.any(1)
+        which[live] = n_idx
+        fail(bad, "not-surrounding", which)
+    return code, index, gaps, W
+
+    def fail(mask, name, idx):
+        new = mask & (code == 0)
+        code[new] = _CODE[name]
+        index[new] = np.asarray(idx)[new] if np.ndim(idx) else idx
+
     # b. no robot overlaps A (touching allowed)
+    m = tol.margin(scale)
     live = code == 0
     if live.any():
         pts = P[live].reshape(-1, 2)
-        import shapely
+        overlap = np.zeros(len(pts), dtype=bool)
+        # exact test only for centers near A's bounding circle
+        c0 = 0.5 * (A.exterior.min(0) + A.exterior.max(0))
+        rho = float(np.hypot(*(A.exterior - c0).T).max())
+        near = np.hypot(pts[:, 0] - c0[0], pts[:, 1] - c0[1]) <= rho + r
+        if near.any():
+            import shapely
 
-        inside = shapely.contains_xy(A.geometry, pts[:, 0], pts[:, 1])
-        rings = [A.exterior, *A.holes]
-        seg_a = np.concatenate(rings)
-        seg_b = np.concatenate([np.roll(x, -1, axis=0) for x in rings])
-        if len(pts) * len(seg_a) <= 20_000_000:
+            q = pts[near]
+            inside = shapely.contains_xy(A.geometry, q[:, 0], q[:, 1])
+            rings = [A.exterior, *A.holes]
+            seg_a = np.concatenate(rings)
+            seg_b = np.concatenate([np.roll(x, -1, axis=0) for x in rings])
+            parts = max(1, len(q) * len(seg_a) // 2_000_000)
             dist = np.concatenate(
                 [_point_segment_distance(c, seg_a, seg_b).min(-1)
-                 for c in np.array_split(pts, max(1, len(pts) * len(seg_a) // 2_000_000))]
+                 for c in np.array_split(q, parts)]
             )
-        else:
-            dist = shapely.distance(A.geometry.boundary, shapely.points(pts))
-        m = tol.margin(scale)
-        overlap = (inside & (dist > m)) | (~inside & (dist < r - m))
+            overlap[near] = (inside & (dist > m)) | (~inside & (dist < r - m))
         overlap = overlap.reshape(-1, n)
         bad = np.zeros(k, dtype=bool)
         which = np.zeros(k, dtype=np.int64)
         bad[live] = overlap.any(1)
         which[live] = np.argmax(overlap, 1)
         fail(bad, "robot-overlaps-object", which)
+
+    # a. simple cycle: positive gaps, no fold-backs, total turning +-2 pi
+    prev = np.roll(gap_vec, 1, axis=1)
+    crs = prev[..., 0] * gap_vec[..., 1] - prev[..., 1] * gap_vec[..., 0]
+    dot = (prev * gap_vec).sum(-1)
+    zero_gap = gaps <= 0
+    fail(zero_gap.any(1), "not-simple", np.argmax(zero_gap, 1))
+    turn = np.arctan2(crs, dot)
+    total = turn.sum(1)
+    orient = np.sign(total)
+    lens = gaps * np.roll(gaps, 1, axis=1)
+    foldback = (np.abs(crs) <= tol.collinear * lens) & (dot < 0)
+    fail(foldback.any(1), "not-simple", np.argmax(foldback, 1))
+    # d. convex position; with all turns one way, turning +-2 pi <=> simple
+    reflex = orient[:, None] * crs < -tol.collinear * lens
+    winding = np.abs(total) / (2 * np.pi)
+    fail(np.abs(winding - 1) >= 0.5, "not-simple", 0)
+    fail(reflex.any(1), "not-convex", np.argmax(reflex, 1))
 
     # c. gaps < W + 2r (strict, conservative)
     wide = ~tol.less(gaps, scale, scale)
@@ -368,10 +483,12 @@ def _evaluate(A: Shape, B: np.ndarray, P: np.ndarray, r: float, tol: Tolerance):
         wrong_side = hmax + r <= 0
         # side of a straddled gap: turning of the normal over the outer cap
         if r > 0:
-            a = q0 + np.nan_to_num(t0)[..., None] * d
-            b = q0 + np.nan_to_num(t1)[..., None] * d
-            n_a = a - _nearest_on_convex(a, B)
-            n_b = b - _nearest_on_convex(b, B)
+            n_a, n_b = [], []
+            for t in (np.nan_to_num(t0), np.nan_to_num(t1)):
+                ax_, ay_ = q0[..., 0] + t * d[..., 0], q0[..., 1] + t * d[..., 1]
+                nx_, ny_ = _nearest_on_convex(ax_, ay_, B)
+                (n_a if not n_a else n_b).append(np.stack([ax_ - nx_, ay_ - ny_], -1))
+            n_a, n_b = n_a[0], n_b[0]
         else:
             n_a, n_b = _outer_turn_polygon(B, h)
         out = -nu

@@ -47,6 +47,8 @@ def _as_float_array(obj, name: str) -> np.ndarray:
         arr = np.asarray(obj, dtype=np.float64)
     except (TypeError, ValueError) as exc:
         raise InvalidShapeError(f"{name} must be numbers of shape (n, 2): {exc}") from None
+    if arr.size == 0:
+        arr = arr.reshape(0, 2)
     if arr.ndim != 2 or arr.shape[1] != 2:
         raise InvalidShapeError(f"{name} must have shape (n, 2), got {arr.shape}")
     bad = ~np.isfinite(arr).all(axis=1)
@@ -73,10 +75,16 @@ def _clean_ring(arr: np.ndarray, name: str) -> np.ndarray:
 
 
 def _ring_area_checked(ring: np.ndarray, name: str) -> float:
+    """Signed area; zero area of a collinear ring is reported here, zero area
+    of a crossing ring (a bow-tie) is left to the simplicity test."""
     area = signed_area(ring)
     extent = float(np.ptp(ring, axis=0).max())
     if not abs(area) > 1e-14 * extent * extent:
-        raise InvalidShapeError(f"{name} has zero area")
+        d = ring - ring[0]
+        e = d[np.argmax(np.hypot(d[:, 0], d[:, 1]))]
+        off = np.abs(e[0] * d[:, 1] - e[1] * d[:, 0]).max()
+        if off <= 1e-14 * extent * extent:
+            raise InvalidShapeError(f"{name} has zero area")
     return area
 
 
@@ -85,14 +93,15 @@ def _find_self_intersection(rings: list[np.ndarray]):
         from ._simple import find_self_intersection
     except ImportError:  # TEMPORARY until _simple lands
         import shapely
-        poly = shapely.Polygon(rings[0], rings[1:])
-        if shapely.is_valid(poly) and all(shapely.LinearRing(r).is_simple for r in rings):
-            return None
-        import re
-        why = shapely.is_valid_reason(poly)
-        m = re.search(r"\[([-0-9.e+]+) ([-0-9.e+]+)\]", why)
-        x, y = (float(m.group(1)), float(m.group(2))) if m else tuple(rings[0][0])
-        return (x, y, why)
+        lr = [shapely.LinearRing(r) for r in rings]
+        for k, ring in enumerate(lr):
+            if not ring.is_simple:
+                return (*rings[k][0], f"ring {k} is not simple")
+            for m in range(k):
+                if ring.intersects(lr[m]):
+                    x, y = shapely.get_coordinates(ring.intersection(lr[m]))[0]
+                    return (x, y, f"ring {m} touches ring {k}")
+        return None
     return find_self_intersection(rings)
 
 
@@ -272,6 +281,9 @@ def as_shape(obj, *, name: str = "shape", check_simple: bool = True) -> Shape:
         if hit is not None:
             x, y, what = hit
             raise InvalidShapeError(f"{name} self-intersects near ({x:.6g}, {y:.6g}): {what}")
+    for ring, rname in zip([ext, *holes], [ext_name] + [f"{name} hole {i}" for i in range(len(holes))]):
+        if not abs(signed_area(ring)) > 0:
+            raise InvalidShapeError(f"{rname} has zero area")
     if holes:
         firsts = np.array([h[0] for h in holes])
         inside = _point_in_ring(firsts, ext)
