@@ -1,0 +1,937 @@
+"""Readers: objects from files, curves and images, always *inside* the true object.
+
+Lemma 3 of Sudsang [1]_ captures an object ``A`` through a convex subset
+``B`` of it, and the paper obtains ``B`` from an *inner* polygonal
+approximation of ``A`` (Section 3).  If the polygon stuck out of the true
+object anywhere, the capture proof would be void.  Every reader here
+therefore returns a :class:`~corral.shapes.Shape` that provably lies inside
+the true object, and says how:
+
+* **Polygons** (``.json``, ``.wkt``, ``.geojson``, SVG paths made of lines):
+  exact, the polygon *is* the object.
+* **Curves** (SVG Bézier curves and arcs, glyph outlines, parametric curves
+  through :func:`from_curve`): every piece ``gamma`` on ``[t0, t1]`` is
+  replaced by chords at parameters ``t_k`` chosen so that the chord
+  polyline ``pi(t)`` (linear in ``t`` on each chord) satisfies
+  ``|gamma(t) - pi(t)| <= eps`` for every ``t``.  The straight-line homotopy
+  from ``pi`` to ``gamma`` then moves no point by more than ``eps``, so a
+  point farther than ``eps`` from the polygon's boundary has the same
+  winding number about ``gamma`` as about ``pi``: it is inside the true
+  object iff it is inside the polygon.  The polygon is then eroded by
+  ``eps`` (see below).  The bounds used: ``|gamma - pi| <= h^2 M / 8`` with
+  ``M >= sup |gamma''|`` (Bézier: ``M = d (d - 1) max |second difference of
+  the control points|``; elliptic arc: ``M = sweep^2 max(rx, ry)``), or
+  ``<= h L / 2`` with a Lipschitz bound ``L >= sup |gamma'|``.
+* **Erosion.**  GEOS ``buffer(-d)`` approximates the circular arcs it
+  creates at reflex corners by chords, which cuts slightly *into* the
+  circle: the eroded polygon can be a hair too large there.  corral erodes
+  by ``d (1 + 2e-3)`` (more than the chord sagitta ``d (1 - cos(pi / 64))``
+  of 16 segments a quarter circle) and then *verifies*: the eroded polygon
+  must be covered by the original and its boundary must be at distance
+  ``>= d`` from the original boundary (an exact segment-segment distance).
+  If the check fails it erodes further.
+* **Images** (:func:`read_image`): the polygon is the pixel-boundary outline
+  of the chosen 4-connected component of foreground pixels, i.e. exactly
+  the union of those closed pixel squares, holes included.  Pixels that
+  touch only diagonally (a 2x2 window ``[[1, 0], [0, 1]]``) would make the
+  outline non-simple; corral drops one pixel of each such pair (a subset
+  is still inside) until none is left, then keeps the largest component.
+* **Implicit regions** (:func:`from_implicit`): with a Lipschitz bound ``L``
+  of ``f`` a grid cell of half-diagonal ``rho`` is certainly inside when
+  ``f(center) < -L rho``; the union of such cells is traced as for images
+  (certified).  Without ``L`` the marching-squares contour is eroded by one
+  cell diagonal, which is inner *under the assumption* that the zero set is
+  resolved by the grid (no feature narrower than a cell); the docstring says
+  so and the result is not certified.
+
+References
+----------
+.. [1] A. Sudsang, "A sufficient condition for capturing an object in the
+   plane with disc-shaped robots", IEEE ICRA 2002.
+.. [2] W. Lorensen and H. Cline, "Marching cubes: a high resolution 3D
+   surface construction algorithm", Computer Graphics 21, 1987.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import math
+import os
+from pathlib import Path
+
+import numpy as np
+
+from .errors import InvalidParameterError, InvalidShapeError, MissingDependencyError
+from .shapes import Shape, as_shape
+
+__all__ = [
+    "IMAGE_SUFFIXES",
+    "SHAPE_SUFFIXES",
+    "from_curve",
+    "from_implicit",
+    "read_image",
+    "read_shape",
+    "read_svg",
+]
+
+IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".gif")
+SHAPE_SUFFIXES = (".json", ".wkt", ".geojson", ".svg", *IMAGE_SUFFIXES)
+
+_MAX_SAMPLES = 2_000_000
+
+
+# ----------------------------------------------------------------------------- erosion
+
+
+def _largest_part(geom):
+    import shapely
+
+    if geom.is_empty:
+        return None
+    if isinstance(geom, shapely.Polygon):
+        return geom
+    parts = [g for g in getattr(geom, "geoms", []) if isinstance(g, shapely.Polygon)]
+    if not parts:
+        return None
+    return max(parts, key=lambda g: g.area)
+
+
+def _erode(poly, d: float, *, name: str = "shape"):
+    """Polygon ``poly`` eroded by at least ``d``, verified; the largest part.
+
+    Every point of the result is at distance >= d from the boundary of
+    ``poly`` and inside ``poly`` (checked exactly, see the module docstring).
+    """
+    import shapely
+
+    if d <= 0:
+        return poly
+    factor = 1.0 + 2e-3
+    for _ in range(8):
+        e = _largest_part(shapely.make_valid(poly.buffer(-d * factor, quad_segs=16)))
+        if e is None or e.area <= 0:
+            raise InvalidShapeError(
+                f"{name} is thinner than twice the flattening tolerance {d:.3g}: "
+                "nothing is left after the inward offset; use a smaller tolerance"
+            )
+        e = shapely.Polygon(e.exterior, list(e.interiors))
+        if poly.covers(e) and shapely.distance(e.boundary, poly.boundary) >= d:
+            return e
+        factor = 1.0 + 2.0 * (factor - 1.0) + 1e-9
+    raise InvalidShapeError(f"{name}: could not erode by {d:.3g} verifiably")  # pragma: no cover
+
+
+def _region_from_rings(rings: list[np.ndarray], name: str):
+    """Even-odd region of closed rings; each ring must be simple."""
+    import shapely
+
+    region = None
+    for k, ring in enumerate(rings):
+        ring = np.asarray(ring, dtype=np.float64)
+        if len(ring) > 1 and (ring[0] == ring[-1]).all():
+            ring = ring[:-1]
+        if not np.isfinite(ring).all():
+            raise InvalidShapeError(f"{name}: ring {k} has non-finite coordinates")
+        if len(np.unique(ring, axis=0)) < 3:
+            continue  # a degenerate sub-path (a dot) encloses nothing
+        lr = shapely.LinearRing(ring)
+        if not lr.is_simple:
+            raise InvalidShapeError(
+                f"{name}: ring {k} intersects itself ({shapely.is_valid_reason(shapely.Polygon(ring))})"
+            )
+        p = shapely.Polygon(ring)
+        if p.area <= 0:
+            continue
+        region = p if region is None else region.symmetric_difference(p)
+    if region is None or region.is_empty:
+        raise InvalidShapeError(f"{name}: no closed ring with area")
+    return region
+
+
+def _inner_shape(rings: list[np.ndarray], eps: float, name: str) -> Shape:
+    """The validated inner polygon of the even-odd region of ``rings``.
+
+    ``eps`` is the guaranteed parametric distance between each ring and the
+    true curve it flattens (0 for exact polygons).
+    """
+    region = _region_from_rings(rings, name)
+    if eps > 0:
+        poly = _erode(region, eps, name=name)
+    else:
+        poly = _largest_part(region)
+    return as_shape(poly, name=name)
+
+
+# ----------------------------------------------------------------------------- flattening
+
+
+def _steps_for(M: float, eps: float, span: float = 1.0) -> int:
+    """Chords on a parameter span so that ``h^2 M / 8 <= eps``."""
+    if M <= 0:
+        return 1
+    n = int(math.ceil(span * math.sqrt(M / (8.0 * eps))))
+    if n > _MAX_SAMPLES:
+        raise InvalidParameterError(
+            f"tolerance {eps:.3g} needs {n} chords for one curve piece; use a larger tolerance"
+        )
+    return max(n, 1)
+
+
+def _bezier_points(ctrl: np.ndarray, eps: float) -> np.ndarray:
+    """Chord points of a Bézier curve (control points (d+1, 2)), with its end.
+
+    ``|B''| <= d (d - 1) max_k |P_{k+2} - 2 P_{k+1} + P_k|``, so the chord
+    polyline at uniform parameters is within ``eps`` of the curve.
+    """
+    deg = len(ctrl) - 1
+    if deg <= 1:
+        return ctrl[[0, -1]]
+    dd = ctrl[2:] - 2 * ctrl[1:-1] + ctrl[:-2]
+    M = deg * (deg - 1) * float(np.hypot(dd[:, 0], dd[:, 1]).max())
+    n = _steps_for(M, eps)
+    t = np.linspace(0.0, 1.0, n + 1)[:, None]
+    # de Casteljau-free Bernstein evaluation (degree <= 3 here)
+    from math import comb
+
+    pts = sum(comb(deg, k) * (1 - t) ** (deg - k) * t**k * ctrl[k] for k in range(deg + 1))
+    pts[0], pts[-1] = ctrl[0], ctrl[-1]
+    return pts
+
+
+def _check_tolerance(tolerance, extent: float, name: str = "tolerance") -> float:
+    if tolerance is None:
+        return 1e-3 * extent
+    try:
+        eps = float(tolerance)
+    except (TypeError, ValueError):
+        raise InvalidParameterError(f"{name} must be a number > 0, got {tolerance!r}") from None
+    if not (np.isfinite(eps) and eps > 0):
+        raise InvalidParameterError(f"{name} must be a finite number > 0, got {tolerance!r}")
+    return eps
+
+
+# ----------------------------------------------------------------------------- SVG
+
+
+def _svg_module():
+    try:
+        import svgelements
+    except ImportError:  # pragma: no cover - installed in the dev environment
+        raise MissingDependencyError(
+            "reading SVG needs svgelements: pip install 'corral[svg]'"
+        ) from None
+    return svgelements
+
+
+def _svg_subpaths(path, se) -> tuple[list[list], bool]:
+    """Split a reified svgelements Path into sub-paths of segments."""
+    subs: list[list] = []
+    cur: list = []
+    for seg in path:
+        if isinstance(seg, se.Move):
+            if cur:
+                subs.append(cur)
+            cur = [seg]
+        else:
+            if not cur:
+                cur = [se.Move(seg.start)]
+            cur.append(seg)
+    if cur:
+        subs.append(cur)
+    return subs
+
+
+def _pt(p) -> np.ndarray:
+    return np.array([float(p.x), float(p.y)])
+
+
+def _flatten_svg_subpath(sub, se, eps: float, k: int, name: str) -> np.ndarray | None:
+    pts = []
+    start = None
+    closed = False
+    drawn = False
+    for seg in sub:
+        if isinstance(seg, se.Move):
+            start = _pt(seg.end)
+            pts.append(start[None])
+            continue
+        if isinstance(seg, se.Close):
+            closed = True
+            pts.append(_pt(seg.end)[None])
+            break
+        drawn = True
+        if isinstance(seg, se.Line):
+            pts.append(_pt(seg.end)[None])
+        elif isinstance(seg, se.QuadraticBezier):
+            c = np.array([_pt(seg.start), _pt(seg.control), _pt(seg.end)])
+            pts.append(_bezier_points(c, eps)[1:])
+        elif isinstance(seg, se.CubicBezier):
+            c = np.array([_pt(seg.start), _pt(seg.control1), _pt(seg.control2), _pt(seg.end)])
+            pts.append(_bezier_points(c, eps)[1:])
+        elif isinstance(seg, se.Arc):
+            c = _pt(seg.center)
+            rmax = max(np.hypot(*(_pt(seg.prx) - c)), np.hypot(*(_pt(seg.pry) - c)))
+            n = _steps_for(float(seg.sweep) ** 2 * rmax, eps)
+            arc = np.array([_pt(seg.point(t)) for t in np.linspace(0, 1, n + 1)[1:]])
+            arc[-1] = _pt(seg.end)
+            pts.append(arc)
+        else:  # pragma: no cover - svgelements has no other segment kinds
+            raise InvalidShapeError(f"{name}: unsupported SVG segment {type(seg).__name__}")
+    if not drawn:
+        return None
+    ring = np.concatenate(pts)
+    if not closed:
+        gap = float(np.hypot(*(ring[-1] - ring[0])))
+        scale = float(np.ptp(ring, axis=0).max()) or 1.0
+        if gap > 1e-9 * scale:
+            raise InvalidShapeError(
+                f"{name}: sub-path {k} is open (ends {gap:.6g} from its start); "
+                "close it with Z to describe a region"
+            )
+    return ring
+
+
+def read_svg(path_or_string, *, path_id: str | None = None, index: int = 0,
+             tolerance: float | None = None, flip_y: bool = True) -> Shape:
+    """Read one closed path (or basic shape) of an SVG as an inner polygon.
+
+    Parameters
+    ----------
+    path_or_string : str or os.PathLike
+        An SVG file, SVG text (starting with ``<``), or path data (``"M 0 0 L ..."``).
+    path_id : str, optional
+        The ``id`` of the element to read.  Default: the ``index``-th shape.
+    index : int
+        Which shape element (path, rect, circle, ellipse, polygon) in
+        document order, when ``path_id`` is not given.
+    tolerance : float, optional
+        Flattening tolerance ``eps`` in user units after transforms
+        (default ``1e-3`` of the bounding box size).  The polygon is eroded
+        by ``eps``, so it lies inside the true filled region.
+    flip_y : bool
+        Negate ``y`` (SVG's y axis points down), so drawings stay upright.
+
+    Returns
+    -------
+    Shape
+        The largest connected part of the element's even-odd filled region,
+        with group transforms applied, curves flattened and eroded.
+
+    Raises
+    ------
+    InvalidShapeError
+        No such element, an open sub-path, a self-intersecting ring.
+
+    Examples
+    --------
+    >>> s = read_svg("M 0 0 L 4 0 L 4 3 L 0 3 Z", flip_y=False)
+    >>> s.area
+    12.0
+    >>> disc = read_svg('<svg><circle cx="0" cy="0" r="1"/></svg>', tolerance=1e-3)
+    >>> bool(0.99 * np.pi < disc.area < np.pi)
+    True
+    """
+    se = _svg_module()
+    name = "svg"
+    if isinstance(path_or_string, os.PathLike) or (
+        isinstance(path_or_string, str)
+        and not path_or_string.lstrip().startswith("<")
+        and os.path.exists(path_or_string)
+    ):
+        name = f"svg file {os.fspath(path_or_string)!r}"
+        try:
+            svg = se.SVG.parse(os.fspath(path_or_string))
+        except Exception as exc:  # noqa: BLE001 - svgelements raises many kinds
+            raise InvalidShapeError(f"{name} could not be parsed: {exc}") from None
+        elements = [e for e in svg.elements() if isinstance(e, se.Shape)]
+    elif isinstance(path_or_string, str) and path_or_string.lstrip().startswith("<"):
+        try:
+            svg = se.SVG.parse(io.StringIO(path_or_string))
+        except Exception as exc:  # noqa: BLE001
+            raise InvalidShapeError(f"svg text could not be parsed: {exc}") from None
+        elements = [e for e in svg.elements() if isinstance(e, se.Shape)]
+    elif isinstance(path_or_string, str):
+        name = "svg path data"
+        try:
+            elements = [se.Path(path_or_string)]
+        except Exception as exc:  # noqa: BLE001
+            raise InvalidShapeError(f"svg path data could not be parsed: {exc}") from None
+    else:
+        raise InvalidParameterError(
+            f"path_or_string must be a file path, SVG text or path data, got "
+            f"{type(path_or_string).__name__}"
+        )
+    if path_id is not None:
+        found = [e for e in elements if getattr(e, "id", None) == path_id]
+        if not found:
+            ids = sorted(str(e.id) for e in elements if getattr(e, "id", None))
+            raise InvalidShapeError(f"{name}: no shape with id {path_id!r} (ids: {ids})")
+        el = found[0]
+    else:
+        if not isinstance(index, (int, np.integer)) or not 0 <= index < len(elements):
+            raise InvalidShapeError(
+                f"{name}: shape index {index!r} out of range, it has {len(elements)} shapes"
+            )
+        el = elements[index]
+    path = se.Path(el)
+    path.reify()
+    subs = _svg_subpaths(path, se)
+    # tolerance default from the control-point extent
+    ctrl = [_pt(p) for seg in path for p in (seg.start, seg.end) if p is not None]
+    if not ctrl:
+        raise InvalidShapeError(f"{name}: the element is empty")
+    extent = float(np.ptp(np.array(ctrl), axis=0).max()) or 1.0
+    eps = _check_tolerance(tolerance, extent)
+    rings = []
+    exact = True
+    for k, sub in enumerate(subs):
+        if any(isinstance(s, (se.QuadraticBezier, se.CubicBezier, se.Arc)) for s in sub):
+            exact = False
+        ring = _flatten_svg_subpath(sub, se, eps, k, name)
+        if ring is not None:
+            rings.append(ring)
+    if not rings:
+        raise InvalidShapeError(f"{name}: the element draws nothing")
+    if flip_y:
+        rings = [r * np.array([1.0, -1.0]) for r in rings]
+    return _inner_shape(rings, 0.0 if exact else eps, name)
+
+
+# ----------------------------------------------------------------------------- images
+
+
+def _load_image(path_or_array) -> np.ndarray:
+    if isinstance(path_or_array, (str, os.PathLike)):
+        p = Path(path_or_array)
+        if not p.exists():
+            raise InvalidShapeError(f"image file {str(p)!r} does not exist")
+        try:
+            from PIL import Image
+        except ImportError:  # pragma: no cover
+            raise MissingDependencyError("reading images needs pillow: pip install 'corral[image]'") from None
+        try:
+            with Image.open(p) as im:
+                im.load()
+                if im.mode == "P":
+                    im = im.convert("RGBA")
+                arr = np.asarray(im)
+        except Exception as exc:  # noqa: BLE001 - PIL raises many kinds
+            raise InvalidShapeError(f"image file {str(p)!r} could not be read: {exc}") from None
+        return arr
+    return np.asarray(path_or_array)
+
+
+def _foreground_mask(img: np.ndarray, foreground) -> np.ndarray:
+    if img.size == 0 or img.ndim < 2 or min(img.shape[:2]) == 0:
+        raise InvalidShapeError(f"image is empty (shape {img.shape})")
+    if img.dtype == bool and img.ndim == 2:
+        if foreground in ("auto", "true", True):
+            return img
+        if foreground in ("false", False):
+            return ~img
+    if img.ndim == 3:
+        if img.shape[2] == 4 and foreground == "opaque":
+            return img[..., 3] >= (128 if img.dtype == np.uint8 else 0.5)
+        img = img[..., :3].astype(np.float64).mean(axis=2)
+    elif img.ndim != 2:
+        raise InvalidShapeError(f"image must be (h, w) or (h, w, 3|4), got shape {img.shape}")
+    gray = img.astype(np.float64)
+    if not np.isfinite(gray).all():
+        raise InvalidShapeError("image has non-finite values")
+    lo, hi = float(gray.min()), float(gray.max())
+    mid = 0.5 * (lo + hi)
+    if foreground == "dark":
+        return gray < mid
+    if foreground == "light":
+        return gray > mid
+    if foreground == "nonzero":
+        return gray != 0
+    if foreground == "auto":
+        if lo == hi:
+            return np.zeros(gray.shape, dtype=bool)
+        border = np.concatenate([gray[0], gray[-1], gray[:, 0], gray[:, -1]])
+        light_border = np.mean(border > mid) >= 0.5
+        return gray < mid if light_border else gray > mid
+    if foreground == "opaque":
+        raise InvalidParameterError("foreground='opaque' needs an RGBA image")
+    raise InvalidParameterError(
+        f"foreground must be one of 'auto', 'dark', 'light', 'nonzero', 'opaque', "
+        f"True, False; got {foreground!r}"
+    )
+
+
+def _remove_pinches(mask: np.ndarray) -> np.ndarray:
+    """Drop pixels until no two foreground pixels touch only at a corner."""
+    m = mask.copy()
+    for _ in range(m.size + 1):
+        a, b = m[:-1, :-1], m[:-1, 1:]
+        c, d = m[1:, :-1], m[1:, 1:]
+        p1 = a & d & ~b & ~c  # [[1, 0], [0, 1]]
+        p2 = b & c & ~a & ~d  # [[0, 1], [1, 0]]
+        if not (p1.any() or p2.any()):
+            return m
+        i, j = np.nonzero(p1)
+        m[i, j] = False  # drop the upper-left pixel of each pinch
+        i, j = np.nonzero(p2)
+        m[i, j + 1] = False  # drop the upper-right pixel
+    return m  # pragma: no cover
+
+
+def _trace_pixels(mask: np.ndarray) -> list[np.ndarray]:
+    """Boundary rings (interior on the left) of the union of True pixels.
+
+    Pixel ``(i, j)`` is the square ``[j, j + 1] x [H - 1 - i, H - i]``.  The
+    mask must be pinch-free, so every corner has at most one outgoing edge.
+    Collinear vertices are dropped.
+    """
+    H, W = mask.shape
+    m = np.pad(mask, 1)
+    # x = j, y = H - i in corner coordinates; pixel (i, j) has corners
+    # (j, H-1-i) .. (j+1, H-i).  Edges oriented with the pixel on the left.
+    inner = m[1:-1, 1:-1]
+    edges = []
+    ii, jj = np.nonzero(inner & ~m[2:, 1:-1])  # bottom side, left to right
+    edges.append(np.c_[jj, H - 1 - ii, jj + 1, H - 1 - ii])
+    ii, jj = np.nonzero(inner & ~m[1:-1, 2:])  # right side, upward
+    edges.append(np.c_[jj + 1, H - 1 - ii, jj + 1, H - ii])
+    ii, jj = np.nonzero(inner & ~m[:-2, 1:-1])  # top side, right to left
+    edges.append(np.c_[jj + 1, H - ii, jj, H - ii])
+    ii, jj = np.nonzero(inner & ~m[1:-1, :-2])  # left side, downward
+    edges.append(np.c_[jj, H - ii, jj, H - 1 - ii])
+    e = np.concatenate(edges).astype(np.int64)
+    key = lambda x, y: x * (H + 3) + y  # noqa: E731
+    nxt = {int(k): idx for idx, k in enumerate(key(e[:, 0], e[:, 1]))}
+    end_keys = key(e[:, 2], e[:, 3])
+    used = np.zeros(len(e), dtype=bool)
+    rings = []
+    for s in range(len(e)):
+        if used[s]:
+            continue
+        ring = []
+        k = s
+        while not used[k]:
+            used[k] = True
+            ring.append(e[k, :2])
+            k = nxt[int(end_keys[k])]
+        r = np.array(ring, dtype=np.float64)
+        # drop collinear vertices (axis-aligned: direction unchanged)
+        d_in = r - np.roll(r, 1, axis=0)
+        d_out = np.roll(r, -1, axis=0) - r
+        turn = d_in[:, 0] * d_out[:, 1] - d_in[:, 1] * d_out[:, 0]
+        rings.append(r[turn != 0])
+    return rings
+
+
+def _mask_to_shape(mask: np.ndarray, pixel_size: float, component, name: str) -> Shape:
+    from scipy import ndimage
+
+    if not mask.any():
+        raise InvalidShapeError(f"{name}: no foreground pixels")
+    mask = _remove_pinches(mask)
+    four = np.array([[0, 1, 0], [1, 1, 1], [0, 1, 0]])
+    labels, n = ndimage.label(mask, structure=four)
+    if n == 0:  # pragma: no cover - a pinch-free non-empty mask has pixels
+        raise InvalidShapeError(f"{name}: no foreground pixels")
+    sizes = np.bincount(labels.ravel())[1:]
+    if component == "largest":
+        lab = int(np.argmax(sizes)) + 1
+    elif isinstance(component, (int, np.integer)) and 0 <= component < n:
+        order = np.argsort(-sizes, kind="stable")
+        lab = int(order[component]) + 1
+    else:
+        raise InvalidParameterError(
+            f"component must be 'largest' or an index in [0, {n}) (by decreasing size), "
+            f"got {component!r}"
+        )
+    rings = _trace_pixels(labels == lab)
+    areas = []
+    for r in rings:
+        d = r - r[0]
+        areas.append(0.5 * float(np.dot(d[:, 0], np.roll(d[:, 1], -1)) - np.dot(np.roll(d[:, 0], -1), d[:, 1])))
+    k = int(np.argmax(areas))
+    ext = rings[k] * pixel_size
+    holes = [r * pixel_size for i, r in enumerate(rings) if i != k]
+    return as_shape({"exterior": ext, "holes": holes}, name=name)
+
+
+def _check_pixel_size(pixel_size) -> float:
+    try:
+        s = float(pixel_size)
+    except (TypeError, ValueError):
+        raise InvalidParameterError(f"pixel_size must be a number > 0, got {pixel_size!r}") from None
+    if not (np.isfinite(s) and s > 0):
+        raise InvalidParameterError(f"pixel_size must be a finite number > 0, got {pixel_size!r}")
+    return s
+
+
+def read_image(path_or_array, *, foreground="auto", pixel_size: float = 1.0,
+               component="largest") -> Shape:
+    """The outline of one connected component of an image's foreground.
+
+    Parameters
+    ----------
+    path_or_array : str, os.PathLike or (h, w) / (h, w, 3|4) array
+        An image file (PNG, JPEG, BMP, TIFF... read with pillow) or an array.
+    foreground : {"auto", "dark", "light", "nonzero", "opaque"} or bool
+        Which pixels are the object: darker or lighter than the middle grey
+        level, non-zero, opaque (alpha >= 0.5).  ``"auto"``: True pixels of a
+        boolean array, otherwise the class that does not dominate the
+        image border.  ``True``/``False`` pick the True/False pixels of a
+        boolean array.
+    pixel_size : float
+        Side of a pixel in world units.
+    component : "largest" or int
+        The 4-connected component to keep: the largest, or the ``k``-th by
+        decreasing pixel count.
+
+    Returns
+    -------
+    Shape
+        Exactly the union of the component's closed pixel squares (holes
+        included), pixel ``(i, j)`` being ``[j, j + 1] x [h - 1 - i, h - i]``
+        times ``pixel_size`` (the image upright).  Pixels that touch the rest
+        only at a corner are dropped first, so the rings are simple.
+
+    Raises
+    ------
+    InvalidShapeError
+        An empty image or no foreground.
+
+    Examples
+    --------
+    >>> img = np.zeros((4, 5), dtype=bool)
+    >>> img[1:3, 1:4] = True
+    >>> s = read_image(img, pixel_size=0.5)
+    >>> s.area, s.bounds
+    (1.5, (0.5, 0.5, 2.0, 1.5))
+    """
+    s = _check_pixel_size(pixel_size)
+    img = _load_image(path_or_array)
+    name = f"image {os.fspath(path_or_array)!r}" if isinstance(path_or_array, (str, os.PathLike)) else "image"
+    mask = _foreground_mask(img, foreground)
+    return _mask_to_shape(mask, s, component, name)
+
+
+# ----------------------------------------------------------------------------- curves
+
+
+def _call_curve(func, t: np.ndarray) -> np.ndarray:
+    try:
+        with np.errstate(all="ignore"):
+            out = np.asarray(func(t), dtype=np.float64)
+        vectorized = out.shape in ((len(t), 2), (2, len(t)))
+    except Exception:  # noqa: BLE001 - fall back to scalar calls
+        vectorized = False
+    if vectorized:
+        pts = out if out.shape == (len(t), 2) else out.T
+        if len(t) == 2 and out.shape == (2, 2):
+            # ambiguous: evaluate pointwise
+            pts = np.array([np.asarray(func(float(x)), dtype=np.float64) for x in t])
+    else:
+        try:
+            with np.errstate(all="ignore"):
+                pts = np.array([np.asarray(func(float(x)), dtype=np.float64) for x in t])
+        except (TypeError, ValueError) as exc:
+            raise InvalidParameterError(f"func must map t to (x, y): {exc}") from None
+        if pts.shape != (len(t), 2):
+            raise InvalidParameterError(f"func must map t to (x, y), got values of shape {pts.shape[1:]}")
+    bad = ~np.isfinite(pts).all(axis=1)
+    if bad.any():
+        k = int(np.flatnonzero(bad)[0])
+        raise InvalidParameterError(f"func returned a non-finite point {pts[k].tolist()} at t={t[k]!r}")
+    return pts
+
+
+def from_curve(func, *, tolerance: float, lipschitz: float | None = None,
+               second_derivative: float | None = None,
+               t_range: tuple[float, float] = (0.0, 1.0)) -> Shape:
+    """The inner polygon of the region bounded by a closed parametric curve.
+
+    Parameters
+    ----------
+    func : callable
+        ``t -> (x, y)``; vectorized (``(k,) -> (k, 2)`` or ``(2, k)``) or
+        scalar.  ``func(t_range[0]) == func(t_range[1])`` (closed).
+    tolerance : float
+        ``eps > 0``: the chord polyline is within ``eps`` of the curve at
+        every parameter, and the polygon is then eroded by ``eps``.
+    lipschitz : float, optional
+        ``L >= sup |gamma'(t)|`` (speed bound); chords of parameter length
+        ``h = 2 eps / L`` (``|gamma - pi| <= h L / 2``).
+    second_derivative : float, optional
+        ``M >= sup |gamma''(t)|`` (for an arc-length parameter, a curvature
+        bound); chords of ``h = sqrt(8 eps / M)``.  Give one of the two;
+        with both the coarser admissible step is used.
+    t_range : (float, float)
+        The parameter interval.
+
+    Returns
+    -------
+    Shape
+        Inside the region of winding number 1 of the curve (the interior of
+        a simple curve), guaranteed under the stated bound.
+
+    Raises
+    ------
+    InvalidParameterError
+        No bound, a bad tolerance, a non-finite value of ``func``.
+    InvalidShapeError
+        The curve is not closed, or its polygon intersects itself.
+
+    Examples
+    --------
+    >>> circle = lambda t: np.c_[np.cos(t), np.sin(t)]
+    >>> s = from_curve(circle, tolerance=1e-3, second_derivative=1.0,
+    ...                t_range=(0, 2 * np.pi))
+    >>> bool(s.geometry.buffer(0).within(__import__("shapely").Point(0, 0).buffer(1.0, 256)))
+    True
+    """
+    eps = _check_tolerance(tolerance, 1.0)
+    t0, t1 = (float(v) for v in t_range)
+    if not (np.isfinite(t0) and np.isfinite(t1) and t1 > t0):
+        raise InvalidParameterError(f"t_range must be finite with t0 < t1, got {t_range!r}")
+    span = t1 - t0
+    steps = []
+    for nm, val in (("lipschitz", lipschitz), ("second_derivative", second_derivative)):
+        if val is None:
+            continue
+        v = float(val)
+        if not (np.isfinite(v) and v >= 0):
+            raise InvalidParameterError(f"{nm} must be a finite number >= 0, got {val!r}")
+        if nm == "lipschitz":
+            steps.append(int(math.ceil(span * v / (2 * eps))) if v > 0 else 1)
+        else:
+            steps.append(_steps_for(v, eps, span))
+    if not steps:
+        raise InvalidParameterError(
+            "from_curve needs a bound to certify the polygon: pass lipschitz= "
+            "(sup |gamma'|) or second_derivative= (sup |gamma''|)"
+        )
+    n = max(3, min(steps))
+    if n > _MAX_SAMPLES:
+        raise InvalidParameterError(f"tolerance {eps:.3g} needs {n} chords; use a larger tolerance")
+    t = np.linspace(t0, t1, n + 1)
+    pts = _call_curve(func, t)
+    gap = float(np.hypot(*(pts[-1] - pts[0])))
+    if gap > eps:
+        raise InvalidShapeError(
+            f"curve is not closed: func(t1) is {gap:.6g} from func(t0) (tolerance {eps:.3g})"
+        )
+    return _inner_shape([pts[:-1]], eps, "curve")
+
+
+def from_implicit(f, box, resolution: int = 256, *, lipschitz: float | None = None) -> Shape:
+    """The inner polygon of the region ``f(x, y) <= 0`` inside a box.
+
+    Parameters
+    ----------
+    f : callable
+        ``f(X, Y)`` on arrays (or scalars, then called point by point).
+    box : (xmin, ymin, xmax, ymax)
+        The region must lie strictly inside the box.
+    resolution : int
+        Grid cells along the longer side of the box.
+    lipschitz : float, optional
+        ``L >= sup |grad f|``.  With it the result is *certified*: the union
+        of grid cells with ``f(center) < -L * half_diagonal``.  Without it,
+        the marching-squares contour of ``f = 0`` eroded by one cell
+        diagonal; inner only if the grid resolves the region (no feature of
+        the boundary smaller than a cell).
+
+    Returns
+    -------
+    Shape
+        The largest connected part.
+
+    Raises
+    ------
+    InvalidParameterError
+        Bad box or resolution, a non-finite value of ``f``.
+    InvalidShapeError
+        The region is empty on the grid or touches the box.
+
+    Examples
+    --------
+    >>> disc = from_implicit(lambda x, y: x**2 + y**2 - 1, (-2, -2, 2, 2), 200, lipschitz=4.0)
+    >>> bool(disc.geometry.within(__import__("shapely").Point(0, 0).buffer(1.0, 256)))
+    True
+    """
+    try:
+        x0, y0, x1, y1 = (float(v) for v in box)
+    except (TypeError, ValueError):
+        raise InvalidParameterError(f"box must be (xmin, ymin, xmax, ymax), got {box!r}") from None
+    if not (np.isfinite([x0, y0, x1, y1]).all() and x1 > x0 and y1 > y0):
+        raise InvalidParameterError(f"box must be finite with xmin < xmax, ymin < ymax, got {box!r}")
+    if not isinstance(resolution, (int, np.integer)) or not 4 <= resolution <= 8192:
+        raise InvalidParameterError(f"resolution must be an int in [4, 8192], got {resolution!r}")
+    h = max(x1 - x0, y1 - y0) / resolution
+    nx, ny = max(2, int(math.ceil((x1 - x0) / h))), max(2, int(math.ceil((y1 - y0) / h)))
+
+    def evaluate(X, Y):
+        with np.errstate(all="ignore"):  # a NaN of f is reported below, clearly
+            try:
+                V = np.asarray(f(X, Y), dtype=np.float64)
+                if V.shape != X.shape:
+                    V = np.broadcast_to(V, X.shape).copy()
+            except Exception:  # noqa: BLE001 - scalar fallback
+                V = np.array([float(f(a, b)) for a, b in zip(X.ravel(), Y.ravel())]).reshape(X.shape)
+        if not np.isfinite(V).all():
+            k = np.argwhere(~np.isfinite(V))[0]
+            raise InvalidParameterError(
+                f"f returned a non-finite value at (x, y) = ({X[tuple(k)]:.6g}, {Y[tuple(k)]:.6g})"
+            )
+        return V
+
+    if lipschitz is not None:
+        L = float(lipschitz)
+        if not (np.isfinite(L) and L >= 0):
+            raise InvalidParameterError(f"lipschitz must be a finite number >= 0, got {lipschitz!r}")
+        # cell centers; row i from the top so the mask is image-like
+        xc = x0 + (np.arange(nx) + 0.5) * h
+        yc = y0 + (np.arange(ny)[::-1] + 0.5) * h
+        X, Y = np.meshgrid(xc, yc)
+        V = evaluate(X, Y)
+        mask = V < -L * h * math.sqrt(0.5)
+        if not mask.any():
+            raise InvalidShapeError("implicit region: no grid cell is certainly inside (f <= 0); "
+                                    "raise resolution or check f and the box")
+        s = _mask_to_shape(mask, 1.0, "largest", "implicit region")
+        return as_shape({"exterior": s.exterior * h + [x0, y0],
+                         "holes": [r * h + [x0, y0] for r in s.holes]}, name="implicit region")
+    from skimage import measure
+
+    xs = x0 + np.arange(nx + 1) * h
+    ys = y0 + np.arange(ny + 1) * h
+    X, Y = np.meshgrid(xs, ys)  # rows = y
+    V = evaluate(X, Y)
+    if (V <= 0).all():
+        raise InvalidShapeError("implicit region covers the whole box; enlarge the box")
+    if not (V < 0).any():
+        raise InvalidShapeError("implicit region is empty on the grid (f > 0 at every sample)")
+    edge = np.concatenate([V[0], V[-1], V[:, 0], V[:, -1]])
+    if (edge <= 0).any():
+        raise InvalidShapeError("implicit region touches the box; enlarge the box")
+    rings = []
+    for c in measure.find_contours(V, 0.0):
+        ring = np.c_[x0 + c[:, 1] * h, y0 + c[:, 0] * h]
+        if len(ring) >= 4:
+            rings.append(ring)
+    return _inner_shape(rings, h * math.sqrt(2.0), "implicit region")
+
+
+# ----------------------------------------------------------------------------- dispatch
+
+
+def _read_json(path: Path):
+    try:
+        data = json.loads(path.read_text())
+    except (OSError, ValueError) as exc:
+        raise InvalidShapeError(f"json file {str(path)!r} could not be read: {exc}") from None
+    if isinstance(data, dict) and data.get("type") in ("Feature", "FeatureCollection", "Polygon",
+                                                       "MultiPolygon"):
+        return _geojson_geometry(data, str(path))
+    if isinstance(data, dict) and "exterior" not in data:
+        raise InvalidShapeError(
+            f"json file {str(path)!r}: expected [[x, y], ...] or "
+            "{\"exterior\": [...], \"holes\": [...]}"
+        )
+    return data
+
+
+def _geojson_geometry(data, where: str):
+    import shapely.geometry
+
+    kind = data.get("type") if isinstance(data, dict) else None
+    if kind == "FeatureCollection":
+        feats = [f for f in data.get("features", []) if f.get("geometry")]
+        polys = [f for f in feats if f["geometry"].get("type") in ("Polygon", "MultiPolygon")]
+        if len(polys) != 1:
+            raise InvalidShapeError(
+                f"{where}: a FeatureCollection must hold exactly one polygon, it has {len(polys)}"
+            )
+        data = polys[0]["geometry"]
+    elif kind == "Feature":
+        data = data.get("geometry") or {}
+    if not isinstance(data, dict) or data.get("type") not in ("Polygon", "MultiPolygon"):
+        got = data.get("type") if isinstance(data, dict) else type(data).__name__
+        raise InvalidShapeError(f"{where}: expected a Polygon geometry, got {got}")
+    try:
+        return shapely.geometry.shape(data)
+    except Exception as exc:  # noqa: BLE001
+        raise InvalidShapeError(f"{where}: bad polygon coordinates: {exc}") from None
+
+
+def read_shape(path, **options) -> Shape:
+    """Read an object from a file, dispatching on the suffix.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        ``.json`` (``[[x, y], ...]`` or ``{"exterior": ..., "holes": ...}``),
+        ``.wkt``, ``.geojson`` (a Feature, a FeatureCollection of one polygon,
+        or a bare Polygon), ``.svg`` (see :func:`read_svg`), or an image
+        (``.png .jpg .jpeg .bmp .tif .tiff .gif``, see :func:`read_image`).
+    **options
+        Passed to :func:`read_svg` (``path_id``, ``index``, ``tolerance``,
+        ``flip_y``) or :func:`read_image` (``foreground``, ``pixel_size``,
+        ``component``).  Options that do not apply to the format are an error.
+
+    Returns
+    -------
+    Shape
+        Validated, inside the true object (exact for polygon formats).
+
+    Raises
+    ------
+    InvalidShapeError
+        Unknown suffix, missing or malformed file.
+    InvalidParameterError
+        An option the format does not take.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> p = pathlib.Path(tempfile.mkdtemp()) / "tri.wkt"
+    >>> _ = p.write_text("POLYGON ((0 0, 2 0, 0 2, 0 0))")
+    >>> read_shape(p).area
+    2.0
+    """
+    p = Path(path)
+    suffix = p.suffix.lower()
+    if suffix not in SHAPE_SUFFIXES:
+        raise InvalidShapeError(
+            f"cannot read {str(p)!r}: suffix {suffix!r} not one of {', '.join(SHAPE_SUFFIXES)}"
+        )
+    if not p.exists():
+        raise InvalidShapeError(f"shape file {str(p)!r} does not exist")
+    allowed = {
+        ".svg": {"path_id", "index", "tolerance", "flip_y"},
+    }.get(suffix, {"foreground", "pixel_size", "component"} if suffix in IMAGE_SUFFIXES else set())
+    extra = {k for k, v in options.items() if v is not None} - allowed
+    if extra:
+        raise InvalidParameterError(
+            f"option(s) {sorted(extra)} do not apply to {suffix} files "
+            f"(allowed: {sorted(allowed) or 'none'})"
+        )
+    opts = {k: v for k, v in options.items() if v is not None}
+    name = f"shape file {str(p)!r}"
+    if suffix == ".svg":
+        return read_svg(p, **opts)
+    if suffix in IMAGE_SUFFIXES:
+        return read_image(p, **opts)
+    if suffix == ".wkt":
+        import shapely
+
+        try:
+            geom = shapely.from_wkt(p.read_text().strip())
+        except Exception as exc:  # noqa: BLE001 - GEOS parse errors
+            raise InvalidShapeError(f"{name}: bad WKT: {exc}") from None
+        return as_shape(geom, name=name)
+    if suffix == ".geojson":
+        try:
+            data = json.loads(p.read_text())
+        except (OSError, ValueError) as exc:
+            raise InvalidShapeError(f"{name}: bad JSON: {exc}") from None
+        return as_shape(_geojson_geometry(data, name), name=name)
+    return as_shape(_read_json(p), name=name)

@@ -1,0 +1,276 @@
+"""Convex subsets: convex, inside A, avoid holes, width re-checked, bounds hold."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import shapely
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from corral import examples as ex
+from corral.capture import check_capture
+from corral.errors import InvalidParameterError
+from corral.shapes import as_shape, signed_area
+from corral.subsets import (
+    ConvexSubset,
+    convex_pieces,
+    convex_subset,
+    inradius_bounds,
+    minimum_convex_partition,
+)
+
+CAT = ex.catalogue()
+NONCONVEX = [k for k, s in CAT.items() if not s.is_convex]
+COS64 = np.cos(np.pi / 64)
+
+
+def independent_width(poly) -> float:
+    return float(shapely.minimum_width(shapely.Polygon(poly)).length)
+
+
+def assert_valid_subset(A, res: ConvexSubset):
+    P = np.asarray(res.polygon)
+    # convex, counter-clockwise
+    e = np.roll(P, -1, axis=0) - P
+    turn = e[:, 0] * np.roll(e[:, 1], -1) - e[:, 1] * np.roll(e[:, 0], -1)
+    scale = float(np.ptp(P, axis=0).max()) ** 2
+    assert (turn > -1e-12 * scale).all()  # left turns (up to rounding of this re-check)
+    assert shapely.convex_hull(shapely.MultiPoint(P)).area == pytest.approx(
+        abs(signed_area(P)), rel=1e-12)
+    assert A.geometry.covers(shapely.Polygon(P))
+    for h in A.holes:  # avoids the holes' interiors
+        assert shapely.intersection(shapely.Polygon(h), shapely.Polygon(P)).area == 0
+    assert res.width == pytest.approx(independent_width(P), rel=1e-9, abs=1e-12)
+    lo, hi = res.bounds
+    assert lo <= hi
+    assert res.width <= hi * (1 + 1e-12)
+    assert res.fraction == pytest.approx(res.width / hi)
+
+
+@pytest.mark.parametrize("name", list(CAT))
+@pytest.mark.parametrize("method", ["partition", "optimal-partition", "optimize", "best"])
+def test_subset_valid_on_catalogue(name, method):
+    A = CAT[name]
+    if method == "optimal-partition" and A.holes:
+        with pytest.raises(InvalidParameterError, match="without holes"):
+            convex_subset(A, method)
+        return
+    res = convex_subset(A, method, rng=0)
+    assert_valid_subset(A, res)
+
+
+@pytest.mark.parametrize("name", list(CAT))
+def test_best_dominates_and_meets_the_circle_target(name):
+    A = CAT[name]
+    part = convex_subset(A, "partition")
+    opt = convex_subset(A, "optimize", rng=0)
+    best = convex_subset(A, "best", rng=0)
+    assert best.width >= part.width * (1 - 1e-12)
+    assert best.width >= opt.width * (1 - 1e-12)
+    assert opt.width >= part.width * (1 - 1e-12)
+    if not A.is_convex:  # a convex A is itself the optimum (width may be below 2R cos)
+        assert best.width >= best.bounds[0] * COS64 * (1 - 1e-9)
+    if not A.holes and len(A.exterior) <= 150:
+        exact = convex_subset(A, "optimal-partition")
+        assert best.width >= exact.width * (1 - 1e-12)
+
+
+def test_convex_object_is_its_own_subset():
+    A = CAT["hexagon"]
+    res = convex_subset(A)
+    assert res.width == pytest.approx(np.sqrt(3))
+    assert abs(signed_area(res.polygon)) == pytest.approx(A.area)
+
+
+def test_l_shape_analytic():
+    """Arms of thickness 1: pieces have width 1; the corner triangle x+y <= 2 has sqrt 2."""
+    L = ex.l_shape(3, 3, 1)
+    part = convex_subset(L, "partition")
+    assert part.width == pytest.approx(1.0)
+    best = convex_subset(L, rng=0)
+    assert best.width >= np.sqrt(2) * (1 - 1e-9)
+    R = np.sqrt(2) / (1 + np.sqrt(2))  # circle touching both outer sides and the inner corner
+    assert best.inradius <= R <= best.inradius_upper
+    assert best.bounds == pytest.approx((2 * best.inradius, 3 * best.inradius_upper))
+
+
+@pytest.mark.parametrize("shape,R", [
+    ([[0, 0], [4, 0], [4, 2], [0, 2]], 1.0),
+    ([[0, 0], [1, 0], [0.5, np.sqrt(3) / 2]], np.sqrt(3) / 6),
+    (ex.frame(2, 1), None),
+])
+def test_inradius_bounds_analytic(shape, R):
+    c, lo, hi = inradius_bounds(shape, rel=1e-4)
+    A = as_shape(shape)
+    assert shapely.distance(A.geometry.boundary, shapely.Point(c)) == pytest.approx(lo)
+    assert A.geometry.covers(shapely.Point(c).buffer(lo * (1 - 1e-9), 64))
+    assert hi <= lo * (1 + 1e-4) * (1 + 1e-9)
+    if R is None:  # the frame: in a corner, touching two outer sides and a hole corner
+        R = 0.5 * np.sqrt(2) / (1 + np.sqrt(2))
+    assert lo <= R * (1 + 1e-12) and R <= hi * (1 + 1e-12)
+
+
+def test_holes_are_avoided():
+    F = ex.frame(2.0, 1.0)
+    res = convex_subset(F, rng=0)
+    assert_valid_subset(F, res)
+    # the hole [0.5, 1.5]^2 is not touched in the interior
+    assert not shapely.Polygon(res.polygon).intersection(shapely.box(0.5, 0.5, 1.5, 1.5)).area
+
+
+def test_partition_pieces_tile_the_object():
+    for name in ("glyph_B", "u_shape", "star", "frame"):
+        A = CAT[name]
+        pieces = convex_pieces(A)
+        assert sum(signed_area(p) for p in pieces) == pytest.approx(A.area, rel=1e-9)
+        for p in pieces:
+            assert signed_area(p) > 0
+            assert A.geometry.buffer(1e-9).covers(shapely.Polygon(p))
+            hull = shapely.convex_hull(shapely.MultiPoint(p))
+            assert hull.area == pytest.approx(signed_area(p), rel=1e-9)
+
+
+@pytest.mark.parametrize("name", ["l_shape", "u_shape", "star", "glyph_S", "horse"])
+def test_pymunk_second_opinion(name):
+    """pymunk's approximate decomposition: its pieces are no wider than our best."""
+    from pymunk.autogeometry import convex_decomposition
+
+    A = CAT[name]
+    ring = [tuple(p) for p in A.exterior] + [tuple(A.exterior[0])]
+    pieces = convex_decomposition(ring, 1e-6 * float(np.ptp(A.exterior)))
+    assert pieces
+    best = convex_subset(A, rng=0)
+    widest = 0.0
+    for pc in pieces:
+        poly = shapely.Polygon([(v.x, v.y) for v in pc])
+        if poly.area > 0 and A.geometry.buffer(1e-6).covers(poly):
+            widest = max(widest, independent_width(np.asarray(poly.exterior.coords)[:-1]))
+    assert widest > 0
+    assert best.width >= widest * (1 - 1e-4)
+
+
+def brute_force_min_pieces(P):
+    """Fewest convex pieces by trying every set of non-crossing diagonals."""
+    import itertools
+
+    n = len(P)
+    A = shapely.Polygon(P)
+    diags = [(i, j) for i in range(n) for j in range(i + 2, n)
+             if not (i == 0 and j == n - 1)
+             and A.relate_pattern(shapely.LineString([P[i], P[j]]), "T**F**F**")]
+    ring = shapely.LinearRing(P)
+    for d in range(len(diags) + 1):
+        for sub in itertools.combinations(diags, d):
+            segs = [shapely.LineString([P[i], P[j]]) for i, j in sub]
+            if any(a.crosses(b) for a, b in itertools.combinations(segs, 2)):
+                continue
+            faces = shapely.polygonize([shapely.union_all([ring, *segs])]).geoms
+            if all(abs(f.area - f.convex_hull.area) < 1e-12 for f in faces):
+                return d + 1
+    raise AssertionError("no convex partition")  # pragma: no cover
+
+
+def test_minimum_convex_partition_matches_brute_force():
+    rng = np.random.default_rng(11)
+    checked = 0
+    while checked < 60:
+        n = int(rng.integers(6, 11))
+        P = star_polygon(rng.uniform(0.1, 1.0, n))
+        A = as_shape(P)
+        pieces = minimum_convex_partition(A)
+        assert sum(signed_area(p) for p in pieces) == pytest.approx(A.area, rel=1e-9)
+        for p in pieces:
+            assert shapely.convex_hull(shapely.MultiPoint(p)).area == pytest.approx(signed_area(p))
+        assert len(pieces) == brute_force_min_pieces(A.exterior)
+        assert len(pieces) <= len(convex_pieces(A))
+        checked += 1
+
+
+@pytest.mark.parametrize("name", ["l_shape", "u_shape", "star", "gear", "glyph_S", "glyph_T"])
+def test_minimum_partition_no_more_pieces_than_hertel_mehlhorn(name):
+    A = CAT[name]
+    exact = minimum_convex_partition(A)
+    hm = convex_pieces(A)
+    assert len(exact) <= len(hm) <= 4 * len(exact)
+    assert sum(signed_area(p) for p in exact) == pytest.approx(A.area, rel=1e-9)
+
+
+def test_minimum_partition_analytic_counts():
+    assert len(minimum_convex_partition(CAT["l_shape"])) == 2
+    assert len(minimum_convex_partition(CAT["u_shape"])) == 3
+    # 5 reflex notches, a diagonal resolves at most 2: >= 3 diagonals, 4 pieces
+    assert len(minimum_convex_partition(CAT["star"])) == 4
+
+
+def test_deterministic_with_seed():
+    a = convex_subset(CAT["glyph_R"], rng=3)
+    b = convex_subset(CAT["glyph_R"], rng=3)
+    assert np.array_equal(a.polygon, b.polygon)
+
+
+def test_to_dict_is_json():
+    import json
+
+    d = convex_subset(CAT["l_shape"], rng=0).to_dict()
+    back = json.loads(json.dumps(d))
+    assert back["width"] == d["width"] and len(back["polygon"]) >= 3
+    assert set(back) >= {"polygon", "width", "method", "bounds", "inradius", "fraction",
+                         "circle", "pieces"}
+
+
+def test_errors():
+    with pytest.raises(InvalidParameterError, match="exceed max_vertices=10"):
+        convex_subset(CAT["glyph_S"], "optimal-partition", max_vertices=10)
+    with pytest.raises(InvalidParameterError, match="without holes .* this one has 2"):
+        minimum_convex_partition(CAT["glyph_B"])
+    with pytest.raises(InvalidParameterError, match="method must be one of best, partition"):
+        convex_subset(CAT["l_shape"], "widest")
+    with pytest.raises(InvalidParameterError, match="max_evals must be an int >= 0"):
+        convex_subset(CAT["l_shape"], max_evals=-1)
+
+
+def star_polygon(radii):
+    radii = np.asarray(radii)
+    a = 2 * np.pi * np.arange(len(radii)) / len(radii)
+    return np.c_[radii * np.cos(a), radii * np.sin(a)]
+
+
+@settings(max_examples=15, deadline=None)
+@given(st.lists(st.floats(0.2, 1.0), min_size=5, max_size=30), st.floats(0, 2 * np.pi),
+       st.floats(-5, 5), st.floats(-5, 5))
+def test_random_star_polygons(radii, theta, dx, dy):
+    A = as_shape(star_polygon(radii))
+    res = convex_subset(A, rng=0, max_evals=60)
+    assert_valid_subset(A, res)
+    if not A.is_convex:
+        assert res.width >= res.bounds[0] * COS64 * (1 - 1e-9)
+    # rigid motion: the certified bounds of the moved copy bracket the same optimum
+    B = A.moved((dx, dy, theta))
+    r2 = convex_subset(B, "partition")
+    assert r2.bounds[0] <= res.bounds[1] * (1 + 1e-9) and res.bounds[0] <= r2.bounds[1] * (1 + 1e-9)
+
+
+# ----------------------------------------------------------------------------- capture
+
+
+def ring(center, radius, n):
+    a = 2 * np.pi * np.arange(n) / n
+    return np.c_[center[0] + radius * np.cos(a), center[1] + radius * np.sin(a)]
+
+
+def test_check_capture_uses_best_subset_for_nonconvex():
+    L = ex.l_shape(3, 3, 1)
+    robots = ring((1.2, 1.2), 2.4, 12)  # gap 2*2.4*sin(pi/12) = 1.242
+    r = 0.05
+    best = convex_subset(L, rng=0)
+    part = convex_subset(L, "partition")
+    gap = 2 * 2.4 * np.sin(np.pi / 12)
+    assert part.width + 2 * r < gap < best.width + 2 * r
+    res = check_capture(L, robots, r)
+    assert res.captured, res.detail
+    assert res.width == pytest.approx(best.width, rel=1e-9)
+    # the paper's partition piece alone is too narrow for this ring
+    assert check_capture(L, robots, r, subset=part.polygon).reason == "gap-too-wide"
+    # and a sparser ring is not captured by any subset
+    assert not check_capture(L, ring((1.2, 1.2), 2.4, 9), r)
