@@ -260,3 +260,33 @@ def test_batch_matches_single():
     assert set(REASONS[c] for c in codes) > {"captured"}
     # chunking does not change verdicts
     np.testing.assert_array_equal(check_capture_batch(B, Ps, r, chunk=7), batch)
+
+
+@settings(max_examples=80, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1))
+def test_chords_of_grown_object_match_shapely(seed):
+    """The exact chord of B + D(r) on a line against a finely buffered polygon."""
+    import shapely
+
+    from corral.capture import _chords
+
+    rng = np.random.default_rng(seed)
+    B = random_convex(rng, int(rng.integers(3, 9)))
+    r = float(rng.choice([0.0, rng.uniform(0.01, 0.5)]))
+    p = rng.uniform(-2, 2, 2)
+    ang = rng.uniform(0, 2 * np.pi)
+    d = np.array([np.cos(ang), np.sin(ang)])
+    nu = np.array([-d[1], d[0]])
+    t0, t1, h = _chords(B, r, p[None], d[None], nu[None])
+    grown = shapely.Polygon(B).buffer(r, quad_segs=512) if r > 0 else shapely.Polygon(B)
+    line = shapely.LineString([p - 50 * d, p + 50 * d])
+    inter = grown.intersection(line)
+    if inter.is_empty:
+        assert np.isnan(t0[0]) or t1[0] - t0[0] < 1e-3
+        return
+    c = shapely.get_coordinates(inter)
+    t = (c - p) @ d
+    assert t0[0] == pytest.approx(t.min(), abs=2e-4 * (1 + r))
+    assert t1[0] == pytest.approx(t.max(), abs=2e-4 * (1 + r))
+    # the buffer is inscribed in B_r: our exact chord contains shapely's
+    assert t0[0] <= t.min() + 1e-12 and t1[0] >= t.max() - 1e-12

@@ -8,7 +8,7 @@ from __future__ import annotations
 import json
 import sys
 from pathlib import Path
-from typing import Optional
+from typing import Annotated, Optional
 
 import typer
 from rich.console import Console
@@ -22,10 +22,22 @@ console = Console()
 err_console = Console(stderr=True)
 
 
-def _load_shape(path: Path, **options):
+# reader options shared by every command that reads a shape
+SvgId = Annotated[Optional[str], typer.Option("--svg-id", help="SVG: the path's id")]
+SvgIndex = Annotated[Optional[int], typer.Option("--svg-index", help="SVG: the path's index")]
+Flatten = Annotated[Optional[float], typer.Option("--tolerance", help="SVG: curve flattening tolerance")]
+PixelSize = Annotated[Optional[float], typer.Option("--pixel-size", help="image: pixel size in world units")]
+Foreground = Annotated[Optional[str], typer.Option("--foreground", help="image: auto|dark|light|<value>")]
+JsonOut = Annotated[bool, typer.Option("--json", help="print the result as JSON")]
+PlotOut = Annotated[Optional[Path], typer.Option("--plot", help="write a PNG")]
+
+
+def _load_shape(path: Path, svg_id=None, svg_index=None, tolerance=None, pixel_size=None,
+                foreground=None):
     from .readers import read_shape
 
-    return read_shape(path, **options)
+    return read_shape(path, path_id=svg_id, index=svg_index, tolerance=tolerance,
+                      pixel_size=pixel_size, foreground=foreground)
 
 
 def _load_robots(path: Path):
@@ -52,11 +64,13 @@ def _table(title: str, rows) -> Table:
 
 
 @app.command("width")
-def width_cmd(shape: Path, json_out: bool = typer.Option(False, "--json", help="JSON on stdout")):
+def width_cmd(shape: Path, json_out: JsonOut = False, svg_id: SvgId = None,
+              svg_index: SvgIndex = None, tolerance: Flatten = None,
+              pixel_size: PixelSize = None, foreground: Foreground = None):
     """The width W of SHAPE (minimum of its diameter function)."""
     from .width import width
 
-    w = width(_load_shape(shape))
+    w = width(_load_shape(shape, svg_id, svg_index, tolerance, pixel_size, foreground))
     if json_out:
         _print_json(w.to_dict())
     else:
@@ -73,13 +87,15 @@ def check_cmd(
     shape: Path,
     robots: Path = typer.Option(..., "--robots", help="JSON [[x, y], ...] in cycle order"),
     radius: float = typer.Option(0.0, "--radius", help="robot radius r >= 0"),
-    json_out: bool = typer.Option(False, "--json", help="JSON on stdout"),
-    plot: Optional[Path] = typer.Option(None, "--plot", help="write a PNG"),
+    json_out: JsonOut = False,
+    plot: PlotOut = None,
+    svg_id: SvgId = None, svg_index: SvgIndex = None, tolerance: Flatten = None,
+    pixel_size: PixelSize = None, foreground: Foreground = None,
 ):
     """Check the capture condition for ROBOTS around SHAPE (exit 1 if not captured)."""
     from .capture import check_capture
 
-    obj = _load_shape(shape)
+    obj = _load_shape(shape, svg_id, svg_index, tolerance, pixel_size, foreground)
     P = _load_robots(robots)
     res = check_capture(obj, P, radius)
     if plot:
@@ -97,6 +113,39 @@ def check_cmd(
             ("smallest margin", f"{res.margins.min():.6g} (gap {res.worst})"),
         ]))
     raise typer.Exit(0 if res else 1)
+
+
+@app.command("subset")
+def subset_cmd(
+    shape: Path,
+    method: str = typer.Option("best", help="best | partition | optimal-partition | optimize"),
+    seed: int = typer.Option(0, help="seed of the local search"),
+    json_out: JsonOut = False,
+    plot: PlotOut = None,
+    svg_id: SvgId = None, svg_index: SvgIndex = None, tolerance: Flatten = None,
+    pixel_size: PixelSize = None, foreground: Foreground = None,
+):
+    """The widest convex subset of SHAPE found, with certified bounds on the optimum."""
+    from .subsets import convex_subset
+
+    obj = _load_shape(shape, svg_id, svg_index, tolerance, pixel_size, foreground)
+    with console.status(f"convex subset ({method})..."):
+        res = convex_subset(obj, method, rng=seed)
+    if plot:
+        from ._plot_subsets import plot_subset
+        from .plotting import save
+
+        save(plot_subset(obj, res)["ax"], plot)
+    if json_out:
+        _print_json(res.to_dict())
+    else:
+        console.print(_table(f"convex subset of {shape}", [
+            ("method", res.method),
+            ("width W", f"{res.width:.6g}"),
+            ("optimum W* in", f"[{res.bounds[0]:.6g}, {res.bounds[1]:.6g}] (2R, 3R)"),
+            ("certified W / W* >=", f"{res.fraction:.3f}"),
+            ("vertices", str(len(res.polygon))),
+        ]))
 
 
 @app.command("demo")
@@ -123,7 +172,7 @@ def demo_cmd(
 def main() -> None:
     """Entry point of the ``corral`` script: bad input exits 2 without a traceback."""
     try:
-        app(standalone_mode=False)
+        rc = app(standalone_mode=False)
     except CorralError as exc:
         err_console.print(f"[red]error:[/] {exc}")
         sys.exit(2)
@@ -141,6 +190,7 @@ def main() -> None:
         if isinstance(exc, click.exceptions.Abort):
             sys.exit(130)
         raise
+    sys.exit(rc if isinstance(rc, int) else 0)
 
 
 if __name__ == "__main__":  # pragma: no cover
