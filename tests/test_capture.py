@@ -290,3 +290,19 @@ def test_chords_of_grown_object_match_shapely(seed):
     assert t1[0] == pytest.approx(t.max(), abs=2e-4 * (1 + r))
     # the buffer is inscribed in B_r: our exact chord contains shapely's
     assert t0[0] <= t.min() + 1e-12 and t1[0] >= t.max() - 1e-12
+
+
+@pytest.mark.parametrize("r", [1e-300, 1e-200, 1e-100, 1e-12, 1e-8])
+def test_tiny_radii_agree_with_point_robots(r):
+    obj = disc_polygon(0.55)
+    P = np.array([[-0.5, -0.3], [0.5, -0.3], [0.5, 0.3], [-0.5, 0.3]])
+    assert check_capture(obj, P, radius=0.0).reason == "captured"
+    assert check_capture(obj, P, radius=r).reason == "captured"
+    assert check_capture(obj, P + [0, 0.6], radius=r).reason == "not-surrounding"
+
+
+def test_far_from_origin():
+    obj = disc_polygon(0.55) + 1e9
+    P = np.array([[-0.5, -0.3], [0.5, -0.3], [0.5, 0.3], [-0.5, 0.3]]) + 1e9
+    assert check_capture(obj, P, radius=1e-3).reason == "captured"
+    assert check_capture(obj, P + [0, 0.6], radius=1e-3).reason == "not-surrounding"

@@ -251,34 +251,28 @@ def _chords(hull: np.ndarray, r: float, p: np.ndarray, d: np.ndarray, nu: np.nda
     return np.where(miss, np.nan, lo), np.where(miss, np.nan, hi), h
 
 
-def _outer_turn_polygon(hull: np.ndarray, h: np.ndarray) -> np.ndarray:
-    """Turning of the outward normal of polygon B over its outer cap (r = 0).
+def _outer_turn_polygon(hull: np.ndarray, h: np.ndarray, reach: float):
+    """Conservative normals of ``B_r`` at the ends of its outer cap, from B.
 
-    Conservative at vertices on the line: the cap's first normal is the most
-    clockwise of the entry vertex's normal cone, the last the most
-    counter-clockwise of the exit vertex's cone.
+    The cap of ``B_r`` beyond the line comes from the vertices of B with
+    ``h < reach`` (``reach`` = r plus the contact margin).  Its entry normal
+    is at or after the normal of the edge arriving at the first such vertex,
+    its exit normal at or before the normal of the edge leaving the last, so
+    turning between those two edge normals bounds the cap's turning from
+    above.  Returns the two normals and a mask of lines where every vertex
+    is in the cap (B lies beyond the line: the cap is all of it).
     """
     m = len(hull)
     e = np.roll(hull, -1, axis=0) - hull
     o = np.stack([e[:, 1], -e[:, 0]], -1)
     o = o / np.hypot(o[:, 0], o[:, 1])[:, None]
-    outer = h < 0  # (..., m) vertices strictly on the outer side
-    prev_in = ~np.roll(outer, 1, axis=-1)
-    # first outer vertex k (previous vertex not outer); entry edge k-1 -> k
-    k = np.argmax(outer & prev_in, axis=-1)
-    nxt_in = ~np.roll(outer, -1, axis=-1)
-    last = np.argmax(outer & nxt_in, axis=-1)
-    kprev = (k - 1) % m
-    hprev = np.take_along_axis(h, kprev[..., None], -1)[..., 0]
-    entry = np.where(hprev == 0, (k - 2) % m, kprev)
-    lnext = (last + 1) % m
-    hnext = np.take_along_axis(h, lnext[..., None], -1)[..., 0]
-    exit_ = np.where(hnext == 0, lnext, last)
-    n_a, n_b = o[entry], o[exit_]
-    return n_a, n_b
+    cap = h < reach
+    first = np.argmax(cap & ~np.roll(cap, 1, axis=-1), axis=-1)
+    last = np.argmax(cap & ~np.roll(cap, -1, axis=-1), axis=-1)
+    return o[(first - 1) % m], o[last], cap.all(-1)
 
 
-def _gap_fails(B, r, q0, d, nu, g, m, tol) -> np.ndarray:
+def _gap_fails(B, r, q0, d, nu, g, m, tol, scale) -> np.ndarray:
     """Rule e for gap lines q0 + t d, t in [0, g] (L,): True where it fails."""
     t0, t1, h = _chords(B, r, q0, d, nu)
     hit = np.isfinite(t0)
@@ -287,23 +281,31 @@ def _gap_fails(B, r, q0, d, nu, g, m, tol) -> np.ndarray:
     crosses = (hmin - r < 0) & (hmax + r > 0)
     wrong_side = hmax + r <= 0
     # side of a straddled gap: turning of the normal over the outer cap
-    if r > 0:
+    if r > 1e-6 * scale:  # exact normals of B_r, well resolved
         normals = []
         for t in (np.nan_to_num(t0), np.nan_to_num(t1)):
             ax, ay = q0[:, 0] + t * d[:, 0], q0[:, 1] + t * d[:, 1]
             nx, ny = _nearest_on_convex(ax, ay, B)
             normals.append(np.stack([ax - nx, ay - ny], -1))
         n_a, n_b = normals
-    else:
-        n_a, n_b = _outer_turn_polygon(B, h)
+        all_cap = np.zeros(len(q0), dtype=bool)
+    else:  # r too small to resolve: conservative normals from B's edges
+        n_a, n_b, all_cap = _outer_turn_polygon(B, h, r + m)
     out = -nu
     phi = _ccw_angle(n_a, out) + _ccw_angle(out, n_b)
-    big_cap = crosses & hit & ~(phi < np.pi - tol.angle)
+    big_cap = crosses & (hit | all_cap) & (all_cap | ~(phi < np.pi - tol.angle))
     return outside_gap | wrong_side | big_cap
 
 
+def _local(A: Shape, B: np.ndarray, P: np.ndarray):
+    """Move the scene so B's first vertex is the origin: products of
+    coordinates far from the origin (1e9 offsets) lose no precision then."""
+    o = B[0].copy()
+    return A.moved((-o[0], -o[1], 0.0)), B - o, P - o
+
+
 def _evaluate(A: Shape, B: np.ndarray, P: np.ndarray, r: float, tol: Tolerance):
-    """All rules for k robot cycles P (k, n, 2).
+    """All rules for k robot cycles P (k, n, 2), in local coordinates.
 
     Returns (code (k,), index (k,), gaps (k, n), W).  Gaps follow the given
     order; the geometry inside works on counter-clockwise cycles.
@@ -384,31 +386,19 @@ def _evaluate(A: Shape, B: np.ndarray, P: np.ndarray, r: float, tol: Tolerance):
         Q = P[live]
         flip = orient[live] < 0
         Q = np.where(flip[:, None, None], Q[:, ::-1], Q)
-        q0, q1 = Q, np.roll(Q, -1, axis=1)
-        g = np.hypot(*(q1 - q0).transpose(2, 0, 1))
-        d = (q1 - q0) / g[..., None]
-        nu = np.stack([-d[..., 1], d[..., 0]], -1)
-        t0, t1, h = _chords(B, r, q0, d, nu)
-        m = tol.margin(scale)
-        hit = np.isfinite(t0)
-        outside_gap = hit & ((t0 < -m) | (t1 > g + m))
-        hmin, hmax = h.min(-1), h.max(-1)
-        crosses = (hmin - r < 0) & (hmax + r > 0)
-        wrong_side = hmax + r <= 0
-        # side of a straddled gap: turning of the normal over the outer cap
-        if r > 0:
-            n_a, n_b = [], []
-            for t in (np.nan_to_num(t0), np.nan_to_num(t1)):
-                ax_, ay_ = q0[..., 0] + t * d[..., 0], q0[..., 1] + t * d[..., 1]
-                nx_, ny_ = _nearest_on_convex(ax_, ay_, B)
-                (n_a if not n_a else n_b).append(np.stack([ax_ - nx_, ay_ - ny_], -1))
-            n_a, n_b = n_a[0], n_b[0]
-        else:
-            n_a, n_b = _outer_turn_polygon(B, h)
-        out = -nu
-        phi = _ccw_angle(n_a, out) + _ccw_angle(out, n_b)
-        big_cap = crosses & hit & ~(phi < np.pi - tol.angle)
-        bad_gap = outside_gap | wrong_side | big_cap
+        q0 = Q.reshape(-1, 2)
+        vec = np.roll(Q, -1, axis=1).reshape(-1, 2) - q0
+        g = np.hypot(vec[:, 0], vec[:, 1])
+        d = vec / g[:, None]
+        nu = np.stack([-d[:, 1], d[:, 0]], -1)
+        # fast path: gap lines that keep B_r strictly on their inner side
+        c = q0[:, 0] * nu[:, 0] + q0[:, 1] * nu[:, 1]
+        near = (nu @ B.T).min(1) - c <= r
+        bad_gap = np.zeros(len(q0), dtype=bool)
+        if near.any():
+            bad_gap[near] = _gap_fails(B, r, q0[near], d[near], nu[near], g[near], m, tol,
+                                       scale)
+        bad_gap = bad_gap.reshape(-1, n)
         # report gap indices in the given order
         n_idx = np.argmax(bad_gap, 1)
         n_idx = np.where(flip, (n - 2 - n_idx) % n, n_idx)
@@ -464,7 +454,7 @@ def check_capture(shape, robots, radius=0.0, *, subset=None, tolerance=None) -> 
     r = as_radius(radius)
     tol = as_tolerance(tolerance)
     B = _resolve_subset(A, subset)
-    code, index, gaps, W = _evaluate(A, B, P[None], r, tol)
+    code, index, gaps, W = _evaluate(*_local(A, B, P[None]), r, tol)
     c, i, g = int(code[0]), int(index[0]), gaps[0]
     if REASONS[c] == "not-convex":
         from ._simple import find_self_intersection
@@ -549,7 +539,7 @@ def check_capture_batch(shape, robots, radius=0.0, *, subset=None, tolerance=Non
     P = as_robots(robots, batch=True)
     r = as_radius(radius)
     tol = as_tolerance(tolerance)
-    B = _resolve_subset(A, subset)
+    A, B, P = _local(A, _resolve_subset(A, subset), P)
     out = np.empty(len(P), dtype=bool)
     for s in range(0, len(P), max(1, int(chunk))):
         code, _, _, _ = _evaluate(A, B, P[s:s + chunk], r, tol)
@@ -562,6 +552,6 @@ def reason_codes(shape, robots, radius=0.0, *, subset=None, tolerance=None) -> n
     A = as_shape(shape)
     P = as_robots(robots, batch=True)
     B = _resolve_subset(A, subset)
-    code, _, _, _ = _evaluate(A, B, P, as_radius(radius), as_tolerance(tolerance))
+    code, _, _, _ = _evaluate(*_local(A, B, P), as_radius(radius), as_tolerance(tolerance))
     return code
 

@@ -1,0 +1,97 @@
+"""Benchmark: robots per formation strategy, ICD radii, and scale.
+
+Peers measured in the same run: the paper's placements (enclosing-circle,
+subset-circle, hull; Sudsang 2002, Fig. 9) against ``fewest``, and the paper's
+uniform ICDs (Section 4.1) against maximal ICDs.
+
+Usage: ``python benchmarks/bench_formation.py [--quick]``
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+
+from corral import examples as ex
+from corral.capture import check_capture_batch
+from corral.discs import capturing_discs
+from corral.formation import STRATEGIES, formation
+
+
+def _timed(fn, *a, **k):
+    t = time.perf_counter()
+    out = fn(*a, **k)
+    return out, time.perf_counter() - t
+
+
+def table_strategies(names, r):
+    cat = ex.catalogue()
+    print(f"\n## Robots needed per strategy (r = {r}); fewest: n (bound), time")
+    print(f"{'shape':<15}" + "".join(f"{s:>18}" for s in STRATEGIES) + f"{'bound':>7}")
+    for name in names:
+        A = cat[name]
+        row, bound = [], None
+        for s in STRATEGIES:
+            try:
+                f, dt = _timed(formation, A, r, strategy=s)
+                row.append(f"{f.n:>7d} {dt * 1e3:>8.0f}ms")
+                if s == "fewest":
+                    bound = f.n_min_bound
+            except Exception as e:  # report, keep going
+                row.append(f"{type(e).__name__[:16]:>18}")
+        print(f"{name:<15}" + "".join(f"{c:>18}" for c in row) + f"{bound!s:>7}")
+
+
+def table_icds(names, r, extra, iters, samples):
+    cat = ex.catalogue()
+    print(f"\n## Min ICD radius, uniform (paper) vs maximal, r = {r}; "
+          f"{samples} sampled choices per case all re-checked")
+    for strategy in ("enclosing-circle", "fewest"):
+        for name in names:
+            A = cat[name]
+            n0 = formation(A, r, strategy=strategy).n
+            cells = []
+            for n in range(n0, n0 + extra + 1):
+                f = formation(A, r, strategy=strategy, n=n)
+                u, tu = _timed(capturing_discs, A, f.robots, r, subset=f.subset)
+                m, tm = _timed(capturing_discs, A, f.robots, r, subset=f.subset,
+                               maximal=True, iterations=iters)
+                ok = all(check_capture_batch(A, d.sample(samples, rng=1), r, subset=f.subset).all()
+                         for d in (u, m))
+                cells.append(f"n={n}: {u.min_radius:.4f}/{m.min_radius:.4f}"
+                             f"{'' if ok else ' FAIL'} ({tu:.2f}s/{tm:.2f}s)")
+            print(f"{strategy:<17}{name:<12}" + " | ".join(cells))
+
+
+def table_scale():
+    print("\n## Scale: 1000-robot formation + uniform ICDs")
+    A = ex.regular_polygon(16, 100.0)
+    f, t1 = _timed(formation, A, 0.5, strategy="enclosing-circle", n=1000)
+    d, t2 = _timed(capturing_discs, A, f.robots, 0.5)
+    print(f"16-gon R=100, r=0.5, enclosing-circle n=1000: formation {t1:.3f}s, "
+          f"uniform ICDs {t2:.3f}s (rho={d.min_radius:.4g}), total {t1 + t2:.3f}s")
+    A = ex.rectangle(500.0, 1.0)
+    f, t1 = _timed(formation, A, 0.01)
+    print(f"rectangle 500 x 1, r=0.01, fewest: n={f.n} (bound {f.n_min_bound}) in {t1:.3f}s; "
+          f"enclosing-circle needs {formation(A, 0.01, strategy='enclosing-circle').n}")
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--quick", action="store_true")
+    args = ap.parse_args()
+    np.random.seed(0)  # nothing here is random but the seeded ICD search
+    if args.quick:
+        table_strategies(["square", "rectangle", "ellipse", "l_shape", "glyph_A"], 0.05)
+        table_icds(["hexagon", "ellipse"], 0.05, 2, 30, 2000)
+    else:
+        names = list(ex.catalogue())
+        table_strategies(names, 0.05)
+        table_icds(["square", "hexagon", "ellipse", "l_shape", "glyph_A"], 0.05, 6, 100, 10000)
+    table_scale()
+
+
+if __name__ == "__main__":
+    main()

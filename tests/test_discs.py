@@ -1,0 +1,159 @@
+"""Tests of corral.discs: every choice inside the discs captures."""
+
+import json
+
+import numpy as np
+import pytest
+
+from corral import examples as ex
+from corral.capture import check_capture, check_capture_batch
+from corral.discs import capturing_discs
+from corral.errors import InfeasibleError, InvalidParameterError
+from corral.formation import formation
+
+L_SUBSET = [[0, 0], [2, 0], [2, 1], [0, 1]]
+
+CASES = [  # (name, shape, radius, strategy, extra robots, subset)
+    ("square-circle", ex.rectangle(1.0, 1.0), 0.1, "enclosing-circle", 2, None),
+    ("hexagon-fewest", ex.regular_polygon(6), 0.05, "fewest", 0, None),
+    ("ellipse-fewest", ex.ellipse(), 0.05, "fewest", 1, None),
+    ("ellipse-circle-r0", ex.ellipse(), 0.0, "subset-circle", 3, None),
+    ("l-shape-subset", ex.l_shape(), 0.1, "subset-circle", 2, L_SUBSET),
+    ("triangle-hull", ex.catalogue()["triangle"], 0.02, "hull", 1, None),
+]
+
+
+def _samples(icd, k, seed):
+    """Uniform samples plus samples on the disc boundaries (the worst case)."""
+    g = np.random.default_rng(seed)
+    X = icd.sample(k // 2, rng=g)
+    ang = 2 * np.pi * g.random((k - k // 2, len(icd.radii)))
+    rad = icd.radii * (1 - 1e-12)
+    Y = icd.centers + rad[:, None] * np.stack([np.cos(ang), np.sin(ang)], -1)
+    return np.concatenate([X, Y])
+
+
+def _formation(shape, r, strategy, extra, subset):
+    f = formation(shape, r, strategy=strategy, subset=subset)
+    if extra:
+        f = formation(shape, r, strategy=strategy, subset=subset, n=f.n + extra)
+    return f
+
+
+@pytest.fixture(scope="module", params=CASES, ids=[c[0] for c in CASES])
+def case(request):
+    name, shape, r, strategy, extra, subset = request.param
+    f = _formation(shape, r, strategy, extra, subset)
+    uni = capturing_discs(shape, f.robots, r, subset=f.subset)
+    mx = capturing_discs(shape, f.robots, r, subset=f.subset, maximal=True, iterations=40)
+    return shape, r, f, uni, mx
+
+
+@pytest.mark.parametrize("kind", ["uniform", "maximal"])
+def test_every_choice_captures(case, kind):
+    shape, r, f, uni, mx = case
+    icd = uni if kind == "uniform" else mx
+    assert icd.min_radius > 0
+    X = _samples(icd, 10_000, seed=7)
+    assert icd.contains(X).all()
+    ok = check_capture_batch(shape, X, r, subset=f.subset)
+    assert ok.all(), f"{(~ok).sum()} of {len(X)} choices fail"
+
+
+def test_maximal_not_smaller(case):
+    _, _, _, uni, mx = case
+    assert mx.min_radius >= uni.min_radius * (1 - 1e-9)
+    assert mx.radii.sum() >= uni.radii.sum() * (1 - 1e-9)
+    assert mx.maximal and not uni.maximal
+
+
+def test_uniform_touches_formation(case):
+    _, _, f, uni, _ = case
+    # the paper's uniform discs: one radius, each touching its robot from outside
+    assert np.ptp(uni.radii) == 0
+    assert np.hypot(*(uni.centers - f.robots).T) == pytest.approx(uni.radii, rel=1e-9)
+
+
+def test_gap_bound_analytic():
+    # regular n-gon formation around a disc-like 64-gon: the gap rule caps rho at
+    # (D - 2 (R + rho) sin(pi/n)) / 2 for centers moved out to radius R + rho
+    A = ex.regular_polygon(64, 1.0)
+    r = 0.05
+    f = formation(A, r, strategy="enclosing-circle", n=12)
+    R = float(np.hypot(*f.robots[0]))
+    D = f.width + 2 * r
+    s = np.sin(np.pi / 12)
+    cap = (D - 2 * R * s) / (2 * s + 2)
+    icd = capturing_discs(A, f.robots, r)
+    assert 0 < icd.min_radius <= cap
+    # and the sampled guarantee
+    assert check_capture_batch(A, _samples(icd, 4000, 3), r).all()
+
+
+def test_growth_with_n():
+    # more robots, larger discs (Fig. 10c) while the gaps bind; with many robots
+    # the convex-cycle rule binds instead (a robot may move inward only by about
+    # half its height over its neighbours' line, ~ R (pi / n)^2), so the growth
+    # stops: corral claims capture for convex cycles only.
+    A = ex.regular_polygon(12, 1.0)
+    r = 0.05
+    n0 = formation(A, r, strategy="enclosing-circle").n
+    rad = [capturing_discs(A, formation(A, r, strategy="enclosing-circle", n=n).robots,
+                           r).min_radius for n in range(n0, n0 + 3)]
+    assert all(b > a for a, b in zip(rad, rad[1:])), rad
+    big = formation(A, r, strategy="enclosing-circle", n=60)
+    h = float(np.hypot(*big.robots[0])) * (1 - np.cos(2 * np.pi / 60))
+    assert capturing_discs(A, big.robots, r).min_radius < h / 2
+
+
+def test_collinear_robots_get_zero_discs():
+    # robots on the offset rectangle: collinear runs leave no room for uniform discs
+    A = ex.rectangle(3.0, 1.0)
+    f = formation(A, 0.05, strategy="hull")
+    icd = capturing_discs(A, f.robots, 0.05)
+    assert icd.min_radius == 0
+    assert check_capture(A, icd.centers, 0.05)
+    # maximal discs move the centers off the lines and get room
+    mx = capturing_discs(A, f.robots, 0.05, maximal=True, iterations=60)
+    assert mx.radii.sum() > 0
+    assert check_capture_batch(A, _samples(mx, 2000, 5), 0.05).all()
+
+
+def test_clockwise_input():
+    A = ex.ellipse()
+    f = formation(A, 0.05, strategy="enclosing-circle", n=9)
+    a = capturing_discs(A, f.robots, 0.05)
+    b = capturing_discs(A, f.robots[::-1], 0.05)
+    assert b.radii[::-1] == pytest.approx(a.radii)
+    assert b.centers[::-1] == pytest.approx(a.centers)
+
+
+def test_not_captured_raises():
+    A = ex.rectangle(1.0, 1.0)
+    a = np.linspace(0, 2 * np.pi, 4, endpoint=False)
+    with pytest.raises(InfeasibleError, match="robots do not capture the object"):
+        capturing_discs(A, 3 * np.c_[np.cos(a), np.sin(a)], 0.0)
+
+
+def test_contains_and_dict():
+    A = ex.ellipse()
+    f = formation(A, 0.05, strategy="enclosing-circle", n=8)
+    icd = capturing_discs(A, f.robots, 0.05)
+    assert icd.contains(icd.centers) is True
+    far = icd.centers + 2 * icd.radii[:, None] + 1e-3
+    assert icd.contains(far) is False
+    got = icd.contains(np.stack([icd.centers, far]))
+    assert got.tolist() == [True, False]
+    with pytest.raises(InvalidParameterError, match=r"positions must have shape \(8, 2\)"):
+        icd.contains(np.zeros((7, 2)))
+    d = json.loads(json.dumps(icd.to_dict()))
+    assert d["min_radius"] == pytest.approx(icd.min_radius)
+    assert len(d["centers"]) == 8
+
+
+def test_seeded():
+    A = ex.ellipse()
+    f = formation(A, 0.05, strategy="enclosing-circle", n=7)
+    a = capturing_discs(A, f.robots, 0.05, maximal=True, iterations=20, rng=3)
+    b = capturing_discs(A, f.robots, 0.05, maximal=True, iterations=20, rng=3)
+    assert np.array_equal(a.radii, b.radii) and np.array_equal(a.centers, b.centers)

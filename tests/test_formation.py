@@ -1,0 +1,211 @@
+"""Tests of corral.formation: every strategy captures, fewest is fewest, bounds hold."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+import shapely
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from corral import examples as ex
+from corral.capture import check_capture
+from corral.errors import InfeasibleError, InvalidParameterError
+from corral.formation import STRATEGIES, formation, min_enclosing_circle
+
+SQUARE = [[0, 0], [1, 0], [1, 1], [0, 1]]
+L_SHAPE = ex.l_shape()  # (0,0)-(2,0)-(2,1)-(1,1)-(1,2)-(0,2)
+L_SUBSET = [[0, 0], [2, 0], [2, 1], [0, 1]]  # its big rectangle
+CONVEX = {
+    "square": ex.rectangle(1.0, 1.0),
+    "rectangle": ex.rectangle(3.0, 1.0),
+    "hexagon": ex.regular_polygon(6),
+    "ellipse": ex.ellipse(),
+    "thin_triangle": ex.catalogue()["thin_triangle"],
+}
+
+
+def _convex_ccw(P, tol=1e-12):
+    e = np.roll(P, -1, 0) - P
+    crs = e[:, 0] * np.roll(e[:, 1], -1) - e[:, 1] * np.roll(e[:, 0], -1)
+    lens = np.hypot(*e.T) * np.roll(np.hypot(*e.T), -1)
+    return bool((crs >= -tol * lens).all()) and shapely.Polygon(P).is_valid
+
+
+@pytest.mark.parametrize("name", list(CONVEX))
+@pytest.mark.parametrize("strategy", STRATEGIES)
+@pytest.mark.parametrize("r", [0.0, 0.07])
+def test_convex_every_strategy_captures(name, strategy, r):
+    A = CONVEX[name]
+    f = formation(A, r, strategy=strategy)
+    # independent re-check with a fresh call and the default subset
+    assert check_capture(A, f.robots, r)
+    assert _convex_ccw(f.robots)
+    assert f.n == len(f.robots) >= f.n_min_bound >= 3
+    assert f.capture.margins.min() > 0
+    # every robot disc clears the object
+    d = shapely.distance(A.geometry, shapely.points(f.robots))
+    assert (d >= r - 1e-12).all()
+
+
+NONCONVEX = [(name, s) for name in ("l_shape", "u_shape", "frame", "glyph_A", "glyph_R")
+             for s in STRATEGIES] + [("star", "fewest"), ("horse", "fewest")]
+
+
+@pytest.mark.parametrize("name,strategy", NONCONVEX)
+def test_nonconvex_default_subset(name, strategy):
+    pytest.importorskip("corral.subsets")
+    A = ex.catalogue()[name]
+    f = formation(A, 0.05, strategy=strategy)
+    assert check_capture(A, f.robots, 0.05, subset=f.subset)
+    assert _convex_ccw(f.robots)
+    assert f.n >= f.n_min_bound
+
+
+@pytest.mark.parametrize("strategy", STRATEGIES)
+def test_l_shape_explicit_subset(strategy):
+    f = formation(L_SHAPE, 0.1, strategy=strategy, subset=L_SUBSET)
+    assert check_capture(L_SHAPE, f.robots, 0.1, subset=L_SUBSET)
+    # the subset is the big rectangle: W = 1
+    assert f.width == pytest.approx(1.0)
+    d = shapely.distance(L_SHAPE.geometry, shapely.points(f.robots))
+    assert (d >= 0.1 - 1e-12).all()
+
+
+@pytest.mark.parametrize("name", ["rectangle", "ellipse", "thin_triangle"])
+def test_fewest_is_fewest(name):
+    A = CONVEX[name]
+    counts = {s: formation(A, 0.05, strategy=s).n for s in STRATEGIES}
+    assert counts["fewest"] == min(counts.values())
+    assert counts["fewest"] < counts["enclosing-circle"]
+
+
+@pytest.mark.parametrize("name", ["l_shape", "u_shape", "glyph_A"])
+def test_fewest_is_fewest_nonconvex(name):
+    pytest.importorskip("corral.subsets")
+    A = ex.catalogue()[name]
+    counts = {s: formation(A, 0.05, strategy=s).n for s in STRATEGIES}
+    assert counts["fewest"] == min(counts.values())
+
+
+@pytest.mark.parametrize("r", [0.0, 0.1, 0.3])
+def test_enclosing_circle_analytic(r):
+    # the unit square: circle radius sqrt(2)/2 + r (+ 1e-3 (1 + 2r) offset)
+    f = formation(SQUARE, r, strategy="enclosing-circle")
+    D = 1 + 2 * r
+    R = math.sqrt(0.5) + r + 1e-3 * D
+    n = 3
+    while 2 * R * math.sin(math.pi / n) >= D * (1 - 1e-7):
+        n += 1
+    assert f.n == n == f.n_min_bound
+    assert np.hypot(*(f.robots - 0.5).T) == pytest.approx(np.full(n, R))
+    assert f.capture.gaps == pytest.approx(np.full(n, 2 * R * math.sin(math.pi / n)))
+
+
+@pytest.mark.parametrize("strategy", STRATEGIES)
+def test_too_few_robots(strategy):
+    f = formation(CONVEX["rectangle"], 0.05, strategy=strategy)
+    with pytest.raises(InfeasibleError, match=rf"n={f.n - 1} .*smallest feasible n is {f.n}"):
+        formation(CONVEX["rectangle"], 0.05, strategy=strategy, n=f.n - 1)
+
+
+@pytest.mark.parametrize("strategy", STRATEGIES)
+def test_more_robots_spread(strategy):
+    A = CONVEX["rectangle"]
+    f0 = formation(A, 0.05, strategy=strategy)
+    f1 = formation(A, 0.05, strategy=strategy, n=f0.n + 3)
+    assert f1.n == f0.n + 3
+    assert check_capture(A, f1.robots, 0.05)
+    assert f1.margin > f0.margin
+    # spread: the largest gap is not much above the mean gap
+    g = f1.capture.gaps
+    assert g.max() <= 1.5 * g.mean()
+
+
+def test_lower_bound_formula():
+    # rectangle 3 x 1, r = 0.05: perimeter(B_r) = 8 + 2 pi r, D = 1.1
+    f = formation(CONVEX["rectangle"], 0.05)
+    L = 8 + 2 * math.pi * 0.05
+    assert f.n_min_bound == max(3, math.floor(L / 1.1 - 3) + 1)
+    # near optimal: within the bound's additive slack (+3) and discretization
+    assert f.n <= f.n_min_bound + 5
+
+
+# radii below ~1e-100 are left out: check_capture's normals degenerate there
+# (it answers "not captured", which is sound; reported upstream)
+@settings(max_examples=15)
+@given(st.floats(0.2, 5.0), st.one_of(st.just(0.0), st.floats(1e-6, 0.5)), st.floats(-3, 3),
+       st.floats(0, 2 * math.pi))
+def test_rigid_motion_invariance(aspect, r, shift, theta):
+    A = ex.rectangle(aspect, 1.0).exterior
+    c, s = math.cos(theta), math.sin(theta)
+    moved = A @ np.array([[c, s], [-s, c]]) + shift
+    f0 = formation(A, r, strategy="enclosing-circle")
+    f1 = formation(moved, r, strategy="enclosing-circle")
+    assert f0.n == f1.n
+    g0 = formation(A, r)
+    g1 = formation(moved, r)
+    assert abs(g0.n - g1.n) <= 1  # sampling of the curve may differ by a rounding
+    assert check_capture(moved, g1.robots, r)
+
+
+@settings(max_examples=30)
+@given(st.lists(st.tuples(st.floats(-10, 10), st.floats(-10, 10)), min_size=3, max_size=30,
+                unique=True))
+def test_min_enclosing_circle(points):
+    P = np.asarray(points)
+    if np.ptp(P, 0).min() < 1e-6:
+        return
+    c, R = min_enclosing_circle(P)
+    assert (np.hypot(*(P - c).T) <= R + 1e-9).all()
+    ref = shapely.minimum_bounding_radius(shapely.MultiPoint(P))
+    assert R == pytest.approx(ref, rel=1e-9, abs=1e-9)
+
+
+def test_errors():
+    with pytest.raises(InvalidParameterError, match="strategy must be one of"):
+        formation(SQUARE, 0.1, strategy="circle")
+    with pytest.raises(InvalidParameterError, match="n must be an integer >= 3, got 2"):
+        formation(SQUARE, 0.1, n=2)
+    with pytest.raises(InvalidParameterError, match="radius must be a finite number >= 0"):
+        formation(SQUARE, -1)
+    with pytest.raises(InvalidParameterError, match="subset must be a convex polygon"):
+        formation(L_SHAPE, 0.1, subset=L_SHAPE)
+    with pytest.raises(InvalidParameterError, match="subset must lie inside"):
+        formation(L_SHAPE, 0.1, subset=[[0, 0], [2, 0], [2, 2], [0, 2]])
+
+
+def test_to_dict_json():
+    f = formation(SQUARE, 0.1)
+    d = json.loads(json.dumps(f.to_dict()))
+    assert d["n"] == f.n and d["strategy"] == "fewest"
+    assert np.allclose(d["robots"], f.robots)
+    assert d["capture"]["captured"] is True
+
+
+@pytest.mark.parametrize("name,strategy", [("square", "fewest"), ("l_shape", "fewest"),
+                                           ("glyph_A", "hull"), ("ellipse", "enclosing-circle")])
+def test_verify_caged(name, strategy):
+    verify = pytest.importorskip("corral.verify").verify
+    pytest.importorskip("corral.subsets")
+    A = ex.catalogue()[name]
+    f = formation(A, 0.05, strategy=strategy)
+    assert verify(A, f.robots, 0.05).status == "caged"
+
+
+def test_plots_return_artists():
+    pytest.importorskip("matplotlib")
+    import matplotlib.pyplot as plt
+
+    from corral._plot_formation import plot_discs, plot_formation
+    from corral.discs import capturing_discs
+
+    f = formation(SQUARE, 0.1, strategy="enclosing-circle", n=7)
+    fig, ax = plt.subplots()
+    out = plot_formation(SQUARE, f, ax=ax)
+    assert out["ax"] is ax and len(out["robots"]) == 7
+    icd = capturing_discs(SQUARE, f.robots, 0.1)
+    out = plot_discs(SQUARE, icd, ax=ax)
+    assert len(out["discs"]) == 7 and out["discs"][0].get_radius() == pytest.approx(icd.radii[0])
+    plt.close(fig)
