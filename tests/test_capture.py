@@ -220,6 +220,8 @@ def test_rings_around_convex_captured_iff_gaps_below_bound(seed):
     W = width(B).value
     gaps = np.hypot(*d.T)
     assume(abs(gaps.max() - (W + 2 * r)) > 1e-6 * (W + 2 * r))
+    pair = np.hypot(*(P[:, None] - P[None]).transpose(2, 0, 1)) + np.eye(n) * 1e9
+    assume(pair.min() > 2 * r * (1 + 1e-6))  # robots are discs: they cannot overlap
     res = check_capture(B, P, r)
     assert bool(res) == (gaps.max() < W + 2 * r), res.detail
 
@@ -306,3 +308,22 @@ def test_far_from_origin():
     P = np.array([[-0.5, -0.3], [0.5, -0.3], [0.5, 0.3], [-0.5, 0.3]]) + 1e9
     assert check_capture(obj, P, radius=1e-3).reason == "captured"
     assert check_capture(obj, P + [0, 0.6], radius=1e-3).reason == "not-surrounding"
+
+
+def test_robots_overlapping_each_other():
+    P = ring(8, 0.9, (0.5, 0.5))
+    P = np.insert(P, 3, P[3] + [0.05, 0.05], axis=0)
+    res = check_capture(SQUARE, P, radius=0.1)
+    assert res.reason == "robots-overlap" and res.index in (3, 4)
+    # touching robots are fine
+    a = np.linspace(0, 2 * np.pi, 40, endpoint=False)
+    R = 0.2 / (2 * np.sin(np.pi / 40))  # consecutive centers exactly 2r apart
+    P = 0.5 + R * np.c_[np.cos(a), np.sin(a)]
+    assert check_capture(SQUARE, P, radius=0.1).reason == "captured"
+
+
+def test_robots_overlap_many_robots_kdtree_path():
+    a = np.linspace(0, 2 * np.pi, 100, endpoint=False)
+    P = 0.5 + 1.2 * np.c_[np.cos(a), np.sin(a)]  # spacing 0.075
+    assert check_capture(SQUARE, P, radius=0.03).reason == "captured"
+    assert check_capture(SQUARE, P, radius=0.04).reason == "robots-overlap"

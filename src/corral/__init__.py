@@ -1,5 +1,15 @@
-"""corral: capture (caging) of planar objects by teams of disc-shaped robots."""
+"""corral: capture (caging) of planar objects by teams of disc-shaped robots.
 
+The pipeline, in the order the data flows: shapes in (:mod:`corral.readers`),
+a convex subset (:func:`convex_subset`), its width (:func:`width`), the capture
+condition (:func:`check_capture`), robot placements (:func:`formation`),
+independent capturing discs (:func:`capturing_discs`) and the moving cage
+(:func:`plan_transport`); :func:`verify` judges any placement independently.
+"""
+
+from . import examples
+from .capture import REASONS, CaptureResult, check_capture, check_capture_batch
+from .discs import CapturingDiscs, capturing_discs
 from .errors import (
     CorralError,
     InfeasibleError,
@@ -7,9 +17,63 @@ from .errors import (
     InvalidShapeError,
     MissingDependencyError,
 )
+from .formation import STRATEGIES, Formation, formation, min_enclosing_circle
+from .readers import from_curve, from_implicit, read_image, read_shape, read_svg
 from .shapes import Shape, as_points, as_pose, as_shape, transform_points
+from .subsets import (
+    METHODS,
+    ConvexSubset,
+    convex_pieces,
+    convex_subset,
+    inradius_bounds,
+    minimum_convex_partition,
+)
 from .tolerance import DEFAULT_TOLERANCE, Tolerance
+from .transport import PlanCheck, TransportPlan, plan_transport
 from .width import Width, convex_hull, diameter_function, width
 
 __version__ = "0.1.0"
-from .capture import CaptureResult, check_capture, check_capture_batch
+
+__all__ = [
+    "DEFAULT_TOLERANCE",
+    "METHODS",
+    "REASONS",
+    "STRATEGIES",
+    "CaptureResult",
+    "CapturingDiscs",
+    "ConvexSubset",
+    "CorralError",
+    "Formation",
+    "InfeasibleError",
+    "InvalidParameterError",
+    "InvalidShapeError",
+    "MissingDependencyError",
+    "PlanCheck",
+    "Shape",
+    "Tolerance",
+    "TransportPlan",
+    "Width",
+    "as_points",
+    "as_pose",
+    "as_shape",
+    "capturing_discs",
+    "check_capture",
+    "check_capture_batch",
+    "convex_hull",
+    "convex_pieces",
+    "convex_subset",
+    "diameter_function",
+    "examples",
+    "formation",
+    "from_curve",
+    "from_implicit",
+    "inradius_bounds",
+    "min_enclosing_circle",
+    "minimum_convex_partition",
+    "plan_transport",
+    "read_image",
+    "read_shape",
+    "read_svg",
+    "transform_points",
+    "width",
+]

@@ -4,7 +4,8 @@ Sudsang [1]_ gives a sufficient condition, and corral checks it rule by rule.
 Robots are discs of a common radius ``r`` with centers ``p_1 ... p_n`` taken as a
 cycle; ``A`` is the object and ``B`` a convex subset of it with width ``W``.
 
-a. **Cycle** (Lemma 2): ``n >= 3`` and the centers form a simple polygon.
+a. **Cycle** (Lemma 2): ``n >= 3`` and the centers form a simple polygon;
+   robots are real discs, so no two centers are closer than ``2r``.
 b. **No overlap** (Lemma 3): no robot overlaps ``A``: ``distance(p_i, A) >= r``
    (touching allowed).  Then whatever blocks ``B`` blocks ``A``.
 c. **Gaps** (Lemma 2 with Fig. 7): every consecutive center distance
@@ -60,6 +61,7 @@ __all__ = [
 REASONS = (
     "captured",
     "too-few-robots",
+    "robots-overlap",
     "robot-overlaps-object",
     "not-simple",
     "not-convex",
@@ -79,7 +81,7 @@ class CaptureResult:
         True when every rule holds: the robots provably capture the object.
     reason : str
         ``"captured"`` or the first failed rule: ``"too-few-robots"``,
-        ``"not-simple"``, ``"not-convex"``, ``"robot-overlaps-object"``,
+        ``"robots-overlap"``, ``"not-simple"``, ``"not-convex"``, ``"robot-overlaps-object"``,
         ``"gap-too-wide"``, ``"not-surrounding"``.
     detail : str
         A sentence naming the robot or gap and by how much it fails.
@@ -327,8 +329,27 @@ def _evaluate(A: Shape, B: np.ndarray, P: np.ndarray, r: float, tol: Tolerance):
         code[new] = _CODE[name]
         index[new] = np.asarray(idx)[new] if np.ndim(idx) else idx
 
-    # b. no robot overlaps A (touching allowed)
     m = tol.margin(scale)
+    # robots are discs: no two may overlap (touching allowed); r = 0 points
+    # may not coincide either (that is left to the simplicity rule)
+    if r > 0:
+        if n <= 64:
+            dd = np.hypot(P[:, :, None, 0] - P[:, None, :, 0], P[:, :, None, 1] - P[:, None, :, 1])
+            dd[:, np.arange(n), np.arange(n)] = np.inf
+            close = dd < 2 * r - m
+            fail(close.any((1, 2)), "robots-overlap", np.argmax(close.any(2), 1))
+        else:
+            from scipy.spatial import cKDTree
+
+            for j in range(k):
+                pairs = cKDTree(P[j]).query_pairs(2 * r - m, output_type="ndarray")
+                if len(pairs):
+                    dist = np.hypot(*(P[j, pairs[:, 0]] - P[j, pairs[:, 1]]).T)
+                    bad = pairs[dist < 2 * r - m]
+                    if len(bad):
+                        fail(np.arange(k) == j, "robots-overlap", int(bad[0, 0]))
+
+    # b. no robot overlaps A (touching allowed)
     live = code == 0
     if live.any():
         pts = P[live].reshape(-1, 2)
@@ -496,6 +517,8 @@ def _detail(reason: str, i: int, n: int, gaps: np.ndarray, W: float, r: float) -
             f"the robot cycle turns the wrong way at robot {i}; the capture rule "
             "covers convex cycles only (use verify for this placement)"
         )
+    if reason == "robots-overlap":
+        return f"robot {i} overlaps another robot (centers closer than 2r = {2 * r:.6g})"
     if reason == "robot-overlaps-object":
         return f"robot {i} overlaps the object (its disc of radius {r:.6g} meets the interior)"
     if reason == "gap-too-wide":

@@ -148,6 +148,132 @@ def subset_cmd(
         ]))
 
 
+@app.command("formation")
+def formation_cmd(
+    shape: Path,
+    radius: float = typer.Option(..., "--radius", help="robot radius r >= 0"),
+    strategy: str = typer.Option("fewest", help="enclosing-circle | subset-circle | hull | fewest"),
+    n: Optional[int] = typer.Option(None, "--n", help="number of robots (default: fewest)"),
+    clearance: float = typer.Option(0.0, help="extra distance between robots and object"),
+    json_out: JsonOut = False,
+    plot: PlotOut = None,
+    svg_id: SvgId = None, svg_index: SvgIndex = None, tolerance: Flatten = None,
+    pixel_size: PixelSize = None, foreground: Foreground = None,
+):
+    """Robot positions that capture SHAPE (every one passes the capture check)."""
+    from .formation import formation
+
+    obj = _load_shape(shape, svg_id, svg_index, tolerance, pixel_size, foreground)
+    with console.status(f"formation ({strategy})..."):
+        f = formation(obj, radius, strategy=strategy, n=n, clearance=clearance)
+    if plot:
+        from ._plot_formation import plot_formation
+        from .plotting import save
+
+        save(plot_formation(obj, f)["ax"], plot)
+    if json_out:
+        _print_json(f.to_dict())
+    else:
+        console.print(_table(f"formation of {shape}", [
+            ("strategy", f.strategy),
+            ("robots", f"{f.n} (lower bound {f.n_min_bound})"),
+            ("width W", f"{f.width:.6g}"),
+            ("smallest gap margin", f"{f.margin:.6g}"),
+            ("capture", f.capture.reason),
+        ]))
+
+
+@app.command("discs")
+def discs_cmd(
+    shape: Path,
+    robots: Path = typer.Option(..., "--robots", help="JSON [[x, y], ...] or a formation's JSON"),
+    radius: float = typer.Option(..., "--radius", help="robot radius r >= 0"),
+    maximal: bool = typer.Option(False, "--maximal", help="unequal, maximal discs"),
+    json_out: JsonOut = False,
+    plot: PlotOut = None,
+    svg_id: SvgId = None, svg_index: SvgIndex = None, tolerance: Flatten = None,
+    pixel_size: PixelSize = None, foreground: Foreground = None,
+):
+    """Independent capturing discs: each robot may move anywhere in its disc."""
+    from .discs import capturing_discs
+
+    obj = _load_shape(shape, svg_id, svg_index, tolerance, pixel_size, foreground)
+    with console.status("capturing discs..."):
+        d = capturing_discs(obj, _load_robots(robots), radius, maximal=maximal)
+    if plot:
+        from ._plot_formation import plot_discs
+        from .plotting import save
+
+        save(plot_discs(obj, d)["ax"], plot)
+    if json_out:
+        _print_json(d.to_dict())
+    else:
+        console.print(_table("capturing discs", [
+            ("kind", "maximal" if maximal else "uniform"),
+            ("robots", str(len(d.radii))),
+            ("smallest radius", f"{d.min_radius:.6g}"),
+            ("sum of radii", f"{float(d.radii.sum()):.6g}"),
+        ]))
+
+
+def _parse_pose(text: str):
+    try:
+        q = [float(v) for v in text.split(",")]
+    except ValueError:
+        raise typer.BadParameter(f"--goal must be x,y,theta, got {text!r}") from None
+    if len(q) != 3:
+        raise typer.BadParameter(f"--goal must be x,y,theta, got {text!r}")
+    return q
+
+
+@app.command("transport")
+def transport_cmd(
+    shape: Path,
+    goal: str = typer.Option(..., "--goal", help="x,y,theta"),
+    radius: float = typer.Option(..., "--radius", help="robot radius r >= 0"),
+    robots: Optional[int] = typer.Option(None, "--robots", help="number of robots"),
+    obstacles: Optional[Path] = typer.Option(None, "--obstacles", help="JSON list of polygons"),
+    speed: float = typer.Option(1.0, help="largest robot speed"),
+    planner_time: float = typer.Option(2.0, "--planner-time", help="OMPL budget (s)"),
+    seed: int = typer.Option(0, help="planner seed"),
+    gif: Optional[Path] = typer.Option(None, "--gif", help="write an animation"),
+    json_out: JsonOut = False,
+    plot: PlotOut = None,
+    svg_id: SvgId = None, svg_index: SvgIndex = None, tolerance: Flatten = None,
+    pixel_size: PixelSize = None, foreground: Foreground = None,
+):
+    """Carry SHAPE to GOAL inside a moving cage of capturing discs (exit 1: no plan)."""
+    from .transport import plan_transport
+
+    obj = _load_shape(shape, svg_id, svg_index, tolerance, pixel_size, foreground)
+    obs = []
+    if obstacles:
+        try:
+            obs = json.loads(Path(obstacles).read_text())
+        except (OSError, json.JSONDecodeError) as exc:
+            raise typer.BadParameter(f"cannot read obstacles from {obstacles}: {exc}") from None
+    with console.status("planning the moving cage..."):
+        plan = plan_transport(obj, _parse_pose(goal), radius=radius, n_robots=robots,
+                              obstacles=obs, speed=speed, planner_time=planner_time, seed=seed)
+        check = plan.validate() if plan else None
+    if plot:
+        from ._plot_transport import plot_plan
+        from .plotting import save
+
+        save(plot_plan(plan), plot)
+    if gif and plan:
+        from ._plot_transport import animate_plan
+
+        with console.status("writing the animation..."):
+            animate_plan(plan, gif)
+    if json_out:
+        _print_json(plan.to_dict())
+    else:
+        rows = plan.summary() + [("validate", check.reason if check else "-")]
+        console.print(_table("moving cage", rows))
+    raise typer.Exit(0 if plan else 1)
+
+
 @app.command("demo")
 def demo_cmd(
     out: Path = typer.Option(Path("corral-demo"), "--out", help="folder for the pictures"),
