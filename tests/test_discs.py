@@ -20,7 +20,19 @@ CASES = [  # (name, shape, radius, strategy, extra robots, subset)
     ("ellipse-circle-r0", ex.ellipse(), 0.0, "subset-circle", 3, None),
     ("l-shape-subset", ex.l_shape(), 0.1, "subset-circle", 2, L_SUBSET),
     ("triangle-hull", ex.catalogue()["triangle"], 0.02, "hull", 1, None),
+    # 10 robots of radius 0.3 around the unit square: the robots-apart rows bind
+    ("square-crowded", ex.rectangle(1.0, 1.0), 0.3, "enclosing-circle", 6, None),
+    ("l-reflex-fewest", np.array([[0, 0], [3, 0], [3, 1], [1, 1], [1, 3], [0, 3]], float), 0.1,
+     "fewest", 2, None),
 ]
+
+
+def _min_pair_distance(X):
+    """Smallest distance between two robots of each choice X (k, n, 2), brute force."""
+    n = X.shape[1]
+    d = np.hypot(X[:, :, None, 0] - X[:, None, :, 0], X[:, :, None, 1] - X[:, None, :, 1])
+    d[:, np.arange(n), np.arange(n)] = np.inf
+    return d.min((1, 2))
 
 
 def _samples(icd, k, seed):
@@ -58,6 +70,8 @@ def test_every_choice_captures(case, kind):
     assert icd.contains(X).all()
     ok = check_capture_batch(shape, X, r, subset=f.subset)
     assert ok.all(), f"{(~ok).sum()} of {len(X)} choices fail"
+    # robots anywhere in their discs never overlap each other
+    assert _min_pair_distance(X).min() >= 2 * r * (1 - 1e-9)
 
 
 def test_maximal_not_smaller(case):
@@ -157,3 +171,35 @@ def test_seeded():
     a = capturing_discs(A, f.robots, 0.05, maximal=True, iterations=20, rng=3)
     b = capturing_discs(A, f.robots, 0.05, maximal=True, iterations=20, rng=3)
     assert np.array_equal(a.radii, b.radii) and np.array_equal(a.centers, b.centers)
+
+
+def test_robots_apart_analytic():
+    # 10 robots equally spaced on radius R around the unit square, r = 0.3:
+    # uniform discs move the centers out to R + rho; two neighbours stay 2r
+    # apart iff 2 rho <= 2 (R + rho) sin(pi / 10) - 2r, i.e.
+    # rho <= (R sin - r) / (1 - sin); this binds before the gap rule does
+    A = ex.rectangle(1.0, 1.0)
+    r = 0.3
+    f = formation(A, r, strategy="enclosing-circle", n=10)
+    R = float(np.hypot(*(f.robots - 0.5).T).mean())
+    s = np.sin(np.pi / 10)
+    cap = (R * s - r) / (1 - s)
+    icd = capturing_discs(A, f.robots, r)
+    assert icd.min_radius == pytest.approx(cap, rel=1e-5)
+    assert icd.min_radius <= cap
+    X = _samples(icd, 10_000, seed=11)
+    assert _min_pair_distance(X).min() >= 2 * r * (1 - 1e-9)
+    mx = capturing_discs(A, f.robots, r, maximal=True, iterations=30)
+    C = mx.centers
+    i, j = np.triu_indices(10, 1)
+    assert (np.hypot(*(C[i] - C[j]).T) >= mx.radii[i] + mx.radii[j] + 2 * r - 1e-12).all()
+    assert _min_pair_distance(_samples(mx, 10_000, seed=12)).min() >= 2 * r * (1 - 1e-9)
+
+
+def test_overlapping_robots_raise():
+    # a ring that would capture as points, but the discs of radius 0.3 overlap
+    A = ex.rectangle(1.0, 1.0)
+    a = 2 * np.pi * np.arange(12) / 12
+    ring = 0.5 + 1.0 * np.c_[np.cos(a), np.sin(a)]
+    with pytest.raises(InfeasibleError, match="robots-overlap"):
+        capturing_discs(A, ring, 0.3)

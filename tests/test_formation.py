@@ -2,6 +2,7 @@
 
 import json
 import math
+import re
 
 import numpy as np
 import pytest
@@ -209,3 +210,107 @@ def test_plots_return_artists():
     out = plot_discs(SQUARE, icd, ax=ax)
     assert len(out["discs"]) == 7 and out["discs"][0].get_radius() == pytest.approx(icd.radii[0])
     plt.close(fig)
+
+
+# ----------------------------------------------------------------------------- separation
+
+
+def _pair_distances(P):
+    """All pairwise center distances, brute force (independent of corral)."""
+    i, j = np.triu_indices(len(P), 1)
+    return np.hypot(*(P[i] - P[j]).T)
+
+
+def _assert_separated(A, f, r):
+    d = _pair_distances(f.robots)
+    assert d.min() >= 2 * r * (1 - 1e-9), f"robots {d.min():.6g} apart < 2r = {2 * r}"
+    res = check_capture(A, f.robots, r, subset=f.subset)
+    assert res, res.reason
+
+
+L_REFLEX = np.array([[0, 0], [3, 0], [3, 1], [1, 1], [1, 3], [0, 3]], dtype=float)
+
+
+@pytest.mark.parametrize("strategy", STRATEGIES)
+def test_l_reflex_corner_robots_apart(strategy):
+    # the reported case: two robots 0.066 apart near the reflex corner (1, 1)
+    pytest.importorskip("corral.subsets")
+    f = formation(L_REFLEX, 0.1, strategy=strategy)
+    _assert_separated(L_REFLEX, f, 0.1)
+    assert f.n >= f.n_min_bound
+
+
+@pytest.mark.parametrize("name", list(ex.catalogue()))
+@pytest.mark.parametrize("strategy", STRATEGIES)
+def test_catalogue_robots_apart(name, strategy):
+    pytest.importorskip("corral.subsets")
+    A = ex.catalogue()[name]
+    r = 0.1
+    try:
+        f = formation(A, r, strategy=strategy)
+    except InfeasibleError as e:  # allowed, with a clear message
+        assert re.search(r"no placement|overlap|too many", str(e)), str(e)
+        return
+    _assert_separated(A, f, r)
+    assert f.n >= f.n_min_bound
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", list(ex.catalogue()))
+@pytest.mark.parametrize("strategy", STRATEGIES)
+@pytest.mark.parametrize("r", [0.02, 0.2, 0.3])
+def test_catalogue_robots_apart_sweep(name, strategy, r):
+    A = ex.catalogue()[name]
+    try:
+        f = formation(A, r, strategy=strategy)
+    except InfeasibleError as e:
+        assert re.search(r"no placement|overlap|too many", str(e)), str(e)
+        return
+    _assert_separated(A, f, r)
+    try:  # more robots: spread on the same curves (may not exist: _spread is greedy)
+        g = formation(A, r, strategy=strategy, n=f.n + 2)
+    except InfeasibleError as e:
+        assert re.search(r"no placement|overlap|too many", str(e)), str(e)
+        return
+    _assert_separated(A, g, r)
+
+
+@pytest.mark.parametrize("strategy", ["hull", "fewest", "subset-circle"])
+def test_tight_window_exact_search(strategy):
+    # W + 2r = 0.502 and 2r = 0.4: every gap must lie in [0.4, 0.502); greedy
+    # farthest jumps miss the closing window, the exact search finds it
+    pytest.importorskip("corral.subsets")
+    A = ex.catalogue()["glyph_O"]
+    f = formation(A, 0.2, strategy=strategy)
+    _assert_separated(A, f, 0.2)
+    g = f.capture.gaps
+    assert (g >= 0.4 * (1 - 1e-9)).all() and (g < f.width + 0.4).all()
+
+
+def test_enclosing_circle_too_many_robots():
+    # unit square, r = 0.3: equal spacing on R = sqrt(.5) + r + 1e-3 D keeps
+    # 2r apart up to n_max = floor(pi / asin(r / R)) robots
+    r = 0.3
+    R = math.sqrt(0.5) + r + 1e-3 * (1 + 2 * r)
+    n_max = math.floor(math.pi / math.asin(r * (1 + 1e-7) / R))
+    f = formation(SQUARE, r, strategy="enclosing-circle", n=n_max)
+    assert _pair_distances(f.robots).min() >= 2 * r
+    with pytest.raises(InfeasibleError, match=rf"n={n_max + 1} robots are too many .*at most "
+                                              rf"{n_max} fit"):
+        formation(SQUARE, r, strategy="enclosing-circle", n=n_max + 1)
+    with pytest.raises(InfeasibleError, match="at least 2r apart"):
+        formation(SQUARE, r, strategy="hull", n=60)
+
+
+@settings(max_examples=15, deadline=None)
+@given(st.floats(0.3, 4.0), st.floats(0.01, 0.6), st.integers(0, 4))
+def test_separated_property(aspect, r, extra):
+    A = ex.rectangle(aspect, 1.0)
+    f = formation(A, r)
+    try:
+        g = formation(A, r, n=f.n + extra)
+    except InfeasibleError as e:
+        assert "at least 2r apart" in str(e)
+        return
+    _assert_separated(A, f, r)
+    _assert_separated(A, g, r)

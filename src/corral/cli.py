@@ -277,22 +277,28 @@ def transport_cmd(
 @app.command("demo")
 def demo_cmd(
     out: Path = typer.Option(Path("corral-demo"), "--out", help="folder for the pictures"),
-    json_out: bool = typer.Option(False, "--json", help="JSON on stdout"),
+    gif: bool = typer.Option(True, "--gif/--no-gif", help="also write the transport GIF"),
+    json_out: JsonOut = False,
 ):
     """Run the whole pipeline on a built-in object; write pictures, print a summary."""
     from .demo import run
-    from .plotting import plot_capture, save
+    from .plotting import draw_demo, save
 
-    with console.status("running the demo pipeline..."):
+    with console.status("running the pipeline: subset, formation, discs, verify, transport..."):
         res = run()
-        out.mkdir(parents=True, exist_ok=True)
-        png = save(plot_capture(res.shape, res.robots, res.radius, res.capture),
-                   out / "demo.png")
+    out.mkdir(parents=True, exist_ok=True)
+    with console.status("drawing..."):
+        png = save(draw_demo(res), out / "demo.png")
+        files = [png]
+        if gif and res.plan:
+            from ._plot_transport import animate_plan
+
+            files.append(animate_plan(res.plan, out / "transport.gif"))
     if json_out:
         _print_json(res.to_dict())
     else:
-        console.print(_table("corral demo", [*res.rows, ("picture", png)]))
-    raise typer.Exit(0 if res.capture else 1)
+        console.print(_table("corral demo", [*res.rows, ("pictures", ", ".join(files))]))
+    raise typer.Exit(0 if res.capture and res.plan else 1)
 
 
 def main() -> None:

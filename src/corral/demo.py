@@ -1,94 +1,128 @@
-"""The built-in demonstration: the whole pipeline on one example object.
+"""The built-in demonstration: the whole pipeline on one nonconvex object.
 
-:func:`run` computes and returns; the CLI prints and saves.  Later stages of
-the pipeline join here as they land.
+:func:`run` computes and returns; the CLI prints and draws.  The steps:
+convex subset of the object, fewest-robot formation, maximal capturing discs,
+an independent :func:`corral.verify` of the formation, and a moving-cage
+transport among obstacles.
 """
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from .capture import CaptureResult, check_capture
-from .shapes import Shape, as_shape
-from .width import Width, width
+from .capture import CaptureResult
+from .shapes import Shape
 
-__all__ = ["DemoResult", "demo_object", "ring_formation", "run"]
+__all__ = ["DEMO_OBSTACLES", "DemoResult", "demo_object", "run"]
+
+#: The obstacles of the demo's transport: a wall with a door, and two posts.
+DEMO_OBSTACLES = (
+    [[6.0, 2.4], [6.6, 2.4], [6.6, 12.0], [6.0, 12.0]],
+    [[6.0, -12.0], [6.6, -12.0], [6.6, -2.4], [6.0, -2.4]],
+    [[10.5, -1.2], [11.5, -1.2], [11.5, -0.2], [10.5, -0.2]],
+    [[13.5, 1.0], [14.5, 1.0], [14.5, 2.0], [13.5, 2.0]],
+)
 
 
 def demo_object() -> Shape:
-    """The demo's object: a convex, slightly irregular heptagon."""
-    a = np.linspace(0, 2 * np.pi, 7, endpoint=False) + 0.1
-    rad = np.array([1.0, 0.9, 1.1, 0.95, 1.05, 0.85, 1.0])
-    return as_shape(np.c_[1.6 * rad * np.cos(a), rad * np.sin(a)])
+    """The demo's object: an L-shaped bracket (nonconvex)."""
+    from .examples import l_shape
+
+    return l_shape(width=2.0, height=2.0, thickness=0.8)
 
 
-def ring_formation(shape, radius: float, *, clearance: float = 0.05, slack: float = 0.98):
-    """Robots equally spaced on the object's smallest enclosing circle grown by
-    ``radius + clearance``, as few as the gap bound allows (Fig. 9b of the
-    paper), for a convex object.  Returns (robots (n, 2), Width)."""
-    import shapely
-
-    s = as_shape(shape)
-    w = width(s)
-    circ = shapely.minimum_bounding_circle(s.geometry)
-    c = np.asarray(circ.centroid.coords[0])
-    R = float(np.max(np.hypot(*(s.exterior - c).T))) + radius + clearance
-    limit = slack * (w.value + 2 * radius)
-    n = max(3, int(np.ceil(np.pi / np.arcsin(min(1.0, limit / (2 * R))))))
-    a = np.linspace(0, 2 * np.pi, n, endpoint=False)
-    return c + R * np.c_[np.cos(a), np.sin(a)], w
-
-
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class DemoResult:
-    """What the demo computed.
+    """What the demo computed (each field is the result of one step).
 
     Attributes
     ----------
     shape : Shape
         The object.
-    width : Width
-        Its width.
-    robots : (n, 2) float array
-        The formation.
-    radius : float
-        Robot radius.
+    subset : ConvexSubset
+        Its widest convex subset found.
+    formation : Formation
+        The fewest-robot formation around it.
     capture : CaptureResult
         The capture check of the formation.
-    rows : list of (str, str)
-        Summary lines for a table.
+    discs : CapturingDiscs
+        Maximal capturing discs of the cage used for transport.
+    verdict : Verdict
+        The verifier's judgement of the formation.
+    plan : TransportPlan
+        The moving-cage transport among :data:`DEMO_OBSTACLES`.
+    timings : dict
+        Seconds per step.
     """
 
     shape: Shape
-    width: Width
-    robots: np.ndarray
-    radius: float
+    subset: object
+    formation: object
     capture: CaptureResult
-    rows: list = field(default_factory=list)
+    discs: object
+    verdict: object
+    plan: object
+    timings: dict = field(default_factory=dict)
+
+    @property
+    def rows(self) -> list[tuple[str, str]]:
+        """Summary rows for a table."""
+        s, f, d, v, p = self.subset, self.formation, self.discs, self.verdict, self.plan
+        t = self.timings
+        return [
+            ("object", f"L-bracket, {len(self.shape.exterior)} vertices, area {self.shape.area:.3g}"),
+            ("convex subset", f"W = {s.width:.4g} ({s.method}); optimum in "
+                              f"[{s.bounds[0]:.4g}, {s.bounds[1]:.4g}]  [{t['subset']:.2f} s]"),
+            ("formation", f"{f.n} robots of radius {f.radius:g} (bound {f.n_min_bound}), "
+                          f"{self.capture.reason}  [{t['formation']:.2f} s]"),
+            ("capturing discs", f"{len(d.radii)} maximal discs, smallest radius "
+                                f"{d.min_radius:.3g}  [{t['discs']:.2f} s]"),
+            ("verify", f"{v.status}: {v.reason}  [{t['verify']:.2f} s]"),
+            ("transport", f"{'reached the goal' if p else p.reason}: {p.steps} ICD sets, "
+                          f"OMPL {p.ompl_time:.2f} s  [{t['transport']:.2f} s]"),
+        ]
 
     def to_dict(self) -> dict:
         """Plain-JSON form."""
         return {
             "shape": self.shape.to_dict(),
-            "width": self.width.to_dict(),
-            "robots": self.robots.tolist(),
-            "radius": self.radius,
+            "subset": self.subset.to_dict(),
+            "formation": self.formation.to_dict(),
             "capture": self.capture.to_dict(),
+            "discs": self.discs.to_dict(),
+            "verdict": self.verdict.to_dict(),
+            "plan": self.plan.to_dict(),
+            "timings": dict(self.timings),
         }
 
 
-def run(radius: float = 0.15) -> DemoResult:
-    """Run the demonstration pipeline and return its results."""
+def run(radius: float = 0.1, *, goal=(17.0, 0.0, np.pi / 2), seed: int = 0) -> DemoResult:
+    """Run the demonstration pipeline and return every step's result."""
+    from .discs import best_cage
+    from .formation import formation
+    from .subsets import convex_subset
+    from .transport import plan_transport
+    from .verify import verify
+
+    timings = {}
     shape = demo_object()
-    robots, w = ring_formation(shape, radius)
-    cap = check_capture(shape, robots, radius)
-    rows = [
-        ("object", f"{len(shape.exterior)}-gon, area {shape.area:.4g}"),
-        ("width W", f"{w.value:.6g} at {np.degrees(w.angle):.2f} deg"),
-        ("robots", f"{len(robots)} discs of radius {radius:g}"),
-        ("largest gap", f"{cap.gaps.max():.6g} < W + 2r = {w.value + 2 * radius:.6g}"),
-        ("capture", f"{cap.reason}"),
-    ]
-    return DemoResult(shape, w, robots, radius, cap, rows)
+    t = time.perf_counter()
+    sub = convex_subset(shape, "best", rng=seed)
+    timings["subset"] = time.perf_counter() - t
+    t = time.perf_counter()
+    f = formation(shape, radius, strategy="fewest", subset=sub.polygon)
+    timings["formation"] = time.perf_counter() - t
+    t = time.perf_counter()
+    discs = best_cage(shape, radius, subset=sub.polygon)
+    timings["discs"] = time.perf_counter() - t
+    t = time.perf_counter()
+    verdict = verify(shape, f.robots, radius, seed=seed)
+    timings["verify"] = time.perf_counter() - t
+    t = time.perf_counter()
+    plan = plan_transport(shape, goal, radius=radius, discs=discs, obstacles=DEMO_OBSTACLES,
+                          seed=seed, planner_time=2.0, bounds=(-5, -9, 22, 9))
+    timings["transport"] = time.perf_counter() - t
+    return DemoResult(shape, sub, f, f.capture, discs, verdict, plan, timings)

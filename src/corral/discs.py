@@ -13,6 +13,12 @@ Let ``c_i`` and ``rho_i`` be the disc centers and radii (counter-clockwise),
 passes every rule of :func:`corral.capture.check_capture` when:
 
 b. **No overlap**: ``distance(c_i, A) >= rho_i + r``.
+o. **Robots apart** (rule ``"robots-overlap"``):
+   ``|c_i - c_j| >= rho_i + rho_j + 2r`` for every pair
+   ``i != j`` (touching allowed): robots anywhere in their discs never
+   overlap each other.  Only pairs with
+   ``|c_i - c_j| < 2r + 2D`` get a row: the gap rows give ``rho_i < D``, so
+   the others hold anyway.
 c. **Gaps**: ``|c_i - c_{i+1}| + rho_i + rho_{i+1} < D``.
 a, d. **Convex cycle**.  The *line bound*: if a line meets the discs of
    radii ``rho_a, rho_b`` around ``c_a, c_b`` (``g = |c_b - c_a|``), a point
@@ -68,11 +74,12 @@ import numpy as np
 
 from .capture import as_radius, as_robots, check_capture
 from .errors import InfeasibleError, InvalidParameterError
+from .formation import STRATEGIES, formation
 from .shapes import Shape, as_shape
 from .tolerance import as_tolerance
 from .width import width
 
-__all__ = ["CapturingDiscs", "capturing_discs"]
+__all__ = ["CapturingDiscs", "best_cage", "capturing_discs"]
 
 _SLACK = 1e-7
 
@@ -341,6 +348,23 @@ def _option_two(B, r, D, C, nxt, nu, nuj, z_h, z_t, m, beta, betaj) -> _Rows:
                  np.concatenate([b[2] for b in blocks]))
 
 
+def _close_pairs(C, reach):
+    """Index pairs i < j of centers closer than ``reach`` and their distances."""
+    n = len(C)
+    if n <= 512:
+        i, j = np.triu_indices(n, 1)
+        d = np.hypot(*(C[i] - C[j]).T)
+        keep = d < reach
+        return i[keep], j[keep], d[keep]
+    from scipy.spatial import cKDTree
+
+    pairs = cKDTree(C).query_pairs(reach, output_type="ndarray")
+    if len(pairs) == 0:
+        z = np.zeros(0, np.int64)
+        return z, z, np.zeros(0)
+    return pairs[:, 0], pairs[:, 1], np.hypot(*(C[pairs[:, 0]] - C[pairs[:, 1]]).T)
+
+
 def _constraints(A, B, r, D, C):
     """Rows of every family for centers C (n, 2) CCW.
 
@@ -358,6 +382,14 @@ def _constraints(A, B, r, D, C):
     # b. no overlap
     dA = _dist_to_A(A, C)
     rows.append(_rows(i[:, None], np.ones((n, 1)), dA - r))
+    # o. robots apart: rho_i + rho_j <= |c_i - c_j| - 2r for every pair that
+    # could bind (the gap rows give rho < D)
+    if r > 0:
+        pi_, pj_, dij = _close_pairs(C, 2 * r + 2 * D)
+        if len(pi_):
+            # a contact, not a strict rule: only a rounding hair of slack
+            rows.append(_rows(np.c_[pi_, pj_], np.ones((len(pi_), 2)),
+                              dij - 2 * r - 1e-12 * D))
     # c. gaps
     g = np.hypot(*(nxt - C).T)
     rows.append(_rows(np.c_[i, j], np.ones((n, 2)), D - g - m))
@@ -420,7 +452,7 @@ def _per_gap_common(rows: _Rows, owner, n):
 # ----------------------------------------------------------------------------- solvers
 
 
-def _uniform(A, B, r, D, P):
+def _uniform(A, B, r, D, P, rel=1e-6):
     u = _bisectors(P)
 
     def feas(rho):
@@ -438,7 +470,7 @@ def _uniform(A, B, r, D, P):
             lo = mid
         else:
             hi = mid
-        if hi - lo <= 1e-6 * max(lo, 1e-6 * D):
+        if hi - lo <= rel * max(lo, 1e-6 * D):
             break
     return P + lo * u, np.full(len(P), lo)
 
@@ -582,3 +614,113 @@ def capturing_discs(shape, robots, radius, *, subset=None, maximal: bool = False
         C, rho = C[::-1], rho[::-1]
     return CapturingDiscs(centers=np.ascontiguousarray(C), radii=np.ascontiguousarray(rho),
                           robots=P, radius=r, subset=B, width=W, maximal=bool(maximal))
+
+
+def _ccw_robots(P):
+    d = P - P[0]
+    area = np.dot(d[:, 0], np.roll(d[:, 1], -1)) - np.dot(np.roll(d[:, 0], -1), d[:, 1])
+    return P[::-1].copy() if area < 0 else P
+
+
+def best_cage(shape, radius, *, n: int | None = None, subset=None, maximal: bool = True,
+              candidates=("fewest", "enclosing-circle", "subset-circle", "hull"),
+              tolerance=None, rng=0, iterations: int = 100, extra: int = 4) -> CapturingDiscs:
+    """The formation with the largest smallest disc, and its capturing discs.
+
+    For transport, the robots should be free to wander as far as possible.
+    Every strategy of ``candidates`` is tried with ``n`` robots, or with
+    every ``n`` from the strategy's minimum to minimum ``+ extra``; each
+    formation gets the paper's uniform discs, screened with a coarse
+    bisection whose three best are re-solved exactly; the formation with the
+    largest uniform radius (fewer robots on ties) then gets maximal discs
+    (when ``maximal``).
+
+    Parameters
+    ----------
+    shape : (m, 2) array_like, shapely.Polygon or Shape
+        The object ``A``.
+    radius : float
+        Robot radius ``r``.
+    n : int, optional
+        Number of robots; default: try the range above.
+    subset : (k, 2) array_like, optional
+        Convex subset ``B`` (default as in :func:`~corral.formation.formation`).
+    maximal : bool
+        Maximal discs for the chosen formation (else its uniform discs).
+    candidates : sequence of str
+        Strategies of :func:`~corral.formation.formation` to try.
+    tolerance : Tolerance or float, optional
+        Passed to :func:`~corral.formation.formation`.
+    rng : numpy.random.Generator, int or None
+        Seed of the maximal-disc search.
+    iterations : int
+        Local-search steps of the maximal discs.
+    extra : int
+        How many robots beyond each strategy's minimum to try (``n=None``).
+
+    Returns
+    -------
+    CapturingDiscs
+        Discs of the chosen formation (``.robots``), with the guarantee of
+        :func:`capturing_discs`; its smallest radius is at least that of
+        the plain ``formation(shape, radius)`` with the same kind of discs.
+
+    Raises
+    ------
+    InfeasibleError
+        No candidate strategy gives a formation.
+    InvalidParameterError
+        Unknown strategy in ``candidates``, or bad ``n`` / ``extra``.
+
+    See Also
+    --------
+    corral.formation.formation, capturing_discs
+
+    Examples
+    --------
+    >>> sq = [[0, 0], [1, 0], [1, 1], [0, 1]]
+    >>> cage = best_cage(sq, 0.1, maximal=False)
+    >>> plain = capturing_discs(sq, formation(sq, 0.1).robots, 0.1)
+    >>> bool(cage.min_radius >= plain.min_radius > 0)
+    True
+    """
+    A = as_shape(shape)
+    r = as_radius(radius)
+    cands = tuple(candidates)
+    if not cands or any(c not in STRATEGIES for c in cands):
+        raise InvalidParameterError(
+            f"candidates must be strategies among {', '.join(map(repr, STRATEGIES))}; "
+            f"got {cands!r}"
+        )
+    if isinstance(extra, bool) or not float(extra).is_integer() or int(extra) < 0:
+        raise InvalidParameterError(f"extra must be an integer >= 0, got {extra!r}")
+    forms, errors = [], []
+    for strategy in cands:
+        try:
+            f0 = formation(A, r, strategy=strategy, n=n, subset=subset, tolerance=tolerance)
+        except InfeasibleError as e:
+            errors.append(f"{strategy}: {e}")
+            continue
+        forms.append(f0)
+        if n is None:
+            for k in range(f0.n + 1, f0.n + int(extra) + 1):
+                try:
+                    forms.append(formation(A, r, strategy=strategy, n=k, subset=subset,
+                                           tolerance=tolerance))
+                except InfeasibleError:
+                    break  # more robots do not fit on this strategy's curves
+    if not forms:
+        raise InfeasibleError("no candidate strategy gives a formation: " + "; ".join(errors))
+
+    def uniform_radius(f, rel):
+        B = np.asarray(f.subset, dtype=np.float64)
+        return float(_uniform(A, B, r, f.width + 2 * r, _ccw_robots(f.robots), rel=rel)[1].min())
+
+    # coarse screening, then the best three exactly
+    coarse = [uniform_radius(f, 1e-2) for f in forms]
+    order = sorted(range(len(forms)), key=lambda k: (-coarse[k], forms[k].n))[:3]
+    exact = {k: uniform_radius(forms[k], 1e-6) for k in order}
+    best = max(order, key=lambda k: (exact[k], -forms[k].n))
+    f = forms[best]
+    return capturing_discs(A, f.robots, r, subset=f.subset, maximal=maximal,
+                           tolerance=tolerance, rng=rng, iterations=iterations)

@@ -20,7 +20,15 @@ width ``W``; corral builds them and a fourth that minimizes ``n``:
 
 Every placement puts the robots, in counter-clockwise order, on the
 boundary of a convex polygon ``K'`` that contains ``B_r = B + D(r)`` with a
-margin, at positions whose discs clear ``A``.  A *gap* from ``p_i`` to
+margin, at positions whose discs clear ``A`` and each other: consecutive
+centers are at least ``2r`` apart (a jump shorter than that is never taken,
+and no jump lands within ``2r`` of the lap's first robot), and before a
+formation is returned every pair of centers is checked to be ``>= 2r``
+apart (the ``"robots-overlap"`` rule of :func:`~corral.capture.check_capture`);
+a strategy that cannot separate its robots raises
+:class:`~corral.errors.InfeasibleError`.  With the separation, farthest
+jumps are no longer optimal, so the count is also found by an exact
+breadth-first search over the curve samples (within a size budget).  A *gap* from ``p_i`` to
 ``p_{i+1}`` skips an arc of ``K'``; it is *admissible* when its chord is
 ``< W + 2r``, the arc turns by ``psi < pi``, and the triangle made by the
 chord and the tangents of ``K'`` at its ends (which holds the arc) has
@@ -54,7 +62,8 @@ is convex up to ``2 pi / 3`` (where it reaches 1) and flat after, so
 ``perimeter(B_r) < D (n + 3)``.  The bound is not one over *all* cycles
 that pass the capture check: a gap may cut a long thin tip off ``B_r``
 (the tip cannot pass a gap narrower than itself), which no perimeter bound
-sees.
+sees.  The separation of the robots only shrinks the family, so the bound
+holds for every formation :func:`formation` returns.
 
 References
 ----------
@@ -264,9 +273,10 @@ class _Curve:
     req: np.ndarray  # (M, w) the D a jump k -> k + d + 1 needs (inf: never)
     length: float
     kind: str
+    sep: float = 0.0  # smallest distance between robot centers (2r and a hair)
 
 
-def _requirements(X: np.ndarray, allowed: np.ndarray, D: float) -> np.ndarray:
+def _requirements(X: np.ndarray, allowed: np.ndarray, D: float, sep: float) -> np.ndarray:
     M = len(X)
     seg = np.roll(X, -1, axis=0) - X
     sl = np.hypot(seg[:, 0], seg[:, 1])
@@ -296,33 +306,122 @@ def _requirements(X: np.ndarray, allowed: np.ndarray, D: float) -> np.ndarray:
     bad = (psi >= np.pi - 1e-6) | (~straight & ((a < -1e-12 * g) | (b < -1e-12 * g)))
     bad |= (np.abs(det) <= 1e-15) & ~straight
     bad |= ~allowed[j] | ~allowed[k]
+    bad |= g < sep  # consecutive robot discs may not overlap
     return np.where(bad, np.inf, req)
 
 
-def _make_curve(A: Shape, X: np.ndarray, need: float, D: float, kind: str) -> _Curve:
+def _make_curve(A: Shape, X: np.ndarray, need: float, D: float, sep: float,
+                kind: str) -> _Curve:
     allowed = _allowed(A, X, need)
-    req = _requirements(X, allowed, D)
+    req = _requirements(X, allowed, D, sep)
     seg = np.roll(X, -1, axis=0) - X
-    return _Curve(X, allowed, req, float(np.hypot(*seg.T).sum()), kind)
+    return _Curve(X, allowed, req, float(np.hypot(*seg.T).sum()), kind, sep)
 
 
-def _greedy(cv: _Curve, Dp: float, max_starts: int = 48):
+_DP_BUDGET = 3e7  # array cells the exact search may touch
+
+
+def _greedy(cv: _Curve, Dp: float, exact: bool = True):
     """Fewest robots on the curve with every gap requirement < Dp.
 
-    Returns (count, indices) or (None, None).  Greedy farthest jumps from
-    several starts, landing exactly on the start after one lap.
+    Returns (count, indices) or (None, None).  Greedy farthest jumps are
+    optimal when every shorter jump is admissible too; the separation of the
+    robots (no jump shorter than ``2r``) breaks that, so when there is a
+    separation the exact breadth-first search :func:`_fewest_exact` is run
+    too (within a size budget) and the better answer kept; with
+    ``exact=False`` only when the greedy fails.
     """
-    M, w = cv.req.shape
-    adm = cv.req < Dp
+    n, idx = _farthest(cv, Dp)
+    # a lap of the curve needs at least length / Dp chords: no better then
+    lap = max(3, math.ceil(cv.length / Dp))
+    if cv.sep > 0 and (n is None or (exact and n > lap)):
+        M, w = cv.req.shape
+        steps = n - 1 if n is not None else M
+        n2, idx2 = _fewest_exact(cv, Dp, steps)
+        if n2 is not None and (n is None or n2 < n):
+            return n2, idx2
+    return n, idx
+
+
+def _starts(cv: _Curve, adm: np.ndarray, max_starts: int):
     ok = np.flatnonzero(cv.allowed & adm.any(1))
     if len(ok) == 0:
-        return None, None
+        return ok
     k0 = ok[0]
     row = np.flatnonzero(adm[k0])
     span = int(row.max()) + 1 if len(row) else 1
     starts = ok[(ok >= k0) & (ok <= k0 + span)]
     if len(starts) > max_starts:
         starts = starts[np.linspace(0, len(starts) - 1, max_starts).astype(int)]
+    return starts
+
+
+def _fewest_exact(cv: _Curve, Dp: float, max_steps: int, max_starts: int = 48):
+    """Fewest robots by breadth-first search over the curve samples.
+
+    From each start, the set of samples reachable with ``k`` admissible
+    jumps (none landing within ``sep`` of the start) is grown until the lap
+    closes.  Returns (count, indices) or (None, None), also when the search
+    would exceed ``_DP_BUDGET``.
+    """
+    M, w = cv.req.shape
+    adm = cv.req < Dp
+    starts = _starts(cv, adm, max_starts)
+    S = len(starts)
+    if S == 0:
+        return None, None
+    if float(S) * (M + 1) * w * max_steps > _DP_BUDGET:
+        S = max(1, int(_DP_BUDGET / ((M + 1) * w * max_steps)))
+        if float(S) * (M + 1) * w * max_steps > _DP_BUDGET:
+            return None, None
+        starts = starts[np.linspace(0, len(starts) - 1, S).astype(int)]
+    q = np.arange(M + 1)
+    glob = (starts[:, None] + q[None, :]) % M  # (S, M + 1) sample index of offset q
+    rel = cv.X[glob] - cv.X[starts][:, None, :]
+    land_ok = np.hypot(rel[..., 0], rel[..., 1]) >= cv.sep
+    land_ok[:, M] = True  # closing on the start
+    land_ok[:, 0] = False
+    reach = np.zeros((S, M + 1), dtype=bool)
+    reach[:, 0] = True
+    parents = []
+    for k in range(1, max_steps + 1):
+        new = np.zeros_like(reach)
+        par = np.zeros((S, M + 1), dtype=np.int32)
+        for d in range(1, w + 1):
+            src = reach[:, : M + 1 - d] & adm[glob[:, : M + 1 - d], d - 1]
+            hit = src & ~new[:, d:]
+            par[:, d:][hit] = d
+            new[:, d:] |= src
+        new &= land_ok
+        parents.append(par)
+        reach = new
+        done = np.flatnonzero(reach[:, M])
+        if len(done):
+            s = int(done[0])
+            path, pos = [], M
+            for kk in range(k - 1, -1, -1):
+                pos -= int(parents[kk][s, pos])
+                path.append(pos)
+            idx = (starts[s] + np.asarray(path[::-1])) % M
+            return max(k, 1), idx
+        if not reach.any():
+            break
+    return None, None
+
+
+def _farthest(cv: _Curve, Dp: float, max_starts: int = 48):
+    """Fewest robots on the curve with every gap requirement < Dp (greedy).
+
+    Returns (count, indices) or (None, None).  Greedy farthest jumps from
+    several starts, landing exactly on the start after one lap.  A jump
+    never lands within ``sep`` of the start (but on it): the last robot
+    could not be placed there without overlapping the first.
+    """
+    M, w = cv.req.shape
+    adm = cv.req < Dp
+    starts = _starts(cv, adm, max_starts)
+    if len(starts) == 0:
+        return None, None
     S = len(starts)
     pos = starts.astype(np.int64).copy()
     end = pos + M
@@ -339,6 +438,9 @@ def _greedy(cv: _Curve, Dp: float, max_starts: int = 48):
         closed |= alive & can_close
         alive &= ~can_close
         valid = rows & (dd[None, :] < limit[:, None])
+        if cv.sep > 0:
+            land = cv.X[(pos[:, None] + dd[None, :]) % M] - cv.X[starts % M][:, None, :]
+            valid &= np.hypot(land[..., 0], land[..., 1]) >= cv.sep
         anyv = valid.any(1)
         alive &= anyv
         if not alive.any():
@@ -367,7 +469,7 @@ def _spread(cv: _Curve, n: int, D: float):
     lo = float(finite.min()) if len(finite) else 0.0
     for _ in range(16):
         mid = 0.5 * (lo + hi)
-        c, ix = _greedy(cv, mid)
+        c, ix = _greedy(cv, mid, exact=False)
         if c is not None and c <= n:
             hi, best = mid, ix
         else:
@@ -435,6 +537,46 @@ def _family_bound(B: np.ndarray, r: float, D: float) -> int:
     return max(3, int(math.floor(L / D - 3.0)) + 1)
 
 
+def _separation(r: float) -> float:
+    """The distance kept between consecutive robot centers: 2r and a hair."""
+    return 2.0 * r * (1.0 + _SAFETY)
+
+
+def _circle_n_max(R: float, sep: float) -> int | float:
+    """Largest n with chord 2 R sin(pi / n) >= sep (inf when sep = 0)."""
+    if sep <= 0:
+        return math.inf
+    if sep > 2 * R:
+        return 0
+    n = max(1, int(math.floor(math.pi / math.asin(min(1.0, sep / (2 * R))))))
+    while n > 1 and 2 * R * math.sin(math.pi / n) < sep:
+        n -= 1
+    while 2 * R * math.sin(math.pi / (n + 1)) >= sep:
+        n += 1
+    return n
+
+
+def _overlapping_pair(P: np.ndarray, r: float, tol: Tolerance, scale: float):
+    """A pair (i, j) of robot centers closer than 2r (beyond tolerance), or None."""
+    if r <= 0 or len(P) < 2:
+        return None
+    lim = 2 * r - tol.margin(scale)
+    if len(P) <= 256:
+        d = np.hypot(P[:, None, 0] - P[None, :, 0], P[:, None, 1] - P[None, :, 1])
+        np.fill_diagonal(d, np.inf)
+        bad = np.argwhere(d < lim)
+        return None if len(bad) == 0 else (int(bad[0, 0]), int(bad[0, 1]))
+    from scipy.spatial import cKDTree
+
+    pairs = cKDTree(P).query_pairs(max(lim, 0.0), output_type="ndarray")
+    if len(pairs):
+        dist = np.hypot(*(P[pairs[:, 0]] - P[pairs[:, 1]]).T)
+        bad = pairs[dist < lim]
+        if len(bad):
+            return int(bad[0, 0]), int(bad[0, 1])
+    return None
+
+
 def _circle_n(R: float, D: float) -> int:
     """Smallest n >= 3 with 2 R sin(pi / n) < D (equal spacing on radius R)."""
     if D >= 2 * R:
@@ -457,6 +599,18 @@ def _enclosing_circle(A, B, r, c, D, delta, n):
         raise InfeasibleError(
             f"n={n} robots are too few for strategy 'enclosing-circle': "
             f"the smallest feasible n is {n_min}"
+        )
+    n_max = _circle_n_max(R, _separation(r))
+    if n_min > n_max:
+        raise InfeasibleError(
+            f"strategy 'enclosing-circle' cannot place robots of radius {r:g}: its "
+            f"{n_min} robots would overlap (their spacing {2 * R * math.sin(math.pi / n_min):.6g}"
+            f" is below 2r = {2 * r:.6g})"
+        )
+    if n > n_max:
+        raise InfeasibleError(
+            f"n={n} robots are too many for strategy 'enclosing-circle': robots of "
+            f"radius {r:g} would overlap; at most {n_max} fit on its circle"
         )
     a = 2 * math.pi * np.arange(n) / n
     robots = center + R * np.c_[np.cos(a), np.sin(a)]
@@ -494,7 +648,7 @@ def _on_curves(A, B, r, c, D, delta, n, kind, first_only=True):
     Deff = D * (1 - _SAFETY)
     best = None
     for X in _curve_family(A, B, r, c, D, delta, kind):
-        cv = _make_curve(A, X, r + c + 1e-9 * D, Deff, kind)
+        cv = _make_curve(A, X, r + c + 1e-9 * D, Deff, _separation(r), kind)
         cnt, _ = _greedy(cv, Deff)
         if cnt is None:
             continue
@@ -507,6 +661,13 @@ def _on_curves(A, B, r, c, D, delta, n, kind, first_only=True):
 
 
 def _finish(A, B, r, tol, robots, strategy, bound, W, c, curve) -> Formation:
+    pair = _overlapping_pair(robots, r, tol, W + 2 * r)
+    if pair is not None:
+        i, j = pair
+        raise InfeasibleError(
+            f"strategy {strategy!r} built a formation whose robots {i} and {j} overlap "
+            f"(centers {np.hypot(*(robots[i] - robots[j])):.6g} apart, below 2r = {2 * r:.6g})"
+        )
     res = check_capture(A, robots, r, subset=B, tolerance=tol)
     if not res:
         raise InfeasibleError(
@@ -532,7 +693,8 @@ def formation(shape, radius, *, strategy: str = "fewest", n: int | None = None,
     strategy : {"fewest", "enclosing-circle", "subset-circle", "hull"}
         The placement (see the module docstring).
     n : int, optional
-        Number of robots.  Default: the fewest the strategy finds.  With more
+        Number of robots.  Default: the fewest the strategy finds.  At most
+        as many as fit, ``2r`` apart, on the strategy's curves.  With more
         than needed, the robots are spread so that the largest gap (more
         precisely, the largest gap requirement) is as small as the strategy
         can make it, i.e. the smallest margin ``W + 2r - gap`` is large.
@@ -547,13 +709,15 @@ def formation(shape, radius, *, strategy: str = "fewest", n: int | None = None,
     Returns
     -------
     Formation
-        Robots in CCW order that pass :func:`~corral.capture.check_capture`.
+        Robots in CCW order that pass :func:`~corral.capture.check_capture`,
+        every two centers at least ``2r`` apart (the discs may touch).
 
     Raises
     ------
     InfeasibleError
         ``n`` is smaller than the smallest ``n`` the strategy can realize
-        (the message names it), or no placement is found.
+        (the message names it), ``n`` robots do not fit without overlapping
+        one another, or no placement is found.
     InvalidParameterError
         Bad radius, strategy, n, clearance or subset.
 
@@ -603,7 +767,11 @@ def formation(shape, radius, *, strategy: str = "fewest", n: int | None = None,
     Deff = D * (1 - _SAFETY)
     if strategy == "fewest":
         center, RA = min_enclosing_circle(np.concatenate([A.exterior, B]))
-        n_circ = _circle_n(RA + r + c + delta, Deff)
+        R_circ = RA + r + c + delta
+        n_circ = _circle_n(R_circ, Deff)
+        n_circ_max = _circle_n_max(R_circ, _separation(r))
+        if n_circ > n_circ_max or (n is not None and n > n_circ_max):
+            n_circ = None  # its robots would overlap
     else:
         n_circ = None
     if not cands and n_circ is None:
@@ -630,4 +798,8 @@ def formation(shape, radius, *, strategy: str = "fewest", n: int | None = None,
     if n_circ is not None and target >= n_circ:
         robots, _, curve = _enclosing_circle(A, B, r, c, Deff, delta, target)
         return _finish(A, B, r, tol, robots, strategy, bound, W, c, curve)
-    raise InfeasibleError(f"strategy {strategy!r} found no placement of {target} robots")
+    raise InfeasibleError(
+        f"strategy {strategy!r} found no placement of {target} robots of radius {r:g} "
+        f"that capture the object with every two robots at least 2r apart"
+        + ("; try fewer robots" if n is not None and n > n_best else "")
+    )

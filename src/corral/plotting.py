@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["plot_capture", "plot_robots", "plot_shape", "plot_width", "save"]
+__all__ = ["draw_demo", "plot_capture", "plot_robots", "plot_shape", "plot_width", "save"]
 
 
 def _axes(ax):
@@ -127,6 +127,32 @@ def plot_capture(shape, robots, radius, result=None, ax=None, *, title=True):
                      f"max gap {np.max(result.gaps):.4g}", fontsize=9)
     ax.autoscale_view()
     return ax
+
+
+def draw_demo(result):
+    """The demo's figure: subset, formation with discs, verdict, transport.
+
+    Returns the Axes of the first panel (its figure holds all four)."""
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    from ._plot_formation import plot_discs
+    from ._plot_subsets import plot_subset
+    from ._plot_transport import plot_plan
+
+    fig, axes = plt.subplots(2, 2, figsize=(12, 10))
+    plot_subset(result.shape, result.subset, ax=axes[0, 0])
+    plot_capture(result.shape, result.formation.robots, result.formation.radius,
+                 result.capture, ax=axes[0, 1])
+    plot_discs(result.shape, result.discs, ax=axes[1, 0])
+    axes[1, 0].set_title(f"maximal capturing discs (smallest {result.discs.min_radius:.3g})",
+                         fontsize=9)
+    axes[0, 1].set_title(f"fewest-robot formation: {result.capture.reason}; "
+                         f"verify: {result.verdict.status}", fontsize=9)
+    plot_plan(result.plan, ax=axes[1, 1])
+    return axes[0, 0]
 
 
 def save(ax, path) -> str:

@@ -89,19 +89,8 @@ def _ring_area_checked(ring: np.ndarray, name: str) -> float:
 
 
 def _find_self_intersection(rings: list[np.ndarray]):
-    try:
-        from ._simple import find_self_intersection
-    except ImportError:  # TEMPORARY until _simple lands
-        import shapely
-        lr = [shapely.LinearRing(r) for r in rings]
-        for k, ring in enumerate(lr):
-            if not ring.is_simple:
-                return (*rings[k][0], f"ring {k} is not simple")
-            for m in range(k):
-                if ring.intersects(lr[m]):
-                    x, y = shapely.get_coordinates(ring.intersection(lr[m]))[0]
-                    return (x, y, f"ring {m} touches ring {k}")
-        return None
+    from ._simple import find_self_intersection
+
     return find_self_intersection(rings)
 
 
