@@ -30,6 +30,7 @@ from .subsets import (
 )
 from .tolerance import DEFAULT_TOLERANCE, Tolerance
 from .transport import PlanCheck, TransportPlan, plan_transport
+from .verify import STATUSES, PathCheck, Verdict, check_path, verify
 from .width import Width, convex_hull, diameter_function, width
 
 __version__ = "0.1.0"
@@ -38,6 +39,7 @@ __all__ = [
     "DEFAULT_TOLERANCE",
     "METHODS",
     "REASONS",
+    "STATUSES",
     "STRATEGIES",
     "CaptureResult",
     "CapturingDiscs",
@@ -48,10 +50,12 @@ __all__ = [
     "InvalidParameterError",
     "InvalidShapeError",
     "MissingDependencyError",
+    "PathCheck",
     "PlanCheck",
     "Shape",
     "Tolerance",
     "TransportPlan",
+    "Verdict",
     "Width",
     "as_points",
     "as_pose",
@@ -59,6 +63,7 @@ __all__ = [
     "capturing_discs",
     "check_capture",
     "check_capture_batch",
+    "check_path",
     "convex_hull",
     "convex_pieces",
     "convex_subset",
@@ -75,5 +80,6 @@ __all__ = [
     "read_shape",
     "read_svg",
     "transform_points",
+    "verify",
     "width",
 ]

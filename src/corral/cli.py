@@ -1,6 +1,7 @@
 """The ``corral`` command line: parse, call the public functions, write files.
 
-Exit codes: 0 ok / captured, 1 not captured, 2 bad input (message, no traceback).
+Exit codes: 0 ok / captured / caged, 1 not captured / escapes / no plan,
+2 bad input (message, no traceback), 3 verify could not decide.
 """
 
 from __future__ import annotations
@@ -10,6 +11,7 @@ import sys
 from pathlib import Path
 from typing import Annotated, Optional
 
+import numpy as np
 import typer
 from rich.console import Console
 from rich.table import Table
@@ -224,6 +226,57 @@ def _parse_pose(text: str):
     if len(q) != 3:
         raise typer.BadParameter(f"--goal must be x,y,theta, got {text!r}")
     return q
+
+
+@app.command("verify")
+def verify_cmd(
+    shape: Path,
+    robots: Path = typer.Option(..., "--robots", help="JSON [[x, y], ...] robot centers"),
+    radius: float = typer.Option(0.0, "--radius", help="robot radius r >= 0"),
+    resolution: int = typer.Option(32, "--resolution", help="initial rotation slices"),
+    budget: int = typer.Option(6000, "--budget", help="largest number of slices"),
+    json_out: JsonOut = False,
+    plot: PlotOut = None,
+    gif: Optional[Path] = typer.Option(None, "--gif", help="write a GIF of the escape"),
+    svg_id: SvgId = None, svg_index: SvgIndex = None, tolerance: Flatten = None,
+    pixel_size: PixelSize = None, foreground: Foreground = None,
+):
+    """Prove ROBOTS cage SHAPE, or find an escape (exit 0 caged, 1 escapes, 3 unknown)."""
+    from rich.progress import Progress
+
+    from .verify import verify
+
+    obj = _load_shape(shape, svg_id, svg_index, tolerance, pixel_size, foreground)
+    P = _load_robots(robots)
+    with Progress(console=err_console, transient=True) as bar:
+        task = bar.add_task("slicing the configuration space", total=budget)
+        v = verify(obj, P, radius, resolution=resolution, budget=budget,
+                   progress=lambda done, total: bar.update(task, completed=done, total=total))
+    if plot:
+        from ._plot_verify import plot_verdict
+        from .plotting import save
+
+        save(plot_verdict(obj, P, radius, v), plot)
+    if gif:
+        if v.status == "escapes":
+            from ._plot_verify import animate_escape
+
+            animate_escape(obj, P, radius, v, gif)
+        else:
+            err_console.print(f"no escape to animate ({v.status}); {gif} not written")
+    if json_out:
+        _print_json(v.to_dict())
+    else:
+        colour = {"caged": "green", "escapes": "red"}.get(v.status, "yellow")
+        console.print(_table("verify", [
+            ("verdict", f"[{colour}]{v.status}[/]"),
+            ("reason", v.reason),
+            ("slices", v.slices),
+            ("finest interval", f"{np.degrees(v.finest):.3g} deg"),
+            ("path poses", len(v.path)),
+            ("time", f"{v.elapsed:.3f} s"),
+        ]))
+    raise typer.Exit({"caged": 0, "escapes": 1}.get(v.status, 3))
 
 
 @app.command("transport")

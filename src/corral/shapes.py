@@ -245,7 +245,7 @@ def as_shape(obj, *, name: str = "shape", check_simple: bool = True) -> Shape:
     --------
     >>> s = as_shape([[0, 0], [0, 1], [1, 1], [1, 0], [0, 0]])  # clockwise, closed
     >>> s.exterior.tolist()
-    [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]
+    [[1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.0, 0.0]]
     >>> as_shape([[0, 0], [1, 1], [0, 1], [1, 0]])
     Traceback (most recent call last):
     ...

@@ -18,11 +18,11 @@ capture condition): ``margin = max(abs, rel * scale)``.
 Examples
 --------
 >>> tol = Tolerance()
->>> tol.less(0.999, 1.0, scale=1.0)
+>>> bool(tol.less(0.999, 1.0, scale=1.0))
 True
->>> tol.less(1.0 - 1e-12, 1.0, scale=1.0)   # too close to call: not "less"
+>>> bool(tol.less(1.0 - 1e-12, 1.0, scale=1.0))   # too close to call: not "less"
 False
->>> tol.at_least(1.0 - 1e-12, 1.0, scale=1.0)  # a contact within tolerance
+>>> bool(tol.at_least(1.0 - 1e-12, 1.0, scale=1.0))  # a contact within tolerance
 True
 """
 

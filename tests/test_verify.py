@@ -1,0 +1,401 @@
+"""Tests of corral.verify: the caging proof, escape paths and check_path."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+import shapely
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from corral.capture import check_capture
+from corral.errors import InvalidParameterError
+from corral.shapes import as_shape, transform_points
+from corral.verify import (
+    PathCheck,
+    Verdict,
+    _clearances,
+    _eroded_inside,
+    _grown_inside,
+    _rings,
+    _Scene,
+    check_path,
+    verify,
+)
+from corral.width import width
+
+RECT = np.array([[-1.0, -0.5], [1.0, -0.5], [1.0, 0.5], [-1.0, 0.5]])
+L_SHAPE = np.array([[0, 0], [2, 0], [2, 0.8], [0.8, 0.8], [0.8, 2], [0, 2]], float)
+FRAME = {"exterior": [[-2, -2], [2, -2], [2, 2], [-2, 2]],
+         "holes": [[[-1, -1], [1, -1], [1, 1], [-1, 1]]]}
+_STAR_T = np.linspace(0, 2 * np.pi, 10, endpoint=False)
+_STAR_R = np.where(np.arange(10) % 2 == 0, 1.0, 0.45)
+STAR = np.c_[_STAR_R * np.cos(_STAR_T), _STAR_R * np.sin(_STAR_T)]
+TRI = np.array([[0.0, 0.0], [1.5, 0.2], [0.4, 1.1]])
+
+
+def ring(n, radius, center=(0.0, 0.0), phase=0.0):
+    a = np.linspace(0, 2 * np.pi, n, endpoint=False) + phase
+    return np.c_[center[0] + radius * np.cos(a), center[1] + radius * np.sin(a)]
+
+
+def ring_with_gap(shape, n, ratio, r, phase=0.1):
+    """n robots on a circle about the shape's centre with gap ratio * (W + 2r)."""
+    W = width(shape).value
+    g = ratio * (W + 2 * r)
+    c = 0.5 * (np.min(shape, 0) + np.max(shape, 0))
+    return ring(n, g / (2 * np.sin(np.pi / n)), c, phase)
+
+
+def assert_escape(shape, robots, r, v):
+    assert v.status == "escapes", v.reason
+    assert v.path.shape[1] == 3 and len(v.path) >= 1
+    np.testing.assert_array_equal(v.path[0], [0.0, 0.0, 0.0])
+    chk = check_path(shape, robots, r, v.path)
+    assert chk.ok, chk.detail
+    assert chk.exits
+
+
+# ----------------------------------------------------------------------------- hand cases
+
+
+def test_rectangle_tight_ring_is_caged():
+    robots = ring(12, 1.6)
+    assert np.hypot(*(robots[1] - robots[0])) == pytest.approx(0.8282, abs=1e-3)
+    v = verify(RECT, robots)
+    assert v.status == "caged" and bool(v)
+    assert v.path.shape == (0, 3)
+    assert "proven" in v.reason
+
+
+def test_rectangle_loose_ring_escapes():
+    robots = ring(8, 1.8)
+    assert np.hypot(*(robots[1] - robots[0])) == pytest.approx(1.3777, abs=1e-3)
+    v = verify(RECT, robots)
+    assert not v
+    assert_escape(RECT, robots, 0.0, v)
+
+
+@pytest.mark.parametrize("n, R, status", [(10, 1.7, "caged"), (6, 2.4, "escapes"),
+                                          (7, 2.0, "escapes")])
+def test_l_shape_tight_and_loose(n, R, status):
+    robots = ring(n, R, (0.8, 0.8))
+    v = verify(L_SHAPE, robots, 0.1)
+    assert v.status == status, v.reason
+    if status == "escapes":
+        assert_escape(L_SHAPE, robots, 0.1, v)
+
+
+@pytest.mark.parametrize("r", [0.0, 0.3, 0.99])
+def test_robot_inside_hole_cages(r):
+    v = verify(FRAME, [[0.0, 0.0]], r)
+    assert v.status == "caged", v.reason
+
+
+def test_robot_outside_frame_escapes_immediately():
+    v = verify(FRAME, [[3.0, 0.0]], 0.3)
+    assert_escape(FRAME, [[3.0, 0.0]], 0.3, v)
+
+
+@pytest.mark.parametrize("g, status", [(1e-6, "caged"), (0.18, "caged"), (0.22, "escapes")])
+def test_disc_ring_with_narrow_openings(g, status):
+    """Discs r = 0.5 whose rims are g apart around a 0.2 square (W = 0.2)."""
+    n, r = 8, 0.5
+    robots = ring(n, (2 * r + g) / (2 * np.sin(np.pi / n)))
+    sq = np.array([[-0.1, -0.1], [0.1, -0.1], [0.1, 0.1], [-0.1, 0.1]])
+    v = verify(sq, robots, r)
+    assert v.status == status, v.reason
+    if status == "escapes":
+        assert_escape(sq, robots, r, v)
+
+
+def test_robots_touching_the_object():
+    """Four robots exactly touching the square's sides: the start is valid."""
+    sq = np.array([[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]])
+    r = 0.5
+    robots = np.array([[1.5, 0.0], [0.0, 1.5], [-1.5, 0.0], [0.0, -1.5]])
+    assert verify(sq, robots, r).status == "caged"
+    v = verify(sq, robots[:2], r)
+    assert_escape(sq, robots[:2], r, v)
+    # three robots leave a channel exactly as wide as the square: an escape only
+    # in permanent contact with two robots, which no clearance bound certifies
+    assert verify(sq, robots[:3], r, budget=100).status in ("unknown", "escapes")
+
+
+def test_point_robots_touching_a_vertex():
+    v = verify(RECT, np.array([[1.0, 0.5], [-3.0, 0.0]]), 0.0)
+    assert_escape(RECT, np.array([[1.0, 0.5], [-3.0, 0.0]]), 0.0, v)
+
+
+def test_start_in_collision_names_the_robot():
+    robots = ring(8, 1.8)
+    robots[3] = [0.2, 0.1]
+    with pytest.raises(InvalidParameterError, match="robot 3 .* overlaps the object"):
+        verify(RECT, robots)
+    with pytest.raises(InvalidParameterError, match="robot 0 .*by 0.1"):
+        verify(RECT, [[1.3, 0.0]], 0.4)
+
+
+@pytest.mark.parametrize("kw, msg", [({"resolution": 2}, "resolution must be an integer >= 4"),
+                                     ({"budget": 3}, "budget must be >= resolution"),
+                                     ({"resolution": "x"}, "must be integers")])
+def test_bad_parameters(kw, msg):
+    with pytest.raises(InvalidParameterError, match=msg):
+        verify(RECT, ring(8, 1.8), **kw)
+
+
+def test_tiny_budget_gives_unknown_not_a_wrong_answer():
+    robots = ring_with_gap(RECT, 12, 0.995, 0.0)
+    v = verify(RECT, robots, resolution=8, budget=40)
+    assert v.status in ("unknown", "caged")
+    assert v.status == "unknown"
+    assert "budget" in v.reason
+
+
+def test_verdict_to_dict_is_json_and_progress_is_called():
+    calls = []
+    robots = ring(8, 1.8)
+    v = verify(RECT, robots)
+    d = json.loads(json.dumps(v.to_dict()))
+    assert d["status"] == "escapes" and len(d["path"]) == len(v.path)
+    assert d["check"]["ok"] is True
+    assert isinstance(v, Verdict) and isinstance(v.check, PathCheck)
+    c = verify(RECT, ring(12, 1.6), progress=lambda a, b: calls.append((a, b)))
+    assert json.loads(json.dumps(c.to_dict()))["status"] == "caged"
+    assert calls and all(0 < a <= b == 6000 for a, b in calls)
+    assert calls[-1][0] == c.slices
+
+
+# ----------------------------------------------------------------------------- thresholds
+
+
+@pytest.mark.parametrize("shape", [RECT, TRI], ids=["rect", "tri"])
+@pytest.mark.parametrize("r", [0.0, 0.2])
+def test_gap_threshold_for_convex_objects(shape, r):
+    """Rings with gap 0.97 (W + 2r) are proven caged, 1.05 (W + 2r) escape."""
+    tight = ring_with_gap(shape, 8, 0.97, r)
+    assert verify(shape, tight, r).status == "caged"
+    loose = ring_with_gap(shape, 8, 1.05, r)
+    v = verify(shape, loose, r)
+    assert_escape(shape, loose, r, v)
+
+
+# ----------------------------------------------------------------------------- soundness
+
+
+def _random_convex(rng):
+    k = rng.integers(3, 9)
+    pts = rng.normal(size=(k + 6, 2)) * rng.uniform(0.3, 1.0, size=2)
+    return np.asarray(shapely.convex_hull(shapely.multipoints(pts)).exterior.coords)[:-1]
+
+
+def _random_scene(rng):
+    A = _random_convex(rng)
+    n = int(rng.integers(4, 11))
+    r = float(rng.choice([0.0, rng.uniform(0.02, 0.3)]))
+    P = ring_with_gap(A, n, rng.uniform(0.7, 1.15), r, phase=rng.uniform(0, 2 * np.pi))
+    P += rng.normal(scale=0.03, size=P.shape)
+    return A, P, r
+
+
+def _valid(A, P, r):
+    return _clearances(as_shape(A), _rings(as_shape(A)), P, r, np.zeros((1, 3))).min() > 0
+
+
+def test_captured_is_never_escapes_random():
+    rng = np.random.default_rng(7)
+    seen = captured = 0
+    while seen < 100:
+        A, P, r = _random_scene(rng)
+        if not _valid(A, P, r):
+            continue
+        seen += 1
+        cap = check_capture(A, P, r)
+        v = verify(A, P, r, resolution=16, budget=240)
+        if v.status == "escapes":
+            assert check_path(A, P, r, v.path).ok
+            assert not cap, f"capture.py says captured but an escape exists: {A=} {P=} {r=}"
+        captured += bool(cap)
+        if cap:
+            assert v.status != "escapes"
+    assert captured >= 25
+
+
+@pytest.mark.slow
+def test_captured_is_never_escapes_sweep():
+    rng = np.random.default_rng(11)
+    seen = 0
+    while seen < 1500:
+        A, P, r = _random_scene(rng)
+        if not _valid(A, P, r):
+            continue
+        seen += 1
+        cap = check_capture(A, P, r)
+        v = verify(A, P, r)
+        if v.status == "escapes":
+            assert check_path(A, P, r, v.path).ok
+            assert not cap, f"capture.py says captured but an escape exists: {A=} {P=} {r=}"
+
+
+@settings(max_examples=8, deadline=None)
+@given(x=st.floats(-50, 50), y=st.floats(-50, 50), th=st.floats(-np.pi, np.pi),
+       case=st.sampled_from(["caged", "escapes"]))
+def test_verdict_invariant_under_rigid_motion(x, y, th, case):
+    robots = ring(12, 1.6) if case == "caged" else ring(8, 1.8)
+    q = (x, y, th)
+    A2 = transform_points(RECT, q)
+    P2 = transform_points(robots, q)
+    v = verify(A2, P2)
+    assert v.status == case
+    if case == "escapes":
+        assert_escape(A2, P2, 0.0, v)
+
+
+@pytest.mark.parametrize("shape", [RECT, L_SHAPE, STAR, FRAME], ids=["rect", "L", "star", "frame"])
+@pytest.mark.parametrize("r", [0.0, 0.05, 0.4])
+@pytest.mark.parametrize("level", [0, 2])
+def test_outer_slice_contains_every_free_pose(shape, r, level):
+    """Random valid poses land in the outer free region of their slice."""
+    rng = np.random.default_rng(3)
+    A = as_shape(shape)
+    P = ring(7, 2.2, (0.3, 0.2)) * [1.0, 0.8]
+    P = np.vstack([P, [[0.1, 0.05]]]) if shape is FRAME else P
+    if shape is FRAME:
+        P = np.vstack([ring(9, 3.2), [[0.1, 0.05]]])
+    sc = _Scene(A, P, r, 8)
+    outer, _ = sc.shapes(level)
+    seg = _rings(A)
+    n_int = 8 * 2 ** level
+    hits = 0
+    for k in rng.choice(n_int, size=3, replace=False):
+        a, b = sc.interval(level, int(k))
+        parts, _ = sc.free(outer, 0.5 * (a + b))
+        U = shapely.union_all(parts)
+        th = rng.uniform(a, b, size=400)
+        t_int = sc.m + rng.uniform(-sc.R * 0.9, sc.R * 0.9, size=(400, 2))
+        # internal translation -> given pose
+        poses = sc.to_given(t_int, th)
+        cl = _clearances(A, seg, P, r, poses).min(1)
+        free = cl >= 0
+        hits += int(free.sum())
+        assert shapely.covers(U, shapely.points(t_int[free])).all()
+    assert hits > 200
+
+
+def test_outer_contains_touching_poses():
+    """Poses at exact contact (r = 0 and r > 0) are inside the outer region."""
+    A = as_shape(RECT)
+    for r in (0.0, 0.3):
+        P = np.array([[1.0 + r, 0.0], [-1.0 - r, 0.2], [0.0, 0.5 + r]])
+        sc = _Scene(A, P, r, 8)
+        for level in (0, 3):
+            outer, _ = sc.shapes(level)
+            for k in (0, 1, 8 * 2 ** level - 1):
+                a, b = sc.interval(level, k)
+                if not a <= 0 <= b:
+                    continue
+                parts, _ = sc.free(outer, 0.5 * (a + b))
+                assert shapely.covers(shapely.union_all(parts), shapely.Point(*sc.t0))
+
+
+@pytest.mark.parametrize("shape", [L_SHAPE, STAR, FRAME], ids=["L", "star", "frame"])
+@pytest.mark.parametrize("s", [0.01, 0.2, 0.7])
+def test_grown_shape_lies_inside_true_sum(shape, s):
+    g = as_shape(shape).geometry
+    G = _grown_inside(g, s)
+    pts = _sample_inside(G, 4000)
+    assert (shapely.distance(g, shapely.points(pts)) <= s * (1 + 1e-12)).all()
+    # and it is close to the true sum (area within 1%)
+    assert G.area > 0.99 * g.buffer(s, quad_segs=64).area
+
+
+@pytest.mark.parametrize("shape", [L_SHAPE, STAR, FRAME], ids=["L", "star", "frame"])
+@pytest.mark.parametrize("e", [0.01, 0.1])
+def test_eroded_shape_lies_inside_true_erosion(shape, e):
+    g = as_shape(shape).geometry
+    E = _eroded_inside(g, e)
+    assert not E.is_empty
+    pts = _sample_inside(E, 4000)
+    assert shapely.contains_xy(g, pts[:, 0], pts[:, 1]).all()
+    assert (shapely.distance(g.boundary, shapely.points(pts)) >= e).all()
+
+
+def _sample_inside(G, k):
+    rng = np.random.default_rng(0)
+    x0, y0, x1, y1 = G.bounds
+    pts = rng.uniform([x0, y0], [x1, y1], size=(k * 4, 2))
+    pts = pts[shapely.contains_xy(G, pts[:, 0], pts[:, 1])]
+    # include the vertices, where the error of a polygonal buffer is largest
+    return np.vstack([pts[:k], shapely.get_coordinates(G)])
+
+
+# ----------------------------------------------------------------------------- check_path
+
+
+SQ = np.array([[-0.5, -0.5], [0.5, -0.5], [0.5, 0.5], [-0.5, 0.5]])
+
+
+def test_check_path_analytic_clearance():
+    res = check_path(SQ, [[0.0, 1.0], [0.0, -1.0]], 0.2, [[0, 0, 0], [3, 0, 0]])
+    assert res.ok and res.reason == "ok" and res.exits
+    assert res.clearance == pytest.approx(0.3, abs=1e-9)
+    assert 0 < res.bound <= res.clearance
+
+
+def test_check_path_finds_collision_between_samples():
+    """Both poses are free but the straight motion passes through the robot."""
+    res = check_path(SQ, [[2.0, 0.0]], 0.1, [[0, 0, 0], [4, 0, 0]], require_exit=False)
+    assert not res and res.reason == "collision"
+    assert res.index == 0 and res.clearance < 0
+
+
+def test_check_path_rotation_collision():
+    """Rotating the square by 45 deg sweeps its corner through a robot."""
+    robots = [[0.6, 0.0]]
+    ok = check_path(SQ, robots, 0.0, [[0, 0, 0]], require_exit=False)
+    assert ok.ok
+    res = check_path(SQ, robots, 0.0, [[0, 0, 0], [0, 0, np.pi / 4]], require_exit=False)
+    assert res.reason == "collision"
+
+
+def test_check_path_end_inside_is_not_an_escape():
+    robots = ring(8, 1.8)
+    res = check_path(RECT, robots, 0.0, [[0, 0, 0], [0.1, 0, 0]])
+    assert res.reason == "ends-inside" and not res.exits
+    assert check_path(RECT, robots, 0.0, [[0, 0, 0], [0.1, 0, 0]], require_exit=False).ok
+
+
+def test_check_path_bad_input():
+    with pytest.raises(InvalidParameterError, match=r"path must have shape \(k, 3\)"):
+        check_path(SQ, [[2.0, 0.0]], 0.1, [[0, 0]])
+    assert check_path(SQ, [[2.0, 0.0]], 0.1, np.zeros((0, 3))).reason == "empty"
+
+
+# ----------------------------------------------------------------------------- plotting
+
+
+def test_plot_verdict_and_gif(tmp_path):
+    matplotlib = pytest.importorskip("matplotlib")
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from PIL import Image
+
+    from corral._plot_verify import animate_escape, plot_verdict
+
+    robots = ring(8, 1.8)
+    v = verify(RECT, robots)
+    fig, ax = plt.subplots()
+    assert plot_verdict(RECT, robots, 0.0, v, ax=ax, ghosts=3) is ax
+    assert len(ax.patches) == 1 + 3 and len(ax.lines) == 1   # object, ghosts; track
+    assert len(ax.collections) == 1                          # the point robots
+    np.testing.assert_allclose(ax.patches[0].get_path().vertices[:4], RECT)
+    assert "escapes" in ax.get_title()
+    plt.close(fig)
+    out = animate_escape(RECT, robots, 0.0, v, tmp_path / "esc.gif", fps=10, frames=12)
+    with Image.open(out) as im:
+        assert im.n_frames == 12
+    caged = verify(RECT, ring(12, 1.6))
+    with pytest.raises(InvalidParameterError, match="must be an escape"):
+        animate_escape(RECT, ring(12, 1.6), 0.0, caged, tmp_path / "no.gif")
