@@ -16,7 +16,7 @@ import numpy as np
 
 from corral import examples as ex
 from corral.capture import check_capture_batch
-from corral.discs import capturing_discs
+from corral.discs import best_cage, capturing_discs
 from corral.formation import STRATEGIES, formation
 
 
@@ -65,12 +65,48 @@ def table_icds(names, r, extra, iters, samples):
             print(f"{strategy:<17}{name:<12}" + " | ".join(cells))
 
 
+def _min_pair(P):
+    i, j = np.triu_indices(len(P), 1)
+    return float(np.hypot(*(P[i] - P[j]).T).min())
+
+
+def table_separation(names, r):
+    cat = ex.catalogue()
+    print(f"\n## Smallest robot distance / 2r per strategy (r = {r}; must be >= 1)")
+    print(f"{'shape':<15}" + "".join(f"{s:>18}" for s in STRATEGIES))
+    for name in names:
+        cells = []
+        for s in STRATEGIES:
+            try:
+                f = formation(cat[name], r, strategy=s)
+                cells.append(f"{_min_pair(f.robots) / (2 * r):>18.3f}")
+            except Exception as e:  # report, keep going
+                cells.append(f"{type(e).__name__[:16]:>18}")
+        print(f"{name:<15}" + "".join(cells))
+
+
+def table_best_cage(names, r, iters):
+    cat = ex.catalogue()
+    print(f"\n## best_cage vs plain formation + maximal ICDs (r = {r}, {iters} iterations)")
+    print(f"{'shape':<12}{'plain n':>8}{'plain rho':>11}{'time':>8}"
+          f"{'best n':>8}{'best rho':>11}{'time':>8}")
+    for name in names:
+        A = cat[name]
+        t = time.perf_counter()
+        f = formation(A, r)
+        p = capturing_discs(A, f.robots, r, subset=f.subset, maximal=True, iterations=iters)
+        tp = time.perf_counter() - t
+        c, tc = _timed(best_cage, A, r, iterations=iters)
+        print(f"{name:<12}{f.n:>8d}{p.min_radius:>11.4f}{tp:>7.2f}s"
+              f"{len(c.robots):>8d}{c.min_radius:>11.4f}{tc:>7.2f}s")
+
+
 def table_scale():
     print("\n## Scale: 1000-robot formation + uniform ICDs")
     A = ex.regular_polygon(16, 100.0)
-    f, t1 = _timed(formation, A, 0.5, strategy="enclosing-circle", n=1000)
-    d, t2 = _timed(capturing_discs, A, f.robots, 0.5)
-    print(f"16-gon R=100, r=0.5, enclosing-circle n=1000: formation {t1:.3f}s, "
+    f, t1 = _timed(formation, A, 0.25, strategy="enclosing-circle", n=1000)
+    d, t2 = _timed(capturing_discs, A, f.robots, 0.25)
+    print(f"16-gon R=100, r=0.25 (1000 discs of r=0.5 no longer fit), enclosing-circle n=1000: formation {t1:.3f}s, "
           f"uniform ICDs {t2:.3f}s (rho={d.min_radius:.4g}), total {t1 + t2:.3f}s")
     A = ex.rectangle(500.0, 1.0)
     f, t1 = _timed(formation, A, 0.01)
@@ -86,10 +122,14 @@ def main():
     if args.quick:
         table_strategies(["square", "rectangle", "ellipse", "l_shape", "glyph_A"], 0.05)
         table_icds(["hexagon", "ellipse"], 0.05, 2, 30, 2000)
+        table_separation(["l_shape", "u_shape", "glyph_O"], 0.2)
+        table_best_cage(["square", "l_shape", "glyph_A"], 0.05, 20)
     else:
         names = list(ex.catalogue())
         table_strategies(names, 0.05)
         table_icds(["square", "hexagon", "ellipse", "l_shape", "glyph_A"], 0.05, 6, 100, 10000)
+        table_separation(names, 0.2)
+        table_best_cage(["square", "l_shape", "glyph_A", "ellipse", "u_shape"], 0.05, 40)
     table_scale()
 
 

@@ -203,3 +203,38 @@ def test_overlapping_robots_raise():
     ring = 0.5 + 1.0 * np.c_[np.cos(a), np.sin(a)]
     with pytest.raises(InfeasibleError, match="robots-overlap"):
         capturing_discs(A, ring, 0.3)
+
+
+@pytest.mark.parametrize("name", ["square", "l_shape", "glyph_A"])
+def test_best_cage_beats_plain(name):
+    from corral.discs import best_cage
+
+    A = ex.catalogue()[name]
+    r = 0.05
+    cage = best_cage(A, r, iterations=20)
+    f = formation(A, r)
+    plain = capturing_discs(A, f.robots, r, subset=f.subset, maximal=True, iterations=20)
+    assert cage.maximal and cage.min_radius >= plain.min_radius * (1 - 1e-12) > 0
+    X = _samples(cage, 10_000, seed=5)
+    assert check_capture_batch(A, X, r, subset=cage.subset).all()
+    assert _min_pair_distance(X).min() >= 2 * r * (1 - 1e-9)
+
+
+def test_best_cage_uniform_and_fixed_n():
+    from corral.discs import best_cage
+
+    A = ex.catalogue()["l_shape"]
+    r = 0.05
+    f = formation(A, r)
+    plain = capturing_discs(A, f.robots, r, subset=f.subset)
+    cage = best_cage(A, r, maximal=False)
+    # uniform: the best of >= 5 formations per strategy, the plain one among them
+    assert not cage.maximal and np.ptp(cage.radii) == 0
+    assert cage.min_radius >= plain.min_radius * (1 - 1e-9)
+    assert cage.min_radius > 2 * plain.min_radius  # the L's fewest formation is cramped
+    one = best_cage(A, r, n=8, maximal=False, candidates=("enclosing-circle", "fewest"))
+    assert len(one.robots) == 8
+    with pytest.raises(InvalidParameterError, match="candidates must be strategies"):
+        best_cage(A, r, candidates=("circle",))
+    with pytest.raises(InfeasibleError, match="no candidate strategy gives a formation"):
+        best_cage(ex.rectangle(1.0, 1.0), 0.3, n=40, candidates=("enclosing-circle",))

@@ -156,8 +156,9 @@ def test_rigid_motion_invariance(aspect, r, shift, theta):
                 unique=True))
 def test_min_enclosing_circle(points):
     P = np.asarray(points)
-    if np.ptp(P, 0).min() < 1e-6:
-        return
+    i, j = np.triu_indices(len(P), 1)
+    if np.ptp(P, 0).min() < 1e-6 or np.hypot(*(P[i] - P[j]).T).min() < 1e-6:
+        return  # near-duplicates: shapely's reference divides by ~0 there
     c, R = min_enclosing_circle(P)
     assert (np.hypot(*(P - c).T) <= R + 1e-9).all()
     ref = shapely.minimum_bounding_radius(shapely.MultiPoint(P))

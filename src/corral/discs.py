@@ -624,7 +624,7 @@ def _ccw_robots(P):
 
 def best_cage(shape, radius, *, n: int | None = None, subset=None, maximal: bool = True,
               candidates=("fewest", "enclosing-circle", "subset-circle", "hull"),
-              tolerance=None, rng=0, iterations: int = 100, extra: int = 4) -> CapturingDiscs:
+              tolerance=None, rng=0, iterations: int = 40, extra: int = 4) -> CapturingDiscs:
     """The formation with the largest smallest disc, and its capturing discs.
 
     For transport, the robots should be free to wander as far as possible.
@@ -633,7 +633,9 @@ def best_cage(shape, radius, *, n: int | None = None, subset=None, maximal: bool
     formation gets the paper's uniform discs, screened with a coarse
     bisection whose three best are re-solved exactly; the formation with the
     largest uniform radius (fewer robots on ties) then gets maximal discs
-    (when ``maximal``).
+    (when ``maximal``; if the plain ``formation(shape, radius)`` has larger
+    maximal discs, those are returned, so the result is never worse than
+    the plain formation).
 
     Parameters
     ----------
@@ -695,9 +697,18 @@ def best_cage(shape, radius, *, n: int | None = None, subset=None, maximal: bool
     if isinstance(extra, bool) or not float(extra).is_integer() or int(extra) < 0:
         raise InvalidParameterError(f"extra must be an integer >= 0, got {extra!r}")
     forms, errors = [], []
+    # the plain formation fixes the subset B for all (computed once)
+    try:
+        plain = formation(A, r, n=n, subset=subset, tolerance=tolerance)
+    except InfeasibleError as e:
+        plain = None
+        errors.append(f"fewest: {e}")
+    else:
+        subset = plain.subset
     for strategy in cands:
         try:
-            f0 = formation(A, r, strategy=strategy, n=n, subset=subset, tolerance=tolerance)
+            f0 = (plain if strategy == "fewest" and plain is not None else
+                  formation(A, r, strategy=strategy, n=n, subset=subset, tolerance=tolerance))
         except InfeasibleError as e:
             errors.append(f"{strategy}: {e}")
             continue
@@ -722,5 +733,12 @@ def best_cage(shape, radius, *, n: int | None = None, subset=None, maximal: bool
     exact = {k: uniform_radius(forms[k], 1e-6) for k in order}
     best = max(order, key=lambda k: (exact[k], -forms[k].n))
     f = forms[best]
-    return capturing_discs(A, f.robots, r, subset=f.subset, maximal=maximal,
-                           tolerance=tolerance, rng=rng, iterations=iterations)
+    out = capturing_discs(A, f.robots, r, subset=f.subset, maximal=maximal,
+                          tolerance=tolerance, rng=rng, iterations=iterations)
+    if maximal and plain is not None and f is not plain:
+        # maximal discs of the plain formation may still beat ours: keep the larger
+        alt = capturing_discs(A, plain.robots, r, subset=plain.subset, maximal=True,
+                              tolerance=tolerance, rng=rng, iterations=iterations)
+        if alt.min_radius > out.min_radius:
+            out = alt
+    return out

@@ -321,7 +321,7 @@ def _make_curve(A: Shape, X: np.ndarray, need: float, D: float, sep: float,
 _DP_BUDGET = 3e7  # array cells the exact search may touch
 
 
-def _greedy(cv: _Curve, Dp: float, exact: bool = True):
+def _greedy(cv: _Curve, Dp: float, exact: bool = True, at_most: int | None = None):
     """Fewest robots on the curve with every gap requirement < Dp.
 
     Returns (count, indices) or (None, None).  Greedy farthest jumps are
@@ -329,7 +329,8 @@ def _greedy(cv: _Curve, Dp: float, exact: bool = True):
     robots (no jump shorter than ``2r``) breaks that, so when there is a
     separation the exact breadth-first search :func:`_fewest_exact` is run
     too (within a size budget) and the better answer kept; with
-    ``exact=False`` only when the greedy fails.
+    ``exact=False`` only when the greedy fails.  ``at_most`` caps the
+    count the exact search looks for (a caller that only needs ``<= n``).
     """
     n, idx = _farthest(cv, Dp)
     # a lap of the curve needs at least length / Dp chords: no better then
@@ -337,6 +338,10 @@ def _greedy(cv: _Curve, Dp: float, exact: bool = True):
     if cv.sep > 0 and (n is None or (exact and n > lap)):
         M, w = cv.req.shape
         steps = n - 1 if n is not None else M
+        if at_most is not None:
+            steps = min(steps, at_most)
+            if n is not None and n <= at_most:
+                return n, idx
         n2, idx2 = _fewest_exact(cv, Dp, steps)
         if n2 is not None and (n is None or n2 < n):
             return n2, idx2
@@ -460,7 +465,7 @@ def _farthest(cv: _Curve, Dp: float, max_starts: int = 48):
 
 def _spread(cv: _Curve, n: int, D: float):
     """n robots on the curve with the largest requirement as small as possible."""
-    n0, idx = _greedy(cv, D)
+    n0, idx = _greedy(cv, D, at_most=n)
     if n0 is None or n0 > n:
         return None
     lo, hi = 0.0, D
@@ -469,7 +474,7 @@ def _spread(cv: _Curve, n: int, D: float):
     lo = float(finite.min()) if len(finite) else 0.0
     for _ in range(16):
         mid = 0.5 * (lo + hi)
-        c, ix = _greedy(cv, mid, exact=False)
+        c, ix = _greedy(cv, mid, exact=False, at_most=n)
         if c is not None and c <= n:
             hi, best = mid, ix
         else:
