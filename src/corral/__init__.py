@@ -9,7 +9,7 @@ independent capturing discs (:func:`capturing_discs`) and the moving cage
 
 from . import examples
 from .capture import REASONS, CaptureResult, check_capture, check_capture_batch
-from .discs import CapturingDiscs, capturing_discs
+from .discs import CapturingDiscs, best_cage, capturing_discs
 from .errors import (
     CorralError,
     InfeasibleError,
@@ -60,6 +60,7 @@ __all__ = [
     "as_points",
     "as_pose",
     "as_shape",
+    "best_cage",
     "capturing_discs",
     "check_capture",
     "check_capture_batch",

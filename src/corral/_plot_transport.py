@@ -66,9 +66,8 @@ def animate_plan(plan, path_out, *, frames: int = 80, fps: int = 15) -> str:
     ax.set_aspect("equal")
     _draw_obstacles(ax, plan)
     C = transform_points(plan.disc_centers, plan.poses)
-    pts = np.concatenate([C.reshape(-1, 2), *(o for o in plan.obstacles)]) if plan.obstacles \
-        else C.reshape(-1, 2)
-    pad = float(plan.disc_radii.max() + plan.radius)
+    pts = np.concatenate([C.reshape(-1, 2), [plan.goal[:2]]])  # obstacles may be clipped
+    pad = 2 * float(plan.disc_radii.max() + plan.radius) + 0.5
     ax.set_xlim(pts[:, 0].min() - pad, pts[:, 0].max() + pad)
     ax.set_ylim(pts[:, 1].min() - pad, pts[:, 1].max() + pad)
     g = plan.goal

@@ -99,7 +99,7 @@ class DemoResult:
         }
 
 
-def run(radius: float = 0.1, *, goal=(17.0, 0.0, np.pi / 2), seed: int = 0) -> DemoResult:
+def run(radius: float = 0.1, *, goal=(19.0, 0.0, np.pi / 2), seed: int = 0) -> DemoResult:
     """Run the demonstration pipeline and return every step's result."""
     from .discs import best_cage
     from .formation import formation
@@ -123,6 +123,6 @@ def run(radius: float = 0.1, *, goal=(17.0, 0.0, np.pi / 2), seed: int = 0) -> D
     timings["verify"] = time.perf_counter() - t
     t = time.perf_counter()
     plan = plan_transport(shape, goal, radius=radius, discs=discs, obstacles=DEMO_OBSTACLES,
-                          seed=seed, planner_time=2.0, bounds=(-5, -9, 22, 9))
+                          seed=seed, planner_time=2.0, bounds=(-5, -9, 25, 9))
     timings["transport"] = time.perf_counter() - t
     return DemoResult(shape, sub, f, f.capture, discs, verdict, plan, timings)
