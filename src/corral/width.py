@@ -39,11 +39,14 @@ whose vertices are (nearly all) on the hull.
    of the narrowest edge is then computed from the exact (integer) cross
    product and length, rounded once.
 
-Coordinates are used as given: a difference of two floats is off by one
+Coordinates are not translated: a difference of two floats is off by one
 rounding of itself, and every predicate here is a product of such
-differences, so offsets of ``1e9`` cost no accuracy.  Only magnitudes beyond
-``2**±400`` are rescaled, by a power of two, which is exact.  Hull vertices,
-``Width.edge`` and ``Width.vertex`` are input points, bit for bit.
+differences, so offsets of ``1e9`` cost no accuracy.  They are scaled by a
+power of two to a largest magnitude near ``2**500``, which is exact and keeps
+those products from underflowing however thin the set.  Hull vertices,
+``Width.edge`` and ``Width.vertex`` are input points, bit for bit (unless
+magnitudes beyond ``2**510`` force scaling down: coordinates below about
+``2**-1000`` may then lose bits).
 
 References
 ----------
@@ -111,10 +114,12 @@ _GALLOP_MIN_CHAIN = 4096
 _PEEL_LOCAL = 8
 #: Hulls with at most this many vertices are measured against every vertex.
 _PAIRWISE_HULL = 16
-#: Coordinates whose largest magnitude lies outside 2**±this are rescaled
-#: (by a power of two) so that products of differences neither overflow nor
-#: underflow.
-_SAFE_EXPONENT = 400
+#: Coordinates are scaled by a power of two to a largest magnitude in
+#: [2**(_MAGNITUDE_EXPONENT - 1), 2**_MAX_EXPONENT): products of two
+#: differences then neither overflow (below 2**1023) nor, unless the points
+#: nearly coincide, underflow.
+_MAGNITUDE_EXPONENT = 500
+_MAX_EXPONENT = 510
 #: Squared lengths below this may have lost bits to underflow.
 _TINY_SQUARE = 2.0**-900
 #: diameter_function projects every hull vertex when hull size times the
@@ -186,16 +191,20 @@ def _columns(obj, name: str) -> tuple[np.ndarray, np.ndarray]:
             arr = arr if len(arr) else None
     if arr is None:
         arr = as_points(obj, name=name)
-    return np.ascontiguousarray(arr[:, 0]), np.ascontiguousarray(arr[:, 1])
+    return np.array(arr[:, 0]), np.array(arr[:, 1])  # copies: scaled in place
 
 
-def _prepared(obj, name: str) -> tuple[np.ndarray, np.ndarray, float, list[int]]:
-    """Validated columns, the power-of-two ``scale`` they were divided by, and
-    the indices of the extreme points ``[xmin, xmax, ymin, ymax]``.
+def _prepared(obj, name: str) -> tuple[np.ndarray, np.ndarray, int, list[int]]:
+    """Validated columns scaled by ``2**shift``, ``shift``, and the indices of
+    the extreme points ``[xmin, xmax, ymin, ymax]``.
 
     The extremes double as the finiteness check (a NaN or an infinity is
     always among them); on failure :func:`corral.shapes.as_points` raises
-    the error, with the row.
+    the error, with the row.  The power of two brings the largest magnitude
+    up to ``2**_MAGNITUDE_EXPONENT``, which is exact and keeps products of
+    two differences from underflowing however thin the set, or down from
+    beyond ``2**_MAX_EXPONENT``, where they would overflow (coordinates
+    below about ``2**-1000`` in magnitude may then lose bits).
     """
     x, y = _columns(obj, name)
     extremes = [int(np.argmin(x)), int(np.argmax(x)), int(np.argmin(y)), int(np.argmax(y))]
@@ -205,10 +214,20 @@ def _prepared(obj, name: str) -> tuple[np.ndarray, np.ndarray, float, list[int]]
         as_points(obj, name=name)  # raises, naming the first bad row
         raise InvalidShapeError(f"{name} must be finite")  # pragma: no cover
     m = max(-lo_x, hi_x, -lo_y, hi_y)
-    if m == 0.0 or 2.0**-_SAFE_EXPONENT <= m <= 2.0**_SAFE_EXPONENT:
-        return x, y, 1.0, extremes
-    scale = 2.0 ** round(math.log2(m))
-    return x / scale, y / scale, scale, extremes
+    e = math.frexp(m)[1]  # m < 2**e
+    shift = _MAGNITUDE_EXPONENT - e if m and not _MAGNITUDE_EXPONENT <= e <= _MAX_EXPONENT else 0
+    _scale(x, shift)
+    _scale(y, shift)
+    return x, y, shift, extremes
+
+
+def _scale(a, shift: int):
+    """``a * 2**shift`` (in place for arrays); exact unless it underflows."""
+    while shift:
+        step = max(-1000, min(1000, shift))
+        a *= 2.0**step
+        shift -= step
+    return a
 
 
 # -- convex hull --------------------------------------------------------------
@@ -272,10 +291,15 @@ def _peel(x: np.ndarray, y: np.ndarray, sign: float) -> tuple[np.ndarray, np.nda
         m = len(x)
         if dirty is None:
             ax, ay = x[:-2], y[:-2]
-            cross = (x[1:-1] - ax) * (y[2:] - ay)
-            cross -= (y[1:-1] - ay) * (x[2:] - ax)
-            bad = np.flatnonzero(cross <= 0 if sign > 0 else cross >= 0) + 1
-            del cross
+            cross = np.subtract(x[1:-1], ax)
+            tmp = np.subtract(y[2:], ay)
+            cross *= tmp
+            np.subtract(y[1:-1], ay, out=tmp)
+            tmp *= x[2:] - ax
+            cross -= tmp
+            bad = np.flatnonzero(cross <= 0 if sign > 0 else cross >= 0)
+            bad += 1
+            del cross, tmp
         else:
             bad = dirty[_turns_wrong(x, y, dirty - 1, dirty, dirty + 1, sign)]
         if not len(bad):
@@ -415,8 +439,12 @@ def _chains(x: np.ndarray, y: np.ndarray):
     """
     first, last = _lexmin(x, y), _lexmax(x, y)
     xl, yl, xr, yr = x[first], y[first], x[last], y[last]
-    side = (xr - xl) * (y - yl)
-    side -= (yr - yl) * (x - xl)
+    side = np.subtract(y, yl)
+    side *= xr - xl
+    tmp = np.subtract(x, xl)
+    tmp *= yr - yl
+    side -= tmp
+    del tmp
     below = np.flatnonzero(side < 0)
     above = np.flatnonzero(side > 0)
     lower = _peel(*_side_chain(x, y, below, first, last), 1.0)
@@ -527,11 +555,10 @@ def convex_hull(points) -> np.ndarray:
     >>> convex_hull([[0, 0], [2, 0], [1, 1], [2, 2], [0, 2], [1, 0]]).tolist()
     [[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0]]
     """
-    x, y, scale, extremes = _prepared(points, "points")
+    x, y, shift, extremes = _prepared(points, "points")
     hx, hy = _hull_xy(x, y, extremes)
     start = _lexmin(hx, hy)
-    hull = np.column_stack([np.roll(hx, -start), np.roll(hy, -start)])
-    return hull * scale if scale != 1.0 else hull
+    return _scale(np.column_stack([np.roll(hx, -start), np.roll(hy, -start)]), -shift)
 
 
 # -- rotating calipers -----------------------------------------------------------
@@ -567,7 +594,7 @@ def _first_edge_at_sorted(ext: np.ndarray, target: np.ndarray) -> np.ndarray:
     if m <= _SEARCH_MERGE_MIN:
         return np.searchsorted(ext, target)
     lo = max(int(np.searchsorted(ext, target[0])) - 1, 0)
-    hi = int(np.searchsorted(ext, target[-1], side="right")) + 1
+    hi = min(int(np.searchsorted(ext, target[-1], side="right")) + 1, len(ext))
     bits = np.empty(hi - lo + m, dtype=np.int64)
     np.bitwise_or(ext[lo:hi].view(np.int64), 1, out=bits[: hi - lo])
     np.bitwise_and(target.view(np.int64), ~1, out=bits[hi - lo :])
@@ -708,20 +735,20 @@ def width(shape) -> Width:
     >>> round(float(width([[0, 0], [1, 0], [0.5, 3 ** 0.5 / 2]]).value), 12)
     0.866025403784
     """
-    x, y, scale, extremes = _prepared(shape, "shape")
+    x, y, shift, extremes = _prepared(shape, "shape")
     hx, hy = _hull_xy(x, y, extremes)
     h = len(hx)
     if h < 3:
-        edge = np.array([[hx[0], hy[0]], [hx[-1], hy[-1]]]) * scale
+        edge = _scale(np.array([[hx[0], hy[0]], [hx[-1], hy[-1]]]), -shift)
         ang = _line_angle(hx[-1] - hx[0], hy[-1] - hy[0]) if h == 2 else 0.0
         return Width(0.0, ang, edge, edge[0].copy())
     value, i, j = _calipers(hx, hy)
     k = (i + 1) % h
     return Width(
-        value * scale,
+        math.ldexp(value, -shift),
         _line_angle(hx[k] - hx[i], hy[k] - hy[i]),
-        np.array([[hx[i], hy[i]], [hx[k], hy[k]]]) * scale,
-        np.array([hx[j], hy[j]]) * scale,
+        _scale(np.array([[hx[i], hy[i]], [hx[k], hy[k]]]), -shift),
+        _scale(np.array([hx[j], hy[j]]), -shift),
     )
 
 
@@ -751,7 +778,7 @@ def diameter_function(shape, angles) -> np.ndarray:
     >>> diameter_function(square, [0.0, np.pi / 4]).round(12).tolist()
     [1.0, 1.414213562373]
     """
-    x, y, scale, extremes = _prepared(shape, "shape")
+    x, y, shift, extremes = _prepared(shape, "shape")
     theta = np.asarray(angles, dtype=np.float64)
     if not np.isfinite(theta).all():
         bad = theta[~np.isfinite(theta)].ravel()[0]
@@ -781,5 +808,5 @@ def diameter_function(shape, angles) -> np.ndarray:
             c = (j[:, None] + np.arange(-1, 2)) % h
             support.append(hx[c] * nx[:, None] + hy[c] * ny[:, None])
         out = support[0].max(axis=1) - support[1].min(axis=1)
-    out = out * scale
+    _scale(out, -shift)
     return out.reshape(theta.shape) if theta.ndim else float(out[0])
