@@ -51,9 +51,8 @@ def _as_float_array(obj, name: str) -> np.ndarray:
         arr = arr.reshape(0, 2)
     if arr.ndim != 2 or arr.shape[1] != 2:
         raise InvalidShapeError(f"{name} must have shape (n, 2), got {arr.shape}")
-    bad = ~np.isfinite(arr).all(axis=1)
-    if bad.any():
-        row = int(np.flatnonzero(bad)[0])
+    if not np.isfinite(arr).all():  # locate the bad row only on failure
+        row = int(np.flatnonzero(~np.isfinite(arr).all(axis=1))[0])
         kind = "NaN" if np.isnan(arr[row]).any() else "infinite"
         raise InvalidShapeError(f"{name}: row {row} is {kind}")
     return arr
