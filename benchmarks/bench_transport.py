@@ -20,15 +20,12 @@ R = 0.1
 
 
 def cage():
-    """The cage: the fewest-robot formation's maximal ICDs when available,
-    else 8 hand-placed discs on a circle of radius 1.9."""
+    """The cage: the 8-robot formation with the largest maximal ICDs."""
     try:
-        from corral.discs import capturing_discs
-        from corral.formation import formation
+        from corral.discs import best_cage
 
-        f = formation(SQUARE, R, n=8)
-        d = capturing_discs(SQUARE, f.robots, R, subset=f.subset, maximal=True)
-        return np.asarray(d.centers), np.asarray(d.radii), "formation + maximal ICDs"
+        d = best_cage(SQUARE, R, n=8)
+        return np.asarray(d.centers), np.asarray(d.radii), "best_cage (maximal ICDs)"
     except ImportError:
         a = np.linspace(0, 2 * np.pi, 8, endpoint=False)
         return 1.9 * np.c_[np.cos(a), np.sin(a)], np.full(8, 0.2), "hand-placed ICDs"

@@ -334,10 +334,13 @@ def _evaluate(A: Shape, B: np.ndarray, P: np.ndarray, r: float, tol: Tolerance):
     # may not coincide either (that is left to the simplicity rule)
     if r > 0:
         if n <= 64:
-            dd = np.hypot(P[:, :, None, 0] - P[:, None, :, 0], P[:, :, None, 1] - P[:, None, :, 1])
-            dd[:, np.arange(n), np.arange(n)] = np.inf
-            close = dd < 2 * r - m
-            fail(close.any((1, 2)), "robots-overlap", np.argmax(close.any(2), 1))
+            lim = max(2 * r - m, 0.0) ** 2
+            close = np.zeros((k, n), dtype=bool)
+            for s in range(1, n // 2 + 1):  # pairs (i, i + s): each pair once
+                d = P - np.roll(P, -s, axis=1)
+                c = d[..., 0] * d[..., 0] + d[..., 1] * d[..., 1] < lim
+                close |= c
+            fail(close.any(1), "robots-overlap", np.argmax(close, 1))
         else:
             from scipy.spatial import cKDTree
 

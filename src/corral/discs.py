@@ -624,7 +624,8 @@ def _ccw_robots(P):
 
 def best_cage(shape, radius, *, n: int | None = None, subset=None, maximal: bool = True,
               candidates=("fewest", "enclosing-circle", "subset-circle", "hull"),
-              tolerance=None, rng=0, iterations: int = 40, extra: int = 4) -> CapturingDiscs:
+              tolerance=None, rng=0, iterations: int = 40, extra: int = 4,
+              clearances=(0.0, 0.1, 0.25)) -> CapturingDiscs:
     """The formation with the largest smallest disc, and its capturing discs.
 
     For transport, the robots should be free to wander as far as possible.
@@ -659,6 +660,10 @@ def best_cage(shape, radius, *, n: int | None = None, subset=None, maximal: bool
         Local-search steps of the maximal discs.
     extra : int
         How many robots beyond each strategy's minimum to try (``n=None``).
+    clearances : sequence of float
+        Extra clearances between robots and object tried for the two circle
+        strategies, as fractions of ``W + 2r``: a circle a little farther
+        out leaves the discs room to grow toward the object.
 
     Returns
     -------
@@ -705,21 +710,25 @@ def best_cage(shape, radius, *, n: int | None = None, subset=None, maximal: bool
         errors.append(f"fewest: {e}")
     else:
         subset = plain.subset
+    scale = float(plain.width + 2 * r) if plain is not None else 0.0
     for strategy in cands:
-        try:
-            f0 = (plain if strategy == "fewest" and plain is not None else
-                  formation(A, r, strategy=strategy, n=n, subset=subset, tolerance=tolerance))
-        except InfeasibleError as e:
-            errors.append(f"{strategy}: {e}")
-            continue
-        forms.append(f0)
-        if n is None:
-            for k in range(f0.n + 1, f0.n + int(extra) + 1):
-                try:
-                    forms.append(formation(A, r, strategy=strategy, n=k, subset=subset,
-                                           tolerance=tolerance))
-                except InfeasibleError:
-                    break  # more robots do not fit on this strategy's curves
+        circle = strategy in ("enclosing-circle", "subset-circle")
+        for c in (clearances if circle and scale > 0 else (0.0,)):
+            try:
+                f0 = (plain if strategy == "fewest" and plain is not None else
+                      formation(A, r, strategy=strategy, n=n, subset=subset,
+                                clearance=c * scale, tolerance=tolerance))
+            except InfeasibleError as e:
+                errors.append(f"{strategy}: {e}")
+                continue
+            forms.append(f0)
+            if n is None:
+                for k in range(f0.n + 1, f0.n + int(extra) + 1):
+                    try:
+                        forms.append(formation(A, r, strategy=strategy, n=k, subset=subset,
+                                               clearance=c * scale, tolerance=tolerance))
+                    except InfeasibleError:
+                        break  # more robots do not fit on this strategy's curves
     if not forms:
         raise InfeasibleError("no candidate strategy gives a formation: " + "; ".join(errors))
 

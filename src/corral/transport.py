@@ -415,11 +415,11 @@ def _ompl_path(valid, start, goal, bounds, time_limit, seed):
 
 
 def _default_cage(shape: Shape, radius: float, n_robots, subset):
-    from .discs import capturing_discs
-    from .formation import formation
+    """The formation (strategy and number of robots) with the largest
+    smallest capturing disc, and its maximal discs."""
+    from .discs import best_cage
 
-    f = formation(shape, radius, strategy="fewest", n=n_robots, subset=subset)
-    d = capturing_discs(shape, f.robots, radius, subset=f.subset, maximal=True)
+    d = best_cage(shape, radius, n=n_robots, subset=subset, maximal=True)
     return np.asarray(d.centers, float), np.asarray(d.radii, float)
 
 
@@ -461,8 +461,8 @@ def plan_transport(
     subset : optional
         Convex subset of the object, as in :func:`corral.check_capture`.
     discs : (centers (n, 2), radii (n,)) or CapturingDiscs, optional
-        ICDs in object coordinates; default: the fewest-robot formation's
-        maximal ICDs.
+        ICDs in object coordinates; default: :func:`corral.best_cage`, the
+        formation whose maximal ICDs are largest.
     clearance : float
         Required distance between the cage footprint and the obstacles.
     planner_time : float
