@@ -43,6 +43,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ._checks import as_nonnegative
 from .errors import InvalidParameterError
 from .shapes import Shape, as_shape
 from .tolerance import Tolerance, as_tolerance
@@ -137,13 +138,7 @@ class CaptureResult:
 
 def as_radius(radius, *, name: str = "radius") -> float:
     """Validate a robot radius: a finite number >= 0."""
-    try:
-        r = float(radius)
-    except (TypeError, ValueError):
-        raise InvalidParameterError(f"{name} must be a number >= 0, got {radius!r}") from None
-    if not np.isfinite(r) or r < 0:
-        raise InvalidParameterError(f"{name} must be a finite number >= 0, got {radius!r}")
-    return r
+    return as_nonnegative(radius, name)
 
 
 def as_robots(robots, *, name: str = "robots", batch: bool = False) -> np.ndarray:

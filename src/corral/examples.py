@@ -32,6 +32,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from ._checks import as_positive
 from .errors import InvalidParameterError, InvalidShapeError, MissingDependencyError
 from .readers import _bezier_points, _inner_shape, _mask_to_shape
 from .shapes import Shape, as_shape
@@ -56,13 +57,7 @@ _INWARD = 1.0 - 1e-12
 
 
 def _positive(value, name: str) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise InvalidParameterError(f"{name} must be a number > 0, got {value!r}") from None
-    if not (np.isfinite(v) and v > 0):
-        raise InvalidParameterError(f"{name} must be a finite number > 0, got {value!r}")
-    return v
+    return as_positive(value, name)
 
 
 def _count(value, name: str, low: int) -> int:

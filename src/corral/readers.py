@@ -62,6 +62,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ._checks import as_positive
 from .errors import InvalidParameterError, InvalidShapeError, MissingDependencyError
 from .shapes import Shape, as_shape
 
@@ -200,15 +201,7 @@ def _bezier_points(ctrl: np.ndarray, eps: float) -> np.ndarray:
 
 
 def _check_tolerance(tolerance, extent: float, name: str = "tolerance") -> float:
-    if tolerance is None:
-        return 1e-3 * extent
-    try:
-        eps = float(tolerance)
-    except (TypeError, ValueError):
-        raise InvalidParameterError(f"{name} must be a number > 0, got {tolerance!r}") from None
-    if not (np.isfinite(eps) and eps > 0):
-        raise InvalidParameterError(f"{name} must be a finite number > 0, got {tolerance!r}")
-    return eps
+    return 1e-3 * extent if tolerance is None else as_positive(tolerance, name)
 
 
 # ----------------------------------------------------------------------------- SVG
@@ -556,13 +549,7 @@ def _mask_to_shape(mask: np.ndarray, pixel_size: float, component, name: str) ->
 
 
 def _check_pixel_size(pixel_size) -> float:
-    try:
-        s = float(pixel_size)
-    except (TypeError, ValueError):
-        raise InvalidParameterError(f"pixel_size must be a number > 0, got {pixel_size!r}") from None
-    if not (np.isfinite(s) and s > 0):
-        raise InvalidParameterError(f"pixel_size must be a finite number > 0, got {pixel_size!r}")
-    return s
+    return as_positive(pixel_size, "pixel_size")
 
 
 def read_image(path_or_array, *, foreground="auto", pixel_size: float = 1.0,
