@@ -312,9 +312,13 @@ def _evaluate(A: Shape, B: np.ndarray, P: np.ndarray, r: float, tol: Tolerance):
     scale = W + 2 * r
     code = np.zeros(k, dtype=np.int8)
     index = np.full(k, -1, dtype=np.int64)
-    nxt = np.roll(P, -1, axis=1)
-    gap_vec = nxt - P
-    gaps = np.hypot(gap_vec[..., 0], gap_vec[..., 1])
+    X, Y = np.ascontiguousarray(P[..., 0]), np.ascontiguousarray(P[..., 1])
+
+    def shifted(Z, s):  # Z[:, (i + s) % n]
+        return np.concatenate([Z[:, s:], Z[:, :s]], axis=1)
+
+    gx, gy = shifted(X, 1) - X, shifted(Y, 1) - Y
+    gaps = np.hypot(gx, gy)
     if n < 3:
         code[:] = _CODE["too-few-robots"]
         return code, index, gaps, W
@@ -332,9 +336,8 @@ def _evaluate(A: Shape, B: np.ndarray, P: np.ndarray, r: float, tol: Tolerance):
             lim = max(2 * r - m, 0.0) ** 2
             close = np.zeros((k, n), dtype=bool)
             for s in range(1, n // 2 + 1):  # pairs (i, i + s): each pair once
-                d = P - np.roll(P, -s, axis=1)
-                c = d[..., 0] * d[..., 0] + d[..., 1] * d[..., 1] < lim
-                close |= c
+                ex, ey = X - shifted(X, s), Y - shifted(Y, s)
+                close |= ex * ex + ey * ey < lim
             fail(close.any(1), "robots-overlap", np.argmax(close, 1))
         else:
             from scipy.spatial import cKDTree
@@ -378,15 +381,15 @@ def _evaluate(A: Shape, B: np.ndarray, P: np.ndarray, r: float, tol: Tolerance):
         fail(bad, "robot-overlaps-object", which)
 
     # a. simple cycle: positive gaps, no fold-backs, total turning +-2 pi
-    prev = np.roll(gap_vec, 1, axis=1)
-    crs = prev[..., 0] * gap_vec[..., 1] - prev[..., 1] * gap_vec[..., 0]
-    dot = (prev * gap_vec).sum(-1)
+    px, py = shifted(gx, n - 1), shifted(gy, n - 1)  # the previous gap
+    crs = px * gy - py * gx
+    dot = px * gx + py * gy
     zero_gap = gaps <= 0
     fail(zero_gap.any(1), "not-simple", np.argmax(zero_gap, 1))
     turn = np.arctan2(crs, dot)
     total = turn.sum(1)
     orient = np.sign(total)
-    lens = gaps * np.roll(gaps, 1, axis=1)
+    lens = gaps * shifted(gaps, n - 1)
     foldback = (np.abs(crs) <= tol.collinear * lens) & (dot < 0)
     fail(foldback.any(1), "not-simple", np.argmax(foldback, 1))
     # d. convex position; with all turns one way, turning +-2 pi <=> simple
@@ -404,19 +407,30 @@ def _evaluate(A: Shape, B: np.ndarray, P: np.ndarray, r: float, tol: Tolerance):
     if live.any():
         Q = P[live]
         flip = orient[live] < 0
-        Q = np.where(flip[:, None, None], Q[:, ::-1], Q)
+        if flip.any():
+            Q[flip] = Q[flip][:, ::-1]
         q0 = Q.reshape(-1, 2)
-        vec = np.roll(Q, -1, axis=1).reshape(-1, 2) - q0
-        g = np.hypot(vec[:, 0], vec[:, 1])
-        d = vec / g[:, None]
-        nu = np.stack([-d[:, 1], d[:, 0]], -1)
+        X, Y = np.ascontiguousarray(q0[:, 0]), np.ascontiguousarray(q0[:, 1])
+        Qn = np.concatenate([Q[:, 1:], Q[:, :1]], axis=1).reshape(-1, 2)
+        dx, dy = Qn[:, 0] - X, Qn[:, 1] - Y
+        g = np.hypot(dx, dy)
+        dx /= g
+        dy /= g
         # fast path: gap lines that keep B_r strictly on their inner side
-        c = q0[:, 0] * nu[:, 0] + q0[:, 1] * nu[:, 1]
-        near = (nu @ B.T).min(1) - c <= r
+        # (inner normal nu = (-dy, dx); h_min = min_j nu . (B_j - q0))
+        c = dx * Y - dy * X
+        if len(B) <= 32:
+            hmin = np.full(len(X), np.inf)
+            for bx, by in B:
+                np.minimum(hmin, dx * by - dy * bx, out=hmin)
+        else:
+            hmin = (np.stack([-dy, dx], -1) @ B.T).min(1)
+        near = hmin - c <= r
+        d = np.stack([dx[near], dy[near]], -1)
+        nu = np.stack([-d[:, 1], d[:, 0]], -1)
         bad_gap = np.zeros(len(q0), dtype=bool)
         if near.any():
-            bad_gap[near] = _gap_fails(B, r, q0[near], d[near], nu[near], g[near], m, tol,
-                                       scale)
+            bad_gap[near] = _gap_fails(B, r, q0[near], d, nu, g[near], m, tol, scale)
         bad_gap = bad_gap.reshape(-1, n)
         # report gap indices in the given order
         n_idx = np.argmax(bad_gap, 1)
