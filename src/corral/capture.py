@@ -301,8 +301,13 @@ def _local(A: Shape, B: np.ndarray, P: np.ndarray):
     return A.moved((-o[0], -o[1], 0.0)), B - o, P - o
 
 
-def _evaluate(A: Shape, B: np.ndarray, P: np.ndarray, r: float, tol: Tolerance):
+def _evaluate(A: Shape, B: np.ndarray, P: np.ndarray, r: float, tol: Tolerance,
+              first_reason: bool = True):
     """All rules for k robot cycles P (k, n, 2), in local coordinates.
+
+    With ``first_reason`` the code of each cycle is the first failed rule in
+    the order of :data:`REASONS`; without, only "captured or not" is exact
+    (the costly pairwise robot test then runs last, on the survivors).
 
     Returns (code (k,), index (k,), gaps (k, n), W).  Gaps follow the given
     order; the geometry inside works on counter-clockwise cycles.
@@ -329,40 +334,51 @@ def _evaluate(A: Shape, B: np.ndarray, P: np.ndarray, r: float, tol: Tolerance):
         index[new] = np.asarray(idx)[new] if np.ndim(idx) else idx
 
     m = tol.margin(scale)
-    # robots are discs: no two may overlap (touching allowed); r = 0 points
-    # may not coincide either (that is left to the simplicity rule)
-    if r > 0:
+
+    def robots_overlap(rows):
+        """Rows (configs) where two robot discs overlap (touching allowed)."""
+        Xs, Ys = X[rows], Y[rows]
         if n <= 64:
             lim = max(2 * r - m, 0.0) ** 2
-            close = np.zeros((k, n), dtype=bool)
+            close = np.zeros(Xs.shape, dtype=bool)
             for s in range(1, n // 2 + 1):  # pairs (i, i + s): each pair once
-                ex, ey = X - shifted(X, s), Y - shifted(Y, s)
+                ex, ey = Xs - shifted(Xs, s), Ys - shifted(Ys, s)
                 close |= ex * ex + ey * ey < lim
-            fail(close.any(1), "robots-overlap", np.argmax(close, 1))
-        else:
-            from scipy.spatial import cKDTree
+            return close.any(1), np.argmax(close, 1)
+        from scipy.spatial import cKDTree
 
-            for j in range(k):
-                pairs = cKDTree(P[j]).query_pairs(2 * r - m, output_type="ndarray")
-                if len(pairs):
-                    dist = np.hypot(*(P[j, pairs[:, 0]] - P[j, pairs[:, 1]]).T)
-                    bad = pairs[dist < 2 * r - m]
-                    if len(bad):
-                        fail(np.arange(k) == j, "robots-overlap", int(bad[0, 0]))
+        bad = np.zeros(len(Xs), dtype=bool)
+        which = np.zeros(len(Xs), dtype=np.int64)
+        for j in range(len(Xs)):
+            pj = np.stack([Xs[j], Ys[j]], -1)
+            pairs = cKDTree(pj).query_pairs(2 * r - m, output_type="ndarray")
+            if len(pairs):
+                dist = np.hypot(*(pj[pairs[:, 0]] - pj[pairs[:, 1]]).T)
+                hit = pairs[dist < 2 * r - m]
+                if len(hit):
+                    bad[j], which[j] = True, int(hit[0, 0])
+        return bad, which
+
+    # robots are discs: no two may overlap (touching allowed); r = 0 points
+    # may not coincide either (that is left to the simplicity rule).  When
+    # only the verdict matters, this is checked last, on the survivors.
+    if r > 0 and first_reason:
+        bad, which = robots_overlap(slice(None))
+        fail(bad, "robots-overlap", which)
 
     # b. no robot overlaps A (touching allowed)
     live = code == 0
     if live.any():
-        pts = P[live].reshape(-1, 2)
-        overlap = np.zeros(len(pts), dtype=bool)
+        overlap = np.zeros((int(live.sum()), n), dtype=bool)
         # exact test only for centers near A's bounding circle
         c0 = 0.5 * (A.exterior.min(0) + A.exterior.max(0))
         rho = float(np.hypot(*(A.exterior - c0).T).max())
-        near = np.hypot(pts[:, 0] - c0[0], pts[:, 1] - c0[1]) <= rho + r
+        ex, ey = X[live] - c0[0], Y[live] - c0[1]
+        near = ex * ex + ey * ey <= (rho + r) ** 2
         if near.any():
             import shapely
 
-            q = pts[near]
+            q = P[live][near]
             inside = shapely.contains_xy(A.geometry, q[:, 0], q[:, 1])
             rings = [A.exterior, *A.holes]
             seg_a = np.concatenate(rings)
@@ -373,7 +389,6 @@ def _evaluate(A: Shape, B: np.ndarray, P: np.ndarray, r: float, tol: Tolerance):
                  for c in np.array_split(q, parts)]
             )
             overlap[near] = (inside & (dist > m)) | (~inside & (dist < r - m))
-        overlap = overlap.reshape(-1, n)
         bad = np.zeros(k, dtype=bool)
         which = np.zeros(k, dtype=np.int64)
         bad[live] = overlap.any(1)
@@ -410,17 +425,17 @@ def _evaluate(A: Shape, B: np.ndarray, P: np.ndarray, r: float, tol: Tolerance):
         if flip.any():
             Q[flip] = Q[flip][:, ::-1]
         q0 = Q.reshape(-1, 2)
-        X, Y = np.ascontiguousarray(q0[:, 0]), np.ascontiguousarray(q0[:, 1])
+        LX, LY = np.ascontiguousarray(q0[:, 0]), np.ascontiguousarray(q0[:, 1])
         Qn = np.concatenate([Q[:, 1:], Q[:, :1]], axis=1).reshape(-1, 2)
-        dx, dy = Qn[:, 0] - X, Qn[:, 1] - Y
+        dx, dy = Qn[:, 0] - LX, Qn[:, 1] - LY
         g = np.hypot(dx, dy)
         dx /= g
         dy /= g
         # fast path: gap lines that keep B_r strictly on their inner side
         # (inner normal nu = (-dy, dx); h_min = min_j nu . (B_j - q0))
-        c = dx * Y - dy * X
+        c = dx * LY - dy * LX
         if len(B) <= 32:
-            hmin = np.full(len(X), np.inf)
+            hmin = np.full(len(LX), np.inf)
             for bx, by in B:
                 np.minimum(hmin, dx * by - dy * bx, out=hmin)
         else:
@@ -440,6 +455,13 @@ def _evaluate(A: Shape, B: np.ndarray, P: np.ndarray, r: float, tol: Tolerance):
         bad[live] = bad_gap.any(1)
         which[live] = n_idx
         fail(bad, "not-surrounding", which)
+    if r > 0 and not first_reason:
+        live = np.flatnonzero(code == 0)
+        if len(live):
+            bad, which = robots_overlap(live)
+            full, idx = np.zeros(k, dtype=bool), np.zeros(k, dtype=np.int64)
+            full[live], idx[live] = bad, which
+            fail(full, "robots-overlap", idx)
     return code, index, gaps, W
 
 
@@ -577,7 +599,7 @@ def check_capture_batch(shape, robots, radius=0.0, *, subset=None, tolerance=Non
     A, B, P = _local(A, _resolve_subset(A, subset), P)
     out = np.empty(len(P), dtype=bool)
     for s in range(0, len(P), max(1, int(chunk))):
-        code, _, _, _ = _evaluate(A, B, P[s:s + chunk], r, tol)
+        code, _, _, _ = _evaluate(A, B, P[s:s + chunk], r, tol, first_reason=False)
         out[s:s + chunk] = code == 0
     return out
 
