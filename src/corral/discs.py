@@ -383,9 +383,14 @@ def _constraints(A, B, r, D, C):
     dA = _dist_to_A(A, C)
     rows.append(_rows(i[:, None], np.ones((n, 1)), dA - r))
     # o. robots apart: rho_i + rho_j <= |c_i - c_j| - 2r for every pair that
-    # could bind (the gap rows give rho < D)
+    # could bind.  The other rows bound each radius: rho_i <= dA_i - r (b) and
+    # rho_i <= D - g for both gaps at i (c, with rho >= 0), so a pair farther
+    # apart than 2r + u_i + u_j cannot bind; search within 2r + 2 max(u).
     if r > 0:
-        pi_, pj_, dij = _close_pairs(C, 2 * r + 2 * D)
+        g_next = np.hypot(*(nxt - C).T)
+        u = np.minimum(dA - r, D - np.maximum(g_next, np.roll(g_next, 1)))
+        u = max(float(np.max(u, initial=0.0)), 0.0)
+        pi_, pj_, dij = _close_pairs(C, 2 * r + 2 * min(u, D) * (1 + 1e-9) + 1e-12 * D)
         if len(pi_):
             # a contact, not a strict rule: only a rounding hair of slack
             rows.append(_rows(np.c_[pi_, pj_], np.ones((len(pi_), 2)),
