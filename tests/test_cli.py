@@ -83,3 +83,40 @@ def test_demo_writes_pictures(tmp_path):
     out = run("demo", "--out", tmp_path / "demo")
     assert out.returncode == 0, out.stderr + out.stdout
     assert (tmp_path / "demo" / "demo.png").stat().st_size > 1000
+
+
+def test_formation_discs_verify_transport_chain(tmp_path):
+    L = tmp_path / "L.json"
+    L.write_text(json.dumps([[0, 0], [2, 0], [2, 1], [1, 1], [1, 2], [0, 2]]))
+    f = run("formation", L, "--radius", 0.1, "--json", "--plot", tmp_path / "f.png")
+    assert f.returncode == 0, f.stderr
+    form = json.loads(f.stdout)
+    (tmp_path / "f.json").write_text(f.stdout)
+    assert form["capture"]["captured"] is True
+    d = run("discs", L, "--robots", tmp_path / "f.json", "--radius", 0.1, "--json")
+    assert d.returncode == 0, d.stderr
+    assert min(json.loads(d.stdout)["radii"]) > 0
+    v = run("verify", L, "--robots", tmp_path / "f.json", "--radius", 0.1, "--json")
+    assert v.returncode == 0, v.stderr + v.stdout
+    assert json.loads(v.stdout)["status"] == "caged"
+    t = run("transport", L, "--goal", "3,1,0.5", "--radius", 0.1, "--robots", 8, "--json")
+    assert t.returncode == 0, t.stderr
+    assert json.loads(t.stdout)["success"] is True
+
+
+def test_verify_escape_exit_1_and_gif(tmp_path):
+    rect = tmp_path / "rect.json"
+    rect.write_text(json.dumps([[-1, -0.5], [1, -0.5], [1, 0.5], [-1, 0.5]]))
+    a = np.linspace(0, 2 * np.pi, 8, endpoint=False)
+    (tmp_path / "r.json").write_text(json.dumps((1.8 * np.c_[np.cos(a), np.sin(a)]).tolist()))
+    out = run("verify", rect, "--robots", tmp_path / "r.json", "--gif", tmp_path / "e.gif")
+    assert out.returncode == 1, out.stderr
+    assert "escapes" in out.stdout
+    assert (tmp_path / "e.gif").stat().st_size > 1000
+
+
+def test_transport_bad_goal_exit_2(tmp_path):
+    sq = tmp_path / "sq.json"
+    sq.write_text(json.dumps(SQUARE))
+    out = run("transport", sq, "--goal", "1,2", "--radius", 0.1)
+    assert out.returncode == 2 and "x,y,theta" in out.stderr
