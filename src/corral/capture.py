@@ -567,7 +567,7 @@ def _detail(reason: str, i: int, n: int, gaps: np.ndarray, W: float, r: float) -
 
 
 def check_capture_batch(shape, robots, radius=0.0, *, subset=None, tolerance=None,
-                        chunk: int = 65536) -> np.ndarray:
+                        chunk: int = 16384) -> np.ndarray:
     """Check many robot cycles against one object at once.
 
     Parameters
@@ -577,7 +577,8 @@ def check_capture_batch(shape, robots, radius=0.0, *, subset=None, tolerance=Non
     robots : (k, n, 2) array_like
         ``k`` robot cycles of ``n`` robots each.
     chunk : int
-        Cycles evaluated per vectorized pass (memory bound).
+        Cycles evaluated per vectorized pass: small enough that the work
+        arrays stay in cache (16384 was fastest on a 2-core machine).
 
     Returns
     -------
