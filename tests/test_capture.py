@@ -327,3 +327,29 @@ def test_robots_overlap_many_robots_kdtree_path():
     P = 0.5 + 1.2 * np.c_[np.cos(a), np.sin(a)]  # spacing 0.075
     assert check_capture(SQUARE, P, radius=0.03).reason == "captured"
     assert check_capture(SQUARE, P, radius=0.04).reason == "robots-overlap"
+
+
+def test_reflex_cycle_captured_by_its_hull_robots():
+    # a ring of 12 robots around the square with one pushed inward: the 11
+    # hull robots still capture (gaps 2 * 0.9 * sin(pi / 6) * 2 < 1.2 where skipped)
+    P = ring(12, 0.95, (0.5, 0.5))
+    P[4] = 0.5 + 0.85 * (P[4] - 0.5)  # inward, off the hull, still outside the square
+    res = check_capture(SQUARE, P, radius=0.1)
+    assert res.reason == "captured", res.detail
+    assert 4 not in res.cycle and len(res.cycle) == 11
+    assert "convex hull" in res.detail
+    assert check_capture_batch(SQUARE, P[None], radius=0.1)[0]
+    # 8 robots: skipping the pushed one leaves a hull gap of 1.34 > W + 2r = 1.2
+    Q = ring(8, 0.95, (0.5, 0.5))
+    Q[4] = 0.5 + (0.64 / 0.95) * (Q[4] - 0.5)  # off the hull, clear of the square
+    res = check_capture(SQUARE, Q, radius=0.1)
+    assert res.reason == "not-convex"
+    assert not check_capture_batch(SQUARE, Q[None], radius=0.1)[0]
+
+
+def test_hull_robots_do_not_excuse_overlapping_robots():
+    P = ring(12, 0.95, (0.5, 0.5))
+    P[4] = P[5] + [0.0, 0.05]  # inward-ish and overlapping robot 5
+    P[4] = 0.5 + 0.9 * (P[4] - 0.5)
+    res = check_capture(SQUARE, P, radius=0.1)
+    assert not res

@@ -14,7 +14,10 @@ d. **Convex cycle**: the centers are in convex position (collinear allowed).
    The half-plane argument of Lemma 2 uses that the wall beyond robot
    ``i + 1`` on the line of gap ``i`` leaves through the outer side of the
    next gap; at a reflex robot it does not, so corral does not claim capture
-   for a reflex cycle (use :func:`corral.verify` for those).
+   for a reflex cycle itself (use :func:`corral.verify` for those); but if
+   the robots on the convex hull of the cycle, in cycle order, satisfy every
+   rule, they capture the object alone and the other robots are only extra
+   obstacles, so the whole team captures it (``CaptureResult.cycle``).
 e. **Surrounding** (Definition 3, Lemma 1): disc robots of radius ``r`` block
    ``B`` exactly as point robots at their centers block ``B_r = B + D(r)``,
    the object grown by ``r``, whose width is ``W + 2r``.  For every gap line
@@ -101,6 +104,12 @@ class CaptureResult:
         The robot or gap the failed rule names, if any.
     subset : (m, 2) float array
         The convex subset ``B`` the condition was checked with.
+    cycle : (c,) int array
+        The robots (indices into ``robots``) whose cycle the verdict rests
+        on: all of them, or, for a cycle that is not convex, its convex-hull
+        robots in cycle order when those alone capture (extra robots are
+        extra obstacles: they cannot free the object).  ``gaps`` and
+        ``margins`` are those of this cycle.
     """
 
     captured: bool
@@ -113,6 +122,7 @@ class CaptureResult:
     worst: int
     index: int | None
     subset: np.ndarray = field(repr=False)
+    cycle: np.ndarray = field(default=None, repr=False)
 
     def __bool__(self) -> bool:
         return bool(self.captured)
@@ -130,6 +140,7 @@ class CaptureResult:
             "worst": int(self.worst),
             "index": None if self.index is None else int(self.index),
             "subset": np.asarray(self.subset).tolist(),
+            "cycle": None if self.cycle is None else np.asarray(self.cycle).tolist(),
         }
 
 
@@ -465,6 +476,34 @@ def _evaluate(A: Shape, B: np.ndarray, P: np.ndarray, r: float, tol: Tolerance,
     return code, index, gaps, W
 
 
+def _hull_cycle(P: np.ndarray) -> np.ndarray | None:
+    """Indices of the robots on the convex hull of ``P``, in cycle order, or
+    None when that is not a smaller cycle of >= 3 robots."""
+    hull = convex_hull(P)
+    if len(hull) < 3 or len(hull) >= len(P):
+        return None
+    where = {tuple(p): i for i, p in enumerate(P.tolist())}
+    idx = sorted(where[tuple(h)] for h in hull.tolist())
+    return np.asarray(idx, dtype=np.int64)
+
+
+def _hull_cycle_captures(A: Shape, B: np.ndarray, P: np.ndarray, r: float, tol: Tolerance):
+    """For one cycle that is not convex: (idx, code, gaps, index) of its hull
+    sub-cycle, the robot-robot rule checked on all robots; None if no hull
+    sub-cycle exists.  Everything in local coordinates."""
+    idx = _hull_cycle(P)
+    if idx is None:
+        return None
+    if r > 0 and len(P) > 1:
+        m = tol.margin(float(width(B).value) + 2 * r)
+        d = np.hypot(*(P[:, None] - P[None]).transpose(2, 0, 1))
+        np.fill_diagonal(d, np.inf)
+        if (d < 2 * r - m).any():
+            return None
+    code, index, gaps, _ = _evaluate(A, B, P[idx][None], r, tol)
+    return idx, int(code[0]), gaps[0], int(index[0])
+
+
 def check_capture(shape, robots, radius=0.0, *, subset=None, tolerance=None) -> CaptureResult:
     """Check the sufficient capture condition for one robot cycle.
 
@@ -509,18 +548,29 @@ def check_capture(shape, robots, radius=0.0, *, subset=None, tolerance=None) -> 
     r = as_radius(radius)
     tol = as_tolerance(tolerance)
     B = _resolve_subset(A, subset)
-    code, index, gaps, W = _evaluate(*_local(A, B, P[None]), r, tol)
+    A_loc, B_loc, P_loc = _local(A, B, P[None])
+    code, index, gaps, W = _evaluate(A_loc, B_loc, P_loc, r, tol)
     c, i, g = int(code[0]), int(index[0]), gaps[0]
+    cycle = np.arange(len(P))
+    n = len(P)
+    detail = None
     if REASONS[c] == "not-convex":
         from ._simple import find_self_intersection
 
         if find_self_intersection([P]) is not None:
             c = _CODE["not-simple"]
+        else:
+            sub = _hull_cycle_captures(A_loc, B_loc, P_loc[0], r, tol)
+            if sub is not None and sub[1] == 0:
+                cycle, c, g = sub[0], 0, sub[2]
+                detail = (f"the {len(cycle)} robots on the convex hull of the cycle capture "
+                          f"the object (every gap < W + 2r = {W + 2 * r:.6g}); the other "
+                          f"{n - len(cycle)} are extra obstacles")
     margins = W + 2 * r - g
     worst = int(np.argmin(margins)) if len(g) else 0
     reason = REASONS[c]
-    n = len(P)
-    detail = _detail(reason, i, n, g, W, r)
+    if detail is None:
+        detail = _detail(reason, i, n, g, W, r)
     return CaptureResult(
         captured=c == 0,
         reason=reason,
@@ -532,6 +582,7 @@ def check_capture(shape, robots, radius=0.0, *, subset=None, tolerance=None) -> 
         worst=worst,
         index=None if c == 0 or i < 0 else i,
         subset=B,
+        cycle=cycle,
     )
 
 
@@ -601,6 +652,9 @@ def check_capture_batch(shape, robots, radius=0.0, *, subset=None, tolerance=Non
     out = np.empty(len(P), dtype=bool)
     for s in range(0, len(P), max(1, int(chunk))):
         code, _, _, _ = _evaluate(A, B, P[s:s + chunk], r, tol, first_reason=False)
+        for j in np.flatnonzero(code == _CODE["not-convex"]):  # their hull sub-cycle
+            sub = _hull_cycle_captures(A, B, P[s + j], r, tol)
+            code[j] = code[j] if sub is None or sub[1] != 0 else 0
         out[s:s + chunk] = code == 0
     return out
 
