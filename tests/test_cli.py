@@ -120,3 +120,12 @@ def test_transport_bad_goal_exit_2(tmp_path):
     sq.write_text(json.dumps(SQUARE))
     out = run("transport", sq, "--goal", "1,2", "--radius", 0.1)
     assert out.returncode == 2 and "x,y,theta" in out.stderr
+
+
+def test_discs_without_robots_uses_best_cage(tmp_path):
+    sq = tmp_path / "sq.json"
+    sq.write_text(json.dumps([[-1, -1], [1, -1], [1, 1], [-1, 1]]))
+    out = run("discs", sq, "--radius", 0.1, "--n", 8, "--json")
+    assert out.returncode == 0, out.stderr
+    d = json.loads(out.stdout)
+    assert len(d["radii"]) == 8 and min(d["radii"]) > 0.05

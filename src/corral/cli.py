@@ -188,20 +188,26 @@ def formation_cmd(
 @app.command("discs")
 def discs_cmd(
     shape: Path,
-    robots: Path = typer.Option(..., "--robots", help="JSON [[x, y], ...] or a formation's JSON"),
+    robots: Optional[Path] = typer.Option(
+        None, "--robots", help="JSON [[x, y], ...] or a formation's JSON; default: the "
+        "formation with the largest discs (best_cage)"),
     radius: float = typer.Option(..., "--radius", help="robot radius r >= 0"),
     maximal: bool = typer.Option(False, "--maximal", help="unequal, maximal discs"),
+    n: Optional[int] = typer.Option(None, "--n", help="without --robots: number of robots"),
     json_out: JsonOut = False,
     plot: PlotOut = None,
     svg_id: SvgId = None, svg_index: SvgIndex = None, tolerance: Flatten = None,
     pixel_size: PixelSize = None, foreground: Foreground = None,
 ):
     """Independent capturing discs: each robot may move anywhere in its disc."""
-    from .discs import capturing_discs
+    from .discs import best_cage, capturing_discs
 
     obj = _load_shape(shape, svg_id, svg_index, tolerance, pixel_size, foreground)
     with console.status("capturing discs..."):
-        d = capturing_discs(obj, _load_robots(robots), radius, maximal=maximal)
+        if robots is None:
+            d = best_cage(obj, radius, n=n, maximal=maximal)
+        else:
+            d = capturing_discs(obj, _load_robots(robots), radius, maximal=maximal)
     if plot:
         from ._plot_formation import plot_discs
         from .plotting import save
