@@ -172,7 +172,7 @@ def test_errors():
         formation(SQUARE, 0.1, n=2)
     with pytest.raises(InvalidParameterError, match="radius must be a finite number >= 0"):
         formation(SQUARE, -1)
-    with pytest.raises(InvalidParameterError, match="subset must be a convex polygon"):
+    with pytest.raises(InvalidParameterError, match="subset must be convex"):
         formation(L_SHAPE, 0.1, subset=L_SHAPE)
     with pytest.raises(InvalidParameterError, match="subset must lie inside"):
         formation(L_SHAPE, 0.1, subset=[[0, 0], [2, 0], [2, 2], [0, 2]])

@@ -514,23 +514,10 @@ def _jump(cv: _Curve, a: int, b: int) -> float:
 
 
 def _subset(A: Shape, subset) -> np.ndarray:
-    if subset is None:
-        if A.is_convex:
-            return convex_hull(A.exterior)
-        try:
-            from .subsets import convex_subset
-        except ImportError:
-            raise InvalidParameterError(
-                "shape is not convex: pass subset=, a convex polygon inside it"
-            ) from None
-        return convex_hull(np.asarray(convex_subset(A, "best").polygon, dtype=float))
-    poly = getattr(subset, "polygon", subset)
-    b = as_shape(poly, name="subset")
-    if not b.is_convex:
-        raise InvalidParameterError("subset must be a convex polygon, got a nonconvex one")
-    if not A.geometry.buffer(1e-9 * max(1.0, float(np.ptp(A.exterior)))).covers(b.geometry):
-        raise InvalidParameterError("subset must lie inside the shape")
-    return convex_hull(b.exterior)
+    """The convex subset B, resolved and checked exactly as check_capture does."""
+    from .capture import _resolve_subset
+
+    return _resolve_subset(A, subset)
 
 
 def _perimeter(P: np.ndarray) -> float:
