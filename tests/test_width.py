@@ -17,7 +17,7 @@ import math
 import numpy as np
 import pytest
 import shapely
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from corral import (
@@ -361,7 +361,13 @@ def test_scaling(p, s):
 @given(point_sets, st.sampled_from([-500, -60, -1, 1, 60, 500]))
 def test_power_of_two_scaling_is_exact(p, k):
     s = 2.0**k
+    # exact only while nothing (coordinates, the width) falls into or below
+    # the subnormal range, before or after scaling
+    tiny = 2.0**-1000
+    nz = np.abs(p[p != 0])
+    assume(nz.size == 0 or (nz.min() >= tiny and nz.min() * s >= tiny))
     w, ws = width(p), width(s * p)
+    assume(w.value == 0 or (w.value >= tiny and w.value * s >= tiny))
     assert ws.value == s * w.value
     assert ws.angle == w.angle
     assert np.array_equal(ws.edge, s * w.edge) and np.array_equal(ws.vertex, s * w.vertex)
