@@ -125,3 +125,12 @@ def test_default_cage_from_formation():
     plan = plan_transport(SQUARE, (3.0, 1.0, 0.4), radius=0.15)
     assert plan, plan.reason
     check_plan_by_sampling(plan, samples=300)
+
+
+def test_progress_callback_reports_stages():
+    seen = []
+    plan = plan_transport(SQUARE, (2.0, 0.0, 0.0), radius=R, discs=CAGE,
+                          progress=lambda done, total, stage: seen.append((done, total, stage)))
+    assert plan
+    assert seen[0][0] == 1 and seen[-1] == (5, 5, "done")
+    assert all(t == 5 for _, t, _ in seen)

@@ -311,9 +311,18 @@ def transport_cmd(
             obs = json.loads(Path(obstacles).read_text())
         except (OSError, json.JSONDecodeError) as exc:
             raise typer.BadParameter(f"cannot read obstacles from {obstacles}: {exc}") from None
-    with console.status("planning the moving cage..."):
+    from rich.progress import Progress
+
+    with Progress(console=err_console, transient=True) as bar:
+        task = bar.add_task("moving cage", total=5)
+
+        def step(done, total, stage):
+            bar.update(task, completed=done, total=total, description=stage)
+
         plan = plan_transport(obj, _parse_pose(goal), radius=radius, n_robots=robots,
-                              obstacles=obs, speed=speed, planner_time=planner_time, seed=seed)
+                              obstacles=obs, speed=speed, planner_time=planner_time, seed=seed,
+                              progress=step)
+        bar.update(task, description="validating the plan")
         check = plan.validate() if plan else None
     if plot:
         from ._plot_transport import plot_plan

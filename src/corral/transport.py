@@ -441,6 +441,7 @@ def plan_transport(
     planner_time: float = 1.0,
     bounds=None,
     seed=None,
+    progress=None,
 ) -> TransportPlan:
     """Plan a moving-cage transport of ``shape`` from ``start`` to ``goal``.
 
@@ -471,6 +472,9 @@ def plan_transport(
         Planning area; default the box around start, goal and obstacles.
     seed : int, optional
         Seed of OMPL's random generator.
+    progress : callable, optional
+        ``progress(done, total, stage)`` after each stage (the cage, each
+        planner attempt, the steps), for a progress bar; nothing is printed.
 
     Returns
     -------
@@ -488,6 +492,10 @@ def plan_transport(
     (True, 18, True)
     """
     t_start = time.perf_counter()
+
+    def report(done, stage):
+        if progress is not None:
+            progress(done, 5, stage)
     A = as_shape(shape)
     r = as_radius(radius)
     q_s, q_g = as_pose(start, name="start"), as_pose(goal, name="goal")
@@ -495,6 +503,7 @@ def plan_transport(
         raise InvalidParameterError(f"speed must be > 0, got {speed!r}")
     obs = _as_obstacles(obstacles)
     if discs is None:
+        report(0, "choosing the cage")
         centers, radii = _default_cage(A, r, n_robots, subset)
     else:
         centers, radii = (discs.centers, discs.radii) if hasattr(discs, "centers") else discs
@@ -504,6 +513,7 @@ def plan_transport(
         if (radii <= 0).any():
             raise InvalidParameterError("disc radii must be > 0")
     radii = _separate(centers, radii, r)
+    report(1, "cage ready")
 
     def fail(reason, ompl_time=0.0):
         return TransportPlan(False, reason, A, r, np.empty((0, 3)), centers, radii,
@@ -538,6 +548,7 @@ def plan_transport(
         for attempt in range(3):
             margin = clearance + pad * 0.5**attempt
             t0 = time.perf_counter()
+            report(1 + attempt, f"planning (attempt {attempt + 1})")
             found = _ompl_path(lambda q: clear_at(q) > margin, q_s, q_g, bounds,
                                planner_time, None if seed is None else seed + attempt)
             ompl_time += time.perf_counter() - t0
@@ -555,6 +566,7 @@ def plan_transport(
         g = q_g.copy()
         g[2] = q_s[2] + _wrap(q_g[2] - q_s[2])
         path = np.array([q_s, g])
+    report(4, "cutting the path into overlapping ICD sets")
     poses = _interpolate(path, centers, radii)
     # robot waypoints: start at the first set's centers, then midpoints of
     # consecutive centers (inside both discs), end at the last set's centers
@@ -565,5 +577,6 @@ def plan_transport(
     times = np.concatenate([[0.0], np.cumsum(durations)])
     err = np.array([float(np.hypot(*(poses[-1, :2] - q_g[:2]))),
                     abs(float(_wrap(poses[-1, 2] - q_g[2])))])
+    report(5, "done")
     return TransportPlan(True, "ok", A, r, poses, centers, radii, waypoints, times, q_g, err,
                          obs, clearance, time.perf_counter() - t_start, ompl_time)
