@@ -19,7 +19,6 @@ from corral.verify import (
     _clearances,
     _eroded_inside,
     _grown_inside,
-    _rings,
     _Scene,
     check_path,
     verify,
@@ -201,7 +200,7 @@ def _random_scene(rng):
 
 
 def _valid(A, P, r):
-    return _clearances(as_shape(A), _rings(as_shape(A)), P, r, np.zeros((1, 3))).min() > 0
+    return _clearances(as_shape(A), as_shape(A).edges, P, r, np.zeros((1, 3))).min() > 0
 
 
 def test_captured_is_never_escapes_random():
@@ -266,7 +265,7 @@ def test_outer_slice_contains_every_free_pose(shape, r, level):
         P = np.vstack([ring(9, 3.2), [[0.1, 0.05]]])
     sc = _Scene(A, P, r, 8)
     outer, _ = sc.shapes(level)
-    seg = _rings(A)
+    seg = A.edges
     n_int = 8 * 2 ** level
     hits = 0
     for k in rng.choice(n_int, size=3, replace=False):

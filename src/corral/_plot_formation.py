@@ -4,18 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from .plotting import _axes
 from .shapes import as_shape
 
 __all__ = ["plot_discs", "plot_formation"]
-
-
-def _axes(ax):
-    if ax is None:
-        import matplotlib.pyplot as plt
-
-        _, ax = plt.subplots()
-    ax.set_aspect("equal")
-    return ax
 
 
 def _draw_shape(ax, A, subset):

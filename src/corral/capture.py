@@ -210,10 +210,10 @@ def _point_segment_distance(pts: np.ndarray, a: np.ndarray, b: np.ndarray) -> np
 
 
 def _nearest_on_convex(px: np.ndarray, py: np.ndarray, hull: np.ndarray):
-    """Nearest points (x, y) of the convex polygon's boundary to (px, py)."""
+    """Nearest points (x, y) of a closed polygon's boundary to (px, py)."""
     ax, ay = hull[:, 0], hull[:, 1]
     ex, ey = (np.roll(hull, -1, axis=0) - hull).T
-    ee = ex * ex + ey * ey
+    ee = np.maximum(ex * ex + ey * ey, np.finfo(float).tiny)
     dx = px[..., None] - ax
     dy = py[..., None] - ay
     t = np.clip((dx * ex + dy * ey) / ee, 0.0, 1.0)
@@ -391,9 +391,7 @@ def _evaluate(A: Shape, B: np.ndarray, P: np.ndarray, r: float, tol: Tolerance,
 
             q = P[live][near]
             inside = shapely.contains_xy(A.geometry, q[:, 0], q[:, 1])
-            rings = [A.exterior, *A.holes]
-            seg_a = np.concatenate(rings)
-            seg_b = np.concatenate([np.roll(x, -1, axis=0) for x in rings])
+            seg_a, seg_b = A.edges
             parts = max(1, len(q) * len(seg_a) // 2_000_000)
             dist = np.concatenate(
                 [_point_segment_distance(c, seg_a, seg_b).min(-1)

@@ -72,10 +72,10 @@ from functools import lru_cache
 
 import numpy as np
 
-from .capture import as_radius, as_robots, check_capture
+from .capture import _nearest_on_convex, as_radius, as_robots, check_capture
 from .errors import InfeasibleError, InvalidParameterError
 from .formation import STRATEGIES, formation
-from .shapes import Shape, as_shape
+from .shapes import as_shape
 from .tolerance import as_tolerance
 from .width import width
 
@@ -176,14 +176,6 @@ def _bisectors(C):
     return _unit(right(e1) + right(e2))
 
 
-def _dist_to_A(A: Shape, C: np.ndarray) -> np.ndarray:
-    import shapely
-
-    inside = shapely.contains_xy(A.geometry, C[:, 0], C[:, 1])
-    d = shapely.distance(A.geometry.boundary, shapely.points(C))
-    return np.where(inside, -d, d)
-
-
 def _line_terms(ca, cb, y, side):
     """h, t of points y (..., 2) to the directed lines ca -> cb (n, 2).
 
@@ -239,14 +231,7 @@ def _rows(idx, coef, b) -> _Rows:
 
 def _nearest_on_polygon(pts, poly):
     """Nearest points of the closed polygon boundary to pts (n, 2)."""
-    a, b = poly, np.roll(poly, -1, axis=0)
-    e = b - a
-    ee = np.maximum((e * e).sum(-1), 1e-300)
-    d = pts[:, None, :] - a
-    t = np.clip((d * e).sum(-1) / ee, 0.0, 1.0)
-    q = a + t[..., None] * e
-    k = np.argmin(((pts[:, None, :] - q) ** 2).sum(-1), axis=1)
-    return q[np.arange(len(pts)), k]
+    return np.stack(_nearest_on_convex(pts[:, 0], pts[:, 1], poly), -1)
 
 
 def _normal_at(B, r, Y):
@@ -380,7 +365,7 @@ def _constraints(A, B, r, D, C):
     nxt, prv = C[j], C[p]
     rows = []
     # b. no overlap
-    dA = _dist_to_A(A, C)
+    dA = A.signed_distance(C)
     rows.append(_rows(i[:, None], np.ones((n, 1)), dA - r))
     # o. robots apart: rho_i + rho_j <= |c_i - c_j| - 2r for every pair that
     # could bind.  The other rows bound each radius: rho_i <= dA_i - r (b) and

@@ -151,6 +151,26 @@ class Shape:
 
         return shapely.Polygon(self.exterior, list(self.holes))
 
+    @cached_property
+    def edges(self) -> tuple[np.ndarray, np.ndarray]:
+        """Start and end points (m, 2) of every edge of every ring."""
+        rings = [self.exterior, *self.holes]
+        return (np.concatenate(rings),
+                np.concatenate([np.roll(x, -1, axis=0) for x in rings]))
+
+    def signed_distance(self, points) -> np.ndarray:
+        """Distance of points (k, 2) to the boundary, negative inside the object.
+
+        >>> as_shape([[0, 0], [2, 0], [2, 2], [0, 2]]).signed_distance([[1, 1], [3, 1]]).tolist()
+        [-1.0, 1.0]
+        """
+        import shapely
+
+        pts = np.asarray(points, dtype=np.float64)
+        d = shapely.distance(self.geometry.boundary, shapely.points(pts))
+        inside = shapely.contains_xy(self.geometry, pts[:, 0], pts[:, 1])
+        return np.where(inside, -d, d)
+
     def to_shapely(self):
         """The shape as a :class:`shapely.Polygon`."""
         return self.geometry

@@ -153,15 +153,6 @@ class ConvexSubset:
 # ----------------------------------------------------------------------------- inradius
 
 
-def _signed_distance(A: Shape, pts: np.ndarray) -> np.ndarray:
-    import shapely
-
-    geom = A.geometry
-    d = shapely.distance(geom.boundary, shapely.points(pts))
-    inside = shapely.contains_xy(geom, pts[:, 0], pts[:, 1])
-    return np.where(inside, d, -d)
-
-
 def inradius_bounds(shape, *, rel: float = 1e-3, max_cells: int = 400_000):
     """Certified bounds on the radius of the largest disc inside an object.
 
@@ -200,7 +191,7 @@ def inradius_bounds(shape, *, rel: float = 1e-3, max_cells: int = 400_000):
     line = shapely.maximum_inscribed_circle(geom, extent * 1e-4)
     c0 = np.asarray(line.coords[0], dtype=np.float64)
     best_c = c0
-    best = float(_signed_distance(A, c0[None])[0])
+    best = float(-A.signed_distance(c0[None])[0])
     # branch and bound over square cells (half side s, half diagonal s*sqrt2)
     n0 = 32
     s = extent / n0 / 2
@@ -211,7 +202,7 @@ def inradius_bounds(shape, *, rel: float = 1e-3, max_cells: int = 400_000):
     r_hi = None
     total = 0
     while len(cells):
-        d = _signed_distance(A, cells)
+        d = -A.signed_distance(cells)
         total += len(cells)
         k = int(np.argmax(d))
         if d[k] > best:

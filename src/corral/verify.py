@@ -201,13 +201,6 @@ class Verdict:
 # ============================================================================ exact clearance
 
 
-def _rings(A: Shape) -> tuple[np.ndarray, np.ndarray]:
-    rings = [A.exterior, *A.holes]
-    a = np.concatenate(rings)
-    b = np.concatenate([np.roll(x, -1, axis=0) for x in rings])
-    return a, b
-
-
 def _clearances(A: Shape, seg: tuple, robots: np.ndarray, r: float, poses: np.ndarray):
     """Signed clearance of every robot disc to the object at every pose.
 
@@ -323,7 +316,7 @@ def check_path(shape, robots, radius=0.0, path=None, *, tolerance=None,
 
 def _check_path(A: Shape, P: np.ndarray, r: float, Q: np.ndarray, tol: Tolerance,
                 require_exit: bool, max_samples: int) -> PathCheck:
-    seg = _rings(A)
+    seg = A.edges
     ext = A.exterior
     rho0 = float(np.hypot(ext[:, 0], ext[:, 1]).max())
     scale = float(np.ptp(ext, axis=0).max()) + 2 * r
@@ -630,7 +623,7 @@ def verify(shape, robots, radius=0.0, *, resolution: int = 32, budget: int = 600
                        time.perf_counter() - t_start, check)
 
     if len(P):
-        cl = _clearances(A, _rings(A), P, r, ident)[0]
+        cl = _clearances(A, A.edges, P, r, ident)[0]
         if (cl < -margin).any():
             i = int(np.argmin(cl))
             raise InvalidParameterError(
