@@ -171,6 +171,23 @@ class Shape:
         inside = shapely.contains_xy(self.geometry, pts[:, 0], pts[:, 1])
         return np.where(inside, -d, d)
 
+    @cached_property
+    def filled(self) -> Shape:
+        """The shape with its holes filled (itself when it has none).
+
+        Robots that start outside the exterior ring can never reach a hole
+        (they would have to cross the object's material), so for them the
+        object and its filled version are the same obstacle.
+
+        >>> ring = as_shape({"exterior": [[0, 0], [4, 0], [4, 4], [0, 4]],
+        ...                  "holes": [[[1, 1], [1, 3], [3, 3], [3, 1]]]})
+        >>> ring.area, ring.filled.area
+        (12.0, 16.0)
+        """
+        if not self.holes:
+            return self
+        return Shape(self.exterior)
+
     def to_shapely(self):
         """The shape as a :class:`shapely.Polygon`."""
         return self.geometry
