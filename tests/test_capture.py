@@ -43,8 +43,13 @@ def test_too_few_robots():
 
 def test_not_simple_bow_tie():
     P = [[-0.5, -0.5], [1.5, 1.5], [1.5, -0.5], [-0.5, 1.5]]
-    res = check_capture(SQUARE, P, radius=0.0)
+    res = check_capture(SQUARE, P, radius=0.0, order="given")
     assert res.reason == "not-simple"
+    # in convex position: auto order judges the square cycle (its sides of 2 are too wide)
+    res = check_capture(SQUARE, P, radius=0.0)
+    assert res.reason == "gap-too-wide"
+    assert sorted(res.cycle.tolist()) == [0, 1, 2, 3]
+    assert res.gaps.tolist() == [2.0, 2.0, 2.0, 2.0]
 
 
 def test_coincident_robots_not_simple():

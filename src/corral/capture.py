@@ -101,15 +101,21 @@ class CaptureResult:
     worst : int
         Index of the tightest gap (smallest margin).
     index : int or None
-        The robot or gap the failed rule names, if any.
+        The robot or gap the failed rule names, if any (a gap index counts
+        along ``cycle``).
     subset : (m, 2) float array
         The convex subset ``B`` the condition was checked with.
     cycle : (c,) int array
         The robots (indices into ``robots``) whose cycle the verdict rests
         on: all of them, or, for a cycle that is not convex, its convex-hull
         robots in cycle order when those alone capture (extra robots are
-        extra obstacles: they cannot free the object).  ``gaps`` and
-        ``margins`` are those of this cycle.
+        extra obstacles: they cannot free the object), or the robots in
+        the cycle order corral found for robots in convex position given
+        out of order.  ``gaps`` and ``margins`` are those of this cycle.
+    holes_filled : bool
+        True when every robot lies outside the object's exterior ring, so
+        the object was judged with its holes filled (a robot outside can
+        never get into a hole: it would have to cross the material).
     """
 
     captured: bool
@@ -123,6 +129,7 @@ class CaptureResult:
     index: int | None
     subset: np.ndarray = field(repr=False)
     cycle: np.ndarray = field(default=None, repr=False)
+    holes_filled: bool = False
 
     def __bool__(self) -> bool:
         return bool(self.captured)
@@ -141,6 +148,7 @@ class CaptureResult:
             "index": None if self.index is None else int(self.index),
             "subset": np.asarray(self.subset).tolist(),
             "cycle": None if self.cycle is None else np.asarray(self.cycle).tolist(),
+            "holes_filled": bool(self.holes_filled),
         }
 
 
@@ -168,6 +176,44 @@ def as_robots(robots, *, name: str = "robots", batch: bool = False) -> np.ndarra
     return arr
 
 
+ORDERS = ("auto", "given")
+
+
+def _as_order(order) -> str:
+    if order not in ORDERS:
+        raise InvalidParameterError(f"order must be one of 'auto', 'given'; got {order!r}")
+    return order
+
+
+def _outside_exterior(shape: Shape, P: np.ndarray) -> np.ndarray:
+    """For robot cycles P (k, n, 2): True where every center lies outside the
+    exterior ring (on it counts as outside: a disc there touches the object
+    from outside)."""
+    import shapely
+
+    pts = P.reshape(-1, 2)
+    inside = shapely.contains_xy(shape.filled.geometry, pts[:, 0], pts[:, 1])
+    return ~inside.reshape(P.shape[:-1]).any(-1)
+
+
+def judged_shape(shape: Shape, robots: np.ndarray) -> Shape:
+    """The object the capture condition is judged against for these robots.
+
+    ``shape.filled`` when the shape has holes and every robot center lies
+    outside its exterior ring (robots outside can never reach a hole), the
+    shape itself otherwise.  ``robots`` is (n, 2).
+    """
+    if shape.holes and bool(_outside_exterior(shape, np.asarray(robots)[None])[0]):
+        return shape.filled
+    return shape
+
+
+def _angular_order(P: np.ndarray) -> np.ndarray:
+    """Robot indices sorted by angle around their centroid (CCW)."""
+    d = P - P.mean(axis=0)
+    return np.argsort(np.arctan2(d[:, 1], d[:, 0]), kind="stable")
+
+
 def _resolve_subset(shape: Shape, subset) -> np.ndarray:
     """The convex subset B as a CCW hull array, checked to lie inside A."""
     if subset is None:
@@ -180,7 +226,7 @@ def _resolve_subset(shape: Shape, subset) -> np.ndarray:
                 "shape is not convex: pass subset=, a convex polygon inside it "
                 "(Lemma 3 captures a nonconvex object through a convex subset)"
             ) from None
-        return convex_hull(convex_subset(shape, method="best").polygon)
+        return convex_hull(convex_subset(shape).polygon)
     poly = getattr(subset, "polygon", subset)  # accept a ConvexSubset result
     b = as_shape(poly, name="subset")
     if not b.is_convex:
@@ -474,22 +520,25 @@ def _evaluate(A: Shape, B: np.ndarray, P: np.ndarray, r: float, tol: Tolerance,
     return code, index, gaps, W
 
 
-def _hull_cycle(P: np.ndarray) -> np.ndarray | None:
-    """Indices of the robots on the convex hull of ``P``, in cycle order, or
-    None when that is not a smaller cycle of >= 3 robots."""
+def _hull_cycle(P: np.ndarray, *, given_order: bool = True) -> np.ndarray | None:
+    """Indices of the robots on the convex hull of ``P`` or None when that is
+    not a smaller cycle of >= 3 robots.  ``given_order``: in the order of the
+    given (simple) cycle, i.e. sorted; otherwise counter-clockwise along the
+    hull, which is a cycle whatever order ``P`` came in."""
     hull = convex_hull(P)
     if len(hull) < 3 or len(hull) >= len(P):
         return None
     where = {tuple(p): i for i, p in enumerate(P.tolist())}
-    idx = sorted(where[tuple(h)] for h in hull.tolist())
-    return np.asarray(idx, dtype=np.int64)
+    idx = [where[tuple(h)] for h in hull.tolist()]
+    return np.asarray(sorted(idx) if given_order else idx, dtype=np.int64)
 
 
-def _hull_cycle_captures(A: Shape, B: np.ndarray, P: np.ndarray, r: float, tol: Tolerance):
+def _hull_cycle_captures(A: Shape, B: np.ndarray, P: np.ndarray, r: float, tol: Tolerance,
+                         given_order: bool = True):
     """For one cycle that is not convex: (idx, code, gaps, index) of its hull
     sub-cycle, the robot-robot rule checked on all robots; None if no hull
     sub-cycle exists.  Everything in local coordinates."""
-    idx = _hull_cycle(P)
+    idx = _hull_cycle(P, given_order=given_order)
     if idx is None:
         return None
     if r > 0 and len(P) > 1:
@@ -502,22 +551,66 @@ def _hull_cycle_captures(A: Shape, B: np.ndarray, P: np.ndarray, r: float, tol: 
     return idx, int(code[0]), gaps[0], int(index[0])
 
 
-def check_capture(shape, robots, radius=0.0, *, subset=None, tolerance=None) -> CaptureResult:
+def _decide(A: Shape, B: np.ndarray, P: np.ndarray, r: float, tol: Tolerance, order: str,
+            code: int, index: int, gaps: np.ndarray):
+    """The verdict on one cycle P (n, 2) beyond the vectorized rules.
+
+    Given the first failed rule of the cycle as given, try what the rules
+    allow: a self-intersecting cycle is ``not-simple``; with ``order="auto"``
+    robots in convex position given out of order are judged in their convex
+    cycle, and otherwise the robots on their convex hull; a simple cycle
+    that is not convex is judged by its hull robots.  Everything in local
+    coordinates.  Returns (code, index, gaps, cycle, note).
+    """
+    n = len(P)
+    cycle = np.arange(n)
+    if REASONS[code] == "not-convex":
+        from ._simple import find_self_intersection
+
+        if find_self_intersection([P]) is not None:
+            code = _CODE["not-simple"]
+        else:
+            sub = _hull_cycle_captures(A, B, P, r, tol)
+            if sub is not None and sub[1] == 0:
+                return 0, -1, sub[2], sub[0], "hull"
+            return code, index, gaps, cycle, None
+    if REASONS[code] != "not-simple" or order != "auto" or n < 3:
+        return code, index, gaps, cycle, None
+    perm = _angular_order(P)
+    c2, i2, g2, _ = _evaluate(A, B, P[perm][None], r, tol)
+    if REASONS[int(c2[0])] not in ("not-simple", "not-convex"):
+        return int(c2[0]), int(i2[0]), g2[0], perm, "reordered"
+    sub = _hull_cycle_captures(A, B, P, r, tol, given_order=False)
+    if sub is not None and sub[1] == 0:
+        return 0, -1, sub[2], sub[0], "hull"
+    return code, index, gaps, cycle, "order"
+
+
+def check_capture(shape, robots, radius=0.0, *, subset=None, tolerance=None,
+                  order: str = "auto") -> CaptureResult:
     """Check the sufficient capture condition for one robot cycle.
 
     Parameters
     ----------
     shape : (m, 2) array_like, shapely.Polygon or Shape
-        The object ``A``.
+        The object ``A``.  When every robot lies outside its exterior ring,
+        ``A`` is judged with its holes filled (``holes_filled`` in the result).
     robots : (n, 2) array_like
-        Robot centers in cycle order (either orientation).
+        Robot centers in cycle order (either orientation); see ``order``.
     radius : float
         Common robot radius ``r >= 0``.
     subset : (k, 2) array_like, optional
         A convex subset ``B`` of ``A``.  Default: ``A`` itself when convex;
-        for a nonconvex ``A`` the widest convex subset corral finds.
+        for a nonconvex ``A`` the widest convex subset corral finds
+        (:func:`corral.subsets.default_subset`, computed once per shape).
     tolerance : Tolerance or float, optional
         The tolerance policy (a float is a relative margin).
+    order : {"auto", "given"}
+        ``"auto"``: when the robots as given do not form a simple cycle,
+        corral finds the cycle itself if the robots are in convex position
+        (or if the robots on their convex hull capture on their own);
+        ``CaptureResult.cycle`` gives the order used.  ``"given"``: the
+        robots must be given in cycle order.
 
     Returns
     -------
@@ -528,7 +621,7 @@ def check_capture(shape, robots, radius=0.0, *, subset=None, tolerance=None) -> 
     Raises
     ------
     InvalidShapeError, InvalidParameterError
-        Bad shape, robots, radius or subset.
+        Bad shape, robots, radius, subset or order.
 
     Examples
     --------
@@ -540,35 +633,41 @@ def check_capture(shape, robots, radius=0.0, *, subset=None, tolerance=None) -> 
     (True, 'captured', 0.5112)
     >>> check_capture(square, ring[:4], radius=0.1).reason
     'gap-too-wide'
+    >>> shuffled = [ring[k] for k in (0, 4, 2, 6, 1, 5, 3, 7)]
+    >>> res = check_capture(square, shuffled, radius=0.1)
+    >>> bool(res), res.cycle.tolist()
+    (True, [5, 3, 7, 0, 4, 2, 6, 1])
+    >>> check_capture(square, shuffled, radius=0.1, order="given").reason
+    'not-simple'
     """
     A = as_shape(shape)
     P = as_robots(robots)
     r = as_radius(radius)
     tol = as_tolerance(tolerance)
-    B = _resolve_subset(A, subset)
-    A_loc, B_loc, P_loc = _local(A, B, P[None])
+    order = _as_order(order)
+    J = judged_shape(A, P)
+    B = _resolve_subset(J, subset)
+    A_loc, B_loc, P_loc = _local(J, B, P[None])
     code, index, gaps, W = _evaluate(A_loc, B_loc, P_loc, r, tol)
-    c, i, g = int(code[0]), int(index[0]), gaps[0]
-    cycle = np.arange(len(P))
     n = len(P)
-    detail = None
-    if REASONS[c] == "not-convex":
-        from ._simple import find_self_intersection
-
-        if find_self_intersection([P]) is not None:
-            c = _CODE["not-simple"]
-        else:
-            sub = _hull_cycle_captures(A_loc, B_loc, P_loc[0], r, tol)
-            if sub is not None and sub[1] == 0:
-                cycle, c, g = sub[0], 0, sub[2]
-                detail = (f"the {len(cycle)} robots on the convex hull of the cycle capture "
-                          f"the object (every gap < W + 2r = {W + 2 * r:.6g}); the other "
-                          f"{n - len(cycle)} are extra obstacles")
+    c, i, g, cycle, note = _decide(A_loc, B_loc, P_loc[0], r, tol, order,
+                                   int(code[0]), int(index[0]), gaps[0])
     margins = W + 2 * r - g
     worst = int(np.argmin(margins)) if len(g) else 0
     reason = REASONS[c]
-    if detail is None:
-        detail = _detail(reason, i, n, g, W, r)
+    if note == "hull":
+        detail = (f"the {len(cycle)} robots on the convex hull of the cycle capture "
+                  f"the object (every gap < W + 2r = {W + 2 * r:.6g}); the other "
+                  f"{n - len(cycle)} are extra obstacles")
+    else:
+        detail = _detail(reason, i, n, g, W, r, cycle)
+        if note == "reordered":
+            detail += " (robots taken in their convex cycle order, see cycle)"
+        elif note == "order":
+            detail += ("; give the robots in cycle order: they are not in convex "
+                       "position, so corral cannot find the order itself")
+    if J is not A:
+        detail += "; every robot is outside the exterior ring, so the holes are filled"
     return CaptureResult(
         captured=c == 0,
         reason=reason,
@@ -581,11 +680,19 @@ def check_capture(shape, robots, radius=0.0, *, subset=None, tolerance=None) -> 
         index=None if c == 0 or i < 0 else i,
         subset=B,
         cycle=cycle,
+        holes_filled=J is not A,
     )
 
 
-def _detail(reason: str, i: int, n: int, gaps: np.ndarray, W: float, r: float) -> str:
+def _detail(reason: str, i: int, n: int, gaps: np.ndarray, W: float, r: float,
+            cycle: np.ndarray) -> str:
+    """The sentence for a verdict; gap ``i`` joins robots ``cycle[i]`` and
+    ``cycle[i + 1]`` (indices into the given robots)."""
     lim = W + 2 * r
+
+    def ends(i):
+        return f"robots {int(cycle[i])} -> {int(cycle[(i + 1) % len(cycle)])}"
+
     if reason == "captured":
         return (
             f"{n} robots capture the object: every gap < W + 2r = {lim:.6g} "
@@ -606,23 +713,23 @@ def _detail(reason: str, i: int, n: int, gaps: np.ndarray, W: float, r: float) -
         return f"robot {i} overlaps the object (its disc of radius {r:.6g} meets the interior)"
     if reason == "gap-too-wide":
         return (
-            f"gap {i} (robots {i} -> {(i + 1) % n}) is {gaps[i]:.6g}, "
+            f"gap {i} ({ends(i)}) is {gaps[i]:.6g}, "
             f"not < W + 2r = {lim:.6g}"
         )
     return (
-        f"gap {i} (robots {i} -> {(i + 1) % n}) does not keep the object inside: "
+        f"gap {i} ({ends(i)}) does not keep the object inside: "
         "the object meets its line outside the gap or lies mostly beyond it"
     )
 
 
 def check_capture_batch(shape, robots, radius=0.0, *, subset=None, tolerance=None,
-                        chunk: int = 16384) -> np.ndarray:
+                        order: str = "auto", chunk: int = 16384) -> np.ndarray:
     """Check many robot cycles against one object at once.
 
     Parameters
     ----------
-    shape, radius, subset, tolerance
-        As in :func:`check_capture`.
+    shape, radius, subset, tolerance, order
+        As in :func:`check_capture` (holes are filled per cycle).
     robots : (k, n, 2) array_like
         ``k`` robot cycles of ``n`` robots each.
     chunk : int
@@ -646,14 +753,25 @@ def check_capture_batch(shape, robots, radius=0.0, *, subset=None, tolerance=Non
     P = as_robots(robots, batch=True)
     r = as_radius(radius)
     tol = as_tolerance(tolerance)
-    A, B, P = _local(A, _resolve_subset(A, subset), P)
-    out = np.empty(len(P), dtype=bool)
-    for s in range(0, len(P), max(1, int(chunk))):
-        code, _, _, _ = _evaluate(A, B, P[s:s + chunk], r, tol, first_reason=False)
-        for j in np.flatnonzero(code == _CODE["not-convex"]):  # their hull sub-cycle
-            sub = _hull_cycle_captures(A, B, P[s + j], r, tol)
-            code[j] = code[j] if sub is None or sub[1] != 0 else 0
-        out[s:s + chunk] = code == 0
+    order = _as_order(order)
+    out = np.zeros(len(P), dtype=bool)
+    if A.holes and len(P):  # cycles wholly outside the exterior ring: holes filled
+        outside = _outside_exterior(A, P)
+        groups = [(A.filled, np.flatnonzero(outside)), (A, np.flatnonzero(~outside))]
+    else:
+        groups = [(A, np.arange(len(P)))]
+    redo = (_CODE["not-convex"], _CODE["not-simple"])
+    for J, rows in groups:
+        if not len(rows):
+            continue
+        J_loc, B, Q = _local(J, _resolve_subset(J, subset), P[rows])
+        step = max(1, int(chunk))
+        for s in range(0, len(Q), step):
+            code, index, gaps, _ = _evaluate(J_loc, B, Q[s:s + step], r, tol, first_reason=False)
+            for j in np.flatnonzero(np.isin(code, redo)):  # hull sub-cycles, cycle order
+                code[j] = _decide(J_loc, B, Q[s + j], r, tol, order, int(code[j]),
+                                  int(index[j]), gaps[j])[0]
+            out[rows[s:s + step]] = code == 0
     return out
 
 

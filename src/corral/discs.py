@@ -75,7 +75,7 @@ import numpy as np
 from .capture import _nearest_on_convex, as_radius, as_robots, check_capture
 from .errors import InfeasibleError, InvalidParameterError
 from .formation import STRATEGIES, formation
-from .shapes import as_shape
+from .shapes import as_shape, signed_area
 from .tolerance import as_tolerance
 from .width import width
 
@@ -140,8 +140,12 @@ class CapturingDiscs:
         inside = (d <= self.radii).all(-1)
         return bool(inside) if P.ndim == 2 else inside
 
-    def sample(self, k: int, rng=None) -> np.ndarray:
-        """``k`` random robot choices, uniform in the discs: (k, n, 2)."""
+    def sample(self, k: int, rng=0) -> np.ndarray:
+        """``k`` random robot choices, uniform in the discs: (k, n, 2).
+
+        ``rng`` (a Generator, a seed, or None for fresh entropy) defaults to
+        0: the same choices every call.
+        """
         g = np.random.default_rng(rng)
         n = len(self.centers)
         rad = self.radii * np.sqrt(g.random((k, n)))
@@ -507,7 +511,7 @@ def _lp(A, B, r, D, C):
     return None, -1.0
 
 
-def _maximal(A, B, r, D, C0, rho0, rng, iters):
+def _maximal(A, B, r, D, C0, rho0, rng, iters, progress=None):
     g = np.random.default_rng(rng)
     best_C = C0
     best_rho, best_t = _lp(A, B, r, D, C0)
@@ -516,7 +520,9 @@ def _maximal(A, B, r, D, C0, rho0, rng, iters):
     n = len(C0)
     step = 0.25 * max(best_t, 1e-3 * D)
     score = (best_t, best_rho.sum())
-    for _ in range(iters):
+    for it in range(iters):
+        if progress is not None:
+            progress(it, iters)
         C = best_C.copy()
         which = g.random(n) < max(2.0 / n, 0.3)
         C[which] += g.normal(scale=step, size=(int(which.sum()), 2))
@@ -532,11 +538,14 @@ def _maximal(A, B, r, D, C0, rho0, rng, iters):
             step *= 0.93
         if step < 1e-7 * D:
             break
+    if progress is not None:
+        progress(iters, iters)
     return best_C, best_rho
 
 
 def capturing_discs(shape, robots, radius, *, subset=None, maximal: bool = False,
-                    tolerance=None, rng=0, iterations: int = 100) -> CapturingDiscs:
+                    tolerance=None, rng=0, iterations: int = 100,
+                    progress=None) -> CapturingDiscs:
     """Independent capturing discs for a formation.
 
     Parameters
@@ -561,6 +570,9 @@ def capturing_discs(shape, robots, radius, *, subset=None, maximal: bool = False
         Seed of the local search over centers (maximal only).
     iterations : int
         Local-search steps (maximal only).
+    progress : callable, optional
+        ``progress(done, total)`` after each local-search step (maximal
+        only), for a progress bar; nothing is printed.
 
     Returns
     -------
@@ -587,35 +599,40 @@ def capturing_discs(shape, robots, radius, *, subset=None, maximal: bool = False
     P = as_robots(robots)
     r = as_radius(radius)
     tol = as_tolerance(tolerance)
-    res = check_capture(A, P, r, subset=subset, tolerance=tol)
+    res = check_capture(A, P, r, subset=subset, tolerance=tol, order="given")
+    order = np.arange(len(P))
+    if res.reason == "not-simple":  # robots in convex position, out of order
+        alt = check_capture(A, P, r, subset=subset, tolerance=tol)
+        if alt and len(alt.cycle) == len(P):
+            res, order = alt, alt.cycle
     if not res:
         raise InfeasibleError(f"robots do not capture the object ({res.reason}: {res.detail})")
+    if res.holes_filled:  # robots outside can never reach a hole
+        A = A.filled
     B = np.asarray(res.subset, dtype=np.float64)
     W = float(width(B).value)
     D = W + 2 * r
-    d = P - P[0]
-    area = np.dot(d[:, 0], np.roll(d[:, 1], -1)) - np.dot(np.roll(d[:, 0], -1), d[:, 1])
-    flip = area < 0
-    Q = P[::-1].copy() if flip else P.copy()
+    Q = P[order]
+    if signed_area(Q) < 0:
+        order = order[::-1]
+        Q = P[order]
     C, rho = _uniform(A, B, r, D, Q)
     if maximal:
-        C, rho = _maximal(A, B, r, D, C, rho, rng, int(iterations))
-    if flip:
-        C, rho = C[::-1], rho[::-1]
+        C, rho = _maximal(A, B, r, D, C, rho, rng, int(iterations), progress)
+    back = np.argsort(order)  # disc k belongs to robot order[k]
+    C, rho = C[back], rho[back]
     return CapturingDiscs(centers=np.ascontiguousarray(C), radii=np.ascontiguousarray(rho),
                           robots=P, radius=r, subset=B, width=W, maximal=bool(maximal))
 
 
 def _ccw_robots(P):
-    d = P - P[0]
-    area = np.dot(d[:, 0], np.roll(d[:, 1], -1)) - np.dot(np.roll(d[:, 0], -1), d[:, 1])
-    return P[::-1].copy() if area < 0 else P
+    return P[::-1].copy() if signed_area(P) < 0 else P
 
 
 def best_cage(shape, radius, *, n: int | None = None, subset=None, maximal: bool = True,
               candidates=("fewest", "enclosing-circle", "subset-circle", "hull"),
               tolerance=None, rng=0, iterations: int = 40, extra: int = 4,
-              clearances=(0.0, 0.1, 0.25)) -> CapturingDiscs:
+              clearances=(0.0, 0.1, 0.25), progress=None) -> CapturingDiscs:
     """The formation with the largest smallest disc, and its capturing discs.
 
     For transport, the robots should be free to wander as far as possible.
@@ -654,6 +671,9 @@ def best_cage(shape, radius, *, n: int | None = None, subset=None, maximal: bool
         Extra clearances between robots and object tried for the two circle
         strategies, as fractions of ``W + 2r``: a circle a little farther
         out leaves the discs room to grow toward the object.
+    progress : callable, optional
+        ``progress(done, total)`` after each candidate strategy and clearance,
+        the screening, and each maximal-disc step; for a progress bar.
 
     Returns
     -------
@@ -681,7 +701,7 @@ def best_cage(shape, radius, *, n: int | None = None, subset=None, maximal: bool
     >>> bool(cage.min_radius >= plain.min_radius > 0)
     True
     """
-    A = as_shape(shape)
+    A = as_shape(shape).filled  # formations place robots outside: holes do not matter
     r = as_radius(radius)
     cands = tuple(candidates)
     if not cands or any(c not in STRATEGIES for c in cands):
@@ -691,6 +711,17 @@ def best_cage(shape, radius, *, n: int | None = None, subset=None, maximal: bool
         )
     if isinstance(extra, bool) or not float(extra).is_integer() or int(extra) < 0:
         raise InvalidParameterError(f"extra must be an integer >= 0, got {extra!r}")
+    combos = [(st, c) for st in cands
+              for c in (clearances if st in ("enclosing-circle", "subset-circle") else (0.0,))]
+    total = len(combos) + 1 + (2 * int(iterations) if maximal else 0)
+    done = 0
+
+    def tick(k=1):
+        nonlocal done
+        done += k
+        if progress is not None:
+            progress(min(done, total), total)
+
     forms, errors = [], []
     # the plain formation fixes the subset B for all (computed once)
     try:
@@ -701,24 +732,25 @@ def best_cage(shape, radius, *, n: int | None = None, subset=None, maximal: bool
     else:
         subset = plain.subset
     scale = float(plain.width + 2 * r) if plain is not None else 0.0
-    for strategy in cands:
-        circle = strategy in ("enclosing-circle", "subset-circle")
-        for c in (clearances if circle and scale > 0 else (0.0,)):
-            try:
-                f0 = (plain if strategy == "fewest" and plain is not None else
-                      formation(A, r, strategy=strategy, n=n, subset=subset,
-                                clearance=c * scale, tolerance=tolerance))
-            except InfeasibleError as e:
-                errors.append(f"{strategy}: {e}")
-                continue
-            forms.append(f0)
-            if n is None:
-                for k in range(f0.n + 1, f0.n + int(extra) + 1):
-                    try:
-                        forms.append(formation(A, r, strategy=strategy, n=k, subset=subset,
-                                               clearance=c * scale, tolerance=tolerance))
-                    except InfeasibleError:
-                        break  # more robots do not fit on this strategy's curves
+    for strategy, c in combos:
+        tick()
+        if c and not scale > 0:
+            continue
+        try:
+            f0 = (plain if strategy == "fewest" and plain is not None else
+                  formation(A, r, strategy=strategy, n=n, subset=subset,
+                            clearance=c * scale, tolerance=tolerance))
+        except InfeasibleError as e:
+            errors.append(f"{strategy}: {e}")
+            continue
+        forms.append(f0)
+        if n is None:
+            for k in range(f0.n + 1, f0.n + int(extra) + 1):
+                try:
+                    forms.append(formation(A, r, strategy=strategy, n=k, subset=subset,
+                                           clearance=c * scale, tolerance=tolerance))
+                except InfeasibleError:
+                    break  # more robots do not fit on this strategy's curves
     if not forms:
         raise InfeasibleError("no candidate strategy gives a formation: " + "; ".join(errors))
 
@@ -731,13 +763,22 @@ def best_cage(shape, radius, *, n: int | None = None, subset=None, maximal: bool
     order = sorted(range(len(forms)), key=lambda k: (-coarse[k], forms[k].n))[:3]
     exact = {k: uniform_radius(forms[k], 1e-6) for k in order}
     best = max(order, key=lambda k: (exact[k], -forms[k].n))
+    tick()
     f = forms[best]
+
+    def steps(i, total_i):
+        if progress is not None and i:
+            tick()
+
     out = capturing_discs(A, f.robots, r, subset=f.subset, maximal=maximal,
-                          tolerance=tolerance, rng=rng, iterations=iterations)
+                          tolerance=tolerance, rng=rng, iterations=iterations, progress=steps)
     if maximal and plain is not None and f is not plain:
         # maximal discs of the plain formation may still beat ours: keep the larger
         alt = capturing_discs(A, plain.robots, r, subset=plain.subset, maximal=True,
-                              tolerance=tolerance, rng=rng, iterations=iterations)
+                              tolerance=tolerance, rng=rng, iterations=iterations,
+                              progress=steps)
         if alt.min_radius > out.min_radius:
             out = alt
+    done = total - 1
+    tick()
     return out

@@ -172,6 +172,21 @@ class Shape:
         return np.where(inside, -d, d)
 
     @cached_property
+    def digest(self) -> str:
+        """A hex digest of the coordinates: equal shapes, equal digests.
+
+        Results computed once per shape (the default convex subset) are
+        cached under it, so a shape passed again as a fresh array is found.
+        """
+        import hashlib
+
+        h = hashlib.blake2b(digest_size=16)
+        for ring in (self.exterior, *self.holes):
+            h.update(np.int64(len(ring)).tobytes())
+            h.update(np.ascontiguousarray(ring, dtype=np.float64).tobytes())
+        return h.hexdigest()
+
+    @cached_property
     def filled(self) -> Shape:
         """The shape with its holes filled (itself when it has none).
 

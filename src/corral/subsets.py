@@ -69,6 +69,7 @@ References
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -82,6 +83,7 @@ __all__ = [
     "ConvexSubset",
     "convex_pieces",
     "convex_subset",
+    "default_subset",
     "inradius_bounds",
     "minimum_convex_partition",
 ]
@@ -89,6 +91,9 @@ __all__ = [
 #: Methods accepted by :func:`convex_subset`.
 METHODS = ("best", "partition", "optimal-partition", "optimize")
 _BEST_OPTIMAL_LIMIT = 150
+#: How many default subsets (one per shape digest) are kept in memory.
+_CACHE_SIZE = 256
+_DEFAULT_CACHE: OrderedDict[str, "ConvexSubset"] = OrderedDict()
 
 
 @dataclass(frozen=True, eq=False)
@@ -685,7 +690,54 @@ def _regular_in_circle(c: np.ndarray, r: float, n: int = 64) -> np.ndarray:
     return c + r * np.c_[np.cos(a), np.sin(a)]
 
 
-def convex_subset(shape, method: str = "best", *, rng=None, max_evals: int = 300,
+def default_subset(shape) -> ConvexSubset:
+    """The convex subset every default of corral rests on, computed once per shape.
+
+    This is ``convex_subset(shape)`` with its default arguments (method
+    ``"best"``, ``rng=0``): deterministic, and cached under the shape's
+    :attr:`~corral.shapes.Shape.digest`, so :func:`~corral.check_capture`,
+    :func:`~corral.formation`, :func:`~corral.capturing_discs`,
+    :func:`~corral.best_cage` and :func:`~corral.plan_transport` called with
+    the same object all use the same ``B`` (and pay for it once).
+
+    Parameters
+    ----------
+    shape : (n, 2) array_like, shapely.Polygon or Shape
+        The object.
+
+    Returns
+    -------
+    ConvexSubset
+        Read-only arrays; shared between callers, do not modify.
+
+    Examples
+    --------
+    >>> L = [[0, 0], [3, 0], [3, 1], [1, 1], [1, 3], [0, 3]]
+    >>> default_subset(L) is default_subset(np.array(L, dtype=float))
+    True
+    """
+    A = as_shape(shape)
+    key = A.digest
+    got = _DEFAULT_CACHE.get(key)
+    if got is None:
+        got = _frozen(_convex_subset(A, "best", np.random.default_rng(0), 300, 3, 300))
+        _DEFAULT_CACHE[key] = got
+        while len(_DEFAULT_CACHE) > _CACHE_SIZE:
+            _DEFAULT_CACHE.popitem(last=False)
+    else:
+        _DEFAULT_CACHE.move_to_end(key)
+    return got
+
+
+def _frozen(res: ConvexSubset) -> ConvexSubset:
+    """Make the arrays of a result read-only before it is shared."""
+    for a in (res.polygon, res.circle[0], *res.pieces):
+        if isinstance(a, np.ndarray):
+            a.setflags(write=False)
+    return res
+
+
+def convex_subset(shape, method: str = "best", *, rng=0, max_evals: int = 300,
                   seeds: int = 3, max_vertices: int = 300) -> ConvexSubset:
     """A wide convex subset of an object, with certified bounds on the widest one.
 
@@ -696,7 +748,10 @@ def convex_subset(shape, method: str = "best", *, rng=None, max_evals: int = 300
     method : {"best", "partition", "optimal-partition", "optimize"}
         See the module docstring.
     rng : numpy.random.Generator, int or None
-        Seed of the local search (same seed, same result).
+        Seed of the local search (same seed, same result; ``None`` draws
+        fresh entropy, so repeated calls may differ).  With every argument
+        at its default the result is :func:`default_subset`'s, computed
+        once per shape.
     max_evals : int
         Region evaluations per seed of the local search.
     seeds : int
@@ -733,8 +788,15 @@ def convex_subset(shape, method: str = "best", *, rng=None, max_evals: int = 300
         raise InvalidParameterError(f"max_evals must be an int >= 0, got {max_evals!r}")
     if not isinstance(seeds, (int, np.integer)) or seeds < 0:
         raise InvalidParameterError(f"seeds must be an int >= 0, got {seeds!r}")
-    gen = np.random.default_rng(rng)
-    A = as_shape(shape)
+    if (method == "best" and isinstance(rng, (int, np.integer)) and not isinstance(rng, bool)
+            and rng == 0 and (max_evals, seeds, max_vertices) == (300, 3, 300)):
+        return default_subset(shape)
+    return _convex_subset(as_shape(shape), method, np.random.default_rng(rng), max_evals,
+                          seeds, max_vertices)
+
+
+def _convex_subset(A: Shape, method: str, gen, max_evals: int, seeds: int,
+                   max_vertices: int) -> ConvexSubset:
     center, r_lo, r_hi = inradius_bounds(A)
     bounds = (2.0 * r_lo, 3.0 * r_hi)
 

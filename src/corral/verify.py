@@ -544,7 +544,7 @@ class _Slice:
 
 
 def verify(shape, robots, radius=0.0, *, resolution: int = 32, budget: int = 6000,
-           seed=None, progress=None, tolerance=None) -> Verdict:
+           seed=0, progress=None, tolerance=None) -> Verdict:
     """Decide whether the robots cage the object: a proof, or an escape path.
 
     Parameters
@@ -562,10 +562,13 @@ def verify(shape, robots, radius=0.0, *, resolution: int = 32, budget: int = 600
         Largest number of orientation slices computed before answering
         ``"unknown"``.
     seed : int or numpy.random.Generator, optional
-        Randomness for re-routing an escape path whose exact check failed.
+        Randomness for re-routing an escape path whose exact check failed
+        (default 0: the same input gives the same verdict and path).
     progress : callable, optional
-        Called as ``progress(done, total)`` with slices computed so far and
-        the budget (for a progress bar; the verifier never prints).
+        Called as ``progress(done, 1.0)`` after each refinement round, with
+        ``done`` the fraction of the orientation circle that is decided
+        (no longer refined), and ``progress(1.0, 1.0)`` at the verdict; for a
+        progress bar (the verifier never prints).
     tolerance : Tolerance or float, optional
         Contact tolerance for the start pose and :func:`check_path`.
 
@@ -617,6 +620,8 @@ def verify(shape, robots, radius=0.0, *, resolution: int = 32, budget: int = 600
     ident = np.zeros((1, 3))
 
     def done(status, reason, path=None, slices=0, intervals=0, finest=0.0, check=None):
+        if progress is not None:
+            progress(1.0, 1.0)
         p = np.zeros((0, 3)) if path is None else np.asarray(path, dtype=np.float64)
         p.setflags(write=False)
         return Verdict(status, p, reason, int(slices), int(intervals), float(finest),
@@ -680,8 +685,6 @@ def verify(shape, robots, radius=0.0, *, resolution: int = 32, budget: int = 600
     while True:
         for key in active:
             compute(key)
-        if progress is not None:
-            progress(min(n_slices, budget), budget)
         slices = [cache[key] for key in active]
         res = _decide(sc, slices, with_inner)
         finest = min(s.b - s.a for s in slices)
@@ -712,6 +715,9 @@ def verify(shape, robots, radius=0.0, *, resolution: int = 32, budget: int = 600
             refine.update(fine_enough(_slices_of_chain(chain)))
         if not refine:
             refine = fine_enough(res["reached"])
+        if progress is not None:  # the orientation range no longer in question
+            open_range = sum(slices[i].b - slices[i].a for i in refine)
+            progress(max(0.0, 1.0 - open_range / (2 * np.pi)), 1.0)
         new = len(refine) * 2
         if not refine or n_slices + new > budget:
             why = ("the slice budget is spent" if refine else "the finest resolution is reached")
