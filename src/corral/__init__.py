@@ -25,6 +25,7 @@ from .subsets import (
     ConvexSubset,
     convex_pieces,
     convex_subset,
+    default_subset,
     inradius_bounds,
     minimum_convex_partition,
 )
@@ -68,6 +69,7 @@ __all__ = [
     "convex_hull",
     "convex_pieces",
     "convex_subset",
+    "default_subset",
     "diameter_function",
     "examples",
     "formation",
