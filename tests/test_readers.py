@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 
 import numpy as np
 import pytest
@@ -97,9 +98,13 @@ def test_svg_file_choice_by_id_and_index_and_holes(tmp_path):
         read_svg(f, index=5)
 
 
-def test_svg_flip_y_keeps_orientation():
+def test_svg_path_data_is_mirrored_below_its_bounding_box_top():
+    # picture points (0, 0), (4, 0), (4, 3): y = H - v with H = 3, the largest v
     s = read_svg("M 0 0 L 4 0 L 4 3 Z")
-    assert s.bounds == (0.0, -3.0, 4.0, 0.0)
+    assert s.bounds == (0.0, 0.0, 4.0, 3.0)
+    assert sorted(map(tuple, s.exterior.tolist())) == [(0.0, 3.0), (4.0, 0.0), (4.0, 3.0)]
+    raw = read_svg("M 0 0 L 4 0 L 4 3 Z", flip_y=False)
+    assert sorted(map(tuple, raw.exterior.tolist())) == [(0.0, 0.0), (4.0, 0.0), (4.0, 3.0)]
 
 
 def test_svg_open_path_is_an_error():
@@ -328,3 +333,325 @@ def test_read_shape_errors(tmp_path):
     (tmp_path / "bow.json").write_text("[[0, 0], [1, 1], [1, 0], [0, 1]]")
     with pytest.raises(InvalidShapeError, match="self-intersects"):
         read_shape(tmp_path / "bow.json")
+
+
+# ----------------------------------------------------------------------------- transparency
+
+
+def save_png(path, arr, mode=None):
+    from PIL import Image
+
+    Image.fromarray(arr, mode).save(path) if mode else Image.fromarray(arr).save(path)
+    return path
+
+
+def rgba_card(under: str) -> np.ndarray:
+    """A 20 x 30 RGBA picture: an opaque grey bar (rows 2-7, columns 4-23) with a dark
+    2 x 4 patch, on a transparent background whose colour is ``under``."""
+    arr = np.zeros((20, 30, 4), dtype=np.uint8)
+    if under == "white":
+        arr[..., :3] = 255
+    elif under == "noise":
+        arr[..., :3] = np.random.default_rng(7).integers(0, 256, (20, 30, 3))
+    elif under == "grey":  # the bar's own colour
+        arr[..., :3] = 200
+    arr[2:8, 4:24] = (200, 200, 200, 255)
+    arr[3:5, 5:9, :3] = 10
+    return arr
+
+
+@pytest.mark.parametrize("under", ["black", "white", "noise", "grey"])
+def test_transparent_background_png_gives_the_opaque_object(tmp_path, under):
+    f = save_png(tmp_path / f"{under}.png", rgba_card(under), "RGBA")
+    s = read_image(f)  # foreground="auto"
+    assert s.area == 120.0 and not s.holes
+    assert s.bounds == (4.0, 12.0, 24.0, 18.0)  # rows 2-7 of 20, y up
+    assert read_shape(f, pixel_size=0.5).area == 30.0
+    # dark and light look at the opaque pixels only
+    assert read_image(f, foreground="dark").bounds == (5.0, 15.0, 9.0, 17.0)
+    light = read_image(f, foreground="light")
+    assert light.area == 112.0 and len(light.holes) == 1
+    assert read_image(f, foreground="opaque").area == 120.0
+
+
+def test_grey_alpha_png_and_float_and_16_bit_alpha(tmp_path):
+    la = np.zeros((10, 10, 2), dtype=np.uint8)
+    la[2:4, 2:6] = (255, 255)
+    assert read_image(save_png(tmp_path / "la.png", la, "LA")).bounds == (2.0, 6.0, 6.0, 8.0)
+    rgba = np.zeros((6, 6, 4))
+    rgba[1:3, 1:4, 3] = 0.5  # float alpha in [0, 1]: 0.5 is opaque
+    rgba[4, 4, 3] = 0.49  # not opaque
+    assert read_image(rgba).area == 6.0
+    wide = np.zeros((6, 6, 4), dtype=np.uint16)
+    wide[..., 3] = 32767  # just under half of 65535: transparent
+    wide[1:3, 1:3, 3] = 32768
+    assert read_image(wide).area == 4.0
+
+
+def test_palette_transparency_is_the_alpha_channel(tmp_path):
+    from PIL import Image
+
+    im = Image.new("P", (10, 10), 0)
+    im.putpalette([255, 255, 255, 0, 0, 0] + [0] * 762)
+    im.paste(1, (2, 2, 6, 4))  # black 4 x 2 block, columns 2-5, rows 2-3
+    im.save(tmp_path / "p.gif", transparency=0)  # the white background is transparent
+    assert read_image(tmp_path / "p.gif").bounds == (2.0, 6.0, 6.0, 8.0)
+    im.save(tmp_path / "q.png", transparency=1)  # now the block is the transparent part
+    q = read_image(tmp_path / "q.png")
+    assert q.area == 92.0 and len(q.holes) == 1
+
+
+def test_constant_alpha_falls_back_to_brightness(tmp_path):
+    arr = np.full((12, 12, 4), 255, dtype=np.uint8)  # opaque white
+    arr[3:6, 2:9, :3] = 0
+    f = save_png(tmp_path / "opaque.png", arr, "RGBA")
+    assert read_image(f).area == 21.0
+    arr[..., 3] = 0  # uniformly transparent: alpha says nothing either
+    assert read_image(arr).area == 21.0
+
+
+def test_one_bit_png_is_read_as_grey_levels(tmp_path):
+    bits = np.ones((10, 10), dtype=bool)  # white page
+    bits[2:4, 2:6] = False  # black block
+    f = save_png(tmp_path / "bits.png", bits)
+    assert read_image(f).bounds == (2.0, 6.0, 6.0, 8.0)
+    assert read_image(f, foreground="light").area == 92.0
+
+
+def test_opaque_needs_an_alpha_channel_and_channel_counts():
+    with pytest.raises(InvalidParameterError, match="'opaque' needs an image with an alpha channel"):
+        read_image(np.eye(4), foreground="opaque")
+    grey = np.zeros((5, 5, 1))
+    grey[1:3, 1:4] = 1.0
+    assert read_image(grey).area == 6.0
+    for shape in ((5, 5, 5), (5, 5, 2, 2)):
+        with pytest.raises(InvalidShapeError, match=r"c = 1, 2, 3 or 4 channels, got shape \(5, 5,"):
+            read_image(np.ones(shape))
+
+
+# ----------------------------------------------------------------------------- orientation
+
+DRAWING = {"rect": (4, 2, 20, 6), "size": (30, 20)}  # x, y, w, h of the rect; picture w, h
+
+
+def drawing_png(tmp_path, scale=1):
+    (x, y, w, h), (W, H) = DRAWING["rect"], DRAWING["size"]
+    arr = np.full((H * scale, W * scale), 255, dtype=np.uint8)
+    arr[y * scale:(y + h) * scale, x * scale:(x + w) * scale] = 0
+    return save_png(tmp_path / f"drawing{scale}.png", arr)
+
+
+@pytest.mark.parametrize("root", [
+    'width="30" height="20"',
+    'viewBox="0 0 30 20"',
+    'viewBox="-10 5 30 20"',  # the rect moved by the viewBox origin
+    'viewBox="0 0 15 10" width="30" height="20"',  # drawn at half scale
+])
+def test_svg_rect_and_png_of_the_same_drawing_give_the_same_shape(tmp_path, root):
+    (x, y, w, h) = DRAWING["rect"]
+    if "-10 5" in root:
+        x, y = x - 10, y + 5
+    if "15 10" in root:
+        x, y, w, h = x / 2, y / 2, w / 2, h / 2
+    svg = tmp_path / "drawing.svg"
+    svg.write_text(f'<svg xmlns="http://www.w3.org/2000/svg" {root}>'
+                   f'<rect x="{x}" y="{y}" width="{w}" height="{h}"/></svg>')
+    png = drawing_png(tmp_path)
+    a, b = read_shape(svg), read_shape(png)
+    assert a.bounds == b.bounds == (4.0, 12.0, 24.0, 18.0)  # near the top, as drawn
+    assert a.geometry.equals(b.geometry)
+    ya, yb = read_shape(svg, flip_y=False), read_shape(png, flip_y=False)
+    assert ya.bounds == yb.bounds == (4.0, 2.0, 24.0, 8.0)
+    assert ya.geometry.equals(yb.geometry)
+
+
+def test_svg_and_png_triangle_agree_to_the_pixel_and_are_not_mirrored(tmp_path):
+    from PIL import Image, ImageDraw
+
+    tri = [(10, 10), (190, 10), (10, 120)]  # right angle at the top left of the picture
+    im = Image.new("L", (200, 150), 255)
+    ImageDraw.Draw(im).polygon(tri, fill=0)
+    im.save(tmp_path / "tri.png")
+    pts = " ".join(f"{u},{v}" for u, v in tri)
+    (tmp_path / "tri.svg").write_text(
+        f'<svg width="200" height="150"><polygon points="{pts}"/></svg>')
+    a, b = read_shape(tmp_path / "tri.svg"), read_shape(tmp_path / "tri.png")
+    assert a.bounds == (10.0, 30.0, 190.0, 140.0)
+    # the rasterizer fills pixels whose centres are on the edges: within two pixels
+    assert shapely.hausdorff_distance(a.geometry, b.geometry) <= 2.0
+    assert abs(a.area - b.area) < 0.03 * a.area
+    # upright: the long edge runs from the top right to the bottom left, in both
+    for s in (a, b):
+        assert s.geometry.contains(shapely.Point(150, 130))
+        assert not s.geometry.contains(shapely.Point(150, 20))
+
+
+def test_svg_without_size_keeps_elements_in_place_above_zero():
+    svg = ('<svg><rect id="a" x="0" y="0" width="2" height="1"/>'
+           '<g transform="translate(0, 10)"><rect id="b" x="0" y="0" width="2" height="1"/></g></svg>')
+    a, b = read_svg(svg, path_id="a"), read_svg(svg, path_id="b")
+    assert a.bounds == (0.0, 10.0, 2.0, 11.0)  # H = 11, the lowest point of the drawing
+    assert b.bounds == (0.0, 0.0, 2.0, 1.0)
+    assert read_svg(svg, path_id="b", flip_y=False).bounds == (0.0, 10.0, 2.0, 11.0)
+
+
+@pytest.mark.parametrize("reader, arg", [(read_svg, "M 0 0 L 1 0 L 1 1 Z"),
+                                         (read_image, np.eye(3, dtype=bool))])
+@pytest.mark.parametrize("bad", ["no", 1, None])
+def test_flip_y_must_be_a_bool(reader, arg, bad):
+    with pytest.raises(InvalidParameterError, match=f"flip_y must be True or False, got {bad!r}"):
+        reader(arg, flip_y=bad)
+
+
+def test_read_shape_passes_flip_y_to_both_picture_formats(tmp_path):
+    png = drawing_png(tmp_path)
+    svg = tmp_path / "d.svg"
+    svg.write_text('<svg width="30" height="20"><rect x="4" y="2" width="20" height="6"/></svg>')
+    for f in (png, svg):
+        assert read_shape(f, flip_y=True).bounds == (4.0, 12.0, 24.0, 18.0)
+        assert read_shape(f, flip_y=False).bounds == (4.0, 2.0, 24.0, 8.0)
+        assert read_shape(f, flip_y=None).bounds == (4.0, 12.0, 24.0, 18.0)  # None: the default
+
+
+# ----------------------------------------------------------------------------- SVG attributes
+
+
+@pytest.mark.parametrize("element, match", [
+    ('<rect x="5" y="5"/>', r"<rect> \(shape element 0 in document order, no id\) has no 'width'"),
+    ('<rect id="r1" width="3"/>', r"<rect id='r1'> has no 'height' attribute"),
+    ('<circle id="c" cx="1" cy="1"/>', r"<circle id='c'> has no 'r' attribute"),
+    ('<ellipse id="e" rx="2"/>', r"<ellipse id='e'> has no 'ry' attribute"),
+    ('<ellipse id="e" ry="2"/>', r"<ellipse id='e'> has no 'rx' attribute"),
+    ('<polygon id="p"/>', r"<polygon id='p'> has no 'points' attribute"),
+    ('<polyline/>', r"<polyline> \(shape element 0 .*\) has no 'points' attribute"),
+    ('<path id="q"/>', r"<path id='q'> has no 'd' attribute"),
+    ('<rect id="n" width="-2" height="1"/>', r"<rect id='n'> has width='-2', expected a length >= 0"),
+    ('<circle id="z" r="big"/>', r"<circle id='z'> has r='big', expected a length"),
+])
+def test_svg_element_without_its_geometry_is_an_error_naming_it(tmp_path, element, match):
+    text = f'<svg xmlns="http://www.w3.org/2000/svg" width="50" height="50">{element}</svg>'
+    with pytest.raises(InvalidShapeError, match=match):
+        read_svg(text)
+    f = tmp_path / "bad.svg"
+    f.write_text(text)
+    with pytest.raises(InvalidShapeError, match="svg file .*bad.svg.*: " + match):
+        read_shape(f)
+
+
+def test_svg_element_index_in_the_message_counts_shape_elements():
+    text = ('<svg><rect width="1" height="1"/><g><circle r="1"/><path d="M 0 0 L 1 0 L 0 1 Z"/>'
+            '<rect y="3" width="1"/></g></svg>')
+    with pytest.raises(InvalidShapeError, match=r"<rect> \(shape element 3 .*\) has no 'height'"):
+        read_svg(text, index=0)  # a malformed element anywhere rejects the document
+
+
+def test_svg_geometry_from_style_and_units_is_accepted():
+    s = read_svg('<svg><rect x="1" y="0" style="width: 4; height:2"/></svg>', flip_y=False)
+    assert s.bounds == (1.0, 0.0, 5.0, 2.0)
+    c = read_svg('<svg><circle cx="0" cy="0" r="2px"/></svg>', tolerance=1e-2)
+    assert 0.98 * 4 * np.pi < c.area < 4 * np.pi
+    # elements in another namespace are not SVG shapes
+    t = ('<svg xmlns="http://www.w3.org/2000/svg" xmlns:x="urn:x"><x:rect/>'
+         '<rect width="2" height="3"/></svg>')
+    assert read_svg(t).area == 6.0
+
+
+def test_svg_document_errors():
+    with pytest.raises(InvalidShapeError, match="root element is <html>, not <svg>"):
+        read_svg("<html><rect width='1' height='1'/></html>")
+    with pytest.raises(InvalidShapeError, match="svg text could not be parsed"):
+        read_svg("<svg><rect")
+
+
+# ----------------------------------------------------------------------------- numeric options
+
+SQUARE_SVG = "M 0 0 L 1 0 L 1 1 L 0 1 Z"
+BOX = (-2, -2, 2, 2)
+MASK = np.eye(4, dtype=bool)
+
+
+def circle(t):
+    return np.c_[np.cos(t), np.sin(t)]
+
+
+def disc_f(x, y):
+    return x**2 + y**2 - 1
+
+
+CURVE = {"func": circle, "tolerance": 1e-2, "lipschitz": 1.0}
+IMPLICIT = {"f": disc_f, "box": BOX, "resolution": 32}
+
+
+@pytest.mark.parametrize("reader, kw, match", [
+    (read_image, {"pixel_size": True}, "pixel_size must be a number > 0, got True"),
+    (read_image, {"pixel_size": np.True_}, "pixel_size must be a number > 0, got np.True_"),
+    (read_image, {"pixel_size": "1"}, "pixel_size must be a number > 0, got '1'"),
+    (read_image, {"pixel_size": None}, "pixel_size must be a number > 0, got None"),
+    (read_image, {"pixel_size": np.inf}, "pixel_size must be a finite number > 0, got inf"),
+    (read_image, {"component": True}, "component must be 'largest' or an index .* got True"),
+    (read_image, {"component": 1.0}, "component must be 'largest' or an index .* got 1.0"),
+    (read_image, {"path_or_array": np.eye(4), "foreground": 1}, "foreground must be one of .* got 1"),
+    (read_image, {"path_or_array": np.eye(4), "foreground": True},
+     "foreground=True picks the True/False pixels of a boolean array"),
+    (read_svg, {"tolerance": True}, "tolerance must be a number > 0, got True"),
+    (read_svg, {"tolerance": "0.1"}, "tolerance must be a number > 0, got '0.1'"),
+    (read_svg, {"tolerance": 0}, "tolerance must be a finite number > 0, got 0"),
+    (read_svg, {"index": True}, "index must be an int >= 0, got True"),
+    (read_svg, {"index": 0.0}, "index must be an int >= 0, got 0.0"),
+    (read_svg, {"index": -1}, "index must be an int >= 0, got -1"),
+    (read_svg, {"path_id": 1}, "path_id must be a string, got 1"),
+    (read_svg, {"path_or_string": 3.0},
+     "path_or_string must be a file path, SVG text or path data, got float"),
+    (from_curve, {"tolerance": True}, "tolerance must be a number > 0, got True"),
+    (from_curve, {"lipschitz": True}, "lipschitz must be a number >= 0, got True"),
+    (from_curve, {"lipschitz": -1.0}, "lipschitz must be a finite number >= 0, got -1.0"),
+    (from_curve, {"lipschitz": None, "second_derivative": np.False_},
+     "second_derivative must be a number >= 0, got np.False_"),
+    (from_curve, {"t_range": (0, True)}, r"t_range must be \(t0, t1\), 2 numbers, got \(0, True\)"),
+    (from_curve, {"t_range": (0,)}, r"t_range must be \(t0, t1\), 2 numbers, got \(0,\)"),
+    (from_curve, {"t_range": (0, np.inf)}, r"t_range must be finite, got \(0, inf\)"),
+    (from_curve, {"func": "circle"}, "func must be a callable t -> \\(x, y\\), got str"),
+    (from_implicit, {"resolution": True}, r"resolution must be an int in \[4, 8192\], got True"),
+    (from_implicit, {"resolution": 64.0}, r"resolution must be an int in \[4, 8192\], got 64.0"),
+    (from_implicit, {"resolution": 3}, r"resolution must be an int in \[4, 8192\], got 3"),
+    (from_implicit, {"lipschitz": True}, "lipschitz must be a number >= 0, got True"),
+    (from_implicit, {"lipschitz": "2"}, "lipschitz must be a number >= 0, got '2'"),
+    (from_implicit, {"box": (-2, -2, True, 2)}, r"box must be \(xmin, ymin, xmax, ymax\), 4 numbers"),
+    (from_implicit, {"box": (-2, -2, 2)}, r"box must be \(xmin, ymin, xmax, ymax\), 4 numbers"),
+    (from_implicit, {"box": 5}, r"box must be \(xmin, ymin, xmax, ymax\), 4 numbers, got 5"),
+    (from_implicit, {"f": None}, "f must be a callable"),
+])
+def test_numeric_options_reject_booleans_and_bad_values(reader, kw, match):
+    base = {read_image: {"path_or_array": MASK}, read_svg: {"path_or_string": SQUARE_SVG},
+            from_curve: CURVE, from_implicit: IMPLICIT}[reader]
+    args = {**base, **kw}
+    with pytest.raises(InvalidParameterError, match=match):
+        if reader is from_implicit:
+            reader(args.pop("f"), args.pop("box"), args.pop("resolution"), **args)
+        else:
+            first = next(iter(base))
+            reader(args.pop(first), **args)
+
+
+def test_numpy_numbers_are_accepted_as_options():
+    img = np.zeros((6, 6), dtype=bool)
+    img[1:3, 1:4] = True
+    assert read_image(img, pixel_size=np.float32(0.5), component=np.int64(0)).area == 1.5
+    assert read_svg(SQUARE_SVG, index=np.int32(0), tolerance=np.float64(0.1)).area == 1.0
+    d = from_implicit(disc_f, BOX, np.int64(64), lipschitz=np.float64(4.0))
+    assert 0.8 * np.pi < d.area < np.pi
+
+
+@pytest.mark.parametrize("suffix, option, allowed", [
+    (".png", {"path_id": "a"}, "['component', 'flip_y', 'foreground', 'pixel_size']"),
+    (".svg", {"pixel_size": 2.0}, "['flip_y', 'index', 'path_id', 'tolerance']"),
+    (".json", {"flip_y": False}, "none"),
+    (".wkt", {"tolerance": 0.1, "index": 0}, "none"),
+])
+def test_read_shape_option_error_lists_the_allowed_keywords(tmp_path, suffix, option, allowed):
+    f = tmp_path / f"x{suffix}"
+    f.write_text("")  # the options are checked before the file is read
+    with pytest.raises(InvalidParameterError,
+                       match=rf"option\(s\) \[.*{sorted(option)[0]}.*\] do not apply to \{suffix} "
+                             rf"files \(allowed: {re.escape(allowed)}\)"):
+        read_shape(f, **option)

@@ -36,6 +36,10 @@ the true object, and says how:
   touch only diagonally (a 2x2 window ``[[1, 0], [0, 1]]``) would make the
   outline non-simple; corral drops one pixel of each such pair (a subset
   is still inside) until none is left, then keeps the largest component.
+  Which pixels are the object is decided as :func:`read_image` documents;
+  under ``foreground="auto"`` an alpha channel that is not constant decides
+  first (opaque pixels are the object), so a transparent background works
+  whatever colour lies under it.
 * **Implicit regions** (:func:`from_implicit`): with a Lipschitz bound ``L``
   of ``f`` a grid cell of half-diagonal ``rho`` is certainly inside when
   ``f(center) < -L rho``; the union of such cells is traced as for images
@@ -43,6 +47,32 @@ the true object, and says how:
   cell diagonal, which is inner *under the assumption* that the zero set is
   resolved by the grid (no feature narrower than a cell); the docstring says
   so and the result is not certified.
+
+Orientation
+-----------
+World y points up for every reader.  SVG documents and images are y-down
+pictures (their row or ``y`` coordinate ``v`` grows downwards), so both
+readers map a picture point ``(u, v)`` to ``(x, y) = (u, H - v)``, where
+``H`` is the picture's height:
+
+* an image: its height in pixels times ``pixel_size``;
+* an SVG document: its ``height`` (else its ``viewBox`` height), in the
+  units the drawing is scaled to; when the document states neither, and
+  for bare path data, the largest ``v`` of the bounding boxes of its shape
+  elements, so that every coordinate stays ``>= 0``.
+
+The mapping is a mirror, so the shape looks as the picture does, and the
+same drawing saved as SVG and rendered as an image one pixel per unit gives
+the same shape up to the pixel boundary.  ``flip_y=False`` keeps the
+picture's own y-down coordinates (``y = v``).
+
+Input checks
+------------
+An SVG element without the attributes its geometry needs (``<rect>``
+without ``width``/``height``, ``<circle>`` without ``r``, ``<ellipse>``
+without ``rx``/``ry``, ``<polygon>``/``<polyline>`` without ``points``,
+``<path>`` without ``d``) is an error naming the element, never a default
+size.  Numeric options are real numbers, never booleans.
 
 References
 ----------
@@ -58,11 +88,12 @@ import io
 import json
 import math
 import os
+import re
 from pathlib import Path
 
 import numpy as np
 
-from ._checks import as_positive
+from ._checks import as_bool, as_int, as_nonnegative, as_positive, is_number
 from .errors import InvalidParameterError, InvalidShapeError, MissingDependencyError
 from .shapes import Shape, as_shape
 
@@ -204,6 +235,20 @@ def _check_tolerance(tolerance, extent: float, name: str = "tolerance") -> float
     return 1e-3 * extent if tolerance is None else as_positive(tolerance, name)
 
 
+def _numbers(values, count: int, name: str, form: str) -> tuple[float, ...]:
+    """``count`` finite numbers (no booleans), or an error naming ``name``."""
+    try:
+        items = list(values)
+    except TypeError:
+        items = None
+    if items is None or len(items) != count or not all(is_number(v) for v in items):
+        raise InvalidParameterError(f"{name} must be {form}, {count} numbers, got {values!r}")
+    out = tuple(float(v) for v in items)
+    if not all(math.isfinite(v) for v in out):
+        raise InvalidParameterError(f"{name} must be finite, got {values!r}")
+    return out
+
+
 # ----------------------------------------------------------------------------- SVG
 
 
@@ -217,7 +262,118 @@ def _svg_module():
     return svgelements
 
 
-def _svg_subpaths(path, se) -> tuple[list[list], bool]:
+_SVG_NS = "http://www.w3.org/2000/svg"
+#: The SVG elements read as shapes, in the order the ``index`` option counts them.
+_SVG_SHAPE_TAGS = ("path", "rect", "circle", "ellipse", "line", "polyline", "polygon")
+#: Attributes without which an element has no defined geometry.
+_SVG_REQUIRED = {
+    "rect": ("width", "height"),
+    "circle": ("r",),
+    "ellipse": ("rx", "ry"),
+    "polygon": ("points",),
+    "polyline": ("points",),
+    "path": ("d",),
+}
+#: Required attributes that are lengths (numbers >= 0, optionally with a unit);
+#: SVG 2 also lets them come from the element's ``style``.
+_SVG_LENGTHS = ("width", "height", "r", "rx", "ry")
+_SVG_LENGTH = re.compile(
+    r"(?P<num>[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)\s*(?:px|pt|pc|mm|cm|in|em|ex|%)?"
+)
+
+
+def _svg_tag(el) -> str | None:
+    """The local name of an element in the SVG namespace (or none), else None."""
+    tag = el.tag
+    if not isinstance(tag, str):  # comments and processing instructions
+        return None
+    if tag.startswith("{"):
+        ns, _, local = tag[1:].partition("}")
+        return local if ns == _SVG_NS else None
+    return tag
+
+
+def _svg_style(el) -> dict[str, str]:
+    """The declarations of an element's own ``style`` attribute."""
+    out = {}
+    for decl in (el.get("style") or "").split(";"):
+        key, sep, value = decl.partition(":")
+        if sep:
+            out[key.strip()] = value.strip()
+    return out
+
+
+def _check_svg_elements(root, name: str) -> None:
+    """Every shape element of the document has the attributes its geometry needs.
+
+    The raw XML is checked because the SVG library fills in defaults (a
+    ``<rect>`` without a size would become the size of the document, a
+    ``<circle>`` without ``r`` a unit circle).  A malformed element anywhere
+    in the document is an error, whichever element is read.
+    """
+    root_tag = _svg_tag(root)
+    if root_tag != "svg":
+        raise InvalidShapeError(f"{name}: the root element is <{root_tag or root.tag}>, not <svg>")
+    k = -1
+    for el in root.iter():
+        tag = _svg_tag(el)
+        if tag not in _SVG_SHAPE_TAGS:
+            continue
+        k += 1
+        required = _SVG_REQUIRED.get(tag, ())
+        style = _svg_style(el) if any(a in _SVG_LENGTHS for a in required) else {}
+        which = (f"<{tag} id={el.get('id')!r}>" if el.get("id")
+                 else f"<{tag}> (shape element {k} in document order, no id)")
+        for attr in required:
+            raw = el.get(attr)
+            if raw is None and attr in _SVG_LENGTHS:
+                raw = style.get(attr)
+            if raw is None:
+                raise InvalidShapeError(f"{name}: {which} has no {attr!r} attribute")
+            if attr not in _SVG_LENGTHS:
+                continue
+            m = _SVG_LENGTH.fullmatch(raw.strip())
+            if m is None:
+                raise InvalidShapeError(
+                    f"{name}: {which} has {attr}={raw!r}, expected a length such as '10' or '2.5mm'"
+                )
+            if float(m.group("num")) < 0:
+                raise InvalidShapeError(
+                    f"{name}: {which} has {attr}={raw!r}, expected a length >= 0"
+                )
+
+
+def _parse_svg_xml(source, name: str):
+    """The root element of an SVG file (a path) or text."""
+    import xml.etree.ElementTree as ET
+
+    try:
+        if isinstance(source, str):
+            return ET.fromstring(source)
+        return ET.parse(source).getroot()
+    except (ET.ParseError, OSError, ValueError) as exc:
+        raise InvalidShapeError(f"{name} could not be parsed: {exc}") from None
+
+
+def _svg_viewport_height(root, svg) -> float | None:
+    """The document's height in output units, if the document states one."""
+    if root.get("viewBox") is None and root.get("height") is None:
+        return None
+    try:
+        h = float(svg.height)
+    except (TypeError, ValueError):
+        return None
+    return h if math.isfinite(h) and h > 0 else None
+
+
+def _svg_bbox_top(elements) -> float:
+    """The largest y (picture coordinates) of the elements' bounding boxes."""
+    tops = [float(b[3]) for b in (e.bbox() for e in elements) if b is not None]
+    tops = [t for t in tops if math.isfinite(t)]
+    return max(tops) if tops else 0.0
+
+
+def _svg_subpaths(path, se) -> list[list]:
     """Split a reified svgelements Path into sub-paths of segments."""
     subs: list[list] = []
     cur: list = []
@@ -285,6 +441,43 @@ def _flatten_svg_subpath(sub, se, eps: float, k: int, name: str) -> np.ndarray |
     return ring
 
 
+def _svg_elements(path_or_string, se):
+    """``(name, shape elements, picture height or None)`` of an SVG source.
+
+    The height is the document's viewport height when the root states a
+    ``height`` or a ``viewBox``; None otherwise (and for bare path data).
+    """
+    if isinstance(path_or_string, os.PathLike) or (
+        isinstance(path_or_string, str)
+        and not path_or_string.lstrip().startswith("<")
+        and os.path.exists(path_or_string)
+    ):
+        name = f"svg file {os.fspath(path_or_string)!r}"
+        source = os.fspath(path_or_string)
+        root = _parse_svg_xml(Path(source), name)
+    elif isinstance(path_or_string, str) and path_or_string.lstrip().startswith("<"):
+        name = "svg text"
+        source = io.StringIO(path_or_string)
+        root = _parse_svg_xml(path_or_string, name)
+    elif isinstance(path_or_string, str):
+        try:
+            return "svg path data", [se.Path(path_or_string)], None
+        except Exception as exc:  # noqa: BLE001 - svgelements raises many kinds
+            raise InvalidShapeError(f"svg path data could not be parsed: {exc}") from None
+    else:
+        raise InvalidParameterError(
+            f"path_or_string must be a file path, SVG text or path data, got "
+            f"{type(path_or_string).__name__}"
+        )
+    _check_svg_elements(root, name)
+    try:
+        svg = se.SVG.parse(source)
+    except Exception as exc:  # noqa: BLE001 - svgelements raises many kinds
+        raise InvalidShapeError(f"{name} could not be parsed: {exc}") from None
+    elements = [e for e in svg.elements() if isinstance(e, se.Shape)]
+    return name, elements, _svg_viewport_height(root, svg)
+
+
 def read_svg(path_or_string, *, path_id: str | None = None, index: int = 0,
              tolerance: float | None = None, flip_y: bool = True) -> Shape:
     """Read one closed path (or basic shape) of an SVG as an inner polygon.
@@ -296,14 +489,22 @@ def read_svg(path_or_string, *, path_id: str | None = None, index: int = 0,
     path_id : str, optional
         The ``id`` of the element to read.  Default: the ``index``-th shape.
     index : int
-        Which shape element (path, rect, circle, ellipse, polygon) in
-        document order, when ``path_id`` is not given.
+        Which shape element (path, rect, circle, ellipse, line, polyline,
+        polygon) in document order, when ``path_id`` is not given.
     tolerance : float, optional
         Flattening tolerance ``eps`` in user units after transforms
         (default ``1e-3`` of the bounding box size).  The polygon is eroded
         by ``eps``, so it lies inside the true filled region.
     flip_y : bool
-        Negate ``y`` (SVG's y axis points down), so drawings stay upright.
+        True (default): world y points up, as for every reader.  SVG
+        pictures are y-down, so a point at picture height ``v`` becomes
+        ``y = H - v``: ``H`` is the document's height (its ``height``, else
+        its ``viewBox`` height, in the units the drawing is scaled to), or,
+        when the document states neither (and for bare path data), the
+        largest ``v`` of the shape elements' bounding boxes, so that the
+        drawing keeps ``y >= 0``.  The picture looks upright and matches
+        :func:`read_image` of the same drawing rendered one pixel per unit.
+        False: the picture's own y-down coordinates, unchanged.
 
     Returns
     -------
@@ -314,7 +515,14 @@ def read_svg(path_or_string, *, path_id: str | None = None, index: int = 0,
     Raises
     ------
     InvalidShapeError
-        No such element, an open sub-path, a self-intersecting ring.
+        No such element, an element without the attributes its geometry
+        needs (a ``<rect>`` without ``width``, a ``<circle>`` without ``r``,
+        an ``<ellipse>`` without ``rx`` or ``ry``, a ``<polygon>`` or
+        ``<polyline>`` without ``points``, a ``<path>`` without ``d``, a
+        negative or unreadable length; anywhere in the document), an open
+        sub-path, a self-intersecting ring.
+    InvalidParameterError
+        A bad ``index``, ``tolerance``, ``path_id`` or ``flip_y``.
 
     Examples
     --------
@@ -324,37 +532,19 @@ def read_svg(path_or_string, *, path_id: str | None = None, index: int = 0,
     >>> disc = read_svg('<svg><circle cx="0" cy="0" r="1"/></svg>', tolerance=1e-3)
     >>> bool(0.99 * np.pi < disc.area < np.pi)
     True
+
+    A rectangle near the top of a 10 x 10 picture is near the top in y-up
+    coordinates too:
+
+    >>> doc = '<svg width="10" height="10"><rect x="1" y="1" width="4" height="2"/></svg>'
+    >>> read_svg(doc).bounds
+    (1.0, 7.0, 5.0, 9.0)
     """
     se = _svg_module()
-    name = "svg"
-    if isinstance(path_or_string, os.PathLike) or (
-        isinstance(path_or_string, str)
-        and not path_or_string.lstrip().startswith("<")
-        and os.path.exists(path_or_string)
-    ):
-        name = f"svg file {os.fspath(path_or_string)!r}"
-        try:
-            svg = se.SVG.parse(os.fspath(path_or_string))
-        except Exception as exc:  # noqa: BLE001 - svgelements raises many kinds
-            raise InvalidShapeError(f"{name} could not be parsed: {exc}") from None
-        elements = [e for e in svg.elements() if isinstance(e, se.Shape)]
-    elif isinstance(path_or_string, str) and path_or_string.lstrip().startswith("<"):
-        try:
-            svg = se.SVG.parse(io.StringIO(path_or_string))
-        except Exception as exc:  # noqa: BLE001
-            raise InvalidShapeError(f"svg text could not be parsed: {exc}") from None
-        elements = [e for e in svg.elements() if isinstance(e, se.Shape)]
-    elif isinstance(path_or_string, str):
-        name = "svg path data"
-        try:
-            elements = [se.Path(path_or_string)]
-        except Exception as exc:  # noqa: BLE001
-            raise InvalidShapeError(f"svg path data could not be parsed: {exc}") from None
-    else:
-        raise InvalidParameterError(
-            f"path_or_string must be a file path, SVG text or path data, got "
-            f"{type(path_or_string).__name__}"
-        )
+    flip = as_bool(flip_y, "flip_y")
+    if path_id is not None and not isinstance(path_id, str):
+        raise InvalidParameterError(f"path_id must be a string, got {path_id!r}")
+    name, elements, height = _svg_elements(path_or_string, se)
     if path_id is not None:
         found = [e for e in elements if getattr(e, "id", None) == path_id]
         if not found:
@@ -362,11 +552,12 @@ def read_svg(path_or_string, *, path_id: str | None = None, index: int = 0,
             raise InvalidShapeError(f"{name}: no shape with id {path_id!r} (ids: {ids})")
         el = found[0]
     else:
-        if not isinstance(index, (int, np.integer)) or not 0 <= index < len(elements):
+        k = as_int(index, "index", low=0)
+        if k >= len(elements):
             raise InvalidShapeError(
-                f"{name}: shape index {index!r} out of range, it has {len(elements)} shapes"
+                f"{name}: shape index {k!r} out of range, it has {len(elements)} shapes"
             )
-        el = elements[index]
+        el = elements[k]
     path = se.Path(el)
     path.reify()
     subs = _svg_subpaths(path, se)
@@ -386,12 +577,21 @@ def read_svg(path_or_string, *, path_id: str | None = None, index: int = 0,
             rings.append(ring)
     if not rings:
         raise InvalidShapeError(f"{name}: the element draws nothing")
-    if flip_y:
-        rings = [r * np.array([1.0, -1.0]) for r in rings]
+    if flip:
+        top = _svg_bbox_top(elements) if height is None else height
+        rings = [np.c_[r[:, 0], top - r[:, 1]] for r in rings]
     return _inner_shape(rings, 0.0 if exact else eps, name)
 
 
 # ----------------------------------------------------------------------------- images
+
+#: pillow modes converted on reading: 1-bit to grey levels (so that "auto"
+#: decides by brightness, not by True = white), palettes and premultiplied
+#: alpha to RGBA, padded and other colour spaces to RGB.
+_PIL_CONVERT = {"1": "L", "P": "RGBA", "PA": "RGBA", "RGBa": "RGBA", "La": "LA",
+                "RGBX": "RGB", "CMYK": "RGB", "YCbCr": "RGB", "LAB": "RGB", "HSV": "RGB"}
+_FOREGROUNDS = ("auto", "dark", "light", "nonzero", "opaque")
+_IMAGE_SHAPE = "image must be (h, w) or (h, w, c) with c = 1, 2, 3 or 4 channels, got shape {}"
 
 
 def _load_image(path_or_array) -> np.ndarray:
@@ -406,8 +606,8 @@ def _load_image(path_or_array) -> np.ndarray:
         try:
             with Image.open(p) as im:
                 im.load()
-                if im.mode == "P":
-                    im = im.convert("RGBA")
+                if im.mode in _PIL_CONVERT:
+                    im = im.convert(_PIL_CONVERT[im.mode])
                 arr = np.asarray(im)
         except Exception as exc:  # noqa: BLE001 - PIL raises many kinds
             raise InvalidShapeError(f"image file {str(p)!r} could not be read: {exc}") from None
@@ -415,43 +615,84 @@ def _load_image(path_or_array) -> np.ndarray:
     return np.asarray(path_or_array)
 
 
+def _opaque_mask(alpha: np.ndarray) -> np.ndarray:
+    """Pixels at least half opaque: alpha >= half the integer type's full
+    scale, or >= 0.5 for float alpha in [0, 1]."""
+    if alpha.dtype.kind in "ui":
+        return alpha.astype(np.float64) >= 0.5 * float(np.iinfo(alpha.dtype).max)
+    return alpha.astype(np.float64) >= 0.5
+
+
+def _check_foreground(foreground, boolean: bool) -> None:
+    if isinstance(foreground, (bool, np.bool_)) or (
+        isinstance(foreground, str) and foreground in ("true", "false")
+    ):
+        if not boolean:
+            raise InvalidParameterError(
+                f"foreground={foreground!r} picks the True/False pixels of a boolean array; "
+                "for this image use 'auto', 'dark', 'light', 'nonzero' or 'opaque'"
+            )
+        return
+    if not (isinstance(foreground, str) and foreground in _FOREGROUNDS):
+        raise InvalidParameterError(
+            f"foreground must be one of 'auto', 'dark', 'light', 'nonzero', 'opaque', "
+            f"True, False; got {foreground!r}"
+        )
+
+
 def _foreground_mask(img: np.ndarray, foreground) -> np.ndarray:
+    """The object's pixels; the rules are those of :func:`read_image`."""
     if img.size == 0 or img.ndim < 2 or min(img.shape[:2]) == 0:
         raise InvalidShapeError(f"image is empty (shape {img.shape})")
-    if img.dtype == bool and img.ndim == 2:
-        if foreground in ("auto", "true", True):
-            return img
-        if foreground in ("false", False):
-            return ~img
+    boolean = img.dtype == bool and img.ndim == 2
+    _check_foreground(foreground, boolean)
+    if boolean:
+        if isinstance(foreground, (bool, np.bool_)):
+            return img if foreground else ~img
+        if foreground in ("auto", "true", "false"):
+            return img if foreground != "false" else ~img
+    alpha = None
     if img.ndim == 3:
-        if img.shape[2] == 4 and foreground == "opaque":
-            return img[..., 3] >= (128 if img.dtype == np.uint8 else 0.5)
-        img = img[..., :3].astype(np.float64).mean(axis=2)
-    elif img.ndim != 2:
-        raise InvalidShapeError(f"image must be (h, w) or (h, w, 3|4), got shape {img.shape}")
-    gray = img.astype(np.float64)
-    if not np.isfinite(gray).all():
+        if img.shape[2] not in (1, 2, 3, 4):
+            raise InvalidShapeError(_IMAGE_SHAPE.format(img.shape))
+        if img.shape[2] in (2, 4):  # grey + alpha, RGB + alpha
+            img, alpha = img[..., :-1], img[..., -1]
+        gray = img.astype(np.float64).mean(axis=2)
+    elif img.ndim == 2:
+        gray = img.astype(np.float64)
+    else:
+        raise InvalidShapeError(_IMAGE_SHAPE.format(img.shape))
+    if not np.isfinite(gray).all() or (alpha is not None
+                                       and not np.isfinite(alpha.astype(np.float64)).all()):
         raise InvalidShapeError("image has non-finite values")
-    lo, hi = float(gray.min()), float(gray.max())
+    if foreground == "opaque":
+        if alpha is None:
+            raise InvalidParameterError(
+                "foreground='opaque' needs an image with an alpha channel (RGBA or grey + alpha)"
+            )
+        return _opaque_mask(alpha)
+    # with a varying alpha channel, transparent pixels are never the object
+    opaque = None if alpha is None or alpha.min() == alpha.max() else _opaque_mask(alpha)
+    if opaque is not None and foreground == "auto":
+        return opaque
+    seen = gray if opaque is None else gray[opaque]
+    if seen.size == 0:
+        return np.zeros(gray.shape, dtype=bool)
+    lo, hi = float(seen.min()), float(seen.max())
     mid = 0.5 * (lo + hi)
     if foreground == "dark":
-        return gray < mid
-    if foreground == "light":
-        return gray > mid
-    if foreground == "nonzero":
-        return gray != 0
-    if foreground == "auto":
-        if lo == hi:
-            return np.zeros(gray.shape, dtype=bool)
+        mask = gray < mid
+    elif foreground == "light":
+        mask = gray > mid
+    elif foreground == "nonzero":
+        mask = gray != 0
+    elif lo == hi:  # "auto" on a uniform image
+        mask = np.zeros(gray.shape, dtype=bool)
+    else:  # "auto": the class that does not dominate the border
         border = np.concatenate([gray[0], gray[-1], gray[:, 0], gray[:, -1]])
         light_border = np.mean(border > mid) >= 0.5
-        return gray < mid if light_border else gray > mid
-    if foreground == "opaque":
-        raise InvalidParameterError("foreground='opaque' needs an RGBA image")
-    raise InvalidParameterError(
-        f"foreground must be one of 'auto', 'dark', 'light', 'nonzero', 'opaque', "
-        f"True, False; got {foreground!r}"
-    )
+        mask = gray < mid if light_border else gray > mid
+    return mask if opaque is None else mask & opaque
 
 
 def _remove_pinches(mask: np.ndarray) -> np.ndarray:
@@ -516,7 +757,9 @@ def _trace_pixels(mask: np.ndarray) -> list[np.ndarray]:
     return rings
 
 
-def _mask_to_shape(mask: np.ndarray, pixel_size: float, component, name: str) -> Shape:
+def _mask_to_shape(mask: np.ndarray, pixel_size: float, component, name: str,
+                   flip_y: bool = True) -> Shape:
+    """The traced component of ``mask``, y up (``flip_y``) or y down as the rows."""
     from scipy import ndimage
 
     if not mask.any():
@@ -529,7 +772,8 @@ def _mask_to_shape(mask: np.ndarray, pixel_size: float, component, name: str) ->
     sizes = np.bincount(labels.ravel())[1:]
     if component == "largest":
         lab = int(np.argmax(sizes)) + 1
-    elif isinstance(component, (int, np.integer)) and 0 <= component < n:
+    elif (isinstance(component, (int, np.integer)) and not isinstance(component, (bool, np.bool_))
+          and 0 <= component < n):
         order = np.argsort(-sizes, kind="stable")
         lab = int(order[component]) + 1
     else:
@@ -538,11 +782,14 @@ def _mask_to_shape(mask: np.ndarray, pixel_size: float, component, name: str) ->
             f"got {component!r}"
         )
     rings = _trace_pixels(labels == lab)
+    if not flip_y:  # row i spans y in [i, i + 1]: the picture's own y-down coordinates
+        rings = [np.c_[r[:, 0], mask.shape[0] - r[:, 1]] for r in rings]
     areas = []
     for r in rings:
         d = r - r[0]
-        areas.append(0.5 * float(np.dot(d[:, 0], np.roll(d[:, 1], -1)) - np.dot(np.roll(d[:, 0], -1), d[:, 1])))
-    k = int(np.argmax(areas))
+        areas.append(abs(float(np.dot(d[:, 0], np.roll(d[:, 1], -1))
+                             - np.dot(np.roll(d[:, 0], -1), d[:, 1]))))
+    k = int(np.argmax(areas))  # the outer ring encloses the most
     ext = rings[k] * pixel_size
     holes = [r * pixel_size for i, r in enumerate(rings) if i != k]
     return as_shape({"exterior": ext, "holes": holes}, name=name)
@@ -553,37 +800,67 @@ def _check_pixel_size(pixel_size) -> float:
 
 
 def read_image(path_or_array, *, foreground="auto", pixel_size: float = 1.0,
-               component="largest") -> Shape:
+               component="largest", flip_y: bool = True) -> Shape:
     """The outline of one connected component of an image's foreground.
 
     Parameters
     ----------
-    path_or_array : str, os.PathLike or (h, w) / (h, w, 3|4) array
-        An image file (PNG, JPEG, BMP, TIFF... read with pillow) or an array.
+    path_or_array : str, os.PathLike or (h, w) / (h, w, c) array
+        An image file (PNG, JPEG, BMP, TIFF, GIF... read with pillow) or an
+        array with ``c`` = 1 (grey), 2 (grey + alpha), 3 (RGB) or 4 (RGBA)
+        channels.  A 1-bit file is read as grey levels (black 0, white 255);
+        palette files become RGBA (their transparency is the alpha channel).
     foreground : {"auto", "dark", "light", "nonzero", "opaque"} or bool
-        Which pixels are the object: darker or lighter than the middle grey
-        level, non-zero, opaque (alpha >= 0.5).  ``"auto"``: True pixels of a
-        boolean array, otherwise the class that does not dominate the
-        image border.  ``True``/``False`` pick the True/False pixels of a
-        boolean array.
+        Which pixels are the object.  Alpha is "opaque" when it is at least
+        half the full scale (``>= 128`` for 8 bits, ``>= 0.5`` for float
+        images, whose alpha is taken in ``[0, 1]``); grey is the mean of the
+        colour channels.
+
+        * ``"auto"`` (default): the True pixels of a boolean array;
+          otherwise, when the image has an alpha channel that is not
+          constant, the opaque pixels, whatever the colour under the
+          transparent ones; otherwise the class (darker or lighter than the
+          middle grey level) that does not dominate the image border.
+        * ``"dark"`` / ``"light"``: darker / lighter than the middle of the
+          darkest and lightest grey levels.
+        * ``"nonzero"``: grey level not 0.
+        * ``"opaque"``: the opaque pixels (needs an alpha channel).
+        * ``True`` / ``False``: the True / False pixels of a boolean array.
+
+        With a non-constant alpha channel, ``"dark"``, ``"light"`` and
+        ``"nonzero"`` look at the opaque pixels only (the grey levels are
+        those of the opaque pixels, and a transparent pixel is never the
+        object), e.g. to pick a dark object drawn on an opaque light card
+        that itself lies on a transparent background.
     pixel_size : float
-        Side of a pixel in world units.
+        Side of a pixel in world units, > 0.
     component : "largest" or int
         The 4-connected component to keep: the largest, or the ``k``-th by
         decreasing pixel count.
+    flip_y : bool
+        True (default): world y points up, as for every reader: the image
+        is upright, a point at picture row coordinate ``v`` (rows counted
+        from the top, times ``pixel_size``) becomes ``y = H - v`` with ``H``
+        the image height ``h * pixel_size``, the same mapping as
+        :func:`read_svg`.  False: the picture's y-down coordinates,
+        ``y = v``.
 
     Returns
     -------
     Shape
         Exactly the union of the component's closed pixel squares (holes
-        included), pixel ``(i, j)`` being ``[j, j + 1] x [h - 1 - i, h - i]``
-        times ``pixel_size`` (the image upright).  Pixels that touch the rest
-        only at a corner are dropped first, so the rings are simple.
+        included), pixel ``(i, j)`` (row ``i`` from the top) being
+        ``[j, j + 1] x [h - 1 - i, h - i]`` times ``pixel_size`` (y up), or
+        ``[j, j + 1] x [i, i + 1]`` times ``pixel_size`` with
+        ``flip_y=False``.  Pixels that touch the rest only at a corner are
+        dropped first, so the rings are simple.
 
     Raises
     ------
     InvalidShapeError
-        An empty image or no foreground.
+        An empty or unreadable image, no foreground.
+    InvalidParameterError
+        A bad ``foreground``, ``pixel_size``, ``component`` or ``flip_y``.
 
     Examples
     --------
@@ -592,12 +869,22 @@ def read_image(path_or_array, *, foreground="auto", pixel_size: float = 1.0,
     >>> s = read_image(img, pixel_size=0.5)
     >>> s.area, s.bounds
     (1.5, (0.5, 0.5, 2.0, 1.5))
+
+    A transparent background, whatever its colour, is not the object:
+
+    >>> rgba = np.zeros((4, 5, 4), dtype=np.uint8)
+    >>> rgba[1, 1:4] = (0, 0, 0, 255)  # one opaque black row near the top
+    >>> read_image(rgba).bounds
+    (1.0, 2.0, 4.0, 3.0)
+    >>> read_image(rgba, flip_y=False).bounds
+    (1.0, 1.0, 4.0, 2.0)
     """
     s = _check_pixel_size(pixel_size)
+    flip = as_bool(flip_y, "flip_y")
     img = _load_image(path_or_array)
     name = f"image {os.fspath(path_or_array)!r}" if isinstance(path_or_array, (str, os.PathLike)) else "image"
     mask = _foreground_mask(img, foreground)
-    return _mask_to_shape(mask, s, component, name)
+    return _mask_to_shape(mask, s, component, name, flip)
 
 
 # ----------------------------------------------------------------------------- curves
@@ -674,18 +961,18 @@ def from_curve(func, *, tolerance: float, lipschitz: float | None = None,
     >>> bool(s.geometry.buffer(0).within(__import__("shapely").Point(0, 0).buffer(1.0, 256)))
     True
     """
+    if not callable(func):
+        raise InvalidParameterError(f"func must be a callable t -> (x, y), got {type(func).__name__}")
     eps = _check_tolerance(tolerance, 1.0)
-    t0, t1 = (float(v) for v in t_range)
-    if not (np.isfinite(t0) and np.isfinite(t1) and t1 > t0):
+    t0, t1 = _numbers(t_range, 2, "t_range", "(t0, t1)")
+    if not t1 > t0:
         raise InvalidParameterError(f"t_range must be finite with t0 < t1, got {t_range!r}")
     span = t1 - t0
     steps = []
     for nm, val in (("lipschitz", lipschitz), ("second_derivative", second_derivative)):
         if val is None:
             continue
-        v = float(val)
-        if not (np.isfinite(v) and v >= 0):
-            raise InvalidParameterError(f"{nm} must be a finite number >= 0, got {val!r}")
+        v = as_nonnegative(val, nm)
         if nm == "lipschitz":
             steps.append(int(math.ceil(span * v / (2 * eps))) if v > 0 else 1)
         else:
@@ -744,14 +1031,13 @@ def from_implicit(f, box, resolution: int = 256, *, lipschitz: float | None = No
     >>> bool(disc.geometry.within(__import__("shapely").Point(0, 0).buffer(1.0, 256)))
     True
     """
-    try:
-        x0, y0, x1, y1 = (float(v) for v in box)
-    except (TypeError, ValueError):
-        raise InvalidParameterError(f"box must be (xmin, ymin, xmax, ymax), got {box!r}") from None
-    if not (np.isfinite([x0, y0, x1, y1]).all() and x1 > x0 and y1 > y0):
+    if not callable(f):
+        raise InvalidParameterError(f"f must be a callable (x, y) -> value, got {type(f).__name__}")
+    x0, y0, x1, y1 = _numbers(box, 4, "box", "(xmin, ymin, xmax, ymax)")
+    if not (x1 > x0 and y1 > y0):
         raise InvalidParameterError(f"box must be finite with xmin < xmax, ymin < ymax, got {box!r}")
-    if not isinstance(resolution, (int, np.integer)) or not 4 <= resolution <= 8192:
-        raise InvalidParameterError(f"resolution must be an int in [4, 8192], got {resolution!r}")
+    resolution = as_int(resolution, "resolution", low=4, high=8192)
+    L = None if lipschitz is None else as_nonnegative(lipschitz, "lipschitz")
     h = max(x1 - x0, y1 - y0) / resolution
     nx, ny = max(2, int(math.ceil((x1 - x0) / h))), max(2, int(math.ceil((y1 - y0) / h)))
 
@@ -770,10 +1056,7 @@ def from_implicit(f, box, resolution: int = 256, *, lipschitz: float | None = No
             )
         return V
 
-    if lipschitz is not None:
-        L = float(lipschitz)
-        if not (np.isfinite(L) and L >= 0):
-            raise InvalidParameterError(f"lipschitz must be a finite number >= 0, got {lipschitz!r}")
+    if L is not None:
         # cell centers; row i from the top so the mask is image-like
         xc = x0 + (np.arange(nx) + 0.5) * h
         yc = y0 + (np.arange(ny)[::-1] + 0.5) * h
@@ -862,7 +1145,12 @@ def read_shape(path, **options) -> Shape:
     **options
         Passed to :func:`read_svg` (``path_id``, ``index``, ``tolerance``,
         ``flip_y``) or :func:`read_image` (``foreground``, ``pixel_size``,
-        ``component``).  Options that do not apply to the format are an error.
+        ``component``, ``flip_y``).  An option given as None is left out (the
+        reader's default applies); any other option that does not apply to
+        the format is an error whose message lists the allowed keywords.
+        ``flip_y`` (default True) gives both picture formats the same y-up
+        convention, see the module notes; polygon formats are read as they
+        are, already in world coordinates.
 
     Returns
     -------
@@ -894,7 +1182,8 @@ def read_shape(path, **options) -> Shape:
         raise InvalidShapeError(f"shape file {str(p)!r} does not exist")
     allowed = {
         ".svg": {"path_id", "index", "tolerance", "flip_y"},
-    }.get(suffix, {"foreground", "pixel_size", "component"} if suffix in IMAGE_SUFFIXES else set())
+    }.get(suffix, {"foreground", "pixel_size", "component", "flip_y"} if suffix in IMAGE_SUFFIXES
+          else set())
     extra = {k for k, v in options.items() if v is not None} - allowed
     if extra:
         raise InvalidParameterError(
