@@ -137,9 +137,11 @@ def test_start_in_collision_names_the_robot():
         verify(RECT, [[1.3, 0.0]], 0.4)
 
 
-@pytest.mark.parametrize("kw, msg", [({"resolution": 2}, "resolution must be an integer >= 4"),
-                                     ({"budget": 3}, "budget must be >= resolution"),
-                                     ({"resolution": "x"}, "must be integers")])
+@pytest.mark.parametrize("kw, msg", [({"resolution": 2}, "resolution must be an int >= 4, got 2"),
+                                     ({"budget": 3}, "budget must be an int >= 32, got 3"),
+                                     ({"resolution": "x"}, "resolution must be an int >= 4"),
+                                     ({"resolution": True}, "resolution must be an int >= 4, got True"),
+                                     ({"budget": 100.0}, "budget must be an int >= 32, got 100.0")])
 def test_bad_parameters(kw, msg):
     with pytest.raises(InvalidParameterError, match=msg):
         verify(RECT, ring(8, 1.8), **kw)
@@ -163,8 +165,10 @@ def test_verdict_to_dict_is_json_and_progress_is_called():
     assert isinstance(v, Verdict) and isinstance(v.check, PathCheck)
     c = verify(RECT, ring(12, 1.6), progress=lambda a, b: calls.append((a, b)))
     assert json.loads(json.dumps(c.to_dict()))["status"] == "caged"
-    assert calls and all(0 < a <= b == 6000 for a, b in calls)
-    assert calls[-1][0] == c.slices
+    # the decided fraction of the orientation circle: in [0, 1], never falling, 1 at the end
+    assert calls and all(0.0 <= a <= b == 1.0 for a, b in calls)
+    assert [a for a, _ in calls] == sorted(a for a, _ in calls)
+    assert calls[-1] == (1.0, 1.0)
 
 
 # ----------------------------------------------------------------------------- thresholds

@@ -72,6 +72,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from ._checks import as_int
 from .capture import _nearest_on_convex, as_radius, as_robots, check_capture
 from .errors import InfeasibleError, InvalidParameterError
 from .formation import STRATEGIES, formation
@@ -599,6 +600,7 @@ def capturing_discs(shape, robots, radius, *, subset=None, maximal: bool = False
     P = as_robots(robots)
     r = as_radius(radius)
     tol = as_tolerance(tolerance)
+    iterations = as_int(iterations, "iterations", low=0)
     res = check_capture(A, P, r, subset=subset, tolerance=tol, order="given")
     order = np.arange(len(P))
     if res.reason == "not-simple":  # robots in convex position, out of order
@@ -709,8 +711,8 @@ def best_cage(shape, radius, *, n: int | None = None, subset=None, maximal: bool
             f"candidates must be strategies among {', '.join(map(repr, STRATEGIES))}; "
             f"got {cands!r}"
         )
-    if isinstance(extra, bool) or not float(extra).is_integer() or int(extra) < 0:
-        raise InvalidParameterError(f"extra must be an integer >= 0, got {extra!r}")
+    extra = as_int(extra, "extra", low=0)
+    iterations = as_int(iterations, "iterations", low=0)
     combos = [(st, c) for st in cands
               for c in (clearances if st in ("enclosing-circle", "subset-circle") else (0.0,))]
     total = len(combos) + 1 + (2 * int(iterations) if maximal else 0)

@@ -74,6 +74,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ._checks import as_int
 from .errors import InvalidParameterError
 from .shapes import Shape, as_shape
 from .width import convex_hull, width
@@ -784,10 +785,9 @@ def convex_subset(shape, method: str = "best", *, rng=0, max_evals: int = 300,
     """
     if method not in METHODS:
         raise InvalidParameterError(f"method must be one of {', '.join(METHODS)}; got {method!r}")
-    if not isinstance(max_evals, (int, np.integer)) or max_evals < 0:
-        raise InvalidParameterError(f"max_evals must be an int >= 0, got {max_evals!r}")
-    if not isinstance(seeds, (int, np.integer)) or seeds < 0:
-        raise InvalidParameterError(f"seeds must be an int >= 0, got {seeds!r}")
+    max_evals = as_int(max_evals, "max_evals", low=0)
+    seeds = as_int(seeds, "seeds", low=0)
+    max_vertices = as_int(max_vertices, "max_vertices", low=3)
     if (method == "best" and isinstance(rng, (int, np.integer)) and not isinstance(rng, bool)
             and rng == 0 and (max_evals, seeds, max_vertices) == (300, 3, 300)):
         return default_subset(shape)

@@ -58,14 +58,10 @@ class Tolerance:
     collinear: float = 1e-12
 
     def __post_init__(self) -> None:
-        for name in ("rel", "abs", "angle", "collinear"):
-            value = getattr(self, name)
-            if not (np.isfinite(value) and value >= 0):
-                from .errors import InvalidParameterError
+        from ._checks import as_nonnegative
 
-                raise InvalidParameterError(
-                    f"tolerance.{name} must be a finite number >= 0, got {value!r}"
-                )
+        for name in ("rel", "abs", "angle", "collinear"):
+            object.__setattr__(self, name, as_nonnegative(getattr(self, name), f"tolerance.{name}"))
 
     def margin(self, scale: float) -> float:
         """The margin for a question of length ``scale``."""
@@ -93,12 +89,12 @@ def as_tolerance(tol: Tolerance | float | None) -> Tolerance:
         return DEFAULT_TOLERANCE
     if isinstance(tol, Tolerance):
         return tol
-    try:
-        value = float(tol)
-    except (TypeError, ValueError):
+    from ._checks import is_number
+
+    if not is_number(tol):
         from .errors import InvalidParameterError
 
         raise InvalidParameterError(
             f"tolerance must be a Tolerance or a float, got {type(tol).__name__}"
-        ) from None
-    return Tolerance(rel=value)
+        )
+    return Tolerance(rel=float(tol))

@@ -59,6 +59,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ._checks import as_int
 from .capture import as_radius, as_robots
 from .errors import InvalidParameterError
 from .shapes import Shape, as_shape
@@ -604,16 +605,8 @@ def verify(shape, robots, radius=0.0, *, resolution: int = 32, budget: int = 600
     P = as_robots(robots)
     r = as_radius(radius)
     tol = as_tolerance(tolerance)
-    try:
-        resolution = int(resolution)
-        budget = int(budget)
-    except (TypeError, ValueError):
-        raise InvalidParameterError("resolution and budget must be integers") from None
-    if resolution < 4:
-        raise InvalidParameterError(f"resolution must be an integer >= 4, got {resolution}")
-    if budget < resolution:
-        raise InvalidParameterError(
-            f"budget must be >= resolution ({resolution}), got {budget}")
+    resolution = as_int(resolution, "resolution", low=4)
+    budget = as_int(budget, "budget", low=resolution)
     rng = np.random.default_rng(seed)
     scale = float(np.ptp(A.exterior, axis=0).max()) + 2 * r
     margin = tol.margin(scale)
@@ -658,6 +651,7 @@ def verify(shape, robots, radius=0.0, *, resolution: int = 32, budget: int = 600
     active = [(0, k) for k in range(resolution)]
     n_slices = 0
     tried_paths = 0
+    decided = 0.0  # shown as progress: never falls back
 
     def compute(key):
         nonlocal n_slices
@@ -717,7 +711,8 @@ def verify(shape, robots, radius=0.0, *, resolution: int = 32, budget: int = 600
             refine = fine_enough(res["reached"])
         if progress is not None:  # the orientation range no longer in question
             open_range = sum(slices[i].b - slices[i].a for i in refine)
-            progress(max(0.0, 1.0 - open_range / (2 * np.pi)), 1.0)
+            decided = max(decided, 1.0 - open_range / (2 * np.pi))
+            progress(decided, 1.0)
         new = len(refine) * 2
         if not refine or n_slices + new > budget:
             why = ("the slice budget is spent" if refine else "the finest resolution is reached")
