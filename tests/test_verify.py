@@ -380,8 +380,7 @@ def test_check_path_bad_input():
 
 
 def test_plot_verdict_and_gif(tmp_path):
-    matplotlib = pytest.importorskip("matplotlib")
-    matplotlib.use("Agg")
+    pytest.importorskip("matplotlib")
     import matplotlib.pyplot as plt
     from PIL import Image
 
