@@ -1,397 +1,856 @@
 """The ``corral`` command line: parse, call the public functions, write files.
 
-Exit codes: 0 ok / captured / caged, 1 not captured / escapes / no plan,
-2 bad input (message, no traceback), 3 verify could not decide.
+Exit codes, the same for every command:
+
+==== =====================================================================
+0    yes: captured / caged / plan found / command done
+1    no: not captured / escapes / infeasible / no plan
+2    bad input or usage (a one-line message, never a traceback)
+3    undecided (``verify`` could not decide within its budget)
+130  interrupted (Ctrl-C)
+==== =====================================================================
+
+Every option is checked before any work starts (numbers, poses, output
+paths); errors name the command-line flag.  Text from the user (file names,
+values) is never read as markup.
 """
 
 from __future__ import annotations
 
+import functools
+import inspect
 import json
+import math
+import os
+import re
 import sys
+from contextlib import contextmanager
 from pathlib import Path
-from typing import Annotated, Optional
 
+import click
 import numpy as np
-import typer
-from rich.console import Console
-from rich.table import Table
 
-from .errors import CorralError
+from . import __version__
+from .errors import CorralError, InfeasibleError, InvalidParameterError
+from .formation import STRATEGIES
+from .subsets import METHODS
 
-app = typer.Typer(add_completion=False, no_args_is_help=True,
-                  help="Capture (caging) of planar objects by disc-shaped robots.")
-console = Console()
-err_console = Console(stderr=True)
+__all__ = ["EXIT_BAD", "EXIT_INTERRUPTED", "EXIT_NO", "EXIT_UNDECIDED", "EXIT_YES", "cli", "main"]
 
+#: Exit code of a "yes" answer (captured, caged, plan found, command done).
+EXIT_YES = 0
+#: Exit code of a "no" answer (not captured, escapes, infeasible, no plan).
+EXIT_NO = 1
+#: Exit code of bad input or bad usage.
+EXIT_BAD = 2
+#: Exit code of an undecided answer (``verify``: unknown).
+EXIT_UNDECIDED = 3
+#: Exit code after Ctrl-C.
+EXIT_INTERRUPTED = 130
 
-# reader options shared by every command that reads a shape
-SvgId = Annotated[Optional[str], typer.Option("--svg-id", help="SVG: the path's id")]
-SvgIndex = Annotated[Optional[int], typer.Option("--svg-index", help="SVG: the path's index")]
-Flatten = Annotated[Optional[float], typer.Option("--tolerance", help="SVG: curve flattening tolerance")]
-PixelSize = Annotated[Optional[float], typer.Option("--pixel-size", help="image: pixel size in world units")]
-Foreground = Annotated[Optional[str], typer.Option("--foreground", help="image: auto|dark|light|<value>")]
-JsonOut = Annotated[bool, typer.Option("--json", help="print the result as JSON")]
-PlotOut = Annotated[Optional[Path], typer.Option("--plot", help="write a PNG")]
-
-
-def _load_shape(path: Path, svg_id=None, svg_index=None, tolerance=None, pixel_size=None,
-                foreground=None):
-    from .readers import read_shape
-
-    return read_shape(path, path_id=svg_id, index=svg_index, tolerance=tolerance,
-                      pixel_size=pixel_size, foreground=foreground)
+_ROBOTS_SCHEMA = 'JSON [[x, y], ...] or {"robots": [[x, y], ...]}'
+_OBSTACLES_SCHEMA = 'JSON [[[x, y], ...], ...] or {"obstacles": [[[x, y], ...], ...]}'
+# library keywords whose command-line option has another name
+_KEYWORD_OPTION = {"path_id": "svg_id", "index": "svg_index", "n_robots": "n"}
 
 
-def _load_robots(path: Path):
-    try:
-        data = json.loads(Path(path).read_text())
-    except (OSError, json.JSONDecodeError) as exc:
-        raise typer.BadParameter(f"cannot read robots from {path}: {exc}") from None
-    if isinstance(data, dict):
-        data = data.get("robots", data)
-    return data
+# ----------------------------------------------------------------------------- output
+
+
+def _shown(value) -> str:
+    """``value`` as printable text: undecodable bytes of file names become U+FFFD."""
+    text = os.fsdecode(value) if isinstance(value, (bytes, os.PathLike)) else str(value)
+    return text.encode("utf-8", "surrogateescape").decode("utf-8", "replace")
+
+
+def _console(stderr: bool = False):
+    """A rich console on stdout or stderr (bound to the current streams)."""
+    from rich.console import Console
+
+    return Console(stderr=stderr, highlight=False)
+
+
+def _say(message: str) -> None:
+    """A plain line on stderr (never markup)."""
+    click.echo(message, err=True)
 
 
 def _print_json(obj) -> None:
-    sys.stdout.write(json.dumps(obj, indent=2) + "\n")
+    click.echo(json.dumps(obj, indent=2))
 
 
-def _table(title: str, rows) -> Table:
-    t = Table(title=title, show_header=False)
+def _table(title: str, rows) -> None:
+    """Print a two-column table; every cell is literal text (no markup)."""
+    from rich.table import Table
+    from rich.text import Text
+
+    t = Table(title=Text(_shown(title)), show_header=False)
     t.add_column(style="bold")
     t.add_column()
-    for k, v in rows:
-        t.add_row(str(k), str(v))
-    return t
+    for key, value in rows:
+        t.add_row(Text(_shown(key)), value if isinstance(value, Text) else Text(_shown(value)))
+    _console().print(t)
 
 
-@app.command("width")
-def width_cmd(shape: Path, json_out: JsonOut = False, svg_id: SvgId = None,
-              svg_index: SvgIndex = None, tolerance: Flatten = None,
-              pixel_size: PixelSize = None, foreground: Foreground = None):
-    """The width W of SHAPE (minimum of its diameter function)."""
+def _verdict(text: str, good: bool | None):
+    """A coloured verdict cell: green yes, red no, yellow undecided."""
+    from rich.text import Text
+
+    return Text(_shown(text), style={True: "green", False: "red"}.get(good, "yellow"))
+
+
+@contextmanager
+def _spinner(description: str):
+    """A transient spinner on stderr for a long call without a progress callback."""
+    from rich.markup import escape
+
+    err = _console(stderr=True)
+    if not err.is_terminal:
+        yield
+        return
+    with err.status(escape(description)):
+        yield
+
+
+@contextmanager
+def _bar(description: str):
+    """A transient progress bar on stderr; yields ``update(done, total, stage=None)``."""
+    from rich.markup import escape
+    from rich.progress import Progress
+
+    err = _console(stderr=True)
+    with Progress(console=err, transient=True, disable=not err.is_terminal) as bar:
+        task = bar.add_task(escape(description), total=None)
+
+        def update(done, total, stage=None):
+            extra = {} if stage is None else {"description": escape(_shown(stage))}
+            bar.update(task, completed=float(done), total=float(total), **extra)
+
+        yield update
+
+
+def _call(description: str, fn, *args, **kwargs):
+    """Call ``fn``; with a bar when it reports progress, else with a spinner."""
+    if "progress" in inspect.signature(fn).parameters:
+        with _bar(description) as update:
+            return fn(*args, progress=update, **kwargs)
+    with _spinner(description + "..."):
+        return fn(*args, **kwargs)
+
+
+def _axes_of(drawn):
+    """The axes of what a plotting function returned (axes, or a dict with "ax")."""
+    return drawn["ax"] if isinstance(drawn, dict) else drawn
+
+
+def _picture(path: Path | None, draw) -> None:
+    """Write ``draw()``'s figure to ``path`` (after the verdict was printed)."""
+    if path is None:
+        return
+    from .plotting import save
+
+    with _spinner(f"drawing {_shown(path)}"):
+        save(_axes_of(draw()), path)
+    _say(f"wrote {_shown(path)}")
+
+
+def _animation(path: Path, fn, *args) -> None:
+    """Write an animation with ``fn(*args, path)``, with a bar over its frames."""
+    _call(f"writing {_shown(path)}", fn, *args, path)
+    _say(f"wrote {_shown(path)}")
+
+
+# ----------------------------------------------------------------------------- errors
+
+
+class _Failure(click.ClickException):
+    """A library error or an unreadable input, with its exit code."""
+
+    def __init__(self, message: str, exit_code: int = EXIT_BAD, label: str = "error"):
+        super().__init__(message)
+        self.exit_code = exit_code
+        self.label = label
+
+
+class _BadOption(click.UsageError):
+    """A bad option value; the message starts with the flag."""
+
+
+def _flag(param) -> str:
+    if param is None:
+        return "value"
+    if isinstance(param, click.Option):
+        return max(param.opts, key=len)
+    return (param.name or "value").upper()
+
+
+def _with_flags(message: str, ctx: click.Context) -> str:
+    """Replace library keyword names in ``message`` by the command's flags."""
+    flags = {p.name: _flag(p) for p in ctx.command.params if isinstance(p, click.Option)}
+    flags.update({kw: flags[name] for kw, name in _KEYWORD_OPTION.items() if name in flags})
+    for kw, flag in flags.items():
+        message = re.sub(rf"^{re.escape(kw)}(?=[\s=:,])", flag, message)
+        message = message.replace(f"'{kw}'", f"'{flag}'")
+    return message
+
+
+def _os_message(exc: OSError) -> str:
+    where = f": {_shown(exc.filename)!r}" if exc.filename is not None else ""
+    return f"{exc.strerror or exc}{where}"
+
+
+def _silence_stdout() -> None:
+    """Point stdout at the null device, so that the final flush cannot fail."""
+    try:
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError):
+        pass
+
+
+class _Command(click.Command):
+    """A command whose library errors become one-line messages naming the flags."""
+
+    def invoke(self, ctx):
+        try:
+            return super().invoke(ctx)
+        except InfeasibleError as exc:
+            raise _Failure(str(exc), EXIT_NO, "infeasible") from None
+        except InvalidParameterError as exc:
+            raise _Failure(_with_flags(str(exc), ctx)) from None
+        except CorralError as exc:
+            raise _Failure(str(exc)) from None
+        except BrokenPipeError:  # the reader of stdout went away
+            _silence_stdout()
+            raise _Failure("stdout was closed before the output was written") from None
+        except OSError as exc:
+            raise _Failure(_os_message(exc)) from None
+
+
+def _render(exc: click.ClickException) -> str:
+    """One line for a click or corral error."""
+    message = " ".join(_shown(exc.format_message()).split())
+    if isinstance(exc, _Failure):
+        return f"{exc.label}: {message}"
+    ctx = getattr(exc, "ctx", None)
+    hint = f" (see '{ctx.command_path} -h')" if isinstance(exc, click.UsageError) and ctx else ""
+    return f"error: {message}{hint}"
+
+
+class _Corral(click.Group):
+    """The ``corral`` group: every outcome is an exit code, never a traceback."""
+
+    command_class = _Command
+
+    def main(self, args=None, prog_name=None, complete_var=None, standalone_mode=True, **extra):
+        code = self._outcome(args, prog_name or "corral", complete_var, extra)
+        if standalone_mode:
+            sys.exit(code)
+        return code
+
+    def _outcome(self, args, prog_name, complete_var, extra) -> int:
+        try:
+            rv = super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
+        except click.ClickException as exc:
+            _say(_render(exc))
+            return exc.exit_code
+        except click.Abort:
+            _say("interrupted")
+            return EXIT_INTERRUPTED
+        except Exception as exc:  # noqa: BLE001 - the last guard of the CLI contract
+            if os.environ.get("CORRAL_DEBUG"):
+                raise
+            _say(f"error: internal error ({type(exc).__name__}: {_shown(exc)}); please report "
+                 "it with the input (set CORRAL_DEBUG=1 for the traceback)")
+            return EXIT_BAD
+        return rv if isinstance(rv, int) else EXIT_YES
+
+
+# ----------------------------------------------------------------------------- option types
+
+
+class _Number(click.ParamType):
+    """A finite float, optionally bounded below (``> low`` or ``>= low``)."""
+
+    name = "number"
+
+    def __init__(self, low: float | None = None, *, strict: bool = False):
+        self.low, self.strict = low, strict
+
+    def convert(self, value, param, ctx):
+        if isinstance(value, float) and math.isfinite(value):
+            v = value
+        else:
+            try:
+                v = float(value)
+            except (TypeError, ValueError):
+                raise _BadOption(f"{_flag(param)} must be a number, got {_shown(value)!r}",
+                                 ctx) from None
+        if not math.isfinite(v):
+            raise _BadOption(f"{_flag(param)} must be a finite number, got {_shown(value)}", ctx)
+        if self.low is not None and (v <= self.low if self.strict else v < self.low):
+            op = ">" if self.strict else ">="
+            raise _BadOption(f"{_flag(param)} must be {op} {self.low:g}, got {_shown(value)}", ctx)
+        return v
+
+
+class _Pose(click.ParamType):
+    """``x,y,theta``: three finite numbers (theta in radians)."""
+
+    name = "x,y,theta"
+
+    def convert(self, value, param, ctx):
+        if isinstance(value, tuple):
+            return value
+        try:
+            q = tuple(float(v) for v in str(value).split(","))
+        except ValueError:
+            q = ()
+        if len(q) != 3 or not all(map(math.isfinite, q)):
+            raise _BadOption(f"{_flag(param)} must be three finite numbers x,y,theta "
+                             f"(theta in radians), got {_shown(value)!r}", ctx)
+        return q
+
+
+def _check_folder(folder: Path, param, ctx) -> None:
+    where = _shown(folder)
+    if not folder.is_dir():
+        raise _BadOption(f"{_flag(param)}: folder {where!r} does not exist", ctx)
+    if not os.access(folder, os.W_OK):
+        raise _BadOption(f"{_flag(param)}: folder {where!r} is not writable", ctx)
+
+
+class _OutputFile(click.ParamType):
+    """A file to write: a known suffix, in an existing writable folder."""
+
+    name = "file"
+
+    def __init__(self, *suffixes: str):
+        self.suffixes = suffixes
+
+    def convert(self, value, param, ctx):
+        p = Path(value)
+        if p.suffix.lower() not in self.suffixes:
+            allowed = " or ".join(self.suffixes)
+            raise _BadOption(f"{_flag(param)} must end in {allowed} (allowed: {allowed}), "
+                             f"got {_shown(p)!r}", ctx)
+        if p.is_dir():
+            raise _BadOption(f"{_flag(param)}: {_shown(p)!r} is a folder, expected a file", ctx)
+        _check_folder(p.parent, param, ctx)
+        return p
+
+
+class _OutputFolder(click.ParamType):
+    """A folder to write into: a folder already, or a new name in an existing folder."""
+
+    name = "folder"
+
+    def convert(self, value, param, ctx):
+        p = Path(value)
+        if p.exists() and not p.is_dir():
+            raise _BadOption(f"{_flag(param)}: {_shown(p)!r} exists and is not a folder", ctx)
+        _check_folder(p if p.is_dir() else p.parent, param, ctx)
+        return p
+
+
+_INPUT = click.Path(path_type=Path)
+_RADIUS = click.option("--radius", required=True, type=_Number(0.0), metavar="R",
+                       help="robot radius r >= 0, in the shape's units")
+_JSON = click.option("--json", "json_out", is_flag=True, help="print the result as JSON")
+_PLOT = click.option("--plot", type=_OutputFile(".png"), metavar="FILE.png",
+                     help="write a picture (PNG)")
+
+
+def _gif_option(help_text: str):
+    return click.option("--gif", type=_OutputFile(".gif"), metavar="FILE.gif", help=help_text)
+
+
+def _reader_options(fn):
+    """The options of every command that reads a shape, passed on as ``reader``."""
+
+    @functools.wraps(fn)
+    def wrapper(*args, svg_id, svg_index, tolerance, pixel_size, foreground, flip_y, **kwargs):
+        given = {"path_id": svg_id, "index": svg_index, "tolerance": tolerance,
+                 "pixel_size": pixel_size, "foreground": foreground, "flip_y": flip_y}
+        return fn(*args, reader={k: v for k, v in given.items() if v is not None}, **kwargs)
+
+    options = [
+        click.option("--svg-id", metavar="ID", help="SVG: the id of the element to read"),
+        click.option("--svg-index", type=click.IntRange(min=0), metavar="K",
+                     help="SVG: read the K-th shape element, in document order (default 0)"),
+        click.option("--tolerance", type=_Number(0.0, strict=True), metavar="EPS",
+                     help="SVG: curve flattening tolerance, in the drawing's units"),
+        click.option("--pixel-size", type=_Number(0.0, strict=True), metavar="S",
+                     help="image: side of a pixel, in world units (default 1)"),
+        click.option("--foreground", metavar="WHICH",
+                     help="image: the object's pixels: auto, dark, light, nonzero or opaque "
+                          "(default auto)"),
+        click.option("--flip-y/--no-flip-y", default=None,
+                     help="negate y (default: the reader's own: SVG and images come out y up)"),
+    ]
+    for option in reversed(options):
+        wrapper = option(wrapper)
+    return wrapper
+
+
+# ----------------------------------------------------------------------------- inputs
+
+
+def _read_shape(path: Path, reader: dict):
+    from .readers import read_shape
+
+    with _spinner(f"reading {_shown(path)}"):
+        return read_shape(path, **reader)
+
+
+def _read_json(path: Path, flag: str):
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise _Failure(f"{flag}: cannot read {_shown(path)!r}: {exc.strerror or exc}") from None
+    except UnicodeDecodeError:
+        raise _Failure(f"{flag}: {_shown(path)!r} is not UTF-8 text") from None
+    try:
+        return json.loads(text)
+    except ValueError as exc:
+        raise _Failure(f"{flag}: {_shown(path)!r} is not JSON ({exc})") from None
+
+
+def _is_number(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def _is_point(v) -> bool:
+    return isinstance(v, list) and len(v) == 2 and all(map(_is_number, v))
+
+
+def _snippet(value) -> str:
+    text = json.dumps(value)
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
+def _unwrap(data, key: str):
+    """``data[key]`` for ``{key: ...}``, else ``data``."""
+    if isinstance(data, dict) and key in data:
+        return data[key]
+    return data
+
+
+def _schema_error(flag: str, path: Path, schema: str, data, item=None) -> _Failure:
+    """The error for a JSON input that does not match ``schema``, saying what came."""
+    if item is not None:
+        got = f"item {item} is {_snippet(data[item])}"
+    elif isinstance(data, dict):
+        got = f"got an object with keys {_snippet(sorted(data))}"
+    else:
+        got = f"got {_snippet(data)}"
+    return _Failure(f"{flag} {_shown(path)!r} must hold {schema}; {got}")
+
+
+def _read_robots(path: Path) -> np.ndarray:
+    """Robot centers from ``[[x, y], ...]`` or ``{"robots": [[x, y], ...]}``."""
+    data = _unwrap(_read_json(path, "--robots"), "robots")
+    if not isinstance(data, list):
+        raise _schema_error("--robots", path, _ROBOTS_SCHEMA, data)
+    for i, p in enumerate(data):
+        if not _is_point(p):
+            raise _schema_error("--robots", path, _ROBOTS_SCHEMA, data, i)
+    return np.array(data, dtype=float).reshape(-1, 2)
+
+
+def _read_obstacles(path: Path | None) -> list[np.ndarray]:
+    """Obstacle polygons from ``[[[x, y], ...], ...]`` or ``{"obstacles": [...]}``."""
+    if path is None:
+        return []
+    data = _unwrap(_read_json(path, "--obstacles"), "obstacles")
+    if not isinstance(data, list):
+        raise _schema_error("--obstacles", path, _OBSTACLES_SCHEMA, data)
+    for i, poly in enumerate(data):
+        if not (isinstance(poly, list) and len(poly) >= 3 and all(map(_is_point, poly))):
+            raise _schema_error("--obstacles", path, _OBSTACLES_SCHEMA, data, i)
+    return [np.array(poly, dtype=float) for poly in data]
+
+
+def _exit(code: int):
+    click.get_current_context().exit(code)
+
+
+# ----------------------------------------------------------------------------- commands
+
+_HELP = """Capture (caging) of planar objects by disc-shaped robots.
+
+\b
+Exit codes (every command):
+  0  yes: captured / caged / plan found / command done
+  1  no: not captured / escapes / infeasible / no plan
+  2  bad input or usage
+  3  undecided (verify: unknown)
+
+\b
+Units: lengths in the shape's units, angles in radians; a pose is x,y,theta
+and places the object at world = R(theta) p + (x, y).  Robots are JSON
+[[x, y], ...] in cycle order (any order when they are in convex position).
+"""
+
+
+@click.group("corral", cls=_Corral, help=_HELP, invoke_without_command=True,
+             context_settings={"help_option_names": ["-h", "--help"], "max_content_width": 100})
+@click.version_option(__version__, "--version", prog_name="corral",
+                      message="%(prog)s %(version)s", help="print the version and exit")
+@click.pass_context
+def cli(ctx: click.Context) -> None:
+    if ctx.invoked_subcommand is None:
+        click.echo(ctx.get_help())
+        ctx.exit(EXIT_YES)
+
+
+@cli.command("width", short_help="the width W of a shape")
+@click.argument("shape", type=_INPUT)
+@_JSON
+@_reader_options
+def width_cmd(shape, json_out, reader):
+    """The width W of SHAPE (the minimum of its diameter function).
+
+    Exit 0 done, 2 bad input.
+    """
     from .width import width
 
-    w = width(_load_shape(shape, svg_id, svg_index, tolerance, pixel_size, foreground))
+    w = width(_read_shape(shape, reader))
     if json_out:
         _print_json(w.to_dict())
     else:
-        console.print(_table(f"width of {shape}", [
+        _table(f"width of {_shown(shape)}", [
             ("W", f"{w.value:.12g}"),
             ("angle", f"{w.angle:.12g} rad"),
             ("edge", w.edge.tolist()),
             ("vertex", w.vertex.tolist()),
-        ]))
+        ])
 
 
-@app.command("check")
-def check_cmd(
-    shape: Path,
-    robots: Path = typer.Option(..., "--robots", help="JSON [[x, y], ...] in cycle order"),
-    radius: float = typer.Option(0.0, "--radius", help="robot radius r >= 0"),
-    json_out: JsonOut = False,
-    plot: PlotOut = None,
-    svg_id: SvgId = None, svg_index: SvgIndex = None, tolerance: Flatten = None,
-    pixel_size: PixelSize = None, foreground: Foreground = None,
-):
-    """Check the capture condition for ROBOTS around SHAPE (exit 1 if not captured)."""
+@cli.command("check", short_help="check the capture condition for robots")
+@click.argument("shape", type=_INPUT)
+@click.option("--robots", required=True, type=_INPUT, metavar="FILE",
+              help=f"robot centers, {_ROBOTS_SCHEMA}, in cycle order unless they are in "
+                   "convex position")
+@_RADIUS
+@_JSON
+@_PLOT
+@_reader_options
+def check_cmd(shape, robots, radius, json_out, plot, reader):
+    """Check the capture condition for the robots around SHAPE.
+
+    Exit 0 captured, 1 not captured, 2 bad input.
+    """
     from .capture import check_capture
 
-    obj = _load_shape(shape, svg_id, svg_index, tolerance, pixel_size, foreground)
-    P = _load_robots(robots)
-    res = check_capture(obj, P, radius)
-    if plot:
-        from .plotting import plot_capture, save
-
-        save(plot_capture(obj, P, radius, res), plot)
+    P = _read_robots(robots)
+    obj = _read_shape(shape, reader)
+    with _spinner("checking the capture condition..."):
+        res = check_capture(obj, P, radius)
     if json_out:
         _print_json(res.to_dict())
     else:
-        console.print(_table("capture check", [
-            ("verdict", "[green]captured[/]" if res else f"[red]{res.reason}[/]"),
-            ("detail", res.detail),
-            ("W + 2r", f"{res.width + 2 * res.radius:.6g}"),
-            ("largest gap", f"{res.gaps.max():.6g} (gap {int(res.gaps.argmax())})"),
-            ("smallest margin", f"{res.margins.min():.6g} (gap {res.worst})"),
-        ]))
-    raise typer.Exit(0 if res else 1)
+        gaps, margins = np.asarray(res.gaps), np.asarray(res.margins)
+        rows = [("verdict", _verdict(res.reason, bool(res))), ("detail", res.detail),
+                ("W + 2r", f"{res.width + 2 * res.radius:.6g}")]
+        if gaps.size:
+            rows.append(("largest gap", f"{gaps.max():.6g} (gap {int(gaps.argmax())})"))
+        if margins.size:
+            rows.append(("smallest margin", f"{margins.min():.6g} (gap {res.worst})"))
+        _table("capture check", rows)
+
+    def draw():
+        from .plotting import plot_capture
+
+        return plot_capture(obj, P, radius, res)
+
+    _picture(plot, draw)
+    _exit(EXIT_YES if res else EXIT_NO)
 
 
-@app.command("subset")
-def subset_cmd(
-    shape: Path,
-    method: str = typer.Option("best", help="best | partition | optimal-partition | optimize"),
-    seed: int = typer.Option(0, help="seed of the local search"),
-    json_out: JsonOut = False,
-    plot: PlotOut = None,
-    svg_id: SvgId = None, svg_index: SvgIndex = None, tolerance: Flatten = None,
-    pixel_size: PixelSize = None, foreground: Foreground = None,
-):
-    """The widest convex subset of SHAPE found, with certified bounds on the optimum."""
+@cli.command("subset", short_help="the widest convex subset of a shape")
+@click.argument("shape", type=_INPUT)
+@click.option("--method", type=click.Choice(METHODS),
+              default="best", show_default=True, help="how to search for the subset")
+@click.option("--seed", type=int, default=0, show_default=True, help="seed of the local search")
+@_JSON
+@_PLOT
+@_reader_options
+def subset_cmd(shape, method, seed, json_out, plot, reader):
+    """The widest convex subset of SHAPE found, with certified bounds on the optimum.
+
+    Exit 0 done, 2 bad input.
+    """
     from .subsets import convex_subset
 
-    obj = _load_shape(shape, svg_id, svg_index, tolerance, pixel_size, foreground)
-    with console.status(f"convex subset ({method})..."):
-        res = convex_subset(obj, method, rng=seed)
-    if plot:
-        from ._plot_subsets import plot_subset
-        from .plotting import save
-
-        save(plot_subset(obj, res)["ax"], plot)
+    obj = _read_shape(shape, reader)
+    res = _call(f"convex subset ({method})", convex_subset, obj, method, rng=seed)
     if json_out:
         _print_json(res.to_dict())
     else:
-        console.print(_table(f"convex subset of {shape}", [
+        _table(f"convex subset of {_shown(shape)}", [
             ("method", res.method),
             ("width W", f"{res.width:.6g}"),
             ("optimum W* in", f"[{res.bounds[0]:.6g}, {res.bounds[1]:.6g}] (2R, 3R)"),
             ("certified W / W* >=", f"{res.fraction:.3f}"),
             ("vertices", str(len(res.polygon))),
-        ]))
+        ])
+
+    def draw():
+        from ._plot_subsets import plot_subset
+
+        return plot_subset(obj, res)
+
+    _picture(plot, draw)
 
 
-@app.command("formation")
-def formation_cmd(
-    shape: Path,
-    radius: float = typer.Option(..., "--radius", help="robot radius r >= 0"),
-    strategy: str = typer.Option("fewest", help="enclosing-circle | subset-circle | hull | fewest"),
-    n: Optional[int] = typer.Option(None, "--n", help="number of robots (default: fewest)"),
-    clearance: float = typer.Option(0.0, help="extra distance between robots and object"),
-    json_out: JsonOut = False,
-    plot: PlotOut = None,
-    svg_id: SvgId = None, svg_index: SvgIndex = None, tolerance: Flatten = None,
-    pixel_size: PixelSize = None, foreground: Foreground = None,
-):
-    """Robot positions that capture SHAPE (every one passes the capture check)."""
+@cli.command("formation", short_help="robot positions that capture a shape")
+@click.argument("shape", type=_INPUT)
+@_RADIUS
+@click.option("--strategy", default="fewest", show_default=True,
+              type=click.Choice(STRATEGIES),
+              help="how to place the robots")
+@click.option("--n", type=click.IntRange(min=1), metavar="N",
+              help="number of robots (default: the fewest the strategy needs)")
+@click.option("--clearance", type=_Number(0.0), default=0.0, show_default=True, metavar="D",
+              help="extra distance between the robots and the object")
+@_JSON
+@_PLOT
+@_reader_options
+def formation_cmd(shape, radius, strategy, n, clearance, json_out, plot, reader):
+    """Robot positions that capture SHAPE (every one passes the capture check).
+
+    Exit 0 found, 1 infeasible, 2 bad input.  The --json output can be given
+    to --robots of check, discs and verify.
+    """
     from .formation import formation
 
-    obj = _load_shape(shape, svg_id, svg_index, tolerance, pixel_size, foreground)
-    with console.status(f"formation ({strategy})..."):
-        f = formation(obj, radius, strategy=strategy, n=n, clearance=clearance)
-    if plot:
-        from ._plot_formation import plot_formation
-        from .plotting import save
-
-        save(plot_formation(obj, f)["ax"], plot)
+    obj = _read_shape(shape, reader)
+    f = _call(f"formation ({strategy})", formation, obj, radius, strategy=strategy, n=n,
+              clearance=clearance)
     if json_out:
         _print_json(f.to_dict())
     else:
-        console.print(_table(f"formation of {shape}", [
+        _table(f"formation of {_shown(shape)}", [
             ("strategy", f.strategy),
             ("robots", f"{f.n} (lower bound {f.n_min_bound})"),
             ("width W", f"{f.width:.6g}"),
             ("smallest gap margin", f"{f.margin:.6g}"),
-            ("capture", f.capture.reason),
-        ]))
+            ("capture", _verdict(f.capture.reason, bool(f.capture))),
+        ])
+
+    def draw():
+        from ._plot_formation import plot_formation
+
+        return plot_formation(obj, f)
+
+    _picture(plot, draw)
 
 
-@app.command("discs")
-def discs_cmd(
-    shape: Path,
-    robots: Optional[Path] = typer.Option(
-        None, "--robots", help="JSON [[x, y], ...] or a formation's JSON; default: the "
-        "formation with the largest discs (best_cage)"),
-    radius: float = typer.Option(..., "--radius", help="robot radius r >= 0"),
-    maximal: bool = typer.Option(False, "--maximal", help="unequal, maximal discs"),
-    n: Optional[int] = typer.Option(None, "--n", help="without --robots: number of robots"),
-    json_out: JsonOut = False,
-    plot: PlotOut = None,
-    svg_id: SvgId = None, svg_index: SvgIndex = None, tolerance: Flatten = None,
-    pixel_size: PixelSize = None, foreground: Foreground = None,
-):
-    """Independent capturing discs: each robot may move anywhere in its disc."""
+@cli.command("discs", short_help="independent capturing discs around robots")
+@click.argument("shape", type=_INPUT)
+@click.option("--robots", type=_INPUT, metavar="FILE",
+              help=f"robot centers, {_ROBOTS_SCHEMA} (a formation's --json output works); "
+                   "default: the formation with the largest discs")
+@_RADIUS
+@click.option("--maximal", is_flag=True, help="unequal, maximal discs (default: equal discs)")
+@click.option("--n", type=click.IntRange(min=1), metavar="N",
+              help="without --robots: the number of robots")
+@_JSON
+@_PLOT
+@_reader_options
+def discs_cmd(shape, robots, radius, maximal, n, json_out, plot, reader):
+    """Independent capturing discs: each robot may move anywhere in its disc.
+
+    Exit 0 found, 1 infeasible, 2 bad input.
+    """
     from .discs import best_cage, capturing_discs
 
-    obj = _load_shape(shape, svg_id, svg_index, tolerance, pixel_size, foreground)
-    with console.status("capturing discs..."):
-        if robots is None:
-            d = best_cage(obj, radius, n=n, maximal=maximal)
-        else:
-            d = capturing_discs(obj, _load_robots(robots), radius, maximal=maximal)
-    if plot:
-        from ._plot_formation import plot_discs
-        from .plotting import save
-
-        save(plot_discs(obj, d)["ax"], plot)
+    if robots is not None and n is not None:
+        raise _BadOption("--n applies only without --robots (the robots file fixes the number)",
+                         click.get_current_context())
+    P = None if robots is None else _read_robots(robots)
+    obj = _read_shape(shape, reader)
+    if P is None:
+        d = _call("choosing the cage", best_cage, obj, radius, n=n, maximal=maximal)
+    else:
+        d = _call("capturing discs", capturing_discs, obj, P, radius, maximal=maximal)
     if json_out:
         _print_json(d.to_dict())
     else:
-        console.print(_table("capturing discs", [
+        _table("capturing discs", [
             ("kind", "maximal" if maximal else "uniform"),
             ("robots", str(len(d.radii))),
             ("smallest radius", f"{d.min_radius:.6g}"),
-            ("sum of radii", f"{float(d.radii.sum()):.6g}"),
-        ]))
+            ("sum of radii", f"{float(np.sum(d.radii)):.6g}"),
+        ])
+
+    def draw():
+        from ._plot_formation import plot_discs
+
+        return plot_discs(obj, d)
+
+    _picture(plot, draw)
 
 
-def _parse_pose(text: str):
-    try:
-        q = [float(v) for v in text.split(",")]
-    except ValueError:
-        raise typer.BadParameter(f"--goal must be x,y,theta, got {text!r}") from None
-    if len(q) != 3:
-        raise typer.BadParameter(f"--goal must be x,y,theta, got {text!r}")
-    return q
+@cli.command("verify", short_help="prove a cage, or find an escape")
+@click.argument("shape", type=_INPUT)
+@click.option("--robots", required=True, type=_INPUT, metavar="FILE",
+              help=f"robot centers, {_ROBOTS_SCHEMA}, in any order")
+@_RADIUS
+@click.option("--resolution", type=int, default=32, show_default=True, metavar="K",
+              help="initial number of rotation slices")
+@click.option("--budget", type=int, default=6000, show_default=True, metavar="K",
+              help="largest number of rotation slices")
+@_JSON
+@_PLOT
+@_gif_option("write an animation of the escape (when the object escapes)")
+@_reader_options
+def verify_cmd(shape, robots, radius, resolution, budget, json_out, plot, gif, reader):
+    """Prove that the robots cage SHAPE, or find an escape path.
 
-
-@app.command("verify")
-def verify_cmd(
-    shape: Path,
-    robots: Path = typer.Option(..., "--robots", help="JSON [[x, y], ...] robot centers"),
-    radius: float = typer.Option(0.0, "--radius", help="robot radius r >= 0"),
-    resolution: int = typer.Option(32, "--resolution", help="initial rotation slices"),
-    budget: int = typer.Option(6000, "--budget", help="largest number of slices"),
-    json_out: JsonOut = False,
-    plot: PlotOut = None,
-    gif: Optional[Path] = typer.Option(None, "--gif", help="write a GIF of the escape"),
-    svg_id: SvgId = None, svg_index: SvgIndex = None, tolerance: Flatten = None,
-    pixel_size: PixelSize = None, foreground: Foreground = None,
-):
-    """Prove ROBOTS cage SHAPE, or find an escape (exit 0 caged, 1 escapes, 3 unknown)."""
-    from rich.progress import Progress
-
+    Exit 0 caged, 1 escapes, 3 undecided, 2 bad input.
+    """
     from .verify import verify
 
-    obj = _load_shape(shape, svg_id, svg_index, tolerance, pixel_size, foreground)
-    P = _load_robots(robots)
-    with Progress(console=err_console, transient=True) as bar:
-        task = bar.add_task("slicing the configuration space", total=budget)
-        v = verify(obj, P, radius, resolution=resolution, budget=budget,
-                   progress=lambda done, total: bar.update(task, completed=done, total=total))
-    if plot:
-        from ._plot_verify import plot_verdict
-        from .plotting import save
-
-        save(plot_verdict(obj, P, radius, v), plot)
-    if gif:
-        if v.status == "escapes":
-            from ._plot_verify import animate_escape
-
-            animate_escape(obj, P, radius, v, gif)
-        else:
-            err_console.print(f"no escape to animate ({v.status}); {gif} not written")
+    P = _read_robots(robots)
+    obj = _read_shape(shape, reader)
+    v = _call("orientations decided", verify, obj, P, radius, resolution=resolution,
+              budget=budget)
     if json_out:
         _print_json(v.to_dict())
     else:
-        colour = {"caged": "green", "escapes": "red"}.get(v.status, "yellow")
-        console.print(_table("verify", [
-            ("verdict", f"[{colour}]{v.status}[/]"),
+        _table("verify", [
+            ("verdict", _verdict(v.status, {"caged": True, "escapes": False}.get(v.status))),
             ("reason", v.reason),
             ("slices", v.slices),
             ("finest interval", f"{np.degrees(v.finest):.3g} deg"),
             ("path poses", len(v.path)),
             ("time", f"{v.elapsed:.3f} s"),
-        ]))
-    raise typer.Exit({"caged": 0, "escapes": 1}.get(v.status, 3))
+        ])
+
+    def draw():
+        from ._plot_verify import plot_verdict
+
+        return plot_verdict(obj, P, radius, v)
+
+    _picture(plot, draw)
+    if gif is not None:
+        if v.status == "escapes":
+            from ._plot_verify import animate_escape
+
+            _animation(gif, animate_escape, obj, P, radius, v)
+        else:
+            _say(f"no escape to animate ({v.status}); {_shown(gif)} not written")
+    _exit({"caged": EXIT_YES, "escapes": EXIT_NO}.get(v.status, EXIT_UNDECIDED))
 
 
-@app.command("transport")
-def transport_cmd(
-    shape: Path,
-    goal: str = typer.Option(..., "--goal", help="x,y,theta"),
-    radius: float = typer.Option(..., "--radius", help="robot radius r >= 0"),
-    robots: Optional[int] = typer.Option(None, "--robots", help="number of robots"),
-    obstacles: Optional[Path] = typer.Option(None, "--obstacles", help="JSON list of polygons"),
-    speed: float = typer.Option(1.0, help="largest robot speed"),
-    planner_time: float = typer.Option(2.0, "--planner-time", help="OMPL budget (s)"),
-    seed: int = typer.Option(0, help="planner seed"),
-    gif: Optional[Path] = typer.Option(None, "--gif", help="write an animation"),
-    json_out: JsonOut = False,
-    plot: PlotOut = None,
-    svg_id: SvgId = None, svg_index: SvgIndex = None, tolerance: Flatten = None,
-    pixel_size: PixelSize = None, foreground: Foreground = None,
-):
-    """Carry SHAPE to GOAL inside a moving cage of capturing discs (exit 1: no plan)."""
+@cli.command("transport", short_help="carry a shape to a goal in a moving cage")
+@click.argument("shape", type=_INPUT)
+@click.option("--goal", required=True, type=_Pose(), metavar="X,Y,THETA",
+              help="goal pose of the object (theta in radians)")
+@click.option("--start", type=_Pose(), default="0,0,0", show_default=True, metavar="X,Y,THETA",
+              help="start pose of the object (theta in radians)")
+@_RADIUS
+@click.option("--n", type=click.IntRange(min=1), metavar="N",
+              help="number of robots (default: the fewest the formation needs)")
+@click.option("--obstacles", type=_INPUT, metavar="FILE",
+              help=f"static obstacles, {_OBSTACLES_SCHEMA}")
+@click.option("--speed", type=_Number(0.0, strict=True), default=1.0, show_default=True,
+              metavar="V", help="largest robot speed (shape units per time unit)")
+@click.option("--planner-time", type=_Number(0.0, strict=True), metavar="SECONDS",
+              help="opt-in cap in seconds on each planner attempt among obstacles (default: "
+                   "none; the planner's iteration budget keeps plans reproducible)")
+@click.option("--seed", type=int, default=0, show_default=True, help="planner seed")
+@_JSON
+@_PLOT
+@_gif_option("write an animation of the plan")
+@_reader_options
+def transport_cmd(shape, goal, start, radius, n, obstacles, speed, planner_time, seed, json_out,
+                  plot, gif, reader):
+    """Carry SHAPE from --start to --goal inside a moving cage of capturing discs.
+
+    Poses are x,y,theta with theta in radians: the object's point p is at
+    R(theta) p + (x, y).  Exit 0 plan found (and validated), 1 no plan, 2 bad
+    input.
+    """
     from .transport import plan_transport
 
-    obj = _load_shape(shape, svg_id, svg_index, tolerance, pixel_size, foreground)
-    obs = []
-    if obstacles:
-        try:
-            obs = json.loads(Path(obstacles).read_text())
-        except (OSError, json.JSONDecodeError) as exc:
-            raise typer.BadParameter(f"cannot read obstacles from {obstacles}: {exc}") from None
-    from rich.progress import Progress
-
-    with Progress(console=err_console, transient=True) as bar:
-        task = bar.add_task("moving cage", total=5)
-
-        def step(done, total, stage):
-            bar.update(task, completed=done, total=total, description=stage)
-
-        plan = plan_transport(obj, _parse_pose(goal), radius=radius, n_robots=robots,
-                              obstacles=obs, speed=speed, planner_time=planner_time, seed=seed,
-                              progress=step)
-        bar.update(task, description="validating the plan")
-        check = plan.validate() if plan else None
-    if plot:
-        from ._plot_transport import plot_plan
-        from .plotting import save
-
-        save(plot_plan(plan), plot)
-    if gif and plan:
-        from ._plot_transport import animate_plan
-
-        with console.status("writing the animation..."):
-            animate_plan(plan, gif)
+    obs = _read_obstacles(obstacles)
+    obj = _read_shape(shape, reader)
+    cap = {} if planner_time is None else {"planner_time": planner_time}
+    plan = _call("moving cage", plan_transport, obj, goal, radius=radius, n_robots=n,
+                 start=start, obstacles=obs, speed=speed, seed=seed, **cap)
+    check = None
+    if plan:
+        with _spinner("validating the plan..."):
+            check = plan.validate()
     if json_out:
         _print_json(plan.to_dict())
     else:
-        rows = plan.summary() + [("validate", check.reason if check else "-")]
-        console.print(_table("moving cage", rows))
-    raise typer.Exit(0 if plan else 1)
+        rows = [*plan.summary(),
+                ("validate", _verdict(check.reason, bool(check)) if check is not None else "-")]
+        _table("moving cage", rows)
 
+    def draw():
+        from ._plot_transport import plot_plan
 
-@app.command("demo")
-def demo_cmd(
-    out: Path = typer.Option(Path("corral-demo"), "--out", help="folder for the pictures"),
-    gif: bool = typer.Option(True, "--gif/--no-gif", help="also write the transport GIF"),
-    json_out: JsonOut = False,
-):
-    """Run the whole pipeline on a built-in object; write pictures, print a summary."""
-    from .demo import run
-    from .plotting import draw_demo, save
+        return plot_plan(plan)
 
-    with console.status("running the pipeline: subset, formation, discs, verify, transport..."):
-        res = run()
-    out.mkdir(parents=True, exist_ok=True)
-    with console.status("drawing..."):
-        png = save(draw_demo(res), out / "demo.png")
-        files = [png]
-        if gif and res.plan:
+    _picture(plot, draw)
+    if gif is not None:
+        if plan:
             from ._plot_transport import animate_plan
 
-            files.append(animate_plan(res.plan, out / "transport.gif"))
+            _animation(gif, animate_plan, plan)
+        else:
+            _say(f"no plan to animate; {_shown(gif)} not written")
+    _exit(EXIT_YES if plan and check else EXIT_NO)
+
+
+@cli.command("demo", short_help="the whole pipeline on a built-in object")
+@click.option("--out", type=_OutputFolder(), default="corral-demo", show_default=True,
+              metavar="FOLDER", help="folder for demo.png and transport.gif")
+@click.option("--gif/--no-gif", default=True, show_default=True,
+              help="also write the transport animation")
+@_JSON
+def demo_cmd(out, gif, json_out):
+    """Run the whole pipeline on a built-in object; print a summary, write pictures.
+
+    Exit 0 when the formation captures and the transport reaches its goal.
+    """
+    from .demo import run
+    from .plotting import draw_demo
+
+    with _spinner("running the pipeline: subset, formation, discs, verify, transport..."):
+        res = run()
     if json_out:
         _print_json(res.to_dict())
     else:
-        console.print(_table("corral demo", [*res.rows, ("pictures", ", ".join(files))]))
-    raise typer.Exit(0 if res.capture and res.plan else 1)
+        _table("corral demo", res.rows)
+    out.mkdir(exist_ok=True)
+    _picture(out / "demo.png", lambda: draw_demo(res))
+    if gif and res.plan:
+        from ._plot_transport import animate_plan
+
+        _animation(out / "transport.gif", animate_plan, res.plan)
+    _exit(EXIT_YES if res.capture and res.plan else EXIT_NO)
 
 
-def main() -> None:
-    """Entry point of the ``corral`` script: bad input exits 2 without a traceback."""
-    try:
-        rc = app(standalone_mode=False)
-    except CorralError as exc:
-        err_console.print(f"[red]error:[/] {exc}")
-        sys.exit(2)
-    except (typer.BadParameter, FileNotFoundError, IsADirectoryError) as exc:
-        err_console.print(f"[red]error:[/] {exc}")
-        sys.exit(2)
-    except typer.Exit as exc:
-        sys.exit(exc.exit_code)
-    except Exception as exc:  # click usage errors
-        import click
+def main(argv=None) -> int:
+    """Run the ``corral`` command line on ``argv`` (default ``sys.argv[1:]``).
 
-        if isinstance(exc, click.exceptions.ClickException):
-            exc.show()
-            sys.exit(2)
-        if isinstance(exc, click.exceptions.Abort):
-            sys.exit(130)
-        raise
-    sys.exit(rc if isinstance(rc, int) else 0)
+    Returns
+    -------
+    int
+        The exit code (see the module's table); nothing is raised.
+
+    Examples
+    --------
+    >>> main(["no-such-command"])  # the one-line message goes to stderr
+    2
+    """
+    return cli.main(args=argv, prog_name="corral", standalone_mode=False)
 
 
 if __name__ == "__main__":  # pragma: no cover
-    main()
+    sys.exit(main())
