@@ -1,13 +1,25 @@
+import hashlib
+import json
+import math
+import subprocess
+import sys
+import time
+
 import numpy as np
 import pytest
 
-from corral import InvalidParameterError, check_capture_batch
-from corral.transport import plan_transport
+import corral.transport as transport
+from corral import InfeasibleError, InvalidParameterError, check_capture, check_capture_batch
+from corral.transport import MAX_STEPS, REASONS, plan_transport
 
 SQUARE = np.array([[-1.0, -1], [1, -1], [1, 1], [-1, 1]])
 A8 = np.linspace(0, 2 * np.pi, 8, endpoint=False)
 CAGE = (1.9 * np.c_[np.cos(A8), np.sin(A8)], np.full(8, 0.2))
 R = 0.1
+#: The footprint of CAGE reaches 1.9 + 0.2 + 0.1 from the object's center.
+REACH = 2.2
+#: The planner's full extra margin for CAGE.
+PAD = transport._PAD * REACH
 
 
 def to_object_frame(P, poses):
@@ -22,9 +34,13 @@ def check_plan_by_sampling(plan, samples=1000):
     assert plan.validate(samples=samples)
     ts = np.linspace(0, plan.duration, samples)
     P = plan.robots_at(ts)
-    poses = np.array([plan.pose_at(t) for t in ts])
-    # the object at its nominal pose is captured by the robots at every sampled time
-    assert check_capture_batch(plan.shape, to_object_frame(P, poses), plan.radius).all()
+    poses = plan.pose_at(ts)
+    # the object at its nominal pose is captured by the robots at every
+    # sampled time, judged with the subset the plan rests on
+    local = to_object_frame(P, poses)
+    assert check_capture_batch(plan.shape, local, plan.radius, subset=plan.subset).all()
+    for k in range(0, samples, samples // 5):
+        assert check_capture(plan.shape, local[k], plan.radius, subset=plan.subset)
     # every robot inside its current disc
     for t, p in zip(ts[::50], P[::50]):
         c, rho = plan.discs_at(t)
@@ -42,50 +58,220 @@ def check_plan_by_sampling(plan, samples=1000):
         assert dist.min() >= plan.radius
 
 
+def box(x0, y0, x1, y1):
+    return [[x0, y0], [x1, y0], [x1, y1], [x0, y1]]
+
+
+def no_cage(*args, **kwargs):
+    raise AssertionError("the cage must not be chosen")
+
+
+def fingerprint(plan) -> str:
+    """A digest of everything in a plan except the time it took, and of its
+    robot waypoints."""
+    d = plan.to_dict()
+    for key in ("planning_time", "ompl_time"):
+        d.pop(key)
+    h = hashlib.sha256(json.dumps(d, sort_keys=True).encode())
+    if plan:
+        h.update(np.ascontiguousarray(plan.waypoints).tobytes())
+    return h.hexdigest()
+
+
+SLALOM = [box(5 + 3 * i, y - 0.5, 5.5 + 3 * i, y + 0.5)
+          for i, y in enumerate([1.2, -2.1, 0.4, 2.5, -0.8, 1.9])]
+
+
+# ----------------------------------------------------------------------------- plans
+
+
 def test_free_space_plan_reaches_goal_and_stays_captured():
     goal = (4.0, -2.0, 1.2)
     plan = plan_transport(SQUARE, goal, radius=R, discs=CAGE)
-    assert plan and plan.reason == "ok"
+    assert plan and plan.reason == "ok" and "ICD sets" in plan.detail
     np.testing.assert_allclose(plan.poses[-1], goal, atol=1e-12)
     np.testing.assert_allclose(plan.poses[0], [0, 0, 0])
     assert plan.goal_error.max() < 1e-9
     check_plan_by_sampling(plan)
     # consecutive ICD centers move less than one radius per step
     C = np.array([plan.discs_at(t)[0] for t in plan.times[:-1]])
-    assert (np.hypot(*np.diff(C, axis=0).transpose(2, 0, 1)) < 0.2).all()
+    assert (np.hypot(*(np.diff(C, axis=0)).transpose(2, 0, 1)) < 0.2).all()
+    # the robots never exceed the speed
+    W = plan.waypoints
+    move = np.hypot(*np.diff(W, axis=0).transpose(2, 0, 1)).max(1)
+    assert (move <= np.diff(plan.times) * plan.speed * (1 + 1e-12)).all()
+
+
+def test_lazy_queries_match_the_full_arrays():
+    plan = plan_transport(SQUARE, (3.0, 1.0, -0.7), radius=R, discs=CAGE)
+    poses, W = plan.poses, plan.waypoints
+    assert poses.shape == (plan.steps, 3) and W.shape == (plan.steps + 1, 8, 2)
+    np.testing.assert_array_equal(plan.set_pose(np.arange(plan.steps)), poses)
+    np.testing.assert_allclose(plan.robots_at(plan.times), W, atol=1e-12)
+    np.testing.assert_array_equal(plan.pose_at(plan.times[:-1]), poses)
+    with pytest.raises(InvalidParameterError, match=r"k must be set indices in \[0, "):
+        plan.set_pose(plan.steps)
+
+
+def test_times_outside_the_plan_are_clamped():
+    plan = plan_transport(SQUARE, (2.0, 0.0, 0.0), radius=R, discs=CAGE)
+    np.testing.assert_array_equal(plan.robots_at(-5.0), plan.robots_at(0.0))
+    np.testing.assert_array_equal(plan.robots_at(plan.duration + 9), plan.waypoints[-1])
+    np.testing.assert_array_equal(plan.pose_at(1e9), [2.0, 0.0, 0.0])
+    assert int(plan.set_index_at(-1.0)) == 0
+    with pytest.raises(InvalidParameterError, match="t must be finite"):
+        plan.robots_at(np.nan)
 
 
 def test_rotation_takes_the_short_way():
     plan = plan_transport(SQUARE, (0.0, 0.0, 2 * np.pi - 0.3), radius=R, discs=CAGE)
     assert plan.poses[-1, 2] == pytest.approx(-0.3)
+    assert plan.validate()
+
+
+def test_start_equal_to_goal():
+    plan = plan_transport(SQUARE, (1.0, 2.0, 0.5), start=(1.0, 2.0, 0.5), radius=R, discs=CAGE,
+                          obstacles=[box(6, 6, 7, 7)])
+    assert plan and plan.steps == 2 and plan.duration == 0.0
+    np.testing.assert_array_equal(plan.robots_at(0.0), plan.robots_at(1.0))
+    assert plan.validate(samples=10)
 
 
 def test_plan_among_obstacles():
-    rng = np.random.default_rng(0)
-    obstacles = []
-    for i in range(6):
-        x, y = 6 + 3 * i, rng.uniform(-3, 3)
-        obstacles.append([[x, y - 0.5], [x + 0.5, y - 0.5], [x + 0.5, y + 0.5], [x, y + 0.5]])
-    plan = plan_transport(SQUARE, (26.0, 0.0, 0.5), radius=R, discs=CAGE,
-                          obstacles=obstacles, seed=3)
-    assert plan, plan.reason
+    plan = plan_transport(SQUARE, (26.0, 0.0, 0.5), radius=R, discs=CAGE, obstacles=SLALOM,
+                          seed=3)
+    assert plan, plan.detail
     check_plan_by_sampling(plan)
     assert plan.validate().min_obstacle_clearance > 0
-    assert plan.ompl_time > 0
+    assert plan.ompl_time > 0 and 0 < plan.planner_iterations <= 3 * 1000
+
+
+def test_start_and_goal_are_not_rotated_by_the_planner():
+    plan = plan_transport(SQUARE, (26.0, 0.0, 3.0), start=(0.0, 0.0, -3.0), radius=R,
+                          discs=CAGE, obstacles=SLALOM)
+    assert plan, plan.detail
+    np.testing.assert_allclose(plan.set_pose(0), [0.0, 0.0, -3.0])
+    assert plan.goal_error.max() < 1e-9 and plan.validate()
+
+
+@pytest.mark.parametrize("gap", [0.2 * PAD, 1e-9])
+def test_start_and_goal_touching_the_planning_margin(gap):
+    # clear of the obstacles, but closer to them than the planner's margin
+    assert gap < PAD / 4  # closer than the smallest margin of every attempt
+    near_start = box(REACH + gap, -6, REACH + gap + 1, 6)
+    near_goal = box(-8 - REACH - gap - 1, -6, -8 - REACH - gap, 6)
+    plan = plan_transport(SQUARE, (-8.0, 0.0, 0.0), radius=R, discs=CAGE,
+                          obstacles=[near_start, near_goal])
+    assert plan, plan.detail
+    check = plan.validate(samples=200)
+    assert check and check.min_obstacle_clearance == pytest.approx(gap, abs=1e-9)
 
 
 def test_walled_off_goal_is_a_failed_result():
-    wall = [[3.0, -50.0], [3.5, -50.0], [3.5, 50.0], [3.0, 50.0]]
+    wall = box(3.0, -50.0, 3.5, 50.0)
     plan = plan_transport(SQUARE, (8.0, 0.0, 0.0), radius=R, discs=CAGE, obstacles=[wall],
-                          planner_time=0.2, bounds=(-6, -10, 12, 10), seed=1)
-    assert not plan and plan.reason.startswith("planner-failed")
-    assert not plan.validate()
+                          max_iterations=30, bounds=(-6, -10, 12, 10), seed=1)
+    assert not plan and plan.reason == "no-path"
+    assert "30 iterations" in plan.detail
+    assert plan.planner_iterations == 3 * 30
+    assert plan.steps == 0 and plan.poses.shape == (0, 3)
 
 
-def test_goal_in_collision():
-    box = [[7.0, -1.0], [9.0, -1.0], [9.0, 1.0], [7.0, 1.0]]
-    plan = plan_transport(SQUARE, (8.0, 0.0, 0.0), radius=R, discs=CAGE, obstacles=[box])
+def test_object_in_collision_is_found_before_the_cage(monkeypatch):
+    monkeypatch.setattr(transport, "_default_cage", no_cage)
+    post = box(7.0, -1.0, 9.0, 1.0)
+    plan = plan_transport(SQUARE, (8.0, 0.0, 0.0), radius=R, obstacles=[post])
     assert not plan and plan.reason == "goal-in-collision"
+    assert "obstacle 0" in plan.detail and len(plan.disc_radii) == 0
+    plan = plan_transport(SQUARE, (20.0, 0.0, 0.0), start=(8.5, 0.5, 0.3), radius=R,
+                          obstacles=[box(30, 0, 31, 1), post])
+    assert not plan and plan.reason == "start-in-collision" and "obstacle 1" in plan.detail
+    # touching counts, and so does coming closer than the clearance
+    edge = box(1.0, -5.0, 3.0, 5.0)
+    plan = plan_transport(SQUARE, (-5.0, 0.0, 0.0), radius=R, obstacles=[edge])
+    assert plan.reason == "start-in-collision" and "touches" in plan.detail
+    plan = plan_transport(SQUARE, (-5.0, 0.0, 0.0), radius=R, obstacles=[box(1.5, -5, 3, 5)],
+                          clearance=0.6)
+    assert plan.reason == "start-in-collision" and "clearance 0.6" in plan.detail
+
+
+def test_cage_footprint_in_collision_at_the_goal():
+    # the object fits, the discs grown by r do not
+    post = box(9.5, -0.5, 10.5, 0.5)
+    plan = plan_transport(SQUARE, (12.0, 0.0, 0.0), radius=R, discs=CAGE, obstacles=[post])
+    assert not plan and plan.reason == "goal-in-collision"
+    assert "cage footprint" in plan.detail
+    assert len(plan.disc_radii) == 8  # the cage was chosen
+
+
+# ----------------------------------------------------------------------------- long paths
+
+
+def test_long_free_path_is_linear_in_its_length():
+    plans = {d: plan_transport(SQUARE, (d, 0.0, 0.5), radius=R, discs=CAGE)
+             for d in (1e3, 1e4)}
+    lever = 1.9
+    for d, plan in plans.items():
+        assert plan, plan.detail
+        # sets: the cut of the straight segment, no more
+        assert plan.steps == math.ceil((d + lever * 0.5) / (0.9 * 0.2)) + 1
+        # stored: the path and one start time per step
+        stored = plan.path.nbytes + plan.segment_steps.nbytes + plan.times.nbytes
+        assert stored <= 8 * (plan.steps + 2) + 100
+    assert plans[1e4].steps - 1 == pytest.approx(10 * (plans[1e3].steps - 1), rel=1e-3)
+    far = plans[1e4]
+    check = far.validate(samples=2000, icd_samples=200)
+    assert check, check.reason
+    ts = np.linspace(0, far.duration, 300)
+    local = to_object_frame(far.robots_at(ts), far.pose_at(ts))
+    assert check_capture_batch(far.shape, local, R, subset=far.subset).all()
+    assert far.pose_at(far.duration) == pytest.approx([1e4, 0.0, 0.5])
+
+
+@pytest.mark.parametrize("obstacles", [(), [box(5, 5, 6, 6)]])
+def test_far_goal_is_refused_at_once(monkeypatch, obstacles):
+    monkeypatch.setattr(transport, "_default_cage", no_cage)
+    t0 = time.perf_counter()
+    for kw in (dict(discs=CAGE), dict()):
+        plan = plan_transport(SQUARE, (1e12, 0.0, 0.0), radius=R, obstacles=obstacles, **kw)
+        assert not plan and plan.reason == "path-too-long"
+        assert f"MAX_STEPS = {MAX_STEPS}" in plan.detail
+    assert time.perf_counter() - t0 < 5.0
+    plan = plan_transport(SQUARE, (1.7e308, 1.7e308, 0.0), radius=R, discs=CAGE)
+    assert plan.reason == "path-too-long"
+
+
+def test_limit_applies_to_the_exact_number_of_sets(monkeypatch):
+    needed = math.ceil(20.0 / (0.9 * 0.2)) + 1
+    monkeypatch.setattr(transport, "MAX_STEPS", needed)
+    assert plan_transport(SQUARE, (20.0, 0.0, 0.0), radius=R, discs=CAGE).steps == needed
+    monkeypatch.setattr(transport, "MAX_STEPS", needed - 1)
+    plan = plan_transport(SQUARE, (20.0, 0.0, 0.0), radius=R, discs=CAGE)
+    assert plan.reason == "path-too-long"
+    # among obstacles, the planned path is measured before its sets are built
+    monkeypatch.setattr(transport, "MAX_STEPS", 150)
+    plan = plan_transport(SQUARE, (26.0, 0.0, 0.0), radius=R, discs=CAGE, obstacles=SLALOM)
+    assert plan.reason == "path-too-long" and plan.planner_iterations > 0
+
+
+# ----------------------------------------------------------------------------- the discs
+
+
+def test_user_discs_that_do_not_capture_are_a_failed_result():
+    corners = np.array([[-1.5, -1.5], [1.5, -1.5], [1.5, 1.5], [-1.5, 1.5]])
+    plan = plan_transport(SQUARE, (3.0, 0.0, 0.0), radius=R, discs=(corners, np.full(4, 0.1)))
+    assert not plan and plan.reason == "discs-do-not-capture"
+    assert "gap-too-wide" in plan.detail
+    with pytest.raises(InfeasibleError, match="discs-do-not-capture"):
+        plan.validate()
+
+
+def test_user_discs_too_large_to_be_independent():
+    # the centers capture, but robots anywhere in discs this large may not
+    plan = plan_transport(SQUARE, (3.0, 0.0, 0.0), radius=R, discs=(CAGE[0], np.full(8, 0.35)))
+    assert check_capture(SQUARE, CAGE[0], R)
+    assert not plan and plan.reason == "discs-do-not-capture"
+    assert "sufficient condition" in plan.detail
 
 
 def test_discs_shrunk_so_robots_cannot_collide():
@@ -93,15 +279,83 @@ def test_discs_shrunk_so_robots_cannot_collide():
     plan = plan_transport(SQUARE, (1.0, 0.0, 0.0), radius=R, discs=(centers, np.full(8, 5.0)))
     gap = np.hypot(*(centers[1] - centers[0]))
     assert 2 * plan.disc_radii.max() + 2 * R <= gap * (1 + 1e-9)
+    assert plan.reason == "discs-do-not-capture"  # still far too large to capture
+
+
+def test_capturing_discs_carry_their_subset():
+    from corral import capturing_discs, formation
+
+    L = np.array([[0.0, 0], [2, 0], [2, 1], [1, 1], [1, 2], [0, 2]])
+    f = formation(L, R)
+    icd = capturing_discs(L, f.robots, R, maximal=False)
+    plan = plan_transport(L, (2.0, 1.0, 0.3), radius=R, discs=icd)
+    assert plan, plan.detail
+    np.testing.assert_array_equal(plan.subset, icd.subset)
+    check_plan_by_sampling(plan, samples=200)
+
+
+def test_zero_radius_discs_cannot_move():
+    a = np.linspace(0, 2 * np.pi, 6, endpoint=False)
+    ring = np.c_[np.cos(a), np.sin(a)] * 1.8
+    plan = plan_transport(SQUARE, (1.0, 0.0, 0.0), radius=R, discs=(ring, np.zeros(6)))
+    assert not plan and plan.reason == "no-path" and "radius 0" in plan.detail
+    stay = plan_transport(SQUARE, (0.0, 0.0, 0.0), radius=R, discs=(ring, np.zeros(6)))
+    assert stay and stay.steps == 2 and stay.validate(samples=5)
+
+
+# ----------------------------------------------------------------------------- failed plans
+
+
+@pytest.mark.parametrize("query", [
+    lambda p: p.robots_at(0.0),
+    lambda p: p.discs_at(0.0),
+    lambda p: p.pose_at(0.0),
+    lambda p: p.set_index_at(0.0),
+    lambda p: p.set_pose(0),
+    lambda p: p.validate(),
+])
+def test_queries_on_a_failed_plan_raise(query):
+    post = box(7.0, -1.0, 9.0, 1.0)
+    plan = plan_transport(SQUARE, (8.0, 0.0, 0.0), radius=R, discs=CAGE, obstacles=[post])
+    assert not plan
+    with pytest.raises(InfeasibleError, match=r"this plan failed \(goal-in-collision: "):
+        query(plan)
+
+
+# ----------------------------------------------------------------------------- parameters
 
 
 @pytest.mark.parametrize(
     "kw, match",
     [
-        (dict(speed=0.0), "speed must be > 0"),
-        (dict(discs=(np.zeros((3, 2)), np.ones(2))), r"centers \(n, 2\) and radii"),
-        (dict(discs=(np.zeros((3, 2)), -np.ones(3))), "radii must be > 0"),
+        (dict(speed=0.0), "speed must be a finite number > 0"),
+        (dict(speed=True), "speed must be a number, got True"),
+        (dict(planner_time=-1), "planner_time must be a finite number > 0, got -1"),
+        (dict(planner_time=0.0), "planner_time must be a finite number > 0"),
+        (dict(n_robots=True), "n_robots must be an integer >= 3, got True"),
+        (dict(n_robots=2), "n_robots must be an integer >= 3, got 2"),
+        (dict(n_robots=8.0), "n_robots must be an integer >= 3"),
+        (dict(n_robots=5), "n_robots must match the 8 discs given, got 5"),
+        (dict(radius=True), "radius must be a number, got True"),
+        (dict(radius=-0.1), "radius must be a finite number >= 0"),
+        (dict(clearance=-1.0), "clearance must be a finite number >= 0"),
+        (dict(clearance=np.nan), "clearance must be a finite number >= 0"),
+        (dict(seed=-1), "seed must be an integer >= 0, got -1"),
+        (dict(seed=None), "seed must be an integer >= 0, got None"),
+        (dict(seed=1.5), "seed must be an integer >= 0"),
+        (dict(max_iterations=0), "max_iterations must be an integer >= 1"),
+        (dict(bounds=(0, 0, 1)), r"bounds must be 4 finite numbers \(xmin, ymin, xmax, ymax\)"),
+        (dict(bounds=(0, 0, np.inf, 1)), "bounds must be 4 finite numbers"),
+        (dict(bounds=(True, 0, 5, 5)), "bounds must be 4 finite numbers"),
+        (dict(bounds=(5, -5, -5, 5)), "xmin < xmax and ymin < ymax"),
+        (dict(bounds=(-5, -5, 0.5, 5)), r"must contain the goal position \(1, 0\)"),
+        (dict(discs=(np.zeros((3, 2)), np.ones(2))), r"centers \(n, 2\) and radii \(n,\)"),
+        (dict(discs=(np.zeros((3, 2)), -np.ones(3))), "disc radii must be >= 0"),
+        (dict(discs=(np.zeros((2, 2)), np.ones(2))), "discs must be at least 3"),
+        (dict(discs="ring"), "discs must be"),
         (dict(start=(0, 0)), "start must be"),
+        (dict(start=(np.nan, 0, 0)), "start must be finite"),
+        (dict(progress=3), "progress must be callable"),
     ],
 )
 def test_bad_parameters(kw, match):
@@ -111,26 +365,95 @@ def test_bad_parameters(kw, match):
         plan_transport(SQUARE, (1.0, 0.0, 0.0), **args)
 
 
-def test_to_dict_json():
-    import json
+def test_bad_goal():
+    with pytest.raises(InvalidParameterError, match="goal must be finite"):
+        plan_transport(SQUARE, (np.inf, 0.0, 0.0), radius=R, discs=CAGE)
 
+
+# ----------------------------------------------------------------------------- determinism
+
+
+def test_same_input_same_plan():
+    a = plan_transport(SQUARE, (26.0, 0.0, 0.5), radius=R, discs=CAGE, obstacles=SLALOM)
+    b = plan_transport(SQUARE, (26.0, 0.0, 0.5), radius=R, discs=CAGE, obstacles=SLALOM)
+    assert a and a.seed == 0
+    np.testing.assert_array_equal(a.path, b.path)
+    np.testing.assert_array_equal(a.waypoints, b.waypoints)
+    assert fingerprint(a) == fingerprint(b)
+    other = plan_transport(SQUARE, (26.0, 0.0, 0.5), radius=R, discs=CAGE, obstacles=SLALOM,
+                           seed=5)
+    assert other and fingerprint(other) != fingerprint(a)
+
+
+def test_same_plan_in_another_process():
+    here = plan_transport(SQUARE, (26.0, 0.0, 0.5), radius=R, discs=CAGE, obstacles=SLALOM)
+    code = (
+        "import sys; sys.path.insert(0, sys.argv[1])\n"
+        "import test_transport as t\n"
+        "p = t.plan_transport(t.SQUARE, (26.0, 0.0, 0.5), radius=t.R, discs=t.CAGE,"
+        " obstacles=t.SLALOM)\n"
+        "print(t.fingerprint(p))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code, str(__import__("pathlib").Path(
+        __file__).parent)], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == fingerprint(here)
+    assert "leaked" not in out.stderr
+
+
+# ----------------------------------------------------------------------------- output
+
+
+def test_to_dict_json():
     plan = plan_transport(SQUARE, (1.0, 1.0, 0.0), radius=R, discs=CAGE)
     d = json.loads(json.dumps(plan.to_dict()))
-    assert d["success"] and len(d["poses"]) == plan.steps
+    assert d["success"] and d["reason"] == "ok" and d["steps"] == plan.steps
+    assert set(d) >= {"detail", "path", "segment_steps", "times", "subset", "seed", "speed",
+                      "disc_centers", "disc_radii", "goal", "obstacles", "planner_iterations"}
+    # the poses follow from the path and its cut
+    rebuilt = transport._path_poses(np.array(d["path"]), np.array(d["segment_steps"]),
+                                    np.arange(d["steps"]))
+    np.testing.assert_array_equal(rebuilt, plan.poses)
+    failed = plan_transport(SQUARE, (1e12, 0.0, 0.0), radius=R, discs=CAGE)
+    f = json.loads(json.dumps(failed.to_dict()))
+    assert f["reason"] == "path-too-long" and f["reason"] in REASONS and f["steps"] == 0
+
+
+def test_summary_rows():
+    plan = plan_transport(SQUARE, (1.0, 1.0, 0.0), radius=R, discs=CAGE)
+    rows = dict(plan.summary())
+    assert rows["success"] == "True (ok)" and rows["ICD sets"] == str(plan.steps)
 
 
 def test_default_cage_from_formation():
     pytest.importorskip("corral.discs")
     pytest.importorskip("corral.formation")
     plan = plan_transport(SQUARE, (3.0, 1.0, 0.4), radius=0.15)
-    assert plan, plan.reason
+    assert plan, plan.detail
     check_plan_by_sampling(plan, samples=300)
 
 
-def test_progress_callback_reports_stages():
+def test_progress_reports_every_stage_with_its_own_count():
     seen = []
-    plan = plan_transport(SQUARE, (2.0, 0.0, 0.0), radius=R, discs=CAGE,
+    plan = plan_transport(SQUARE, (60.0, 0.0, 0.0), radius=R, discs=CAGE,
                           progress=lambda done, total, stage: seen.append((done, total, stage)))
     assert plan
-    assert seen[0][0] == 1 and seen[-1] == (5, 5, "done")
-    assert all(t == 5 for _, t, _ in seen)
+    stages = [s for _, _, s in seen]
+    assert stages[0] == "planning" and stages[-1] == "building the cage sequence"
+    assert "choosing the cage" not in stages  # the discs were given
+    build = [(d, t) for d, t, s in seen if s == "building the cage sequence"]
+    assert build[-1] == (plan.steps, plan.steps)
+    seen.clear()
+    plan = plan_transport(SQUARE, (26.0, 0.0, 0.5), radius=R, discs=CAGE, obstacles=SLALOM,
+                          progress=lambda done, total, stage: seen.append((done, total, stage)))
+    planning = [(d, t) for d, t, s in seen if s == "planning"]
+    assert planning[0] == (0, 3) and all(t == 3 for _, t in planning) and planning[-1][0] >= 1
+
+
+def test_progress_while_choosing_the_cage(monkeypatch):
+    monkeypatch.setattr(transport, "_default_cage", lambda *a: (CAGE[0], CAGE[1], SQUARE))
+    seen = []
+    plan = plan_transport(SQUARE, (2.0, 0.0, 0.0), radius=R,
+                          progress=lambda done, total, stage: seen.append((done, total, stage)))
+    assert plan
+    assert seen[:2] == [(0, 1, "choosing the cage"), (1, 1, "choosing the cage")]
