@@ -428,8 +428,10 @@ def test_summary_rows():
 def test_default_cage_from_formation():
     pytest.importorskip("corral.discs")
     pytest.importorskip("corral.formation")
-    plan = plan_transport(SQUARE, (3.0, 1.0, 0.4), radius=0.15)
+    # a goal 10^4 away: the cost is the cage choice, the sets are cheap
+    plan = plan_transport(SQUARE, (1e4, 1.0, 0.4), radius=0.15)
     assert plan, plan.detail
+    assert plan.steps > 10_000 and plan.pose_at(plan.duration) == pytest.approx([1e4, 1, 0.4])
     check_plan_by_sampling(plan, samples=300)
 
 
