@@ -118,6 +118,9 @@ def test_units_and_cycle_order_in_help():
         (["width", "{shape}", "--pixel-size", "-1"], "--pixel-size must be > 0, got -1"),
         (["width", "{shape}", "--tolerance", "0"], "--tolerance must be > 0, got 0"),
         (["width", "{shape}", "--svg-index", "-1"], "--svg-index"),
+        (["width", "{shape}", "--component", "-1"],
+         "--component must be 'largest' or an integer >= 0, got '-1'"),
+        (["subset", "{shape}", "--seed", "-5"], "--seed"),
         (["formation", "{shape}", "--radius", "0.1", "--n", "x"], "--n"),
         (["formation", "{shape}", "--radius", "0.1", "--strategy", "nope"], "fewest"),
         (["subset", "{shape}", "--method", "nope"], "optimal-partition"),
@@ -373,6 +376,8 @@ def test_reader_option_that_does_not_apply_names_the_flag(files):
         (["--svg-index", "2"], {"index": 2}),
         (["--pixel-size", "0.5", "--foreground", "dark"], {"pixel_size": 0.5,
                                                            "foreground": "dark"}),
+        (["--component", "2"], {"component": 2}),
+        (["--component", "largest"], {"component": "largest"}),
     ],
 )
 def test_reader_options_are_passed_only_when_given(files, monkeypatch, args, given):

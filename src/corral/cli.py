@@ -311,6 +311,20 @@ class _Pose(click.ParamType):
         return q
 
 
+class _Component(click.ParamType):
+    """``largest`` or an index >= 0."""
+
+    name = "component"
+
+    def convert(self, value, param, ctx):
+        if isinstance(value, int) or value == "largest":
+            return value
+        if str(value).isdigit():
+            return int(value)
+        raise _BadOption(f"{_flag(param)} must be 'largest' or an integer >= 0, "
+                         f"got {_shown(value)!r}", ctx)
+
+
 def _check_folder(folder: Path, param, ctx) -> None:
     where = _shown(folder)
     if not folder.is_dir():
@@ -368,9 +382,11 @@ def _reader_options(fn):
     """The options of every command that reads a shape, passed on as ``reader``."""
 
     @functools.wraps(fn)
-    def wrapper(*args, svg_id, svg_index, tolerance, pixel_size, foreground, flip_y, **kwargs):
+    def wrapper(*args, svg_id, svg_index, tolerance, pixel_size, foreground, component, flip_y,
+                **kwargs):
         given = {"path_id": svg_id, "index": svg_index, "tolerance": tolerance,
-                 "pixel_size": pixel_size, "foreground": foreground, "flip_y": flip_y}
+                 "pixel_size": pixel_size, "foreground": foreground, "component": component,
+                 "flip_y": flip_y}
         return fn(*args, reader={k: v for k, v in given.items() if v is not None}, **kwargs)
 
     options = [
@@ -384,6 +400,9 @@ def _reader_options(fn):
         click.option("--foreground", metavar="WHICH",
                      help="image: the object's pixels: auto, dark, light, nonzero or opaque "
                           "(default auto)"),
+        click.option("--component", type=_Component(), metavar="K",
+                     help="image: the K-th connected region by decreasing size, or largest "
+                          "(default largest)"),
         click.option("--flip-y/--no-flip-y", default=None,
                      help="negate y (default: the reader's own: SVG and images come out y up)"),
     ]
@@ -571,7 +590,8 @@ def check_cmd(shape, robots, radius, json_out, plot, reader):
 @click.argument("shape", type=_INPUT)
 @click.option("--method", type=click.Choice(METHODS),
               default="best", show_default=True, help="how to search for the subset")
-@click.option("--seed", type=int, default=0, show_default=True, help="seed of the local search")
+@click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True,
+              help="seed of the local search")
 @_JSON
 @_PLOT
 @_reader_options
@@ -760,7 +780,8 @@ def verify_cmd(shape, robots, radius, resolution, budget, json_out, plot, gif, r
 @click.option("--planner-time", type=_Number(0.0, strict=True), metavar="SECONDS",
               help="opt-in cap in seconds on each planner attempt among obstacles (default: "
                    "none; the planner's iteration budget keeps plans reproducible)")
-@click.option("--seed", type=int, default=0, show_default=True, help="planner seed")
+@click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True,
+              help="planner seed")
 @_JSON
 @_PLOT
 @_gif_option("write an animation of the plan")
