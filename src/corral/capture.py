@@ -155,9 +155,23 @@ class CaptureResult:
 # ----------------------------------------------------------------------------- inputs
 
 
+#: Largest robot radius accepted: squares of lengths must stay finite floats.
+MAX_RADIUS = 1e150
+
+
 def as_radius(radius, *, name: str = "radius") -> float:
-    """Validate a robot radius: a finite number >= 0."""
-    return as_nonnegative(radius, name)
+    """Validate a robot radius: a finite number in ``[0, MAX_RADIUS]``.
+
+    >>> as_radius(1e200)
+    Traceback (most recent call last):
+    ...
+    corral.errors.InvalidParameterError: radius must be <= 1e+150 (squared lengths must stay finite), got 1e+200
+    """
+    r = as_nonnegative(radius, name)
+    if r > MAX_RADIUS:
+        raise InvalidParameterError(
+            f"{name} must be <= {MAX_RADIUS:g} (squared lengths must stay finite), got {r:g}")
+    return r
 
 
 def as_robots(robots, *, name: str = "robots", batch: bool = False) -> np.ndarray:

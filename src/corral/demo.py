@@ -123,6 +123,6 @@ def run(radius: float = 0.1, *, goal=(19.0, 0.0, np.pi / 2), seed: int = 0) -> D
     timings["verify"] = time.perf_counter() - t
     t = time.perf_counter()
     plan = plan_transport(shape, goal, radius=radius, discs=discs, obstacles=DEMO_OBSTACLES,
-                          seed=seed, planner_time=2.0, bounds=(-5, -9, 25, 9))
+                          seed=seed, bounds=(-5, -9, 25, 9))
     timings["transport"] = time.perf_counter() - t
     return DemoResult(shape, sub, f, f.capture, discs, verdict, plan, timings)

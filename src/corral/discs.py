@@ -80,7 +80,7 @@ from .shapes import as_shape, signed_area
 from .tolerance import as_tolerance
 from .width import width
 
-__all__ = ["CapturingDiscs", "best_cage", "capturing_discs"]
+__all__ = ["CapturingDiscs", "best_cage", "capturing_discs", "is_capturing"]
 
 _SLACK = 1e-7
 
@@ -625,6 +625,56 @@ def capturing_discs(shape, robots, radius, *, subset=None, maximal: bool = False
     C, rho = C[back], rho[back]
     return CapturingDiscs(centers=np.ascontiguousarray(C), radii=np.ascontiguousarray(rho),
                           robots=P, radius=r, subset=B, width=W, maximal=bool(maximal))
+
+
+def is_capturing(shape, centers, radii, radius, *, subset=None, tolerance=None) -> bool:
+    """Whether discs are independent capturing discs by corral's exact test.
+
+    True when the disc centers capture the object (:func:`check_capture`,
+    in the given cycle order) and the discs pass the sufficient condition
+    that :func:`capturing_discs` builds them with: then every choice of robot
+    centers inside the discs captures the object with the same subset and no
+    two robots can overlap.  False is "not proven", not "escapes".
+
+    Parameters
+    ----------
+    shape : (m, 2) array_like, shapely.Polygon or Shape
+        The object ``A``.
+    centers : (n, 2) array_like
+        Disc centers, in cycle order.
+    radii : (n,) array_like
+        Disc radii, ``>= 0``.
+    radius : float
+        Robot radius ``r``.
+    subset, tolerance
+        As in :func:`check_capture`.
+
+    Examples
+    --------
+    >>> a = 2 * np.pi * np.arange(6) / 6
+    >>> ring = np.c_[np.cos(a), np.sin(a)] * 1.2
+    >>> sq = [[-.7, -.7], [.7, -.7], [.7, .7], [-.7, .7]]
+    >>> icd = capturing_discs(sq, ring, 0.05)
+    >>> is_capturing(sq, icd.centers, icd.radii, 0.05), is_capturing(sq, icd.centers, 2 * icd.radii, 0.05)
+    (True, False)
+    """
+    A = as_shape(shape)
+    C = as_robots(centers, name="centers")
+    rho = np.asarray(radii, dtype=np.float64)
+    if rho.shape != (len(C),) or not (np.isfinite(rho).all() and (rho >= 0).all()):
+        raise InvalidParameterError(
+            f"radii must be {len(C)} finite numbers >= 0, one per center, got shape {rho.shape}")
+    r = as_radius(radius)
+    res = check_capture(A, C, r, subset=subset, tolerance=tolerance, order="given")
+    if not res:
+        return False
+    if res.holes_filled:
+        A = A.filled
+    B = np.asarray(res.subset, dtype=np.float64)
+    if signed_area(C) < 0:
+        C, rho = C[::-1], rho[::-1]
+    D = float(res.width) + 2 * r
+    return _feasible(_constraints(A, B, r, D, np.ascontiguousarray(C)), rho, len(C))
 
 
 def _ccw_robots(P):

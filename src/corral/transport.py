@@ -50,13 +50,12 @@ References
 from __future__ import annotations
 
 import math
-import numbers
 import time
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from ._checks import as_nonnegative, as_positive
+from ._checks import as_int, as_nonnegative, as_positive
 from .errors import InfeasibleError, InvalidParameterError, MissingDependencyError
 from .shapes import Shape, as_pose, as_shape, signed_area, transform_points
 from .tolerance import DEFAULT_TOLERANCE
@@ -515,20 +514,6 @@ class TransportPlan:
 # ----------------------------------------------------------------------------- checks
 
 
-def _not_bool(value, name: str):
-    if isinstance(value, (bool, np.bool_)):
-        raise InvalidParameterError(f"{name} must be a number, got {value!r}")
-    return value
-
-
-def _as_int(value, name: str, low: int) -> int:
-    """An integer >= low (numpy integers accepted, booleans and floats not)."""
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral) \
-            or int(value) < low:
-        raise InvalidParameterError(f"{name} must be an integer >= {low}, got {value!r}")
-    return int(value)
-
-
 def _as_bounds(bounds, q_s, q_g):
     try:
         vals = list(bounds)
@@ -596,29 +581,16 @@ def _as_obstacles(obstacles) -> tuple:
     return tuple(out)
 
 
-def _discs_guaranteed(A: Shape, B: np.ndarray, r: float, centers, radii):
-    """Whether the discs pass corral's exact sufficient condition for
-    independent capturing discs (the construction of
-    :func:`corral.capturing_discs`): every choice of robots inside them
-    passes :func:`corral.check_capture` with subset ``B``."""
-    from .discs import _constraints, _feasible
-    from .width import width
-
-    D = float(width(B).value) + 2 * r
-    flip = signed_area(centers) < 0
-    C, rho = (centers[::-1], radii[::-1]) if flip else (centers, radii)
-    return _feasible(_constraints(A, B, r, D, np.ascontiguousarray(C)), rho, len(C))
-
-
 def _capture_problem(A: Shape, subset, r: float, centers, radii, sub) -> tuple:
     """(B, None) when the discs capture the object, else (B, detail)."""
     from .capture import check_capture
+    from .discs import is_capturing
 
     res = check_capture(A, centers, r, subset=subset if subset is not None else sub)
     B = np.asarray(res.subset, dtype=np.float64)
     if not res:
         return B, f"the disc centers do not capture the object ({res.reason}: {res.detail})"
-    if not _discs_guaranteed(A, B, r, centers, radii):
+    if not is_capturing(A, centers, radii, r, subset=B):
         return B, ("the disc centers capture the object, but the discs fail the sufficient "
                    "condition of independent capturing discs (some robot choice inside "
                    "them may let it escape); corral.capturing_discs gives discs that pass")
@@ -1003,16 +975,16 @@ def plan_transport(
     t_start = time.perf_counter()
     # ---- parameters, all before any work
     A = as_shape(shape)
-    r = as_nonnegative(_not_bool(radius, "radius"), "radius")
+    r = as_nonnegative(radius, "radius")
     q_s, q_g = as_pose(start, name="start"), as_pose(goal, name="goal")
     if n_robots is not None:
-        n_robots = _as_int(n_robots, "n_robots", 3)
-    speed = as_positive(_not_bool(speed, "speed"), "speed")
-    clearance = as_nonnegative(_not_bool(clearance, "clearance"), "clearance")
-    max_iterations = _as_int(max_iterations, "max_iterations", 1)
+        n_robots = as_int(n_robots, "n_robots", low=3)
+    speed = as_positive(speed, "speed")
+    clearance = as_nonnegative(clearance, "clearance")
+    max_iterations = as_int(max_iterations, "max_iterations", low=1)
     if planner_time is not None:
-        planner_time = as_positive(_not_bool(planner_time, "planner_time"), "planner_time")
-    seed = _as_int(seed, "seed", 0)
+        planner_time = as_positive(planner_time, "planner_time")
+    seed = as_int(seed, "seed", low=0)
     if progress is not None and not callable(progress):
         raise InvalidParameterError(f"progress must be callable, got {progress!r}")
     if bounds is not None:
