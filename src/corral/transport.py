@@ -857,12 +857,12 @@ def _ompl_path(valid, lever, step, start, goal, bounds, max_iterations, deadline
     return out, iterations
 
 
-def _default_cage(shape: Shape, radius: float, n_robots, subset):
+def _default_cage(shape: Shape, radius: float, n_robots, subset, progress=None):
     """The formation (strategy and number of robots) with the largest
     smallest capturing disc, and its maximal discs."""
     from .discs import best_cage
 
-    d = best_cage(shape, radius, n=n_robots, subset=subset, maximal=True)
+    d = best_cage(shape, radius, n=n_robots, subset=subset, maximal=True, progress=progress)
     return (np.asarray(d.centers, float), np.asarray(d.radii, float),
             np.asarray(d.subset, float))
 
@@ -936,8 +936,8 @@ def plan_transport(
         Seed (``>= 0``) of the planner's random generator.
     progress : callable, optional
         ``progress(done, total, stage)``, for a progress bar; nothing is
-        printed.  Stages, in order: ``"choosing the cage"`` (0 of 1, then
-        1 of 1, only when ``discs`` is None), ``"planning"`` (planner
+        printed.  Stages, in order: ``"choosing the cage"`` (the steps of
+        :func:`corral.best_cage`, only when ``discs`` is None), ``"planning"`` (planner
         attempts done out of 3 among obstacles; 1 of 1 in free space) and
         ``"building the cage sequence"`` (ICD sets scheduled out of all).
 
@@ -1042,7 +1042,8 @@ def plan_transport(
     # ---- the cage
     if user is None:
         report(0, 1, "choosing the cage")
-        centers, radii, B = _default_cage(A, r, n_robots, subset)
+        centers, radii, B = _default_cage(
+            A, r, n_robots, subset, lambda d, t: report(d, t, "choosing the cage"))
         report(1, 1, "choosing the cage")
         shrunk = _separate(centers, radii, r)
         if shrunk is None:  # pragma: no cover - best_cage keeps robots apart
