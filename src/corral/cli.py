@@ -780,14 +780,17 @@ def verify_cmd(shape, robots, radius, resolution, budget, json_out, plot, gif, r
 @click.option("--planner-time", type=_Number(0.0, strict=True), metavar="SECONDS",
               help="opt-in cap in seconds on each planner attempt among obstacles (default: "
                    "none; the planner's iteration budget keeps plans reproducible)")
+@click.option("--planner-iterations", type=click.IntRange(min=1), default=1000,
+              show_default=True, metavar="N",
+              help="planner iterations per attempt among obstacles (the reproducible budget)")
 @click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True,
               help="planner seed")
 @_JSON
 @_PLOT
 @_gif_option("write an animation of the plan")
 @_reader_options
-def transport_cmd(shape, goal, start, radius, n, obstacles, speed, planner_time, seed, json_out,
-                  plot, gif, reader):
+def transport_cmd(shape, goal, start, radius, n, obstacles, speed, planner_time,
+                  planner_iterations, seed, json_out, plot, gif, reader):
     """Carry SHAPE from --start to --goal inside a moving cage of capturing discs.
 
     Poses are x,y,theta with theta in radians: the object's point p is at
@@ -800,7 +803,8 @@ def transport_cmd(shape, goal, start, radius, n, obstacles, speed, planner_time,
     obj = _read_shape(shape, reader)
     cap = {} if planner_time is None else {"planner_time": planner_time}
     plan = _call("moving cage", plan_transport, obj, goal, radius=radius, n_robots=n,
-                 start=start, obstacles=obs, speed=speed, seed=seed, **cap)
+                 start=start, obstacles=obs, speed=speed, seed=seed,
+                 max_iterations=planner_iterations, **cap)
     check = None
     if plan:
         with _spinner("validating the plan..."):
