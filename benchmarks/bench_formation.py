@@ -1,4 +1,4 @@
-"""Benchmark: robots per formation strategy, ICD radii, and scale.
+"""Benchmark: robots per formation strategy (also for thin shapes), ICD radii, and scale.
 
 Peers measured in the same run: the paper's placements (enclosing-circle,
 subset-circle, hull; Sudsang 2002, Fig. 9) against ``fewest``, and the paper's
@@ -15,7 +15,7 @@ import time
 import numpy as np
 
 from corral import examples as ex
-from corral.capture import check_capture_batch
+from corral.capture import check_capture, check_capture_batch
 from corral.discs import best_cage, capturing_discs
 from corral.formation import STRATEGIES, formation
 
@@ -42,6 +42,36 @@ def table_strategies(names, r):
             except Exception as e:  # report, keep going
                 row.append(f"{type(e).__name__[:16]:>18}")
         print(f"{name:<15}" + "".join(f"{c:>18}" for c in row) + f"{bound!s:>7}")
+
+
+THIN = {
+    "bar 1 x 0.001": [[0, 0], [1, 0], [1, 0.001], [0, 0.001]],
+    "triangle 10 x 0.3": [[0, 0], [10, 0], [0, 0.3]],
+    "sliver rect 1e-3": [[0, 0], [1, 0], [1, 1e-3], [0, 1e-3]],
+    "sliver tri 1e-3": [[0, 0], [1, 0], [0.5, 1e-3]],
+}
+
+
+def table_thin(cases):
+    """Robots per strategy for thin shapes, where the gap window [2r, W + 2r)
+    is narrow or the ends of B_r are too sharp for the tightest curve."""
+    print("\n## Thin shapes: robots per strategy (W + 2r window), time; all re-checked")
+    print(f"{'shape':<19}{'r':>7}{'W/(W+2r)':>10}" + "".join(f"{s:>18}" for s in STRATEGIES)
+          + f"{'bound':>7}")
+    for name, r in cases:
+        A = THIN[name]
+        W = float(formation(A, r, strategy="enclosing-circle").width)
+        row, bound = [], None
+        for s in STRATEGIES:
+            try:
+                f, dt = _timed(formation, A, r, strategy=s)
+                ok = bool(check_capture(A, f.robots, r))
+                row.append(f"{f.n:>7d}{'' if ok else '!'} {dt * 1e3:>7.0f}ms")
+                bound = f.n_min_bound if s == "fewest" else bound
+            except Exception as e:  # report, keep going
+                row.append(f"{type(e).__name__[:16]:>18}")
+        print(f"{name:<19}{r:>7g}{W / (W + 2 * r):>10.4f}" + "".join(f"{c:>18}" for c in row)
+              + f"{bound!s:>7}")
 
 
 def table_icds(names, r, extra, iters, samples):
@@ -119,14 +149,19 @@ def main():
     ap.add_argument("--quick", action="store_true")
     args = ap.parse_args()
     np.random.seed(0)  # nothing here is random but the seeded ICD search
+    thin = [("bar 1 x 0.001", 0.1), ("triangle 10 x 0.3", 0.05), ("triangle 10 x 0.3", 0.5),
+            ("sliver rect 1e-3", 0.01), ("sliver rect 1e-3", 1.0), ("sliver tri 1e-3", 0.1)]
     if args.quick:
         table_strategies(["square", "rectangle", "ellipse", "l_shape", "glyph_A"], 0.05)
+        table_thin(thin)
         table_icds(["hexagon", "ellipse"], 0.05, 2, 30, 2000)
         table_separation(["l_shape", "u_shape", "glyph_O"], 0.2)
         table_best_cage(["square", "l_shape", "glyph_A"], 0.05, 20)
     else:
         names = list(ex.catalogue())
         table_strategies(names, 0.05)
+        table_thin(thin + [("sliver rect 1e-3", 0.1), ("sliver tri 1e-3", 0.001),
+                           ("sliver tri 1e-3", 1.0)])
         table_icds(["square", "hexagon", "ellipse", "l_shape", "glyph_A"], 0.05, 6, 100, 10000)
         table_separation(names, 0.2)
         table_best_cage(["square", "l_shape", "glyph_A", "ellipse", "u_shape"], 0.05, 40)

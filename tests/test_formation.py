@@ -288,19 +288,37 @@ def test_tight_window_exact_search(strategy):
     assert (g >= 0.4 * (1 - 1e-9)).all() and (g < f.width + 0.4).all()
 
 
-def test_enclosing_circle_too_many_robots():
-    # unit square, r = 0.3: equal spacing on R = sqrt(.5) + r + 1e-3 D keeps
-    # 2r apart up to n_max = floor(pi / asin(r / R)) robots
+def test_enclosing_circle_grows_for_more_robots():
+    # unit square, r = 0.3: equal spacing on R0 = sqrt(.5) + r + 1e-3 D keeps
+    # 2r apart up to n_max = floor(pi / asin(r / R0)) robots; beyond, the
+    # circle grows until the gaps are a quarter into [2r, W + 2r)
     r = 0.3
-    R = math.sqrt(0.5) + r + 1e-3 * (1 + 2 * r)
-    n_max = math.floor(math.pi / math.asin(r * (1 + 1e-7) / R))
+    R0 = math.sqrt(0.5) + r + 1e-3 * (1 + 2 * r)
+    n_max = math.floor(math.pi / math.asin(r * (1 + 1e-7) / R0))
     f = formation(SQUARE, r, strategy="enclosing-circle", n=n_max)
+    assert np.hypot(*(f.robots - 0.5).T) == pytest.approx(np.full(n_max, R0))
     assert _pair_distances(f.robots).min() >= 2 * r
-    with pytest.raises(InfeasibleError, match=rf"n={n_max + 1} robots are too many .*at most "
-                                              rf"{n_max} fit"):
-        formation(SQUARE, r, strategy="enclosing-circle", n=n_max + 1)
-    with pytest.raises(InfeasibleError, match="at least 2r apart"):
-        formation(SQUARE, r, strategy="hull", n=60)
+    g = formation(SQUARE, r, strategy="enclosing-circle", n=n_max + 1)
+    sep, Dp = 2 * r * (1 + 1e-7), 1.6 * (1 - 1e-7)
+    R = (sep + 0.25 * (Dp - sep)) / (2 * math.sin(math.pi / (n_max + 1)))
+    assert R > R0
+    assert np.hypot(*(g.robots - 0.5).T) == pytest.approx(np.full(n_max + 1, R))
+    assert g.capture.gaps == pytest.approx(np.full(n_max + 1, sep + 0.25 * (Dp - sep)))
+    assert _pair_distances(g.robots).min() >= 2 * r
+    assert check_capture(SQUARE, g.robots, r)
+
+
+def test_hull_grows_for_many_robots():
+    # 60 robots 2r = 0.6 apart do not fit around B_r (perimeter 4 + 0.6 pi):
+    # they go on a larger offset of B, with every gap in [2r, W + 2r)
+    r = 0.3
+    f = formation(SQUARE, r, strategy="hull", n=60)
+    assert f.n == 60
+    _assert_separated(SQUARE, f, r)
+    assert check_capture(SQUARE, f.robots, r)
+    g = f.capture.gaps
+    assert (g >= 2 * r).all() and (g < 1 + 2 * r).all()
+    assert shapely.distance(shapely.Polygon(SQUARE), shapely.points(f.robots)).min() > 1.0
 
 
 @settings(max_examples=15, deadline=None)
@@ -315,3 +333,168 @@ def test_separated_property(aspect, r, extra):
         return
     _assert_separated(A, f, r)
     _assert_separated(A, g, r)
+
+
+# ----------------------------------------------------------------------------- thin shapes
+
+BAR = np.array([[0, 0], [1, 0], [1, 0.001], [0, 0.001]], dtype=float)
+LONG_TRIANGLE = np.array([[0, 0], [10, 0], [0, 0.3]], dtype=float)
+SLIVER_RECT = np.array([[0, 0], [1, 0], [1, 1e-3], [0, 1e-3]], dtype=float)
+SLIVER_TRIANGLE = np.array([[0, 0], [1, 0], [0.5, 1e-3]], dtype=float)
+THIN = [("bar", BAR, 0.1), ("bar", BAR, 1.0),
+        ("long_triangle", LONG_TRIANGLE, 0.05), ("long_triangle", LONG_TRIANGLE, 0.5),
+        ("sliver_rect", SLIVER_RECT, 0.01), ("sliver_rect", SLIVER_RECT, 0.1),
+        ("sliver_rect", SLIVER_RECT, 1.0), ("sliver_triangle", SLIVER_TRIANGLE, 0.002),
+        ("sliver_triangle", SLIVER_TRIANGLE, 0.1), ("sliver_triangle", SLIVER_TRIANGLE, 1.0),
+        ("bar_tiny", BAR * 1e-6, 1e-7), ("bar_huge", BAR * 1e6, 1e5),
+        ("sliver_triangle_tiny", SLIVER_TRIANGLE * 1e-6, 1e-7)]
+
+
+def _assert_thin_formation(A, f, r):
+    """Captured by check_capture with its defaults; discs apart and clear of A
+    (brute force and shapely, independent of the formation's own checks)."""
+    res = check_capture(A, f.robots, r)
+    assert res, res.detail
+    d = _pair_distances(f.robots)
+    assert d.min() >= 2 * r * (1 - 1e-9), f"robots {d.min():.9g} apart < 2r = {2 * r}"
+    clear = shapely.distance(shapely.Polygon(A), shapely.points(f.robots))
+    assert clear.min() >= r * (1 - 1e-9)
+
+
+@pytest.mark.parametrize("strategy", STRATEGIES)
+@pytest.mark.parametrize("name,A,r", THIN, ids=[f"{t[0]}-r{t[2]:g}" for t in THIN])
+def test_thin_shapes_every_strategy(name, A, r, strategy):
+    f = formation(A, r, strategy=strategy)
+    _assert_thin_formation(A, f, r)
+    assert f.n >= f.n_min_bound >= 3
+    # gaps within the window [2r, W + 2r)
+    assert (f.capture.gaps >= 2 * r * (1 - 1e-9)).all()
+    assert (f.capture.gaps < f.width + 2 * r).all()
+
+
+@pytest.mark.parametrize("strategy", STRATEGIES)
+def test_thin_bar_counts(strategy):
+    # W = 0.001, r = 0.1: gaps in [0.2, 0.201); B_r is a stadium of perimeter
+    # 2 + 0.2 pi, so rings of 14 robots (the hand-placed count) are the
+    # tightest; equally spaced on circles around the bar, 19
+    f = formation(BAR, 0.1, strategy=strategy)
+    assert f.n == {"enclosing-circle": 19, "subset-circle": 19, "hull": 14, "fewest": 14}[strategy]
+    # floor((2 + 0.2 pi) / 0.201 - 3) + 1; the circle's own minimum for its strategy
+    assert f.n_min_bound == (19 if strategy == "enclosing-circle" else 11)
+    g = formation(BAR, 0.1, strategy=strategy, n=f.n + 2)
+    _assert_thin_formation(BAR, g, 0.1)
+    with pytest.raises(InfeasibleError, match=rf"n={f.n - 1} robots are too few for strategy "
+                                              rf"'{strategy}': the smallest feasible n is {f.n}"):
+        formation(BAR, 0.1, strategy=strategy, n=f.n - 1)
+
+
+def test_thin_bar_verified_caged():
+    verify = pytest.importorskip("corral.verify").verify
+    f = formation(BAR, 0.1)
+    assert verify(BAR, f.robots, 0.1).status == "caged"
+
+
+@pytest.mark.parametrize("scale", [1e-6, 1e6])
+@pytest.mark.parametrize("strategy", STRATEGIES)
+def test_thin_scale_invariance(scale, strategy):
+    f = formation(LONG_TRIANGLE, 0.5, strategy=strategy)
+    g = formation(LONG_TRIANGLE * scale, 0.5 * scale, strategy=strategy)
+    assert g.n == f.n
+    assert g.robots / scale == pytest.approx(f.robots, rel=1e-6, abs=1e-9)
+    _assert_thin_formation(LONG_TRIANGLE * scale, g, 0.5 * scale)
+
+
+@pytest.mark.parametrize("strategy", STRATEGIES)
+def test_no_room_between_2r_and_w_plus_2r(strategy):
+    # W = 1e-8 < 2 * 1e-7 * 2r: no gap is both >= 2r (and a hair) and < W + 2r
+    # (less a hair); the message names the strategy, n and the reason
+    bar = [[0, 0], [1, 0], [1, 1e-8], [0, 1e-8]]
+    with pytest.raises(InfeasibleError, match=rf"strategy '{strategy}' cannot place any number "
+                                              r"of robots of radius 0\.1: .*2r = 0\.2 apart"
+                                              r".*W \+ 2r = 0\.2 apart"):
+        formation(bar, 0.1, strategy=strategy)
+    with pytest.raises(InfeasibleError, match=rf"strategy '{strategy}' cannot place n=20 "):
+        formation(bar, 0.1, strategy=strategy, n=20)
+
+
+# ----------------------------------------------------------------------------- holes
+
+
+def _annulus(outer=1.0, inner=0.9, m=64):
+    a = 2 * np.pi * np.arange(m) / m
+    ring = np.c_[np.cos(a), np.sin(a)]
+    from corral.shapes import as_shape
+
+    return as_shape({"exterior": (outer * ring).tolist(),
+                     "holes": [(inner * ring)[::-1].tolist()]})
+
+
+@pytest.mark.parametrize("strategy", STRATEGIES)
+@pytest.mark.parametrize("r", [0.05, 0.3])
+def test_annulus_robots_outside(strategy, r):
+    A = _annulus()
+    f = formation(A, r, strategy=strategy)
+    # never inside the exterior ring (so never in the hole), discs clear of it
+    outer = shapely.Polygon(A.exterior)
+    assert not shapely.contains_xy(outer, f.robots[:, 0], f.robots[:, 1]).any()
+    assert shapely.distance(outer, shapely.points(f.robots)).min() >= r * (1 - 1e-9)
+    assert f.n <= 4
+    res = check_capture(A, f.robots, r)
+    assert res and res.holes_filled
+    # the subset is that of the filled annulus: a disc of width ~2
+    assert f.width == pytest.approx(2 * math.cos(math.pi / 64), rel=1e-6)
+
+
+def test_annulus_verified_caged():
+    verify = pytest.importorskip("corral.verify").verify
+    A = _annulus()
+    f = formation(A, 0.1)
+    assert f.n == 3
+    assert verify(A, f.robots, 0.1).status == "caged"
+
+
+def test_frame_robots_outside():
+    # the catalogue's frame: a square with a square hole; robots stay outside
+    A = ex.catalogue()["frame"]
+    f = formation(A, 0.1, strategy="hull")
+    assert not shapely.contains_xy(shapely.Polygon(A.exterior), f.robots[:, 0],
+                                   f.robots[:, 1]).any()
+    assert check_capture(A, f.robots, 0.1)
+
+
+# ----------------------------------------------------------------------------- determinism
+
+_DET_CASES = [("glyph_A", "fewest"), ("l_shape", "hull"), ("u_shape", "subset-circle"),
+              ("star", "fewest")]
+
+
+def _det_robots():
+    out = {}
+    for name, strategy in _DET_CASES:
+        out[f"{name}/{strategy}"] = formation(ex.catalogue()[name], 0.05,
+                                              strategy=strategy).robots.tolist()
+    out["bar/fewest"] = formation(BAR, 0.1).robots.tolist()
+    return out
+
+
+def test_deterministic_in_process_and_across_processes():
+    import subprocess
+    import sys
+
+    pytest.importorskip("corral.subsets")
+    first, second = _det_robots(), _det_robots()
+    assert first == second
+    code = ("import json, numpy as np\n"
+            "from corral import examples as ex\n"
+            "from corral.formation import formation\n"
+            f"cases = {_DET_CASES!r}\n"
+            "out = {f'{n}/{s}': formation(ex.catalogue()[n], 0.05, strategy=s).robots.tolist()"
+            " for n, s in cases}\n"
+            f"out['bar/fewest'] = formation({BAR.tolist()!r}, 0.1).robots.tolist()\n"
+            "print(json.dumps(out))\n")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          check=True, timeout=120)
+    assert json.loads(done.stdout) == first
+    for name, strategy in _DET_CASES:  # and the default check agrees
+        A = ex.catalogue()[name]
+        assert check_capture(A, first[f"{name}/{strategy}"], 0.05)

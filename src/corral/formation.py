@@ -7,16 +7,23 @@ width ``W``; corral builds them and a fourth that minimizes ``n``:
 ``"enclosing-circle"`` (Fig. 9b)
     The smallest circle enclosing ``A`` (Welzl [2]_), grown by
     ``r + clearance``, with ``n`` robots equally spaced: the smallest ``n``
-    whose chords are ``< W + 2r``.
+    whose chords are ``< W + 2r``.  When those chords would be shorter than
+    ``2r`` (the robots would overlap), the circle grows until they are not.
 ``"subset-circle"`` (Fig. 9c)
     The smallest circle enclosing ``B``, grown the same way; robots avoid the
     parts of ``A`` that poke out of it (the circle grows when they cannot).
 ``"hull"`` (Fig. 9d)
     Robots along the boundary of ``B`` grown by ``r + clearance`` (the
-    bounding polygon of ``B`` with rounded corners), avoiding ``A``.
+    bounding polygon of ``B`` with rounded corners), avoiding ``A``; grown
+    further when the tightest offset admits no placement.
 ``"fewest"`` (beyond the paper)
     The fewest robots over a family of convex curves around ``B``: ``B``
     grown by increasing offsets up to the hull of ``A``, and both circles.
+
+The robots are placed outside the exterior ring of ``A``, never in a hole:
+robots outside cannot reach a hole without crossing the object, so the
+formation is built, and its subset ``B`` resolved, for ``A`` with its holes
+filled (an annulus is captured like a disc).
 
 Every placement puts the robots, in counter-clockwise order, on the
 boundary of a convex polygon ``K'`` that contains ``B_r = B + D(r)`` with a
@@ -24,11 +31,31 @@ margin, at positions whose discs clear ``A`` and each other: consecutive
 centers are at least ``2r`` apart (a jump shorter than that is never taken,
 and no jump lands within ``2r`` of the lap's first robot), and before a
 formation is returned every pair of centers is checked to be ``>= 2r``
-apart (the ``"robots-overlap"`` rule of :func:`~corral.capture.check_capture`);
-a strategy that cannot separate its robots raises
-:class:`~corral.errors.InfeasibleError`.  With the separation, farthest
-jumps are no longer optimal, so the count is also found by an exact
-breadth-first search over the curve samples (within a size budget).  A *gap* from ``p_i`` to
+apart (the ``"robots-overlap"`` rule of :func:`~corral.capture.check_capture`).
+With the separation, farthest jumps are no longer optimal, so the count is
+also found by an exact breadth-first search over the curve samples (within
+a size budget).
+
+Every gap must lie in the window ``[2r, W + 2r)``, which is narrow when
+``W`` is small against ``r`` (a ``1 x 0.001`` bar with ``r = 0.1``: gaps
+between 0.2 and 0.201).  Samples of a fixed curve then rarely hold a
+closing lap, and on ``B_r`` itself, whose ends are arcs of radius about
+``r``, two robots ``2r`` apart cannot straddle an end with an admissible
+gap.  So each strategy's curve is one of a continuous family (offsets of a
+convex polygon by ``rho``, circles of radius ``R``), and where the samples
+find nothing, *rings* are built on it: every gap but the closing one of
+the same length ``t``, each robot the first point ahead on the curve at
+distance ``t`` from the last, with ``t`` solved so that ``n`` gaps close
+the lap on the tightest curve, or, when ``t`` would fall below ``2r``,
+``t`` fixed inside the window and the curve grown until the lap closes.
+Both are batched searches over increasing functions (the lap covered by
+``n`` gaps grows with ``t`` and shrinks, relative to the curve, with
+``rho``).  A strategy gives up only when no placement is found on any
+curve of its family, or when the window is empty (``W`` below the safety
+slack kept on both of its sides); :class:`~corral.errors.InfeasibleError`
+then says which.
+
+A *gap* from ``p_i`` to
 ``p_{i+1}`` skips an arc of ``K'``; it is *admissible* when its chord is
 ``< W + 2r``, the arc turns by ``psi < pi``, and the triangle made by the
 chord and the tangents of ``K'`` at its ends (which holds the arc) has
@@ -76,6 +103,7 @@ References
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -276,27 +304,31 @@ class _Curve:
     sep: float = 0.0  # smallest distance between robot centers (2r and a hair)
 
 
-def _requirements(X: np.ndarray, allowed: np.ndarray, D: float, sep: float) -> np.ndarray:
-    M = len(X)
+def _turning(X: np.ndarray):
+    """Unit edge directions ``T`` (M, 2), edge lengths (M,) and the cumulative
+    exterior angles over three laps (3M + 1,) of a CCW convex polygon: the
+    tangent turns by ``cum[b + 1] - cum[a + 1]`` from edge ``a`` to edge ``b``."""
     seg = np.roll(X, -1, axis=0) - X
     sl = np.hypot(seg[:, 0], seg[:, 1])
     T = seg / sl[:, None]
     Tp = np.roll(T, 1, axis=0)
     ext = np.arctan2(Tp[:, 0] * T[:, 1] - Tp[:, 1] * T[:, 0], (Tp * T).sum(1))
     ext = np.maximum(ext, 0.0)  # a convex ring turns left (rounding aside)
-    ext2 = np.concatenate([ext, ext, ext])
-    cum = np.concatenate([[0.0], np.cumsum(ext2)])
-    S = np.concatenate([[0.0], np.cumsum(np.concatenate([sl, sl, sl]))])
-    ahead = np.searchsorted(S, S[:M] + 2.0 * D) - np.arange(M)
-    w = int(min(M - 1, max(2, ahead.max() + 1)))
-    k = np.arange(M)[:, None]
-    d = np.arange(1, w + 1)[None, :]
-    j = (k + d) % M
-    e = X[j] - X[k]
+    cum = np.concatenate([[0.0], np.cumsum(np.concatenate([ext, ext, ext]))])
+    return T, sl, cum
+
+
+def _gap_requirements(e: np.ndarray, Tk: np.ndarray, Tj: np.ndarray,
+                      psi: np.ndarray) -> np.ndarray:
+    """The ``D`` a gap needs to be admissible (inf: never).
+
+    ``e`` (..., 2) is the chord, ``Tk`` and ``Tj`` the tangents of the curve
+    where the gap leaves and where it arrives, ``psi`` the turning of the
+    tangent in between.  The requirement is the chord on a straight piece,
+    else the longest side of the triangle made by the chord and the two
+    tangent lines (see the module docstring).
+    """
     g = np.hypot(e[..., 0], e[..., 1])
-    Tk = T[k]
-    Tj = T[(j - 1) % M]
-    psi = cum[k + d] - cum[k + 1]
     det = Tk[..., 0] * Tj[..., 1] - Tk[..., 1] * Tj[..., 0]
     safe = np.where(np.abs(det) > 1e-15, det, 1.0)
     a = (e[..., 0] * Tj[..., 1] - e[..., 1] * Tj[..., 0]) / safe
@@ -305,8 +337,22 @@ def _requirements(X: np.ndarray, allowed: np.ndarray, D: float, sep: float) -> n
     req = np.where(straight, g, np.maximum(g, np.maximum(a, b)))
     bad = (psi >= np.pi - 1e-6) | (~straight & ((a < -1e-12 * g) | (b < -1e-12 * g)))
     bad |= (np.abs(det) <= 1e-15) & ~straight
-    bad |= ~allowed[j] | ~allowed[k]
-    bad |= g < sep  # consecutive robot discs may not overlap
+    return np.where(bad, np.inf, req)
+
+
+def _requirements(X: np.ndarray, allowed: np.ndarray, D: float, sep: float) -> np.ndarray:
+    M = len(X)
+    T, sl, cum = _turning(X)
+    S = np.concatenate([[0.0], np.cumsum(np.concatenate([sl, sl, sl]))])
+    ahead = np.searchsorted(S, S[:M] + 2.0 * D) - np.arange(M)
+    w = int(min(M - 1, max(2, ahead.max() + 1)))
+    k = np.arange(M)[:, None]
+    d = np.arange(1, w + 1)[None, :]
+    j = (k + d) % M
+    e = X[j] - X[k]
+    req = _gap_requirements(e, T[k], T[(j - 1) % M], cum[k + d] - cum[k + 1])
+    bad = ~allowed[j] | ~allowed[k]
+    bad |= np.hypot(e[..., 0], e[..., 1]) < sep  # consecutive robot discs may not overlap
     return np.where(bad, np.inf, req)
 
 
@@ -510,6 +556,274 @@ def _jump(cv: _Curve, a: int, b: int) -> float:
     return float(cv.req[a, d - 1])
 
 
+# ----------------------------------------------------------------------------- rings
+
+_ARC_STEPS = 256  # polygon vertices per full turn of the offset arcs of a ring family
+_WAYS = 32  # candidates per round of the batched searches
+_ROUNDS = 12  # rounds at most (each shrinks a bracket 33-fold)
+_PHASES = 4  # start positions of a ring, spread over one gap
+_EXTRA_ROBOTS = 6  # robots beyond the family's fewest tried before giving up
+
+
+@dataclass(frozen=True)
+class _Family:
+    """Convex curves ``X(rho) = V + rho U`` (CCW polygons) for ``rho >= rho_min``.
+
+    The offsets of a convex polygon ``C`` by ``rho``: ``V`` holds vertices of
+    ``C``, ``U`` unit normals sampled on the offset arcs, so that every
+    ``X(rho)`` is a convex polygon whose points are at distance between
+    ``rho cos(pi / _ARC_STEPS)`` and ``rho`` from ``C``.  Its edge directions
+    do not depend on ``rho``.
+    """
+
+    V: np.ndarray  # (M, 2)
+    U: np.ndarray  # (M, 2)
+    rho_min: float
+
+    def curve(self, rho: float) -> np.ndarray:
+        """The polygon ``X(rho)``, (M, 2)."""
+        return self.V + rho * self.U
+
+
+def _offset_family(C: np.ndarray, dist: float) -> _Family:
+    """The family of offsets of the convex CCW polygon ``C`` that keep every
+    curve point at least ``dist`` away from ``C``."""
+    e = np.roll(C, -1, axis=0) - C
+    alpha = np.arctan2(-e[:, 0], e[:, 1])  # outward normal of each edge
+    V, U = [], []
+    step = 2 * np.pi / _ARC_STEPS
+    for i in range(len(C)):
+        turn = (alpha[i] - alpha[i - 1]) % (2 * np.pi)
+        q = int(math.ceil(turn / step - 1e-9)) if turn > 1e-12 else 0
+        ang = alpha[i - 1] + turn * np.arange(q + 1) / max(q, 1)
+        V.append(np.repeat(C[i][None], q + 1, axis=0))
+        U.append(np.c_[np.cos(ang), np.sin(ang)])
+    return _Family(np.concatenate(V), np.concatenate(U), dist / math.cos(step / 2))
+
+
+def _walk(fam: _Family, rho: np.ndarray, t: np.ndarray, start: np.ndarray, steps: int):
+    """Compass walks on ``X(rho[k])``: ``steps`` chords of length ``t[k]`` each.
+
+    Candidate ``k`` starts at arc-length fraction ``start[k]`` of its curve;
+    every step goes to the first point ahead on the curve at distance
+    ``t[k]``.  Returns a dict of ``pos`` (steps + 1, K, 2), ``edge``
+    (unwrapped edge index) and ``u`` (position on that edge, in [0, 1)),
+    ``arc`` (unwrapped arc length from the curve's vertex 0), ``lap``
+    (K,) the curve lengths, and ``ok`` (K,) false where a step found no
+    point (it cannot happen for chords below the curve's width).
+    """
+    K = len(rho)
+    X = fam.V[None] + rho[:, None, None] * fam.U[None]
+    M = X.shape[1]
+    E = np.roll(X, -1, axis=1) - X
+    el = np.hypot(E[..., 0], E[..., 1])
+    S = np.concatenate([np.zeros((K, 1)), np.cumsum(el, axis=1)], axis=1)
+    lap = S[:, -1]
+    kk = np.arange(K)
+    S3 = np.concatenate([S[:, :-1], S[:, :-1] + lap[:, None], S[:, :-1] + 2 * lap[:, None]], 1)
+
+    def window(reach):
+        """Vertices ahead that cover arc ``reach[k]`` from every vertex."""
+        w = 1
+        for k in range(K):
+            ahead = np.searchsorted(S3[k], S[k, :-1] + reach[k], side="right")
+            w = max(w, int((ahead - np.arange(M)).max()) + 1)
+        return min(w, M)
+
+    # the first point at distance t usually lies within arc 2t; always within
+    # arc 2 pi t (a convex arc inside a disc of radius t is shorter than its circle)
+    w_near, w_far = window(2.0 * t), window(2 * np.pi * 1.01 * t)
+    s0 = (start % 1.0) * lap
+    e = np.array([int(np.searchsorted(S[k], s0[k], side="right")) - 1 for k in range(K)])
+    e = np.clip(e, 0, M - 1)
+    u = np.clip((s0 - S[kk, e]) / el[kk, e], 0.0, 1.0 - 1e-12)
+    p = X[kk, e] + u[:, None] * E[kk, e]
+    t2 = t * t
+    ok = np.ones(K, dtype=bool)
+    pos, edges, us, arcs = [p], [e.copy()], [u], [S[kk, e] + u * el[kk, e]]
+
+    def first_far(rows, e, p, w):
+        """For candidates ``rows``: is a vertex among the ``w`` ahead of p at
+        distance >= t, and the offset of the first one (minus one)."""
+        jr = np.arange(1, w + 1)
+        idx = (e[rows][:, None] + jr[None, :]) % M
+        Q = X[rows[:, None], idx]
+        d2 = (Q[..., 0] - p[rows][:, None, 0]) ** 2 + (Q[..., 1] - p[rows][:, None, 1]) ** 2
+        hit = d2 >= t2[rows][:, None]
+        return hit.any(1), np.argmax(hit, axis=1)
+
+    sizes = sorted({min(1, M), min(8, w_near), w_near, w_far})
+    for _ in range(steps):
+        found = np.zeros(K, dtype=bool)
+        f = np.zeros(K, dtype=np.int64)
+        rows = kk
+        for w in sizes:  # most steps end on the edge they start on: look there first
+            found[rows], f[rows] = first_far(rows, e, p, w)
+            rows = rows[~found[rows]]
+            if len(rows) == 0:
+                break
+        ok &= found
+        e = e + f
+        ei = e % M
+        A0, Ed, a = X[kk, ei], E[kk, ei], el[kk, ei] ** 2
+        rel = A0 - p
+        b = (Ed * rel).sum(-1)
+        c = (rel * rel).sum(-1) - t2
+        root = np.sqrt(np.maximum(b * b - a * c, 0.0))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            u = np.where(b <= 0, (root - b) / a, -c / (b + root))
+        u = np.clip(np.nan_to_num(u, nan=1.0), 0.0, 1.0)
+        p = A0 + u[:, None] * Ed
+        at_end = u >= 1.0
+        e = np.where(at_end, e + 1, e)
+        u = np.where(at_end, 0.0, u)
+        ei = e % M
+        pos.append(p)
+        edges.append(e.copy())
+        us.append(u)
+        arcs.append(S[kk, ei] + u * el[kk, ei] + (e // M) * lap)
+    return {"pos": np.array(pos), "edge": np.array(edges), "u": np.array(us),
+            "arc": np.array(arcs), "lap": lap, "ok": ok}
+
+
+def _bracket(g, lo: np.ndarray, hi: np.ndarray, tol: np.ndarray):
+    """Batched search of increasing functions: shrink ``[lo, hi]`` per problem
+    keeping ``g(lo) < 0 <= g(hi)`` until ``hi - lo <= tol``.
+
+    ``g`` maps an (P, K) array of arguments to (P, K) values (nan: unknown,
+    read as ``>= 0``).  Returns the final ``lo, hi``.
+    """
+    lo, hi = lo.astype(float).copy(), hi.astype(float).copy()
+    frac = np.arange(1, _WAYS + 1) / (_WAYS + 1)
+    for _ in range(_ROUNDS):
+        if (hi - lo <= tol).all():
+            break
+        x = lo[:, None] + (hi - lo)[:, None] * frac[None, :]
+        neg = g(x) < 0  # nan compares False: unknown counts as >= 0
+        below = np.where(neg, x, -np.inf).max(1)
+        above = np.where(~neg, x, np.inf).min(1)
+        lo = np.maximum(lo, below)
+        hi = np.minimum(hi, np.where(np.isfinite(above), above, hi))
+        lo = np.minimum(lo, hi)
+    return lo, hi
+
+
+def _ring_check(fam: _Family, rho: float, walk: dict, k: int, n: int, A: Shape,
+                need: float, Dp: float, sep: float):
+    """Robots ``0 .. n-1`` of candidate ``k`` of a walk as a ring: (n, 2)
+    robots when every gap is admissible and every robot clears ``A``."""
+    X = fam.curve(rho)
+    M = len(X)
+    T, _, cum = _turning(X)
+    P = walk["pos"][:n, k]
+    e = walk["edge"][:n, k].astype(np.int64)
+    u = walk["u"][:n, k]
+    e = e - (e[0] // M) * M
+    # the lap closes on robot 0, one turn later
+    e_to = np.r_[e[1:], e[0] + M]
+    u_to = np.r_[u[1:], u[0]]
+    arrive = np.where(u_to > 0, e_to, e_to - 1)
+    chord = np.roll(P, -1, axis=0) - P
+    g = np.hypot(chord[:, 0], chord[:, 1])
+    if not ((g >= sep).all() and (g < Dp).all()):
+        return None
+    psi = cum[np.clip(arrive + 1, 0, 3 * M)] - cum[np.clip(e + 1, 0, 3 * M)]
+    req = _gap_requirements(chord, T[e % M], T[arrive % M], psi)
+    if not (req < Dp).all() or not _allowed(A, P, need).all():
+        return None
+    return P
+
+
+def _ring_count(fam: _Family, Dp: float) -> int:
+    """The fewest robots of any equal-gap ring of the family (on its
+    smallest curve: larger curves need more)."""
+    rho = np.full(_PHASES, fam.rho_min)
+    lap = _perimeter(fam.curve(fam.rho_min))
+    t = np.full(_PHASES, Dp)
+    start = np.arange(_PHASES) * Dp / (_PHASES * lap)
+    steps = int(math.ceil(lap / Dp)) + 2
+    wk = _walk(fam, rho, t, start, steps)
+    done = wk["arc"] >= wk["arc"][0] + wk["lap"] - 1e-12 * lap
+    first = np.where(done.any(0), np.argmax(done, axis=0), steps + 1)
+    return max(3, int(first.min()))
+
+
+def _ring_place(fam: _Family, n: int, A: Shape, need: float, Dp: float, sep: float):
+    """``n`` robots equally spaced (every gap but the closing one equal) on a
+    curve of the family: ``(robots, curve)`` or None.
+
+    First on the smallest curve (the gap length solved for the lap); then,
+    when those gaps would be shorter than ``sep`` or not admissible (the
+    curve bends too sharply for them), on the curve grown until gaps a
+    quarter, then three quarters of the way from ``max(sep, that length)``
+    to ``Dp`` close the lap.  Each search runs for ``_PHASES`` start points.
+    """
+    lap0 = _perimeter(fam.curve(fam.rho_min))
+    # the lap grows linearly with rho: by the arc edges' lengths at rho = 1
+    arc = (np.roll(fam.V, -1, axis=0) == fam.V).all(1)
+    per_rho = float(np.hypot(*(np.roll(fam.U, -1, axis=0) - fam.U)[arc].T).sum())
+    win = Dp - sep
+    start = np.arange(_PHASES) * Dp / (_PHASES * lap0)
+    t_lo = max(sep, 1e-6 * Dp)
+
+    def residual(rho, t, st):
+        """Arc by which n chords overshoot one lap (P, K)."""
+        Pn, K = rho.shape
+        wk = _walk(fam, rho.ravel(), t.ravel(), np.repeat(st, K), n)
+        res = wk["arc"][n] - wk["arc"][0] - wk["lap"]
+        return np.where(wk["ok"], res, np.nan).reshape(Pn, K)
+
+    def finish(rho, t):
+        wk = _walk(fam, rho, t, start, n - 1)
+        for k in range(_PHASES):
+            if wk["ok"][k]:
+                P = _ring_check(fam, float(rho[k]), wk, k, n, A, need, Dp, sep)
+                if P is not None:
+                    return P, fam.curve(float(rho[k]))
+        return None
+
+    # 1. the smallest curve: solve the gap length t for the lap (n gaps of
+    # t_lo cover an arc of at least n t_lo: more than the lap, no fit)
+    if n * t_lo < lap0:
+        ends = residual(np.full((_PHASES, 2), fam.rho_min),
+                        np.broadcast_to(np.array([t_lo, Dp]), (_PHASES, 2)), start)
+    else:
+        ends = np.broadcast_to(np.array([1.0, 1.0]), (_PHASES, 2))
+    fit = (ends[:, 0] < 0) & (ends[:, 1] >= 0)
+    if fit.any():
+        lo, hi = _bracket(lambda x: residual(np.full_like(x, fam.rho_min), x, start),
+                          np.full(_PHASES, t_lo), np.full(_PHASES, Dp),
+                          np.full(_PHASES, 0.02 * win / n))
+        got = finish(np.full(_PHASES, fam.rho_min), np.where(fit, lo, t_lo))
+        if got is not None:
+            return got
+    else:
+        lo = np.full(_PHASES, t_lo)
+    if not (ends[:, 1] >= 0).any():
+        return None  # too few robots even on the smallest curve
+    # 2. grown curves, the gap fixed above the smallest curve's
+    base = np.where(fit, lo, t_lo)
+    for q in (0.25, 0.75):
+        t = base + q * (Dp - base)
+        # the lap must be longer than n t: rho beyond rho_long
+        rho_long = fam.rho_min + max(0.0, n * float(t.min()) - lap0) / per_rho
+        grow = np.full(_PHASES, max(Dp, n * float(t.max()) / (2 * np.pi)))
+        lo = np.full(_PHASES, rho_long)
+        hi = lo + grow
+        for _ in range(60):  # a bracket: n chords fall short of the lap
+            short = residual(hi[:, None], t[:, None], start)[:, 0] < 0
+            if short.all():
+                break
+            hi = np.where(short, hi, hi + grow)
+            grow *= 2
+        lo, hi = _bracket(lambda x: -residual(x, np.broadcast_to(t[:, None], x.shape), start),
+                          lo, hi, np.full(_PHASES, 0.02 * win / (2 * np.pi)))
+        got = finish(hi, t)
+        if got is not None:
+            return got
+    return None
+
+
 # ----------------------------------------------------------------------------- strategies
 
 
@@ -534,20 +848,6 @@ def _separation(r: float) -> float:
     return 2.0 * r * (1.0 + _SAFETY)
 
 
-def _circle_n_max(R: float, sep: float) -> int | float:
-    """Largest n with chord 2 R sin(pi / n) >= sep (inf when sep = 0)."""
-    if sep <= 0:
-        return math.inf
-    if sep > 2 * R:
-        return 0
-    n = max(1, int(math.floor(math.pi / math.asin(min(1.0, sep / (2 * R))))))
-    while n > 1 and 2 * R * math.sin(math.pi / n) < sep:
-        n -= 1
-    while 2 * R * math.sin(math.pi / (n + 1)) >= sep:
-        n += 1
-    return n
-
-
 def _overlapping_pair(P: np.ndarray, r: float, tol: Tolerance, scale: float):
     """A pair (i, j) of robot centers closer than 2r (beyond tolerance), or None."""
     if r <= 0 or len(P) < 2:
@@ -569,6 +869,67 @@ def _overlapping_pair(P: np.ndarray, r: float, tol: Tolerance, scale: float):
     return None
 
 
+@dataclass(frozen=True)
+class _Scene:
+    """What every strategy works with: the object with its holes filled, the
+    subset and the lengths derived from them."""
+
+    A: Shape  # the object, holes filled: robots are placed outside it
+    B: np.ndarray  # the convex subset (CCW)
+    r: float
+    c: float  # clearance
+    W: float
+
+    @property
+    def D(self) -> float:
+        return self.W + 2 * self.r
+
+    @property
+    def Dp(self) -> float:
+        """The largest gap aimed at: ``W + 2r`` less the safety slack."""
+        return self.D * (1 - _SAFETY)
+
+    @property
+    def sep(self) -> float:
+        return _separation(self.r)
+
+    @property
+    def delta(self) -> float:
+        """Extra distance of every curve from ``B_r`` (and ``A``)."""
+        return 1e-3 * self.D
+
+    @property
+    def base(self) -> float:
+        """The offset of the tightest curve: ``r + clearance + delta``."""
+        return self.r + self.c + self.delta
+
+    @property
+    def need(self) -> float:
+        """The distance a robot center keeps from ``A``."""
+        return self.r + self.c + 1e-9 * self.D
+
+    @property
+    def h(self) -> float:
+        """The sample spacing of the sampled curves."""
+        return self.D / _SAMPLES_PER_GAP
+
+
+@dataclass
+class _Option:
+    """One way of a strategy to place robots.
+
+    ``count`` is the fewest robots it found; ``place(n)`` returns
+    ``(robots, curve)`` for ``n >= count`` robots, or None; ``grow(n)``
+    likewise on the strategy's continuous family, for ``n`` robots that do
+    not fit where ``place`` puts them (slower; tried last).
+    """
+
+    kind: str
+    count: int
+    place: Callable[[int], tuple[np.ndarray, np.ndarray] | None]
+    grow: Callable[[int], tuple[np.ndarray, np.ndarray] | None] | None = None
+
+
 def _circle_n(R: float, D: float) -> int:
     """Smallest n >= 3 with 2 R sin(pi / n) < D (equal spacing on radius R)."""
     if D >= 2 * R:
@@ -581,95 +942,184 @@ def _circle_n(R: float, D: float) -> int:
     return n
 
 
-def _enclosing_circle(A, B, r, c, D, delta, n):
-    center, RA = min_enclosing_circle(np.concatenate([A.exterior, B]))
-    R = RA + r + c + delta
-    n_min = _circle_n(R, D)
-    if n is None:
-        n = n_min
-    if n < n_min:
-        raise InfeasibleError(
-            f"n={n} robots are too few for strategy 'enclosing-circle': "
-            f"the smallest feasible n is {n_min}"
-        )
-    n_max = _circle_n_max(R, _separation(r))
-    if n_min > n_max:
-        raise InfeasibleError(
-            f"strategy 'enclosing-circle' cannot place robots of radius {r:g}: its "
-            f"{n_min} robots would overlap (their spacing {2 * R * math.sin(math.pi / n_min):.6g}"
-            f" is below 2r = {2 * r:.6g})"
-        )
-    if n > n_max:
-        raise InfeasibleError(
-            f"n={n} robots are too many for strategy 'enclosing-circle': robots of "
-            f"radius {r:g} would overlap; at most {n_max} fit on its circle"
-        )
-    a = 2 * math.pi * np.arange(n) / n
-    robots = center + R * np.c_[np.cos(a), np.sin(a)]
-    curve = _circle_curve(center, R, D / _SAMPLES_PER_GAP)
-    return robots, n_min, curve
+def _circle_radius(R0: float, n: int, Dp: float, sep: float) -> float | None:
+    """The radius ``R >= R0`` for ``n`` equally spaced robots, gaps in ``[sep, Dp)``.
+
+    ``R0`` itself when its gaps are long enough; otherwise the circle grows
+    until the gaps are a quarter into ``[sep, Dp)`` (the smallest circle with
+    gaps ``>= sep``, with room for rounding).  None when ``n`` is too few.
+    """
+    s = math.sin(math.pi / n)
+    if not 2 * R0 * s < Dp:
+        return None
+    if 2 * R0 * s >= sep:
+        return R0
+    R = (sep + 0.25 * (Dp - sep)) / (2 * s)
+    return R if sep <= 2 * R * s < Dp else None
 
 
-def _curve_family(A, B, r, c, D, delta, kind):
-    """Curves of one strategy, smallest first (generator)."""
-    h = D / _SAMPLES_PER_GAP
-    base = r + c + delta
-    ext = A.exterior
+def _circle_option(S: _Scene, kind: str, center: np.ndarray, R0: float) -> _Option:
+    """Equally spaced robots on circles about ``center`` of radius ``>= R0``."""
+
+    def place(n):
+        R = _circle_radius(R0, n, S.Dp, S.sep)
+        if R is None:
+            return None
+        a = 2 * math.pi * np.arange(n) / n
+        return center + R * np.c_[np.cos(a), np.sin(a)], _circle_curve(center, R, S.h)
+
+    return _Option(kind, _circle_n(R0, S.Dp), place)
+
+
+def _far(S: _Scene) -> float:
+    """The largest distance of a point of ``A`` from ``B`` (0 for convex ``A``)."""
+    if S.A.is_convex:
+        return 0.0
+    import shapely
+
+    return float(shapely.hausdorff_distance(shapely.Polygon(S.B), S.A.geometry)) * 1.01
+
+
+def _curve_family(S: _Scene, kind: str, fallback: bool = False):
+    """Sampled curves of one strategy, smallest first (generator).
+
+    The primary curves come first; the fallback curves (further offsets, for
+    objects with tips too sharp for the tightest curve: two robots ``2r``
+    apart cannot straddle an arc of radius ``r``) are tried only when no
+    primary curve holds a placement.
+    """
+    h, base, ext = S.h, S.base, S.A.exterior
     if kind == "subset-circle":
-        center, RB = min_enclosing_circle(B)
-        far = float(np.hypot(*(ext - center).T).max()) + r + c + delta
-        radii = [RB + base] if A.is_convex else list(
+        if fallback:
+            return
+        center, RB = min_enclosing_circle(S.B)
+        far = float(np.hypot(*(ext - center).T).max()) + base
+        radii = [RB + base] if S.A.is_convex else list(
             RB + base + (far - RB - base) * np.linspace(0, 1, 9) ** 2)
         for R in radii:
             yield _circle_curve(center, R, h)
-    elif kind == "hull":
-        import shapely
-
-        if A.is_convex:
-            yield _offset_curve(B, base, h)
-            return
-        far = float(shapely.hausdorff_distance(shapely.Polygon(B), A.geometry)) * 1.01
+        return
+    poly = S.B if kind == "hull" else convex_hull(ext)
+    far = _far(S) if kind == "hull" else 0.0
+    if fallback:
+        for f in (0.125, 0.25, 0.5, 1.0):
+            yield _offset_curve(poly, base + far + f * S.D, h)
+    elif far == 0.0:
+        yield _offset_curve(poly, base, h)
+    else:
         for t in np.linspace(0, 1, 9) ** 2:
-            yield _offset_curve(B, base + t * far, h)
-    elif kind == "ahull":
-        yield _offset_curve(convex_hull(ext), base, h)
+            yield _offset_curve(poly, base + t * far, h)
 
 
-def _on_curves(A, B, r, c, D, delta, n, kind, first_only=True):
-    """(robots, n_min, curve) for the best curve of a strategy family."""
-    Deff = D * (1 - _SAFETY)
+def _on_curves(S: _Scene, kind: str, first_only: bool = True):
+    """(count, curve) of the best sampled curve of a strategy family, or None."""
     best = None
-    for X in _curve_family(A, B, r, c, D, delta, kind):
-        cv = _make_curve(A, X, r + c + 1e-9 * D, Deff, _separation(r), kind)
-        cnt, _ = _greedy(cv, Deff)
-        if cnt is None:
-            continue
-        cnt = max(cnt, 3)
-        if best is None or cnt < best[0]:
-            best = (cnt, cv)
-        if first_only:
+    for fallback in (False, True):
+        for X in _curve_family(S, kind, fallback):
+            cv = _make_curve(S.A, X, S.need, S.Dp, S.sep, kind)
+            cnt, _ = _greedy(cv, S.Dp)
+            if cnt is None:
+                continue
+            cnt = max(cnt, 3)
+            if best is None or cnt < best[0]:
+                best = (cnt, cv)
+            if first_only or fallback:
+                break
+        if best is not None:
             break
     return best
 
 
-def _finish(A, B, r, tol, robots, strategy, bound, W, c, curve) -> Formation:
-    pair = _overlapping_pair(robots, r, tol, W + 2 * r)
+def _ring_family(S: _Scene, kind: str) -> _Family:
+    """The continuous family behind a strategy's offset curves: offsets of
+    ``B`` (``"hull"``) or of the hull of ``A`` (``"ahull"``) far enough out
+    that every robot on them clears ``A``."""
+    if kind == "hull":
+        return _offset_family(S.B, S.base + _far(S))
+    return _offset_family(convex_hull(S.A.exterior), S.base)
+
+
+def _fallback(S: _Scene, kind: str):
+    """``(place, fewest)`` of a strategy's continuous family: ``place(n)``
+    gives ``(robots, curve)`` or None, ``fewest()`` the fewest robots it
+    places (None if none within a few of the family's fewest equal-gap
+    ring on its smallest curve).  Circles for ``"subset-circle"`` (one that
+    clears all of ``A``), equal-gap rings on offsets otherwise."""
+    if kind == "subset-circle":
+        center, RB = min_enclosing_circle(S.B)
+        R0 = RB + S.base
+        if not S.A.is_convex:  # a circle that clears all of A
+            R0 = max(R0, float(np.hypot(*(S.A.exterior - center).T).max()) + S.base)
+        opt = _circle_option(S, kind, center, R0)
+        return opt.place, lambda: opt.count
+    fam = _ring_family(S, kind)
+    cache = {}
+
+    def place(n):
+        if n not in cache:
+            cache[n] = _ring_place(fam, n, S.A, S.need, S.Dp, S.sep)
+        return cache[n]
+
+    def fewest():
+        n0 = _ring_count(fam, S.Dp)
+        return next((n for n in range(n0, n0 + _EXTRA_ROBOTS + 1) if place(n) is not None),
+                    None)
+
+    return place, fewest
+
+
+def _option(S: _Scene, kind: str, first_only: bool) -> _Option | None:
+    """How strategy kind ``kind`` places robots: on its sampled curves (robots
+    that avoid the parts of ``A`` outside ``B``), else on its continuous
+    family (gaps solved exactly: windows ``[2r, W + 2r)`` too narrow for
+    samples).  None when neither finds a placement."""
+    if kind == "enclosing-circle":
+        center, RA = min_enclosing_circle(np.concatenate([S.A.exterior, S.B]))
+        return _circle_option(S, kind, center, RA + S.base)
+    got = _on_curves(S, kind, first_only)
+    if got is None:
+        place, fewest = _fallback(S, kind)
+        n = fewest()
+        return None if n is None else _Option(kind, n, place)
+    cnt, cv = got
+
+    def place(n):
+        idx = _spread(cv, n, S.Dp) if n >= cnt else None
+        return None if idx is None else (cv.X[np.sort(idx)], cv.X)
+
+    def grow(n):  # more robots than fit on the sampled curve: a grown one
+        return _fallback(S, kind)[0](n)
+
+    return _Option(kind, cnt, place, grow)
+
+
+def _finish(shape: Shape, S: _Scene, tol, robots, strategy, bound, curve) -> Formation:
+    import shapely
+
+    if shapely.contains_xy(S.A.geometry, robots[:, 0], robots[:, 1]).any():
+        raise InfeasibleError(f"strategy {strategy!r} put a robot inside the object")
+    pair = _overlapping_pair(robots, S.r, tol, S.D)
     if pair is not None:
         i, j = pair
         raise InfeasibleError(
             f"strategy {strategy!r} built a formation whose robots {i} and {j} overlap "
-            f"(centers {np.hypot(*(robots[i] - robots[j])):.6g} apart, below 2r = {2 * r:.6g})"
+            f"(centers {np.hypot(*(robots[i] - robots[j])):.6g} apart, below 2r = {2 * S.r:.6g})"
         )
-    res = check_capture(A, robots, r, subset=B, tolerance=tol)
+    # every robot is outside the exterior ring: judged with the holes filled
+    res = check_capture(shape, robots, S.r, subset=S.B, tolerance=tol, order="given")
     if not res:
         raise InfeasibleError(
             f"strategy {strategy!r} built a formation that fails the capture "
             f"check ({res.reason}: {res.detail}); try another strategy or n"
         )
     return Formation(
-        robots=robots, radius=r, subset=B, strategy=strategy, capture=res,
-        n_min_bound=int(bound), width=W, clearance=c, curve=curve,
+        robots=robots, radius=S.r, subset=S.B, strategy=strategy, capture=res,
+        n_min_bound=int(bound), width=S.W, clearance=S.c, curve=curve,
     )
+
+
+_KINDS = {"enclosing-circle": ("enclosing-circle",), "subset-circle": ("subset-circle",),
+          "hull": ("hull",), "fewest": ("hull", "ahull", "subset-circle", "enclosing-circle")}
 
 
 def formation(shape, radius, *, strategy: str = "fewest", n: int | None = None,
@@ -679,37 +1129,47 @@ def formation(shape, radius, *, strategy: str = "fewest", n: int | None = None,
     Parameters
     ----------
     shape : (m, 2) array_like, shapely.Polygon or Shape
-        The object ``A``.
+        The object ``A``.  Robots are placed outside its exterior ring, never
+        in a hole: the formation is built for ``A`` with its holes filled
+        (:attr:`~corral.shapes.Shape.filled`), which robots outside cannot
+        tell from ``A``.
     radius : float
         Robot radius ``r >= 0``.
     strategy : {"fewest", "enclosing-circle", "subset-circle", "hull"}
-        The placement (see the module docstring).
+        The placement (see the module docstring).  Each strategy has a family
+        of curves (its circle or offset grown further when the gaps need it:
+        consecutive robots must be ``>= 2r`` and ``< W + 2r`` apart, a narrow
+        window when ``W`` is small against ``r``).
     n : int, optional
-        Number of robots.  Default: the fewest the strategy finds.  At most
-        as many as fit, ``2r`` apart, on the strategy's curves.  With more
+        Number of robots.  Default: the fewest the strategy finds.  With more
         than needed, the robots are spread so that the largest gap (more
         precisely, the largest gap requirement) is as small as the strategy
-        can make it, i.e. the smallest margin ``W + 2r - gap`` is large.
+        can make it, i.e. the smallest margin ``W + 2r - gap`` is large; when
+        they do not fit on the strategy's curve, on a larger curve of its
+        family.
     clearance : float
         Extra distance between every robot disc and ``A``.
     subset : (k, 2) array_like, optional
-        Convex subset ``B`` of ``A``.  Default: ``A`` when convex, else
-        ``corral.subsets.convex_subset(shape, "best")``.
+        Convex subset ``B`` of ``A`` with its holes filled.  Default: ``A``
+        when convex, else :func:`corral.subsets.default_subset` of the
+        filled ``A`` (the one :func:`~corral.capture.check_capture` uses).
     tolerance : Tolerance or float, optional
         Passed to :func:`~corral.capture.check_capture`.
 
     Returns
     -------
     Formation
-        Robots in CCW order that pass :func:`~corral.capture.check_capture`,
-        every two centers at least ``2r`` apart (the discs may touch).
+        Robots in CCW order that pass :func:`~corral.capture.check_capture`
+        (also with its default arguments), every two centers at least ``2r``
+        apart (the discs may touch).
 
     Raises
     ------
     InfeasibleError
-        ``n`` is smaller than the smallest ``n`` the strategy can realize
-        (the message names it), ``n`` robots do not fit without overlapping
-        one another, or no placement is found.
+        No placement: the message names the strategy, ``n`` and why (``n``
+        smaller than the smallest ``n`` the strategy realizes; ``W`` too
+        small for robots ``2r`` apart with gaps ``< W + 2r``; no placement on
+        the strategy's curves).
     InvalidParameterError
         Bad radius, strategy, n, clearance or subset.
 
@@ -724,8 +1184,15 @@ def formation(shape, radius, *, strategy: str = "fewest", n: int | None = None,
     Traceback (most recent call last):
     ...
     corral.errors.InfeasibleError: n=3 robots are too few for strategy 'enclosing-circle': the smallest feasible n is 4
+
+    A bar 1000 times longer than wide: the robots almost touch (gaps between
+    ``2r = 0.2`` and ``W + 2r = 0.201``) on a curve grown to fit them.
+
+    >>> bar = formation([[0, 0], [1, 0], [1, 0.001], [0, 0.001]], 0.1)
+    >>> bar.n, bool(check_capture([[0, 0], [1, 0], [1, 0.001], [0, 0.001]], bar.robots, 0.1))
+    (14, True)
     """
-    A = as_shape(shape)
+    A0 = as_shape(shape)
     r = as_radius(radius)
     c = as_radius(clearance, name="clearance")
     tol: Tolerance = as_tolerance(tolerance)
@@ -737,61 +1204,60 @@ def formation(shape, radius, *, strategy: str = "fewest", n: int | None = None,
         if isinstance(n, bool) or not float(n).is_integer() or int(n) < 3:
             raise InvalidParameterError(f"n must be an integer >= 3, got {n!r}")
         n = int(n)
+    A = A0.filled
     B = _subset(A, subset)
     W = float(width(B).value)
-    D = W + 2 * r
-    if not D > 0:
+    if not W + 2 * r > 0:
         raise InvalidParameterError("the subset has zero width and radius is 0")
-    delta = 1e-3 * D
-    bound = _family_bound(B, r, D)
-
+    S = _Scene(A, B, r, c, W)
+    what = "any number of" if n is None else f"n={n}"
+    if not S.sep < S.Dp:
+        raise InfeasibleError(
+            f"strategy {strategy!r} cannot place {what} robots of radius {r:g}: neighbouring "
+            f"robots must be at least 2r = {2 * r:.6g} apart (they are discs) and less than "
+            f"W + 2r = {S.D:.6g} apart (the gap rule), and the width W = {W:.3g} leaves no "
+            f"room within the relative safety slack {_SAFETY:g} kept on both sides"
+        )
+    bound = _family_bound(B, r, S.D)
+    options, failed = [], []
+    for kind in _KINDS[strategy]:
+        if kind == "ahull" and A.is_convex:
+            continue  # the hull of A is B: the same curves as "hull"
+        opt = _option(S, kind, first_only=(strategy != "fewest"))
+        (failed if opt is None else options).append(kind if opt is None else opt)
     if strategy == "enclosing-circle":
-        robots, n_min, curve = _enclosing_circle(A, B, r, c, D * (1 - _SAFETY), delta, n)
-        return _finish(A, B, r, tol, robots, strategy, max(bound, n_min), W, c, curve)
-
-    kinds = {"subset-circle": ["subset-circle"], "hull": ["hull"],
-             "fewest": ["hull", "ahull", "subset-circle"]}[strategy]
-    cands = []
-    for kind in kinds:
-        got = _on_curves(A, B, r, c, D, delta, n, kind, first_only=(strategy != "fewest"))
-        if got is not None:
-            cands.append(got)
-    Deff = D * (1 - _SAFETY)
-    if strategy == "fewest":
-        center, RA = min_enclosing_circle(np.concatenate([A.exterior, B]))
-        R_circ = RA + r + c + delta
-        n_circ = _circle_n(R_circ, Deff)
-        n_circ_max = _circle_n_max(R_circ, _separation(r))
-        if n_circ > n_circ_max or (n is not None and n > n_circ_max):
-            n_circ = None  # its robots would overlap
-    else:
-        n_circ = None
-    if not cands and n_circ is None:
-        raise InfeasibleError(f"strategy {strategy!r} found no placement of robots")
-    n_best = min([cv[0] for cv in cands] + ([n_circ] if n_circ is not None else []))
+        bound = max(bound, options[0].count)
+    if not options:
+        raise InfeasibleError(
+            f"strategy {strategy!r} found no placement of {what} robots of radius {r:g}: on "
+            f"none of its curves ({', '.join(failed)}) do robots at least 2r apart, with "
+            f"every gap < W + 2r = {S.D:.6g} and admissible, clear the object"
+        )
+    n_best = min(o.count for o in options)
     if n is not None and n < n_best:
         raise InfeasibleError(
             f"n={n} robots are too few for strategy {strategy!r}: "
             f"the smallest feasible n is {n_best}"
         )
     target = n_best if n is None else n
-    # the curve that realizes n_best (first such); circles equal-spaced
-    for cnt, cv in sorted(cands, key=lambda t: t[0]):
-        if cnt > target:
+    errors = []
+    tries = [(o.kind, o.place) for o in sorted(options, key=lambda o: o.count)
+             if o.count <= target]
+    tries += [(o.kind + " grown", o.grow) for o in options if o.grow is not None]
+    for kind, place in tries:
+        got = place(target)
+        if got is None:
+            errors.append(f"{kind}: {target} robots do not fit")
             continue
-        idx = _spread(cv, target, Deff)
-        if idx is None:
-            continue
-        robots = cv.X[np.sort(idx)]
+        robots, curve = got
         try:
-            return _finish(A, B, r, tol, robots, strategy, bound, W, c, cv.X)
-        except InfeasibleError:
-            continue
-    if n_circ is not None and target >= n_circ:
-        robots, _, curve = _enclosing_circle(A, B, r, c, Deff, delta, target)
-        return _finish(A, B, r, tol, robots, strategy, bound, W, c, curve)
+            return _finish(A0, S, tol, np.asarray(robots, dtype=np.float64), strategy, bound,
+                           curve)
+        except InfeasibleError as e:
+            errors.append(f"{kind}: {e}")
     raise InfeasibleError(
-        f"strategy {strategy!r} found no placement of {target} robots of radius {r:g} "
+        f"strategy {strategy!r} found no placement of n={target} robots of radius {r:g} "
         f"that capture the object with every two robots at least 2r apart"
+        + (f" ({'; '.join(errors)})" if errors else "")
         + ("; try fewer robots" if n is not None and n > n_best else "")
     )
