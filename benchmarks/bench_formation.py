@@ -136,7 +136,7 @@ def table_scale():
     A = ex.regular_polygon(16, 100.0)
     f, t1 = _timed(formation, A, 0.25, strategy="enclosing-circle", n=1000)
     d, t2 = _timed(capturing_discs, A, f.robots, 0.25)
-    print(f"16-gon R=100, r=0.25 (1000 discs of r=0.5 no longer fit), enclosing-circle n=1000: formation {t1:.3f}s, "
+    print(f"16-gon R=100, r=0.25, enclosing-circle n=1000: formation {t1:.3f}s, "
           f"uniform ICDs {t2:.3f}s (rho={d.min_radius:.4g}), total {t1 + t2:.3f}s")
     A = ex.rectangle(500.0, 1.0)
     f, t1 = _timed(formation, A, 0.01)

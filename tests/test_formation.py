@@ -291,7 +291,8 @@ def test_tight_window_exact_search(strategy):
 def test_enclosing_circle_grows_for_more_robots():
     # unit square, r = 0.3: equal spacing on R0 = sqrt(.5) + r + 1e-3 D keeps
     # 2r apart up to n_max = floor(pi / asin(r / R0)) robots; beyond, the
-    # circle grows until the gaps are a quarter into [2r, W + 2r)
+    # circle grows until the gaps are 2% (of 2r, at most of the window
+    # [2r, W + 2r)) above 2r
     r = 0.3
     R0 = math.sqrt(0.5) + r + 1e-3 * (1 + 2 * r)
     n_max = math.floor(math.pi / math.asin(r * (1 + 1e-7) / R0))
@@ -300,10 +301,11 @@ def test_enclosing_circle_grows_for_more_robots():
     assert _pair_distances(f.robots).min() >= 2 * r
     g = formation(SQUARE, r, strategy="enclosing-circle", n=n_max + 1)
     sep, Dp = 2 * r * (1 + 1e-7), 1.6 * (1 - 1e-7)
-    R = (sep + 0.25 * (Dp - sep)) / (2 * math.sin(math.pi / (n_max + 1)))
+    gap = sep + 0.02 * min(Dp - sep, sep)
+    R = gap / (2 * math.sin(math.pi / (n_max + 1)))
     assert R > R0
     assert np.hypot(*(g.robots - 0.5).T) == pytest.approx(np.full(n_max + 1, R))
-    assert g.capture.gaps == pytest.approx(np.full(n_max + 1, sep + 0.25 * (Dp - sep)))
+    assert g.capture.gaps == pytest.approx(np.full(n_max + 1, gap))
     assert _pair_distances(g.robots).min() >= 2 * r
     assert check_capture(SQUARE, g.robots, r)
 

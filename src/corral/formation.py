@@ -734,6 +734,13 @@ def _ring_check(fam: _Family, rho: float, walk: dict, k: int, n: int, A: Shape,
     return P
 
 
+def _aim(lo, Dp: float, q: float):
+    """A gap length ``q`` of the way from ``lo`` into the window ``[lo, Dp)``,
+    but no more than ``q lo`` above ``lo`` (a wide window is not worth a
+    much larger curve)."""
+    return lo + q * np.minimum(Dp - lo, lo)
+
+
 def _ring_count(fam: _Family, Dp: float) -> int:
     """The fewest robots of any equal-gap ring of the family (on its
     smallest curve: larger curves need more)."""
@@ -801,10 +808,11 @@ def _ring_place(fam: _Family, n: int, A: Shape, need: float, Dp: float, sep: flo
         lo = np.full(_PHASES, t_lo)
     if not (ends[:, 1] >= 0).any():
         return None  # too few robots even on the smallest curve
-    # 2. grown curves, the gap fixed above the smallest curve's
+    # 2. grown curves, the gap fixed above the smallest curve's: the smallest
+    # growth first, then more (a sharp bend wants a larger curve)
     base = np.where(fit, lo, t_lo)
-    for q in (0.25, 0.75):
-        t = base + q * (Dp - base)
+    for q in (0.02, 0.25, 0.75):
+        t = _aim(base, Dp, q)
         # the lap must be longer than n t: rho beyond rho_long
         rho_long = fam.rho_min + max(0.0, n * float(t.min()) - lap0) / per_rho
         grow = np.full(_PHASES, max(Dp, n * float(t.max()) / (2 * np.pi)))
@@ -946,15 +954,16 @@ def _circle_radius(R0: float, n: int, Dp: float, sep: float) -> float | None:
     """The radius ``R >= R0`` for ``n`` equally spaced robots, gaps in ``[sep, Dp)``.
 
     ``R0`` itself when its gaps are long enough; otherwise the circle grows
-    until the gaps are a quarter into ``[sep, Dp)`` (the smallest circle with
-    gaps ``>= sep``, with room for rounding).  None when ``n`` is too few.
+    until the gaps are just above ``sep`` (see :func:`_aim`: the smallest
+    circle with gaps ``>= sep``, with room for rounding).  None when ``n``
+    is too few.
     """
     s = math.sin(math.pi / n)
     if not 2 * R0 * s < Dp:
         return None
     if 2 * R0 * s >= sep:
         return R0
-    R = (sep + 0.25 * (Dp - sep)) / (2 * s)
+    R = float(_aim(sep, Dp, 0.02)) / (2 * s)
     return R if sep <= 2 * R * s < Dp else None
 
 
