@@ -237,4 +237,4 @@ def test_best_cage_uniform_and_fixed_n():
     with pytest.raises(InvalidParameterError, match="candidates must be strategies"):
         best_cage(A, r, candidates=("circle",))
     with pytest.raises(InfeasibleError, match="no candidate strategy gives a formation"):
-        best_cage(ex.rectangle(1.0, 1.0), 0.3, n=40, candidates=("enclosing-circle",))
+        best_cage(ex.rectangle(1.0, 1.0), 0.3, n=3, candidates=("enclosing-circle",))

@@ -168,7 +168,7 @@ def test_min_enclosing_circle(points):
 def test_errors():
     with pytest.raises(InvalidParameterError, match="strategy must be one of"):
         formation(SQUARE, 0.1, strategy="circle")
-    with pytest.raises(InvalidParameterError, match="n must be an integer >= 3, got 2"):
+    with pytest.raises(InvalidParameterError, match=r"n must be an int in \[3, 100000\], got 2"):
         formation(SQUARE, 0.1, n=2)
     with pytest.raises(InvalidParameterError, match="radius must be a finite number >= 0"):
         formation(SQUARE, -1)

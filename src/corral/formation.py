@@ -108,16 +108,19 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ._checks import as_int
 from .capture import CaptureResult, as_radius, check_capture
 from .errors import InfeasibleError, InvalidParameterError
 from .shapes import Shape, as_shape
 from .tolerance import Tolerance, as_tolerance
 from .width import convex_hull, width
 
-__all__ = ["STRATEGIES", "Formation", "formation", "min_enclosing_circle"]
+__all__ = ["MAX_ROBOTS", "STRATEGIES", "Formation", "formation", "min_enclosing_circle"]
 
 #: The placement strategies of :func:`formation`.
 STRATEGIES = ("enclosing-circle", "subset-circle", "hull", "fewest")
+#: The largest number of robots a formation is asked for.
+MAX_ROBOTS = 100_000
 
 _SAFETY = 1e-7  # relative slack kept below W + 2r on every requirement
 _SAMPLES_PER_GAP = 24  # curve samples per W + 2r of arc length
@@ -1210,9 +1213,7 @@ def formation(shape, radius, *, strategy: str = "fewest", n: int | None = None,
             f"strategy must be one of {', '.join(map(repr, STRATEGIES))}; got {strategy!r}"
         )
     if n is not None:
-        if isinstance(n, bool) or not float(n).is_integer() or int(n) < 3:
-            raise InvalidParameterError(f"n must be an integer >= 3, got {n!r}")
-        n = int(n)
+        n = as_int(n, "n", low=3, high=MAX_ROBOTS)
     A = A0.filled
     B = _subset(A, subset)
     W = float(width(B).value)
