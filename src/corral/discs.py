@@ -651,11 +651,13 @@ def is_capturing(shape, centers, radii, radius, *, subset=None, tolerance=None) 
 
     Examples
     --------
-    >>> a = 2 * np.pi * np.arange(6) / 6
-    >>> ring = np.c_[np.cos(a), np.sin(a)] * 1.2
-    >>> sq = [[-.7, -.7], [.7, -.7], [.7, .7], [-.7, .7]]
-    >>> icd = capturing_discs(sq, ring, 0.05)
-    >>> is_capturing(sq, icd.centers, icd.radii, 0.05), is_capturing(sq, icd.centers, 2 * icd.radii, 0.05)
+    >>> square = [[0, 0], [1, 0], [1, 1], [0, 1]]
+    >>> t = np.linspace(0, 2 * np.pi, 8, endpoint=False)
+    >>> robots = np.c_[0.5 + 0.9 * np.cos(t), 0.5 + 0.9 * np.sin(t)]
+    >>> icd = capturing_discs(square, robots, 0.1)
+    >>> ok = is_capturing(square, icd.centers, icd.radii, 0.1)
+    >>> too_big = is_capturing(square, icd.centers, 2 * icd.radii, 0.1)
+    >>> ok, too_big
     (True, False)
     """
     A = as_shape(shape)
