@@ -19,7 +19,19 @@ import numpy as np
 
 from .errors import InvalidParameterError
 
-__all__ = ["as_bool", "as_int", "as_nonnegative", "as_positive", "is_number"]
+__all__ = [
+    "MAX_RADIUS",
+    "as_bool",
+    "as_choice",
+    "as_int",
+    "as_nonnegative",
+    "as_positive",
+    "as_radius",
+    "as_rng",
+    "as_robots",
+    "freeze",
+    "is_number",
+]
 
 
 def is_number(value) -> bool:
@@ -131,3 +143,91 @@ def as_bool(value, name: str) -> bool:
     if not isinstance(value, (bool, np.bool_)):
         raise InvalidParameterError(f"{name} must be True or False, got {_show(value)}")
     return bool(value)
+
+
+#: Largest robot radius accepted: squares of lengths must stay finite floats.
+MAX_RADIUS = 1e150
+
+
+def as_radius(radius, *, name: str = "radius") -> float:
+    """Validate a robot radius: a finite number in ``[0, MAX_RADIUS]``.
+
+    >>> as_radius(1e200)
+    Traceback (most recent call last):
+    ...
+    corral.errors.InvalidParameterError: radius must be <= 1e+150 (squared lengths must stay finite), got 1e+200
+    """
+    r = as_nonnegative(radius, name)
+    if r > MAX_RADIUS:
+        raise InvalidParameterError(
+            f"{name} must be <= {MAX_RADIUS:g} (squared lengths must stay finite), got {r:g}")
+    return r
+
+
+def as_robots(robots, *, name: str = "robots", batch: bool = False) -> np.ndarray:
+    """Validate robot centers: (n, 2), or (k, n, 2) with ``batch=True``."""
+    try:
+        arr = np.asarray(robots, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise InvalidParameterError(f"{name} must be numbers of shape (n, 2)") from None
+    want = 3 if batch else 2
+    shape_txt = "(k, n, 2)" if batch else "(n, 2)"
+    if arr.ndim != want or arr.shape[-1] != 2:
+        raise InvalidParameterError(f"{name} must have shape {shape_txt}, got {arr.shape}")
+    if not np.isfinite(arr).all():
+        bad = np.argwhere(~np.isfinite(arr))[0]
+        raise InvalidParameterError(f"{name}: entry {tuple(int(b) for b in bad[:-1])} is not finite")
+    return arr
+
+
+def as_choice(value, name: str, allowed) -> str:
+    """``value`` checked to be one of the option strings ``allowed``.
+
+    >>> as_choice("auto", "order", ("auto", "given"))
+    'auto'
+    >>> as_choice("x", "order", ("auto", "given"))
+    Traceback (most recent call last):
+    ...
+    corral.errors.InvalidParameterError: order must be one of 'auto', 'given'; got 'x'
+    """
+    if not isinstance(value, str) or value not in allowed:
+        raise InvalidParameterError(
+            f"{name} must be one of {', '.join(map(repr, allowed))}; got {value!r}")
+    return value
+
+
+def as_rng(rng, name: str = "rng") -> np.random.Generator:
+    """A :class:`numpy.random.Generator` from a Generator, a seed (int >= 0) or
+    None (fresh entropy: results may then differ between calls).
+
+    >>> float(as_rng(0).random()) == float(as_rng(0).random())
+    True
+    >>> as_rng(-1)
+    Traceback (most recent call last):
+    ...
+    corral.errors.InvalidParameterError: rng must be a numpy Generator, an int >= 0 or None, got -1
+    """
+    if isinstance(rng, np.random.Generator):
+        return rng
+    if rng is None:
+        return np.random.default_rng()
+    if isinstance(rng, (bool, np.bool_)) or not isinstance(rng, (int, np.integer)) or rng < 0:
+        raise InvalidParameterError(
+            f"{name} must be a numpy Generator, an int >= 0 or None, got {_show(rng)}")
+    return np.random.default_rng(int(rng))
+
+
+def freeze(result) -> None:
+    """Make every array field of a (frozen dataclass) result read-only, also
+    arrays inside tuples; for ``__post_init__``, so results can be shared."""
+    from dataclasses import fields
+
+    def lock(v):
+        if isinstance(v, np.ndarray):
+            v.setflags(write=False)
+        elif isinstance(v, tuple):
+            for x in v:
+                lock(x)
+
+    for f in fields(result):
+        lock(getattr(result, f.name))

@@ -46,19 +46,23 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ._checks import as_nonnegative
+from ._checks import as_choice, as_radius, as_robots
+from ._geometry import nearest_on_polygon, point_segment_distance
 from .errors import InvalidParameterError
 from .shapes import Shape, as_shape
 from .tolerance import Tolerance, as_tolerance
 from .width import convex_hull, width
 
 __all__ = [
+    "ORDERS",
     "REASONS",
     "CaptureResult",
     "as_radius",
     "as_robots",
     "check_capture",
     "check_capture_batch",
+    "judged_shape",
+    "resolve_subset",
 ]
 
 #: Reason codes of :class:`CaptureResult`, in the order the rules are checked.
@@ -155,48 +159,9 @@ class CaptureResult:
 # ----------------------------------------------------------------------------- inputs
 
 
-#: Largest robot radius accepted: squares of lengths must stay finite floats.
-MAX_RADIUS = 1e150
-
-
-def as_radius(radius, *, name: str = "radius") -> float:
-    """Validate a robot radius: a finite number in ``[0, MAX_RADIUS]``.
-
-    >>> as_radius(1e200)
-    Traceback (most recent call last):
-    ...
-    corral.errors.InvalidParameterError: radius must be <= 1e+150 (squared lengths must stay finite), got 1e+200
-    """
-    r = as_nonnegative(radius, name)
-    if r > MAX_RADIUS:
-        raise InvalidParameterError(
-            f"{name} must be <= {MAX_RADIUS:g} (squared lengths must stay finite), got {r:g}")
-    return r
-
-
-def as_robots(robots, *, name: str = "robots", batch: bool = False) -> np.ndarray:
-    """Validate robot centers: (n, 2), or (k, n, 2) with ``batch=True``."""
-    try:
-        arr = np.asarray(robots, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise InvalidParameterError(f"{name} must be numbers of shape (n, 2)") from None
-    want = 3 if batch else 2
-    shape_txt = "(k, n, 2)" if batch else "(n, 2)"
-    if arr.ndim != want or arr.shape[-1] != 2:
-        raise InvalidParameterError(f"{name} must have shape {shape_txt}, got {arr.shape}")
-    if not np.isfinite(arr).all():
-        bad = np.argwhere(~np.isfinite(arr))[0]
-        raise InvalidParameterError(f"{name}: entry {tuple(int(b) for b in bad[:-1])} is not finite")
-    return arr
-
-
 ORDERS = ("auto", "given")
 
 
-def _as_order(order) -> str:
-    if order not in ORDERS:
-        raise InvalidParameterError(f"order must be one of 'auto', 'given'; got {order!r}")
-    return order
 
 
 def _outside_exterior(shape: Shape, P: np.ndarray) -> np.ndarray:
@@ -228,8 +193,16 @@ def _angular_order(P: np.ndarray) -> np.ndarray:
     return np.argsort(np.arctan2(d[:, 1], d[:, 0]), kind="stable")
 
 
-def _resolve_subset(shape: Shape, subset) -> np.ndarray:
-    """The convex subset B as a CCW hull array, checked to lie inside A."""
+def resolve_subset(shape: Shape, subset) -> np.ndarray:
+    """The convex subset ``B`` the capture condition uses, as a CCW hull array.
+
+    ``subset=None``: the shape itself when convex, else
+    :func:`corral.subsets.default_subset` (computed once per shape).  A given
+    subset (an array, a polygon or a :class:`~corral.subsets.ConvexSubset`)
+    is checked to be convex and to lie inside the shape (exactly, GEOS
+    ``covers``).  Every function that builds on the capture condition
+    resolves its subset here, so they all agree with :func:`check_capture`.
+    """
     if subset is None:
         if shape.is_convex:
             return convex_hull(shape.exterior)
@@ -257,29 +230,6 @@ def _ccw_angle(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Counter-clockwise angle from vectors a to b, in [0, 2 pi)."""
     ang = np.arctan2(a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0], (a * b).sum(-1))
     return np.where(ang < 0, ang + 2 * np.pi, ang)
-
-
-def _point_segment_distance(pts: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Distances from pts (k, 2) to segments a -> b (m, 2): (k, m)."""
-    ex, ey = (b - a).T
-    ee = np.maximum(ex * ex + ey * ey, np.finfo(float).tiny)
-    dx = pts[:, 0, None] - a[:, 0]
-    dy = pts[:, 1, None] - a[:, 1]
-    t = np.clip((dx * ex + dy * ey) / ee, 0.0, 1.0)
-    return np.hypot(dx - t * ex, dy - t * ey)
-
-
-def _nearest_on_convex(px: np.ndarray, py: np.ndarray, hull: np.ndarray):
-    """Nearest points (x, y) of a closed polygon's boundary to (px, py)."""
-    ax, ay = hull[:, 0], hull[:, 1]
-    ex, ey = (np.roll(hull, -1, axis=0) - hull).T
-    ee = np.maximum(ex * ex + ey * ey, np.finfo(float).tiny)
-    dx = px[..., None] - ax
-    dy = py[..., None] - ay
-    t = np.clip((dx * ex + dy * ey) / ee, 0.0, 1.0)
-    qx, qy = ax + t * ex, ay + t * ey
-    k = np.argmin((px[..., None] - qx) ** 2 + (py[..., None] - qy) ** 2, axis=-1)[..., None]
-    return (np.take_along_axis(qx, k, -1)[..., 0], np.take_along_axis(qy, k, -1)[..., 0])
 
 
 def _chords(hull: np.ndarray, r: float, p: np.ndarray, d: np.ndarray, nu: np.ndarray):
@@ -353,7 +303,7 @@ def _gap_fails(B, r, q0, d, nu, g, m, tol, scale) -> np.ndarray:
         normals = []
         for t in (np.nan_to_num(t0), np.nan_to_num(t1)):
             ax, ay = q0[:, 0] + t * d[:, 0], q0[:, 1] + t * d[:, 1]
-            nx, ny = _nearest_on_convex(ax, ay, B)
+            nx, ny = nearest_on_polygon(ax, ay, B)
             normals.append(np.stack([ax - nx, ay - ny], -1))
         n_a, n_b = normals
         all_cap = np.zeros(len(q0), dtype=bool)
@@ -454,7 +404,7 @@ def _evaluate(A: Shape, B: np.ndarray, P: np.ndarray, r: float, tol: Tolerance,
             seg_a, seg_b = A.edges
             parts = max(1, len(q) * len(seg_a) // 2_000_000)
             dist = np.concatenate(
-                [_point_segment_distance(c, seg_a, seg_b).min(-1)
+                [point_segment_distance(c, seg_a, seg_b).min(-1)
                  for c in np.array_split(q, parts)]
             )
             overlap[near] = (inside & (dist > m)) | (~inside & (dist < r - m))
@@ -658,9 +608,9 @@ def check_capture(shape, robots, radius=0.0, *, subset=None, tolerance=None,
     P = as_robots(robots)
     r = as_radius(radius)
     tol = as_tolerance(tolerance)
-    order = _as_order(order)
+    order = as_choice(order, "order", ORDERS)
     J = judged_shape(A, P)
-    B = _resolve_subset(J, subset)
+    B = resolve_subset(J, subset)
     A_loc, B_loc, P_loc = _local(J, B, P[None])
     code, index, gaps, W = _evaluate(A_loc, B_loc, P_loc, r, tol)
     n = len(P)
@@ -767,7 +717,7 @@ def check_capture_batch(shape, robots, radius=0.0, *, subset=None, tolerance=Non
     P = as_robots(robots, batch=True)
     r = as_radius(radius)
     tol = as_tolerance(tolerance)
-    order = _as_order(order)
+    order = as_choice(order, "order", ORDERS)
     out = np.zeros(len(P), dtype=bool)
     if A.holes and len(P):  # cycles wholly outside the exterior ring: holes filled
         outside = _outside_exterior(A, P)
@@ -778,7 +728,7 @@ def check_capture_batch(shape, robots, radius=0.0, *, subset=None, tolerance=Non
     for J, rows in groups:
         if not len(rows):
             continue
-        J_loc, B, Q = _local(J, _resolve_subset(J, subset), P[rows])
+        J_loc, B, Q = _local(J, resolve_subset(J, subset), P[rows])
         step = max(1, int(chunk))
         for s in range(0, len(Q), step):
             code, index, gaps, _ = _evaluate(J_loc, B, Q[s:s + step], r, tol, first_reason=False)
@@ -793,7 +743,7 @@ def reason_codes(shape, robots, radius=0.0, *, subset=None, tolerance=None) -> n
     """Reason codes (indices into :data:`REASONS`) for a batch (k, n, 2)."""
     A = as_shape(shape)
     P = as_robots(robots, batch=True)
-    B = _resolve_subset(A, subset)
+    B = resolve_subset(A, subset)
     code, _, _, _ = _evaluate(*_local(A, B, P), as_radius(radius), as_tolerance(tolerance))
     return code
 

@@ -73,7 +73,8 @@ from functools import lru_cache
 import numpy as np
 
 from ._checks import as_int
-from .capture import _nearest_on_convex, as_radius, as_robots, check_capture
+from ._geometry import nearest_on_polygon
+from .capture import as_radius, as_robots, check_capture
 from .errors import InfeasibleError, InvalidParameterError
 from .formation import STRATEGIES, formation
 from .shapes import as_shape, signed_area
@@ -236,7 +237,7 @@ def _rows(idx, coef, b) -> _Rows:
 
 def _nearest_on_polygon(pts, poly):
     """Nearest points of the closed polygon boundary to pts (n, 2)."""
-    return np.stack(_nearest_on_convex(pts[:, 0], pts[:, 1], poly), -1)
+    return np.stack(nearest_on_polygon(pts[:, 0], pts[:, 1], poly), -1)
 
 
 def _normal_at(B, r, Y):

@@ -840,9 +840,9 @@ def _ring_place(fam: _Family, n: int, A: Shape, need: float, Dp: float, sep: flo
 
 def _subset(A: Shape, subset) -> np.ndarray:
     """The convex subset B, resolved and checked exactly as check_capture does."""
-    from .capture import _resolve_subset
+    from .capture import resolve_subset
 
-    return _resolve_subset(A, subset)
+    return resolve_subset(A, subset)
 
 
 def _perimeter(P: np.ndarray) -> float:

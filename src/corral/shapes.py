@@ -16,6 +16,7 @@ from functools import cached_property
 
 import numpy as np
 
+from ._geometry import signed_area
 from .errors import InvalidParameterError, InvalidShapeError
 
 __all__ = [
@@ -26,20 +27,6 @@ __all__ = [
     "signed_area",
     "transform_points",
 ]
-
-
-def signed_area(ring: np.ndarray) -> float:
-    """Signed area of a closed ring, positive when counter-clockwise.
-
-    Computed relative to the first vertex, which keeps it exact enough for
-    rings far from the origin.
-
-    >>> signed_area(np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]))
-    0.5
-    """
-    d = ring - ring[0]
-    x, y = d[:, 0], d[:, 1]
-    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
 
 
 def _as_float_array(obj, name: str) -> np.ndarray:

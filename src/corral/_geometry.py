@@ -1,0 +1,163 @@
+"""Geometric primitives, each written once and shared by every module.
+
+Inside corral, polygons are ``(n, 2)`` float64 arrays (no repeated closing
+vertex) and point sets ``(k, 2)``; these functions trust their input (the
+public entry points validate it once).  Shapely geometries appear only where
+GEOS does the work (:func:`erode_verified`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = [
+    "close_pairs",
+    "cross",
+    "erode_verified",
+    "nearest_on_polygon",
+    "point_segment_distance",
+    "signed_area",
+]
+
+#: Up to this many points, :func:`close_pairs` compares all pairs; above, a KD-tree.
+CLOSE_PAIRS_BRUTE_FORCE = 256
+
+
+def cross(o, a, b):
+    """The orientation of ``o -> a -> b``: ``(a - o) x (b - o)``, positive when
+    counter-clockwise.  Broadcasts over leading axes.
+
+    >>> float(cross(np.array([0.0, 0.0]), np.array([1.0, 0.0]), np.array([0.0, 1.0])))
+    1.0
+    """
+    o, a, b = np.asarray(o), np.asarray(a), np.asarray(b)
+    return ((a[..., 0] - o[..., 0]) * (b[..., 1] - o[..., 1])
+            - (a[..., 1] - o[..., 1]) * (b[..., 0] - o[..., 0]))
+
+
+def signed_area(ring: np.ndarray) -> float:
+    """Signed area of a closed ring, positive when counter-clockwise.
+
+    Computed relative to the first vertex, which keeps it exact enough for
+    rings far from the origin.
+
+    >>> signed_area(np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]))
+    0.5
+    """
+    d = ring - ring[0]
+    x, y = d[:, 0], d[:, 1]
+    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
+
+
+def point_segment_distance(pts: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Distances from points (k, 2) to segments ``a -> b`` (m, 2): (k, m).
+
+    >>> point_segment_distance(np.array([[0.5, 1.0], [2.0, 0.0]]),
+    ...                        np.array([[0.0, 0.0]]), np.array([[1.0, 0.0]])).tolist()
+    [[1.0], [1.0]]
+    """
+    ex, ey = (b - a).T
+    ee = np.maximum(ex * ex + ey * ey, np.finfo(float).tiny)
+    dx = pts[:, 0, None] - a[:, 0]
+    dy = pts[:, 1, None] - a[:, 1]
+    t = np.clip((dx * ex + dy * ey) / ee, 0.0, 1.0)
+    return np.hypot(dx - t * ex, dy - t * ey)
+
+
+def nearest_on_polygon(px: np.ndarray, py: np.ndarray, poly: np.ndarray):
+    """Nearest points ``(x, y)`` of a closed polygon's boundary to ``(px, py)``.
+
+    ``px`` and ``py`` have any common shape; so have the results.
+
+    >>> x, y = nearest_on_polygon(np.array([2.0]), np.array([0.5]),
+    ...                           np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]))
+    >>> x.tolist(), y.tolist()
+    ([1.0], [0.5])
+    """
+    ax, ay = poly[:, 0], poly[:, 1]
+    ex, ey = (np.roll(poly, -1, axis=0) - poly).T
+    ee = np.maximum(ex * ex + ey * ey, np.finfo(float).tiny)
+    dx = px[..., None] - ax
+    dy = py[..., None] - ay
+    t = np.clip((dx * ex + dy * ey) / ee, 0.0, 1.0)
+    qx, qy = ax + t * ex, ay + t * ey
+    k = np.argmin((px[..., None] - qx) ** 2 + (py[..., None] - qy) ** 2, axis=-1)[..., None]
+    return (np.take_along_axis(qx, k, -1)[..., 0], np.take_along_axis(qy, k, -1)[..., 0])
+
+
+def close_pairs(points: np.ndarray, reach: float):
+    """Index pairs ``i < j`` of points closer than ``reach`` (strictly), and
+    their distances: ``(i, j, d)``, sorted by ``(i, j)``.
+
+    All pairs are compared up to :data:`CLOSE_PAIRS_BRUTE_FORCE` points, a
+    KD-tree (scipy) finds candidates beyond; both give the same answer.
+
+    >>> i, j, d = close_pairs(np.array([[0.0, 0.0], [0.5, 0.0], [3.0, 0.0]]), 1.0)
+    >>> i.tolist(), j.tolist(), d.tolist()
+    ([0], [1], [0.5])
+    """
+    P = np.asarray(points, dtype=np.float64)
+    n = len(P)
+    if n < 2 or not reach > 0:
+        z = np.zeros(0, np.int64)
+        return z, z, np.zeros(0)
+    if n <= CLOSE_PAIRS_BRUTE_FORCE:
+        i, j = np.triu_indices(n, 1)
+    else:
+        from scipy.spatial import cKDTree
+
+        pairs = cKDTree(P).query_pairs(reach, output_type="ndarray")
+        if len(pairs) == 0:
+            z = np.zeros(0, np.int64)
+            return z, z, np.zeros(0)
+        pairs = pairs[np.lexsort((pairs[:, 1], pairs[:, 0]))]
+        i, j = pairs[:, 0].astype(np.int64), pairs[:, 1].astype(np.int64)
+    d = np.hypot(P[i, 0] - P[j, 0], P[i, 1] - P[j, 1])
+    keep = d < reach
+    return i[keep], j[keep], d[keep]
+
+
+def erode_verified(geom, d: float, *, quad_segs: int = 16, deeper: float = 2e-3,
+                   tries: int = 8):
+    """A region inside ``geom`` whose every point is at distance ``>= d`` from
+    ``geom``'s boundary: GEOS's inward buffer, checked exactly (``covers`` and
+    the boundary distance) and redone a little deeper until it passes.
+
+    The buffer's arcs are polygons, so the first try already goes
+    ``d / cos(pi / (4 quad_segs))`` deep (the chord of an arc step lies that
+    much inside the arc), then ``deeper`` relatively more, doubling each try.
+
+    Parameters
+    ----------
+    geom : shapely geometry
+        A polygonal region.
+    d : float
+        The erosion depth, ``> 0`` (``<= 0`` returns ``geom``).
+
+    Returns
+    -------
+    shapely geometry
+        Possibly empty (nothing is left, or no try passed the check).
+
+    Examples
+    --------
+    >>> import shapely
+    >>> e = erode_verified(shapely.box(0, 0, 2, 2), 0.5)
+    >>> bool(shapely.box(0, 0, 2, 2).covers(e)), 0.99 < e.area < 1.0
+    (True, True)
+    """
+    import shapely
+
+    if d <= 0:
+        return geom
+    bnd = geom.boundary
+    depth = d / np.cos(np.pi / (4 * quad_segs))
+    extra = deeper
+    for _ in range(tries):
+        e = shapely.make_valid(geom.buffer(-depth * (1.0 + extra), quad_segs=quad_segs))
+        if e.is_empty:
+            return e
+        if geom.covers(e) and shapely.distance(e.boundary, bnd) >= d:
+            return e
+        extra *= 2.0
+    return shapely.Polygon()
