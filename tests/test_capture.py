@@ -54,7 +54,7 @@ def test_not_simple_bow_tie():
 
 def test_coincident_robots_not_simple():
     P = [[-0.5, -0.5], [1.5, -0.5], [1.5, -0.5], [1.5, 1.5], [-0.5, 1.5]]
-    assert check_capture(SQUARE, P).reason == "not-simple"
+    assert check_capture(SQUARE, P, 0.0).reason == "not-simple"
 
 
 def test_reflex_cycle_is_not_claimed():
@@ -162,9 +162,9 @@ def test_subset_must_be_convex_and_inside():
     L = [[0, 0], [3, 0], [3, 1], [1, 1], [1, 3], [0, 3]]
     P = ring(12, 2.5, (1.0, 1.0))
     with pytest.raises(InvalidParameterError, match="inside the object"):
-        check_capture(L, P, subset=[[0, 0], [3, 0], [3, 3], [0, 3]])
+        check_capture(L, P, 0.0, subset=[[0, 0], [3, 0], [3, 3], [0, 3]])
     with pytest.raises(InvalidParameterError, match="must be convex"):
-        check_capture(L, P, subset=L)
+        check_capture(L, P, 0.0, subset=L)
 
 
 @pytest.mark.parametrize(

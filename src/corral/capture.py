@@ -46,8 +46,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ._checks import as_choice, as_radius, as_robots
-from ._geometry import nearest_on_polygon, point_segment_distance
+from ._checks import as_choice, as_radius, as_robots, freeze
+from ._geometry import close_pairs, nearest_on_polygon, point_segment_distance
 from .errors import InvalidParameterError
 from .shapes import Shape, as_shape
 from .tolerance import Tolerance, as_tolerance
@@ -77,6 +77,12 @@ REASONS = (
     "not-surrounding",
 )
 _CODE = {name: k for k, name in enumerate(REASONS)}
+#: Up to this many robots, the pairwise robot test runs vectorized over all cycles.
+_PAIRWISE_VECTORIZED = 64
+#: Up to this many subset vertices, the surrounding fast path loops over them.
+_SUBSET_VERTEX_LOOP = 32
+#: Point-edge distance pairs evaluated per chunk of the overlap rule.
+_DISTANCE_CHUNK = 2_000_000
 
 
 @dataclass(frozen=True, eq=False)
@@ -134,6 +140,9 @@ class CaptureResult:
     subset: np.ndarray = field(repr=False)
     cycle: np.ndarray = field(default=None, repr=False)
     holes_filled: bool = False
+
+    def __post_init__(self) -> None:
+        freeze(self)
 
     def __bool__(self) -> bool:
         return bool(self.captured)
@@ -299,7 +308,7 @@ def _gap_fails(B, r, q0, d, nu, g, m, tol, scale) -> np.ndarray:
     crosses = (hmin - r < 0) & (hmax + r > 0)
     wrong_side = hmax + r <= 0
     # side of a straddled gap: turning of the normal over the outer cap
-    if r > 1e-6 * scale:  # exact normals of B_r, well resolved
+    if r > tol.normal_resolution * scale:  # exact normals of B_r, well resolved
         normals = []
         for t in (np.nan_to_num(t0), np.nan_to_num(t1)):
             ax, ay = q0[:, 0] + t * d[:, 0], q0[:, 1] + t * d[:, 1]
@@ -322,166 +331,196 @@ def _local(A: Shape, B: np.ndarray, P: np.ndarray):
     return A.moved((-o[0], -o[1], 0.0)), B - o, P - o
 
 
+def _shifted(Z: np.ndarray, s: int) -> np.ndarray:
+    """``Z[:, (i + s) % n]`` for (k, n) arrays."""
+    return np.concatenate([Z[:, s:], Z[:, :s]], axis=1)
+
+
+class _Cycles:
+    """k robot cycles (k, n, 2) judged against one scene, rule by rule.
+
+    Each rule method marks the live cycles (no rule failed yet) that it
+    fails with its reason code and the robot or gap it names; the order in
+    which :func:`_evaluate` calls them decides which failure is reported.
+    Everything is in local coordinates.
+    """
+
+    def __init__(self, A: Shape, B: np.ndarray, P: np.ndarray, r: float, tol: Tolerance):
+        self.A, self.B, self.P, self.r, self.tol = A, B, P, r, tol
+        self.k, self.n = P.shape[:2]
+        self.W = float(width(B).value)
+        self.scale = self.W + 2 * r
+        self.m = tol.margin(self.scale)
+        self.code = np.zeros(self.k, dtype=np.int8)
+        self.index = np.full(self.k, -1, dtype=np.int64)
+        self.X = np.ascontiguousarray(P[..., 0])
+        self.Y = np.ascontiguousarray(P[..., 1])
+        self.gx = _shifted(self.X, 1) - self.X
+        self.gy = _shifted(self.Y, 1) - self.Y
+        self.gaps = np.hypot(self.gx, self.gy)
+        self.orient = np.ones(self.k)
+
+    def live(self) -> np.ndarray:
+        return self.code == 0
+
+    def fail(self, mask, name: str, idx) -> None:
+        new = mask & (self.code == 0)
+        self.code[new] = _CODE[name]
+        self.index[new] = np.asarray(idx)[new] if np.ndim(idx) else idx
+
+    def fail_rows(self, rows: np.ndarray, bad: np.ndarray, which: np.ndarray, name: str) -> None:
+        """Fail cycles ``rows`` (indices) where ``bad``, naming ``which``."""
+        full, idx = np.zeros(self.k, dtype=bool), np.zeros(self.k, dtype=np.int64)
+        full[rows], idx[rows] = bad, which
+        self.fail(full, name, idx)
+
+    # ------------------------------------------------------------------ rules
+
+    def robots_overlap(self) -> None:
+        """Robots are discs: no two may overlap (touching allowed); coincident
+        points (r = 0) are left to the simplicity rule."""
+        rows = np.flatnonzero(self.live())
+        if not self.r > 0 or not len(rows):
+            return
+        lim = 2 * self.r - self.m
+        Xs, Ys = self.X[rows], self.Y[rows]
+        if self.n <= _PAIRWISE_VECTORIZED:
+            close = np.zeros(Xs.shape, dtype=bool)
+            for s in range(1, self.n // 2 + 1):  # pairs (i, i + s): each pair once
+                ex, ey = Xs - _shifted(Xs, s), Ys - _shifted(Ys, s)
+                close |= ex * ex + ey * ey < max(lim, 0.0) ** 2
+            bad, which = close.any(1), np.argmax(close, 1)
+        else:
+            bad = np.zeros(len(rows), dtype=bool)
+            which = np.zeros(len(rows), dtype=np.int64)
+            for j in range(len(rows)):
+                i, _, _ = close_pairs(np.stack([Xs[j], Ys[j]], -1), lim)
+                if len(i):
+                    bad[j], which[j] = True, int(i[0])
+        self.fail_rows(rows, bad, which, "robots-overlap")
+
+    def robot_overlaps_object(self) -> None:
+        """b. No robot overlaps A (touching allowed); the exact distance only
+        for centers near A's bounding circle."""
+        live = self.live()
+        if not live.any():
+            return
+        A, r, m = self.A, self.r, self.m
+        overlap = np.zeros((int(live.sum()), self.n), dtype=bool)
+        c0 = 0.5 * (A.exterior.min(0) + A.exterior.max(0))
+        rho = float(np.hypot(*(A.exterior - c0).T).max())
+        ex, ey = self.X[live] - c0[0], self.Y[live] - c0[1]
+        near = ex * ex + ey * ey <= (rho + r) ** 2
+        if near.any():
+            import shapely
+
+            q = self.P[live][near]
+            inside = shapely.contains_xy(A.geometry, q[:, 0], q[:, 1])
+            seg_a, seg_b = A.edges
+            parts = max(1, len(q) * len(seg_a) // _DISTANCE_CHUNK)
+            dist = np.concatenate([point_segment_distance(c, seg_a, seg_b).min(-1)
+                                   for c in np.array_split(q, parts)])
+            overlap[near] = (inside & (dist > m)) | (~inside & (dist < r - m))
+        self.fail_rows(np.flatnonzero(live), overlap.any(1), np.argmax(overlap, 1),
+                       "robot-overlaps-object")
+
+    def simple_and_convex(self) -> None:
+        """a. A simple cycle: positive gaps, no fold-backs, total turning
+        +-2 pi; d. in convex position (with all turns one way, turning +-2 pi
+        is equivalent to simple)."""
+        n, tol = self.n, self.tol
+        px, py = _shifted(self.gx, n - 1), _shifted(self.gy, n - 1)  # the previous gap
+        crs = px * self.gy - py * self.gx
+        dot = px * self.gx + py * self.gy
+        zero_gap = self.gaps <= 0
+        self.fail(zero_gap.any(1), "not-simple", np.argmax(zero_gap, 1))
+        total = np.arctan2(crs, dot).sum(1)
+        self.orient = np.sign(total)
+        lens = self.gaps * _shifted(self.gaps, n - 1)
+        foldback = (np.abs(crs) <= tol.collinear * lens) & (dot < 0)
+        self.fail(foldback.any(1), "not-simple", np.argmax(foldback, 1))
+        reflex = self.orient[:, None] * crs < -tol.collinear * lens
+        winding = np.abs(total) / (2 * np.pi)
+        self.fail(np.abs(winding - 1) >= 0.5, "not-simple", 0)
+        self.fail(reflex.any(1), "not-convex", np.argmax(reflex, 1))
+
+    def gap_too_wide(self) -> None:
+        """c. Every gap < W + 2r (strict, conservative)."""
+        wide = ~self.tol.less(self.gaps, self.scale, self.scale)
+        self.fail(wide.any(1), "gap-too-wide", np.argmax(np.where(wide, self.gaps, -1.0), 1))
+
+    def surrounding(self) -> None:
+        """e. Every gap line keeps B_r on its inner side (or straddles it with
+        a small outer cap), on counter-clockwise cycles."""
+        live = self.live()
+        if not live.any():
+            return
+        n = self.n
+        Q = self.P[live]
+        flip = self.orient[live] < 0
+        if flip.any():
+            Q[flip] = Q[flip][:, ::-1]
+        bad_gap = _bad_gaps(self.B, self.r, Q, self.m, self.tol, self.scale)
+        n_idx = np.argmax(bad_gap, 1)  # report gap indices in the given order
+        n_idx = np.where(flip, (n - 2 - n_idx) % n, n_idx)
+        self.fail_rows(np.flatnonzero(live), bad_gap.any(1), n_idx, "not-surrounding")
+
+
+def _bad_gaps(B: np.ndarray, r: float, Q: np.ndarray, m: float, tol: Tolerance,
+              scale: float) -> np.ndarray:
+    """Rule e for counter-clockwise cycles Q (k, n, 2): (k, n) True where gap
+    ``i`` fails.  Fast path first: gap lines that keep ``B_r`` strictly on
+    their inner side (inner normal ``nu = (-dy, dx)``, ``h_min = min_j nu .
+    (B_j - q0)``)."""
+    n = Q.shape[1]
+    q0 = Q.reshape(-1, 2)
+    LX, LY = np.ascontiguousarray(q0[:, 0]), np.ascontiguousarray(q0[:, 1])
+    Qn = np.concatenate([Q[:, 1:], Q[:, :1]], axis=1).reshape(-1, 2)
+    dx, dy = Qn[:, 0] - LX, Qn[:, 1] - LY
+    g = np.hypot(dx, dy)
+    dx /= g
+    dy /= g
+    c = dx * LY - dy * LX
+    if len(B) <= _SUBSET_VERTEX_LOOP:
+        hmin = np.full(len(LX), np.inf)
+        for bx, by in B:
+            np.minimum(hmin, dx * by - dy * bx, out=hmin)
+    else:
+        hmin = (np.stack([-dy, dx], -1) @ B.T).min(1)
+    near = hmin - c <= r
+    bad_gap = np.zeros(len(q0), dtype=bool)
+    if near.any():
+        d = np.stack([dx[near], dy[near]], -1)
+        nu = np.stack([-d[:, 1], d[:, 0]], -1)
+        bad_gap[near] = _gap_fails(B, r, q0[near], d, nu, g[near], m, tol, scale)
+    return bad_gap.reshape(-1, n)
+
+
+#: The order rules are checked in: the first failure is the reported reason.
+_RULES = ("robots_overlap", "robot_overlaps_object", "simple_and_convex", "gap_too_wide",
+          "surrounding")
+#: When only the verdict matters, the costly pairwise robot test runs last, on survivors.
+_RULES_VERDICT = ("robot_overlaps_object", "simple_and_convex", "gap_too_wide", "surrounding",
+                  "robots_overlap")
+
+
 def _evaluate(A: Shape, B: np.ndarray, P: np.ndarray, r: float, tol: Tolerance,
               first_reason: bool = True):
     """All rules for k robot cycles P (k, n, 2), in local coordinates.
 
     With ``first_reason`` the code of each cycle is the first failed rule in
-    the order of :data:`REASONS`; without, only "captured or not" is exact
-    (the costly pairwise robot test then runs last, on the survivors).
+    the order of :data:`REASONS`; without, only "captured or not" is exact.
 
     Returns (code (k,), index (k,), gaps (k, n), W).  Gaps follow the given
     order; the geometry inside works on counter-clockwise cycles.
     """
-    k, n, _ = P.shape
-    W = float(width(B).value)
-    scale = W + 2 * r
-    code = np.zeros(k, dtype=np.int8)
-    index = np.full(k, -1, dtype=np.int64)
-    X, Y = np.ascontiguousarray(P[..., 0]), np.ascontiguousarray(P[..., 1])
-
-    def shifted(Z, s):  # Z[:, (i + s) % n]
-        return np.concatenate([Z[:, s:], Z[:, :s]], axis=1)
-
-    gx, gy = shifted(X, 1) - X, shifted(Y, 1) - Y
-    gaps = np.hypot(gx, gy)
-    if n < 3:
-        code[:] = _CODE["too-few-robots"]
-        return code, index, gaps, W
-
-    def fail(mask, name, idx):
-        new = mask & (code == 0)
-        code[new] = _CODE[name]
-        index[new] = np.asarray(idx)[new] if np.ndim(idx) else idx
-
-    m = tol.margin(scale)
-
-    def robots_overlap(rows):
-        """Rows (configs) where two robot discs overlap (touching allowed)."""
-        Xs, Ys = X[rows], Y[rows]
-        if n <= 64:
-            lim = max(2 * r - m, 0.0) ** 2
-            close = np.zeros(Xs.shape, dtype=bool)
-            for s in range(1, n // 2 + 1):  # pairs (i, i + s): each pair once
-                ex, ey = Xs - shifted(Xs, s), Ys - shifted(Ys, s)
-                close |= ex * ex + ey * ey < lim
-            return close.any(1), np.argmax(close, 1)
-        from scipy.spatial import cKDTree
-
-        bad = np.zeros(len(Xs), dtype=bool)
-        which = np.zeros(len(Xs), dtype=np.int64)
-        for j in range(len(Xs)):
-            pj = np.stack([Xs[j], Ys[j]], -1)
-            pairs = cKDTree(pj).query_pairs(2 * r - m, output_type="ndarray")
-            if len(pairs):
-                dist = np.hypot(*(pj[pairs[:, 0]] - pj[pairs[:, 1]]).T)
-                hit = pairs[dist < 2 * r - m]
-                if len(hit):
-                    bad[j], which[j] = True, int(hit[0, 0])
-        return bad, which
-
-    # robots are discs: no two may overlap (touching allowed); r = 0 points
-    # may not coincide either (that is left to the simplicity rule).  When
-    # only the verdict matters, this is checked last, on the survivors.
-    if r > 0 and first_reason:
-        bad, which = robots_overlap(slice(None))
-        fail(bad, "robots-overlap", which)
-
-    # b. no robot overlaps A (touching allowed)
-    live = code == 0
-    if live.any():
-        overlap = np.zeros((int(live.sum()), n), dtype=bool)
-        # exact test only for centers near A's bounding circle
-        c0 = 0.5 * (A.exterior.min(0) + A.exterior.max(0))
-        rho = float(np.hypot(*(A.exterior - c0).T).max())
-        ex, ey = X[live] - c0[0], Y[live] - c0[1]
-        near = ex * ex + ey * ey <= (rho + r) ** 2
-        if near.any():
-            import shapely
-
-            q = P[live][near]
-            inside = shapely.contains_xy(A.geometry, q[:, 0], q[:, 1])
-            seg_a, seg_b = A.edges
-            parts = max(1, len(q) * len(seg_a) // 2_000_000)
-            dist = np.concatenate(
-                [point_segment_distance(c, seg_a, seg_b).min(-1)
-                 for c in np.array_split(q, parts)]
-            )
-            overlap[near] = (inside & (dist > m)) | (~inside & (dist < r - m))
-        bad = np.zeros(k, dtype=bool)
-        which = np.zeros(k, dtype=np.int64)
-        bad[live] = overlap.any(1)
-        which[live] = np.argmax(overlap, 1)
-        fail(bad, "robot-overlaps-object", which)
-
-    # a. simple cycle: positive gaps, no fold-backs, total turning +-2 pi
-    px, py = shifted(gx, n - 1), shifted(gy, n - 1)  # the previous gap
-    crs = px * gy - py * gx
-    dot = px * gx + py * gy
-    zero_gap = gaps <= 0
-    fail(zero_gap.any(1), "not-simple", np.argmax(zero_gap, 1))
-    turn = np.arctan2(crs, dot)
-    total = turn.sum(1)
-    orient = np.sign(total)
-    lens = gaps * shifted(gaps, n - 1)
-    foldback = (np.abs(crs) <= tol.collinear * lens) & (dot < 0)
-    fail(foldback.any(1), "not-simple", np.argmax(foldback, 1))
-    # d. convex position; with all turns one way, turning +-2 pi <=> simple
-    reflex = orient[:, None] * crs < -tol.collinear * lens
-    winding = np.abs(total) / (2 * np.pi)
-    fail(np.abs(winding - 1) >= 0.5, "not-simple", 0)
-    fail(reflex.any(1), "not-convex", np.argmax(reflex, 1))
-
-    # c. gaps < W + 2r (strict, conservative)
-    wide = ~tol.less(gaps, scale, scale)
-    fail(wide.any(1), "gap-too-wide", np.argmax(np.where(wide, gaps, -1.0), 1))
-
-    # e. surrounding, on counter-clockwise cycles
-    live = code == 0
-    if live.any():
-        Q = P[live]
-        flip = orient[live] < 0
-        if flip.any():
-            Q[flip] = Q[flip][:, ::-1]
-        q0 = Q.reshape(-1, 2)
-        LX, LY = np.ascontiguousarray(q0[:, 0]), np.ascontiguousarray(q0[:, 1])
-        Qn = np.concatenate([Q[:, 1:], Q[:, :1]], axis=1).reshape(-1, 2)
-        dx, dy = Qn[:, 0] - LX, Qn[:, 1] - LY
-        g = np.hypot(dx, dy)
-        dx /= g
-        dy /= g
-        # fast path: gap lines that keep B_r strictly on their inner side
-        # (inner normal nu = (-dy, dx); h_min = min_j nu . (B_j - q0))
-        c = dx * LY - dy * LX
-        if len(B) <= 32:
-            hmin = np.full(len(LX), np.inf)
-            for bx, by in B:
-                np.minimum(hmin, dx * by - dy * bx, out=hmin)
-        else:
-            hmin = (np.stack([-dy, dx], -1) @ B.T).min(1)
-        near = hmin - c <= r
-        d = np.stack([dx[near], dy[near]], -1)
-        nu = np.stack([-d[:, 1], d[:, 0]], -1)
-        bad_gap = np.zeros(len(q0), dtype=bool)
-        if near.any():
-            bad_gap[near] = _gap_fails(B, r, q0[near], d, nu, g[near], m, tol, scale)
-        bad_gap = bad_gap.reshape(-1, n)
-        # report gap indices in the given order
-        n_idx = np.argmax(bad_gap, 1)
-        n_idx = np.where(flip, (n - 2 - n_idx) % n, n_idx)
-        bad = np.zeros(k, dtype=bool)
-        which = np.zeros(k, dtype=np.int64)
-        bad[live] = bad_gap.any(1)
-        which[live] = n_idx
-        fail(bad, "not-surrounding", which)
-    if r > 0 and not first_reason:
-        live = np.flatnonzero(code == 0)
-        if len(live):
-            bad, which = robots_overlap(live)
-            full, idx = np.zeros(k, dtype=bool), np.zeros(k, dtype=np.int64)
-            full[live], idx[live] = bad, which
-            fail(full, "robots-overlap", idx)
-    return code, index, gaps, W
+    cy = _Cycles(A, B, P, r, tol)
+    if cy.n < 3:
+        cy.code[:] = _CODE["too-few-robots"]
+    else:
+        for rule in (_RULES if first_reason else _RULES_VERDICT):
+            getattr(cy, rule)()
+    return cy.code, cy.index, cy.gaps, cy.W
 
 
 def _hull_cycle(P: np.ndarray, *, given_order: bool = True) -> np.ndarray | None:
@@ -550,7 +589,7 @@ def _decide(A: Shape, B: np.ndarray, P: np.ndarray, r: float, tol: Tolerance, or
     return code, index, gaps, cycle, "order"
 
 
-def check_capture(shape, robots, radius=0.0, *, subset=None, tolerance=None,
+def check_capture(shape, robots, radius, *, subset=None, tolerance=None,
                   order: str = "auto") -> CaptureResult:
     """Check the sufficient capture condition for one robot cycle.
 
@@ -686,7 +725,7 @@ def _detail(reason: str, i: int, n: int, gaps: np.ndarray, W: float, r: float,
     )
 
 
-def check_capture_batch(shape, robots, radius=0.0, *, subset=None, tolerance=None,
+def check_capture_batch(shape, robots, radius, *, subset=None, tolerance=None,
                         order: str = "auto", chunk: int = 16384) -> np.ndarray:
     """Check many robot cycles against one object at once.
 
@@ -739,7 +778,7 @@ def check_capture_batch(shape, robots, radius=0.0, *, subset=None, tolerance=Non
     return out
 
 
-def reason_codes(shape, robots, radius=0.0, *, subset=None, tolerance=None) -> np.ndarray:
+def reason_codes(shape, robots, radius, *, subset=None, tolerance=None) -> np.ndarray:
     """Reason codes (indices into :data:`REASONS`) for a batch (k, n, 2)."""
     A = as_shape(shape)
     P = as_robots(robots, batch=True)

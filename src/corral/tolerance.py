@@ -50,17 +50,23 @@ class Tolerance:
     collinear : float
         Three points whose turn has ``|sin| <= collinear`` count as
         collinear (rounding cannot decide their side).  Default ``1e-12``.
+    normal_resolution : float
+        A robot radius below ``normal_resolution * (W + 2r)`` is too small
+        to resolve the normals of ``B_r`` at a chord's ends; the capture
+        condition then takes conservative normals from ``B``'s edges.
+        Default ``1e-6``.
     """
 
     rel: float = 1e-9
     abs: float = 0.0
     angle: float = 1e-9
     collinear: float = 1e-12
+    normal_resolution: float = 1e-6
 
     def __post_init__(self) -> None:
         from ._checks import as_nonnegative
 
-        for name in ("rel", "abs", "angle", "collinear"):
+        for name in ("rel", "abs", "angle", "collinear", "normal_resolution"):
             object.__setattr__(self, name, as_nonnegative(getattr(self, name), f"tolerance.{name}"))
 
     def margin(self, scale: float) -> float:
