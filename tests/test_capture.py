@@ -5,13 +5,8 @@ from hypothesis import strategies as st
 
 from corral import InvalidParameterError, check_capture, check_capture_batch, width
 from corral.capture import REASONS, reason_codes
-
-SQUARE = np.array([[0.0, 0], [1, 0], [1, 1], [0, 1]])
-
-
-def ring(n, R, center=(0.0, 0.0), phase=0.0):
-    a = phase + np.linspace(0, 2 * np.pi, n, endpoint=False)
-    return np.asarray(center) + R * np.c_[np.cos(a), np.sin(a)]
+from helpers import SQUARE
+from helpers import make_ring as ring
 
 
 def disc_polygon(rho, m=64):

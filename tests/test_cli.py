@@ -12,8 +12,9 @@ from click.testing import CliRunner
 import corral
 from corral import cli as cli_module
 from corral.cli import cli, main
+from helpers import SQUARE as _SQUARE
 
-SQUARE = [[0, 0], [1, 0], [1, 1], [0, 1]]
+SQUARE = _SQUARE.tolist()  # written to JSON files
 L_SHAPE = [[0, 0], [2, 0], [2, 1], [1, 1], [1, 2], [0, 2]]
 COMMANDS = ["width", "check", "subset", "formation", "discs", "verify", "transport", "demo"]
 ROBOTS_SCHEMA = 'JSON [[x, y], ...] or {"robots": [[x, y], ...]}'

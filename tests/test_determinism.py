@@ -14,6 +14,7 @@ import pytest
 
 import corral
 from corral import examples
+from helpers import SQUARE, make_ring
 
 # Runs in this process and in a fresh one; prints one JSON line of fingerprints.
 SCENARIO = r'''
@@ -162,14 +163,9 @@ def test_uniform_disc_choices_pass_the_default_check():
 # ----------------------------------------------------------------------------- order and holes
 
 
-def _ring(n, R, c=(0.0, 0.0), phase=0.0):
-    a = phase + 2 * np.pi * np.arange(n) / n
-    return np.c_[c[0] + R * np.cos(a), c[1] + R * np.sin(a)]
-
-
 def test_robots_in_convex_position_in_any_order():
-    sq = [[0, 0], [1, 0], [1, 1], [0, 1]]
-    ring = _ring(8, 0.9, (0.5, 0.5))
+    sq = SQUARE
+    ring = make_ring(8, 0.9, (0.5, 0.5))
     perm = np.random.default_rng(0).permutation(8)
     res = corral.check_capture(sq, ring[perm], 0.1)
     assert res and res.reason == "captured"
@@ -185,9 +181,9 @@ def test_robots_in_convex_position_in_any_order():
 
 
 def test_out_of_order_and_not_convex_says_give_the_order():
-    sq = [[0, 0], [1, 0], [1, 1], [0, 1]]
+    sq = SQUARE
     # a star-shaped (non-convex) cycle given in a crossing order
-    P = np.r_[_ring(6, 1.0, (0.5, 0.5)), _ring(6, 0.75, (0.5, 0.5), np.pi / 6)]
+    P = np.r_[make_ring(6, 1.0, (0.5, 0.5)), make_ring(6, 0.75, (0.5, 0.5), np.pi / 6)]
     P = P[[0, 7, 2, 9, 4, 11, 6, 1, 8, 3, 10, 5]]
     res = corral.check_capture(sq, P, 0.0)
     if not res:
@@ -197,17 +193,17 @@ def test_out_of_order_and_not_convex_says_give_the_order():
 
 def test_order_is_validated():
     with pytest.raises(corral.InvalidParameterError, match="order must be one of"):
-        corral.check_capture([[0, 0], [1, 0], [0, 1]], _ring(4, 3), 0.1, order="sorted")
+        corral.check_capture([[0, 0], [1, 0], [0, 1]], make_ring(4, 3), 0.1, order="sorted")
 
 
 def _annulus(R=1.0, r_in=0.9, n=64):
-    outer = _ring(n, R)
+    outer = make_ring(n, R)
     return corral.as_shape({"exterior": outer, "holes": [(r_in / R) * outer[::-1]]})
 
 
 def test_annulus_with_three_outside_robots_is_captured_and_verified():
     ann = _annulus()
-    P = _ring(3, 1.15, phase=0.1)
+    P = make_ring(3, 1.15, phase=0.1)
     res = corral.check_capture(ann, P, 0.1)
     assert res and res.holes_filled
     # the filled annulus is the 64-gon: W = 2 cos(pi / 64)
@@ -217,7 +213,7 @@ def test_annulus_with_three_outside_robots_is_captured_and_verified():
 
 def test_robot_in_a_hole_is_judged_with_the_holes():
     ann = _annulus()
-    P = np.r_[_ring(3, 1.15, phase=0.1), [[0.0, 0.0]]]
+    P = np.r_[make_ring(3, 1.15, phase=0.1), [[0.0, 0.0]]]
     res = corral.check_capture(ann, P, 0.1)
     assert not res.holes_filled
     assert not res
@@ -227,7 +223,7 @@ def test_robot_in_a_hole_is_judged_with_the_holes():
 
 def test_batch_fills_holes_per_cycle():
     ann = _annulus()
-    P = _ring(3, 1.15, phase=0.1)
+    P = make_ring(3, 1.15, phase=0.1)
     inner = np.r_[P[:2], [[0.0, 0.0]]]
     got = corral.check_capture_batch(ann, np.stack([P, inner, 2 * P]), 0.1)
     assert got.tolist() == [True, False, False]

@@ -5,8 +5,7 @@ import shapely
 import corral
 from corral import InvalidParameterError, InvalidShapeError, as_pose, as_shape, transform_points
 from corral.shapes import signed_area
-
-SQUARE = [[0, 0], [1, 0], [1, 1], [0, 1]]
+from helpers import SQUARE
 
 
 def test_normalizes_to_ccw_float_and_drops_closing_vertex():
