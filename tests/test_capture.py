@@ -146,11 +146,15 @@ def test_nonconvex_without_subset_needs_one_or_uses_default():
     P = ring(12, 2.5, (1.0, 1.0))
     res = check_capture(L, P, radius=0.0, subset=B)
     assert res.width == pytest.approx(1.0)
-    try:
-        import corral.subsets  # noqa: F401
-    except ImportError:
-        with pytest.raises(InvalidParameterError, match="not convex: pass subset="):
-            check_capture(L, P, radius=0.0)
+    # no subset: the shape's default subset (computed once, shared with every other step)
+    from corral import convex_hull, default_subset
+
+    best = default_subset(L)
+    res = check_capture(L, P, radius=0.0)
+    np.testing.assert_array_equal(res.subset, convex_hull(best.polygon))
+    assert res.width == pytest.approx(best.width, rel=1e-12)
+    assert res.width > 1.4  # wider than the partition's 1 x 3 bar
+    assert default_subset(L) is best
 
 
 def test_subset_must_be_convex_and_inside():

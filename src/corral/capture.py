@@ -50,6 +50,7 @@ from ._checks import as_choice, as_radius, as_robots, freeze
 from ._geometry import close_pairs, nearest_on_polygon, point_segment_distance
 from .errors import InvalidParameterError
 from .shapes import Shape, as_shape
+from .subsets import default_subset
 from .tolerance import Tolerance, as_tolerance
 from .width import convex_hull, width
 
@@ -215,14 +216,7 @@ def resolve_subset(shape: Shape, subset) -> np.ndarray:
     if subset is None:
         if shape.is_convex:
             return convex_hull(shape.exterior)
-        try:
-            from .subsets import convex_subset
-        except ImportError:
-            raise InvalidParameterError(
-                "shape is not convex: pass subset=, a convex polygon inside it "
-                "(Lemma 3 captures a nonconvex object through a convex subset)"
-            ) from None
-        return convex_hull(convex_subset(shape).polygon)
+        return convex_hull(default_subset(shape).polygon)
     poly = getattr(subset, "polygon", subset)  # accept a ConvexSubset result
     b = as_shape(poly, name="subset")
     if not b.is_convex:
