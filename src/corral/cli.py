@@ -832,6 +832,24 @@ def transport_cmd(shape, goal, start, radius, n, obstacles, speed, planner_time,
     _exit(EXIT_YES if plan and check else EXIT_NO)
 
 
+def _demo_rows(res) -> list[tuple[str, str]]:
+    """The demo's summary table: one row per pipeline step."""
+    s, f, d, v, p = res.subset, res.formation, res.discs, res.verdict, res.plan
+    t = res.timings
+    return [
+        ("object", f"L-bracket, {len(res.shape.exterior)} vertices, area {res.shape.area:.3g}"),
+        ("convex subset", f"W = {s.width:.4g} ({s.method}); optimum in "
+                          f"[{s.bounds[0]:.4g}, {s.bounds[1]:.4g}]  [{t['subset']:.2f} s]"),
+        ("formation", f"{f.n} robots of radius {f.radius:g} (bound {f.n_min_bound}), "
+                      f"{res.capture.reason}  [{t['formation']:.2f} s]"),
+        ("capturing discs", f"{len(d.radii)} maximal discs, smallest radius "
+                            f"{d.min_radius:.3g}  [{t['discs']:.2f} s]"),
+        ("verify", f"{v.status}: {getattr(v, 'detail', v.reason)}  [{t['verify']:.2f} s]"),
+        ("transport", f"{'reached the goal' if p else p.reason}: {p.steps} ICD sets, "
+                      f"OMPL {p.ompl_time:.2f} s  [{t['transport']:.2f} s]"),
+    ]
+
+
 @cli.command("demo", short_help="the whole pipeline on a built-in object")
 @click.option("--out", type=_OutputFolder(), default="corral-demo", show_default=True,
               metavar="FOLDER", help="folder for demo.png and transport.gif")
@@ -851,7 +869,7 @@ def demo_cmd(out, gif, json_out):
     if json_out:
         _print_json(res.to_dict())
     else:
-        _table("corral demo", res.rows)
+        _table("corral demo", _demo_rows(res))
     out.mkdir(exist_ok=True)
     _picture(out / "demo.png", lambda: draw_demo(res))
     if gif and res.plan:

@@ -67,24 +67,6 @@ class DemoResult:
     plan: object
     timings: dict = field(default_factory=dict)
 
-    @property
-    def rows(self) -> list[tuple[str, str]]:
-        """Summary rows for a table."""
-        s, f, d, v, p = self.subset, self.formation, self.discs, self.verdict, self.plan
-        t = self.timings
-        return [
-            ("object", f"L-bracket, {len(self.shape.exterior)} vertices, area {self.shape.area:.3g}"),
-            ("convex subset", f"W = {s.width:.4g} ({s.method}); optimum in "
-                              f"[{s.bounds[0]:.4g}, {s.bounds[1]:.4g}]  [{t['subset']:.2f} s]"),
-            ("formation", f"{f.n} robots of radius {f.radius:g} (bound {f.n_min_bound}), "
-                          f"{self.capture.reason}  [{t['formation']:.2f} s]"),
-            ("capturing discs", f"{len(d.radii)} maximal discs, smallest radius "
-                                f"{d.min_radius:.3g}  [{t['discs']:.2f} s]"),
-            ("verify", f"{v.status}: {v.reason}  [{t['verify']:.2f} s]"),
-            ("transport", f"{'reached the goal' if p else p.reason}: {p.steps} ICD sets, "
-                          f"OMPL {p.ompl_time:.2f} s  [{t['transport']:.2f} s]"),
-        ]
-
     def to_dict(self) -> dict:
         """Plain-JSON form."""
         return {
