@@ -126,11 +126,25 @@ def test_glyph_inside_its_rasterization():
     assert ours.sum() > 0.9 * ink.sum()
 
 
+def test_glyph_max_deviation_bounds_the_outline():
+    exact = exact_glyph_region("O")
+    coarse, fine = ex.glyph("O", max_deviation=0.02), ex.glyph("O")
+    for s, eps in ((coarse, 0.02), (fine, 1e-3)):
+        assert exact.covers(s.geometry)
+        assert shapely.hausdorff_distance(s.geometry.boundary, exact.boundary) < 3 * eps
+    assert coarse.n_vertices < fine.n_vertices
+    assert coarse.area < fine.area
+
+
 def test_glyph_errors():
     with pytest.raises(InvalidParameterError, match="one visible character"):
         ex.glyph("AB")
     with pytest.raises(InvalidParameterError, match="font 'No Such Font' not found"):
         ex.glyph("A", font="No Such Font")
+    with pytest.raises(InvalidParameterError, match="max_deviation must be a finite number > 0"):
+        ex.glyph("A", max_deviation=0)
+    with pytest.raises(TypeError, match="tolerance"):
+        ex.glyph("A", tolerance=1e-3)
 
 
 def test_horse_is_the_pixel_union():
@@ -151,7 +165,11 @@ def test_bad_parameters():
         ex.l_shape(1, 1, 2)
     with pytest.raises(InvalidParameterError, match="inner must be < outer"):
         ex.star(5, 1, 2)
-    with pytest.raises(InvalidParameterError, match="n must be an int >= 3"):
+    with pytest.raises(InvalidParameterError, match="^n must be an int >= 3, got 2$"):
         ex.regular_polygon(2)
+    with pytest.raises(InvalidParameterError, match="^n must be an int >= 3, got True$"):
+        ex.regular_polygon(True)
+    with pytest.raises(InvalidParameterError, match="^downsample must be an int >= 1, got 2.0$"):
+        ex.horse(downsample=2.0)
     with pytest.raises(InvalidParameterError, match="a must be a finite number > 0"):
         ex.ellipse(-1, 1)

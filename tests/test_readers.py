@@ -13,7 +13,16 @@ from hypothesis import strategies as st
 from scipy import ndimage
 
 from corral.errors import InvalidParameterError, InvalidShapeError
-from corral.readers import from_curve, from_implicit, read_image, read_shape, read_svg
+from corral.readers import (
+    DEFAULT_RELATIVE_DEVIATION,
+    flatten_bezier,
+    from_curve,
+    from_implicit,
+    from_rings,
+    read_image,
+    read_shape,
+    read_svg,
+)
 from corral.shapes import Shape
 
 
@@ -54,7 +63,7 @@ def exact_blob():
 
 
 def test_svg_path_curves_inside_exact_blob():
-    s = read_svg(BLOB, tolerance=0.05, flip_y=False)
+    s = read_svg(BLOB, max_deviation=0.05, flip_y=False)
     exact = shapely.Polygon(exact_blob())
     assert_inner(s, exact, 0.05)
     assert s.area > 0.99 * exact.area
@@ -64,7 +73,7 @@ def test_svg_path_curves_inside_exact_blob():
 def test_svg_circle_with_group_transform(tol):
     svg = ('<svg xmlns="http://www.w3.org/2000/svg"><g transform="translate(100, 50) scale(2)">'
            '<circle id="c" cx="5" cy="5" r="10"/></g></svg>')
-    s = read_svg(svg, path_id="c", tolerance=tol, flip_y=False)
+    s = read_svg(svg, path_id="c", max_deviation=tol, flip_y=False)
     r = np.hypot(s.exterior[:, 0] - 110, s.exterior[:, 1] - 60)
     assert r.max() <= 20 - 0.99 * tol  # every vertex at least eps inside the radius-20 disc
     assert s.area > np.pi * (20 - 3 * tol) ** 2
@@ -72,7 +81,7 @@ def test_svg_circle_with_group_transform(tol):
 
 def test_svg_rotated_ellipse_inside():
     svg = ('<svg><ellipse cx="0" cy="0" rx="3" ry="1" transform="rotate(30)"/></svg>')
-    s = read_svg(svg, tolerance=1e-3, flip_y=False)
+    s = read_svg(svg, max_deviation=1e-3, flip_y=False)
     c, sn = np.cos(np.radians(-30)), np.sin(np.radians(-30))
     x = c * s.exterior[:, 0] - sn * s.exterior[:, 1]
     y = sn * s.exterior[:, 0] + c * s.exterior[:, 1]
@@ -117,9 +126,9 @@ def test_svg_self_intersecting_path_is_an_error():
         read_svg("M 0 0 L 10 10 L 10 0 L 0 10 Z")
 
 
-def test_svg_bad_tolerance():
-    with pytest.raises(InvalidParameterError, match="tolerance must be a finite number > 0"):
-        read_svg(BLOB, tolerance=-1)
+def test_svg_bad_max_deviation():
+    with pytest.raises(InvalidParameterError, match="max_deviation must be a finite number > 0"):
+        read_svg(BLOB, max_deviation=-1)
 
 
 # ----------------------------------------------------------------------------- images
@@ -221,7 +230,7 @@ def test_image_errors(tmp_path):
 
 def test_curve_circle_inside_and_close():
     eps = 1e-3
-    s = from_curve(lambda t: np.c_[np.cos(t), np.sin(t)], tolerance=eps, second_derivative=1.0,
+    s = from_curve(lambda t: np.c_[np.cos(t), np.sin(t)], max_deviation=eps, second_derivative=1.0,
                    t_range=(0, 2 * np.pi))
     r = np.hypot(*s.exterior.T)
     assert r.max() <= 1 - 0.99 * eps
@@ -234,13 +243,13 @@ def test_curve_nonconvex_limacon_inside_exact():
         return np.stack([r * np.cos(t), r * np.sin(t)], axis=-1)
 
     # |gamma'| <= 1.7 + 0.7 = 2.4 for this limacon
-    s = from_curve(gamma, tolerance=2e-3, lipschitz=2.4, t_range=(0, 2 * np.pi))
+    s = from_curve(gamma, max_deviation=2e-3, lipschitz=2.4, t_range=(0, 2 * np.pi))
     exact = shapely.Polygon(gamma(np.linspace(0, 2 * np.pi, 20001)))
     assert_inner(s, exact, 2e-3 * 0.999)
 
 
 def test_curve_scalar_callable():
-    s = from_curve(lambda t: (2 * np.cos(t), np.sin(t)), tolerance=1e-2, lipschitz=2.0,
+    s = from_curve(lambda t: (2 * np.cos(t), np.sin(t)), max_deviation=1e-2, lipschitz=2.0,
                    t_range=(0, 2 * np.pi))
     assert ((s.exterior[:, 0] / 2) ** 2 + s.exterior[:, 1] ** 2).max() < 1
 
@@ -248,17 +257,17 @@ def test_curve_scalar_callable():
 def test_curve_errors():
     circle = lambda t: np.c_[np.cos(t), np.sin(t)]  # noqa: E731
     with pytest.raises(InvalidParameterError, match="needs a bound"):
-        from_curve(circle, tolerance=1e-3, t_range=(0, 2 * np.pi))
+        from_curve(circle, max_deviation=1e-3, t_range=(0, 2 * np.pi))
     with pytest.raises(InvalidParameterError, match="non-finite point"):
-        from_curve(lambda t: np.c_[np.cos(t), np.sqrt(np.sin(t) - 2)], tolerance=1e-2,
+        from_curve(lambda t: np.c_[np.cos(t), np.sqrt(np.sin(t) - 2)], max_deviation=1e-2,
                    lipschitz=1.0, t_range=(0, 2 * np.pi))
     with pytest.raises(InvalidShapeError, match="not closed"):
-        from_curve(circle, tolerance=1e-3, lipschitz=1.0, t_range=(0, np.pi))
+        from_curve(circle, max_deviation=1e-3, lipschitz=1.0, t_range=(0, np.pi))
     eight = lambda t: np.c_[np.sin(t), np.sin(t) * np.cos(t)]  # noqa: E731
     with pytest.raises(InvalidShapeError, match="intersects itself"):
-        from_curve(eight, tolerance=1e-3, lipschitz=2.0, t_range=(0, 2 * np.pi))
+        from_curve(eight, max_deviation=1e-3, lipschitz=2.0, t_range=(0, 2 * np.pi))
     with pytest.raises(InvalidParameterError, match="t_range must be finite"):
-        from_curve(circle, tolerance=1e-3, lipschitz=1.0, t_range=(1, 0))
+        from_curve(circle, max_deviation=1e-3, lipschitz=1.0, t_range=(1, 0))
 
 
 # ----------------------------------------------------------------------------- implicit
@@ -548,7 +557,7 @@ def test_svg_element_index_in_the_message_counts_shape_elements():
 def test_svg_geometry_from_style_and_units_is_accepted():
     s = read_svg('<svg><rect x="1" y="0" style="width: 4; height:2"/></svg>', flip_y=False)
     assert s.bounds == (1.0, 0.0, 5.0, 2.0)
-    c = read_svg('<svg><circle cx="0" cy="0" r="2px"/></svg>', tolerance=1e-2)
+    c = read_svg('<svg><circle cx="0" cy="0" r="2px"/></svg>', max_deviation=1e-2)
     assert 0.98 * 4 * np.pi < c.area < 4 * np.pi
     # elements in another namespace are not SVG shapes
     t = ('<svg xmlns="http://www.w3.org/2000/svg" xmlns:x="urn:x"><x:rect/>'
@@ -578,7 +587,7 @@ def disc_f(x, y):
     return x**2 + y**2 - 1
 
 
-CURVE = {"func": circle, "tolerance": 1e-2, "lipschitz": 1.0}
+CURVE = {"func": circle, "max_deviation": 1e-2, "lipschitz": 1.0}
 IMPLICIT = {"f": disc_f, "box": BOX, "resolution": 32}
 
 
@@ -593,16 +602,16 @@ IMPLICIT = {"f": disc_f, "box": BOX, "resolution": 32}
     (read_image, {"path_or_array": np.eye(4), "foreground": 1}, "foreground must be one of .* got 1"),
     (read_image, {"path_or_array": np.eye(4), "foreground": True},
      "foreground=True picks the True/False pixels of a boolean array"),
-    (read_svg, {"tolerance": True}, "tolerance must be a number > 0, got True"),
-    (read_svg, {"tolerance": "0.1"}, "tolerance must be a number > 0, got '0.1'"),
-    (read_svg, {"tolerance": 0}, "tolerance must be a finite number > 0, got 0"),
+    (read_svg, {"max_deviation": True}, "max_deviation must be a number > 0, got True"),
+    (read_svg, {"max_deviation": "0.1"}, "max_deviation must be a number > 0, got '0.1'"),
+    (read_svg, {"max_deviation": 0}, "max_deviation must be a finite number > 0, got 0"),
     (read_svg, {"index": True}, "index must be an int >= 0, got True"),
     (read_svg, {"index": 0.0}, "index must be an int >= 0, got 0.0"),
     (read_svg, {"index": -1}, "index must be an int >= 0, got -1"),
     (read_svg, {"path_id": 1}, "path_id must be a string, got 1"),
     (read_svg, {"path_or_string": 3.0},
      "path_or_string must be a file path, SVG text or path data, got float"),
-    (from_curve, {"tolerance": True}, "tolerance must be a number > 0, got True"),
+    (from_curve, {"max_deviation": True}, "max_deviation must be a number > 0, got True"),
     (from_curve, {"lipschitz": True}, "lipschitz must be a number >= 0, got True"),
     (from_curve, {"lipschitz": -1.0}, "lipschitz must be a finite number >= 0, got -1.0"),
     (from_curve, {"lipschitz": None, "second_derivative": np.False_},
@@ -637,16 +646,16 @@ def test_numpy_numbers_are_accepted_as_options():
     img = np.zeros((6, 6), dtype=bool)
     img[1:3, 1:4] = True
     assert read_image(img, pixel_size=np.float32(0.5), component=np.int64(0)).area == 1.5
-    assert read_svg(SQUARE_SVG, index=np.int32(0), tolerance=np.float64(0.1)).area == 1.0
+    assert read_svg(SQUARE_SVG, index=np.int32(0), max_deviation=np.float64(0.1)).area == 1.0
     d = from_implicit(disc_f, BOX, np.int64(64), lipschitz=np.float64(4.0))
     assert 0.8 * np.pi < d.area < np.pi
 
 
 @pytest.mark.parametrize("suffix, option, allowed", [
     (".png", {"path_id": "a"}, "['component', 'flip_y', 'foreground', 'pixel_size']"),
-    (".svg", {"pixel_size": 2.0}, "['flip_y', 'index', 'path_id', 'tolerance']"),
+    (".svg", {"pixel_size": 2.0}, "['flip_y', 'index', 'max_deviation', 'path_id']"),
     (".json", {"flip_y": False}, "none"),
-    (".wkt", {"tolerance": 0.1, "index": 0}, "none"),
+    (".wkt", {"max_deviation": 0.1, "index": 0}, "none"),
 ])
 def test_read_shape_option_error_lists_the_allowed_keywords(tmp_path, suffix, option, allowed):
     f = tmp_path / f"x{suffix}"
@@ -655,3 +664,126 @@ def test_read_shape_option_error_lists_the_allowed_keywords(tmp_path, suffix, op
                        match=rf"option\(s\) \[.*{sorted(option)[0]}.*\] do not apply to \{suffix} "
                              rf"files \(allowed: {re.escape(allowed)}\)"):
         read_shape(f, **option)
+
+
+# ----------------------------------------------------------------------------- max_deviation
+
+
+def test_the_old_tolerance_keyword_is_gone(tmp_path):
+    """``tolerance`` means a Tolerance elsewhere; the flattening bound is max_deviation."""
+    with pytest.raises(TypeError, match="tolerance"):
+        read_svg(SQUARE_SVG, tolerance=0.1)
+    with pytest.raises(TypeError, match="tolerance"):
+        from_curve(circle, tolerance=1e-2, lipschitz=1.0, t_range=(0, 2 * np.pi))
+    f = tmp_path / "x.svg"
+    f.write_text("")
+    with pytest.raises(InvalidParameterError, match=r"\['tolerance'\] do not apply"):
+        read_shape(f, tolerance=0.1)
+
+
+def test_svg_default_max_deviation_scales_with_the_drawing():
+    """Scaling a drawing by 100 scales the default bound, so the shape scales exactly."""
+    small = read_svg('<svg><circle cx="0" cy="0" r="1"/></svg>', flip_y=False)
+    big = read_svg('<svg><circle cx="0" cy="0" r="100"/></svg>', flip_y=False)
+    assert small.n_vertices == big.n_vertices
+    assert big.area == pytest.approx(1e4 * small.area, rel=1e-9)
+    # the inner polygon lies between the circle eroded by ~2 eps and the circle
+    eps = DEFAULT_RELATIVE_DEVIATION * 2.0
+    r = np.hypot(*small.exterior.T)
+    assert r.max() <= 1 - eps and r.min() >= 1 - 3 * eps
+
+
+def test_svg_thinner_than_twice_max_deviation_is_an_error():
+    ring = "M 0 0 Q 5 0.05 10 0 L 10 0.01 Q 5 0.06 0 0.01 Z"  # a curved sliver 0.01 thick
+    with pytest.raises(InvalidShapeError, match="thinner than about twice max_deviation 0.1"):
+        read_svg(ring, max_deviation=0.1, flip_y=False)
+
+
+# ----------------------------------------------------------------------------- from_rings
+
+
+L_RING = [[0, 0], [3, 0], [3, 1], [1, 1], [1, 3], [0, 3]]
+
+
+@pytest.mark.parametrize("eps", [0.01, 0.1, 0.3])
+def test_from_rings_erosion_is_inside_and_keeps_its_distance(eps):
+    """The verified erosion: covered by the region, boundary >= eps from its boundary
+    (also at the reflex corner, where GEOS's chords cut into the arc)."""
+    region = shapely.Polygon(L_RING)
+    s = from_rings([L_RING], max_deviation=eps)
+    assert region.covers(s.geometry)
+    assert shapely.distance(s.geometry.boundary, region.boundary) >= eps
+    # and it is not much deeper than asked: the eroded L has area close to the exact one
+    exact = region.buffer(-eps, quad_segs=256)
+    assert exact.area * (1 - 0.02) < s.area <= exact.area
+
+
+def test_from_rings_even_odd_holes_and_exact_rings():
+    outer = np.array([[0, 0], [4, 0], [4, 4], [0, 4], [0, 0]], float)  # closed: repeat dropped
+    hole = [[1, 1], [3, 1], [3, 3], [1, 3]]
+    s = from_rings([outer, hole])
+    assert s.area == 12.0 and len(s.holes) == 1
+    assert from_rings(outer).area == 16.0  # one (k, 2) array is one ring
+    eroded = from_rings([outer, hole], max_deviation=0.25)
+    assert len(eroded.holes) == 1
+    assert shapely.distance(eroded.geometry.boundary, s.geometry.boundary) >= 0.25
+
+
+@pytest.mark.parametrize("rings, kw, error, match", [
+    ([L_RING], {"max_deviation": -1.0}, InvalidParameterError,
+     "max_deviation must be a finite number >= 0, got -1.0"),
+    ([L_RING], {"max_deviation": True}, InvalidParameterError,
+     "max_deviation must be a number >= 0, got True"),
+    ([L_RING], {"name": 3}, InvalidParameterError, "name must be a string, got 3"),
+    ([[[0, 0, 0], [1, 0, 0], [0, 1, 0]]], {}, InvalidShapeError,
+     r"rings: ring 0 must have shape \(k, 2\), got \(3, 3\)"),
+    ([[[0, 0], [2, 2], [2, 0], [0, 2]]], {"name": "bow"}, InvalidShapeError,
+     "bow: ring 0 intersects itself"),
+    ([[[0, 0], [1, 0], [0, 0]]], {}, InvalidShapeError, "no closed ring with area"),
+    ([L_RING], {"max_deviation": 0.6}, InvalidShapeError, "thinner than about twice"),
+])
+def test_from_rings_errors(rings, kw, error, match):
+    with pytest.raises(error, match=match):
+        from_rings(rings, **kw)
+
+
+# ----------------------------------------------------------------------------- flatten_bezier
+
+
+@pytest.mark.parametrize("control", [
+    [[0, 0], [1, 2], [2, 0]],
+    [[0, 0], [1, 3], [3, -2], [4, 1]],
+    [[5, 5], [5, 6], [7, 6], [9, 2]],
+])
+@pytest.mark.parametrize("eps", [1e-1, 1e-3])
+def test_flatten_bezier_stays_within_max_deviation(control, eps):
+    """At every parameter (checked densely between the chord points) the chord
+    polyline, linear in t, is within eps of the curve; and not needlessly fine."""
+    from math import comb
+
+    ctrl = np.array(control, float)
+    pts = flatten_bezier(ctrl, eps)
+    assert pts[0].tolist() == ctrl[0].tolist() and pts[-1].tolist() == ctrl[-1].tolist()
+    m, d = len(pts) - 1, len(ctrl) - 1
+    t = np.linspace(0, 1, 50 * m + 1)[:, None]
+    curve = sum(comb(d, k) * (1 - t) ** (d - k) * t**k * ctrl[k] for k in range(d + 1))
+    u = t[:, 0] * m
+    k = np.minimum(u.astype(int), m - 1)
+    chord = pts[k] + (u - k)[:, None] * (pts[k + 1] - pts[k])
+    assert np.hypot(*(curve - chord).T).max() <= eps
+    if m > 1:  # half as many chords would break the bound M h^2 / 8 <= eps
+        dd = ctrl[2:] - 2 * ctrl[1:-1] + ctrl[:-2]
+        M = d * (d - 1) * np.hypot(*dd.T).max()
+        assert M / (8 * (m - 1) ** 2) > eps
+
+
+def test_flatten_bezier_line_and_errors():
+    assert flatten_bezier([[0, 0], [2, 1]], 1e-3).tolist() == [[0.0, 0.0], [2.0, 1.0]]
+    with pytest.raises(InvalidParameterError, match=r"control must have shape \(d \+ 1, 2\)"):
+        flatten_bezier([[0, 0]], 1e-3)
+    with pytest.raises(InvalidParameterError, match="control points must be finite"):
+        flatten_bezier([[0, 0], [np.nan, 1]], 1e-3)
+    with pytest.raises(InvalidParameterError, match="max_deviation must be a finite number > 0"):
+        flatten_bezier([[0, 0], [1, 1], [2, 0]], 0)
+    with pytest.raises(InvalidParameterError, match="max_deviation 1e-12 needs .* chords"):
+        flatten_bezier([[0, 0], [1e3, 1e3], [2e3, 0]], 1e-12)

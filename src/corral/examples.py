@@ -13,8 +13,8 @@ Sudsang [1]_ Section 3):
   a disc stay in it) and the inner ones at radius ``r_in / cos(delta / 2)``
   so that the inner chords are tangent to, never inside, the inner circle;
 * :func:`glyph` flattens the TrueType outline of a DejaVu font that
-  matplotlib ships with a certified chord tolerance and erodes it by that
-  tolerance (see :mod:`corral.readers`);
+  matplotlib ships within a certified flattening bound (``max_deviation``)
+  and erodes it by that bound (see :mod:`corral.readers`);
 * :func:`horse` is the pixel outline of ``skimage.data.horse()`` (an image
   that ships inside scikit-image), optionally coarsened so that a coarse
   pixel is foreground only when all its fine pixels are.
@@ -32,9 +32,9 @@ from functools import lru_cache
 
 import numpy as np
 
-from ._checks import as_positive
+from ._checks import as_int, as_positive
 from .errors import InvalidParameterError, InvalidShapeError, MissingDependencyError
-from .readers import _bezier_points, _inner_shape, _mask_to_shape
+from .readers import DEFAULT_RELATIVE_DEVIATION, flatten_bezier, from_rings, read_image
 from .shapes import Shape, as_shape
 
 __all__ = [
@@ -53,17 +53,12 @@ __all__ = [
     "u_shape",
 ]
 
+#: Vertices on a convex curve are pulled in by ``_INWARD`` against the
+#: rounding of their coordinates, so that the chords stay inside the exact
+#: figure; the inner vertices of a ring sector, which must stay outside the
+#: inner circle, are pushed out by ``_OUTWARD``.
 _INWARD = 1.0 - 1e-12
-
-
-def _positive(value, name: str) -> float:
-    return as_positive(value, name)
-
-
-def _count(value, name: str, low: int) -> int:
-    if not isinstance(value, (int, np.integer)) or value < low:
-        raise InvalidParameterError(f"{name} must be an int >= {low}, got {value!r}")
-    return int(value)
+_OUTWARD = 1.0 + 1e-12
 
 
 def rectangle(width: float = 2.0, height: float = 1.0) -> Shape:
@@ -72,7 +67,7 @@ def rectangle(width: float = 2.0, height: float = 1.0) -> Shape:
     >>> rectangle(2, 1).area
     2.0
     """
-    w, h = _positive(width, "width"), _positive(height, "height")
+    w, h = as_positive(width, "width"), as_positive(height, "height")
     return as_shape([[0, 0], [w, 0], [w, h], [0, h]], name="rectangle")
 
 
@@ -82,8 +77,8 @@ def regular_polygon(n: int = 6, radius: float = 1.0) -> Shape:
     >>> round(regular_polygon(4, 1.0).area, 12)
     2.0
     """
-    n = _count(n, "n", 3)
-    r = _positive(radius, "radius")
+    n = as_int(n, "n", low=3)
+    r = as_positive(radius, "radius")
     a = 2 * np.pi * np.arange(n) / n
     return as_shape(np.c_[r * np.cos(a), r * np.sin(a)], name="regular_polygon")
 
@@ -95,8 +90,8 @@ def ellipse(a: float = 1.0, b: float = 0.6, n: int = 64) -> Shape:
     >>> bool(0.999 * 2 * np.pi < s.area < 2 * np.pi)
     True
     """
-    a, b = _positive(a, "a"), _positive(b, "b")
-    n = _count(n, "n", 3)
+    a, b = as_positive(a, "a"), as_positive(b, "b")
+    n = as_int(n, "n", low=3)
     t = 2 * np.pi * np.arange(n) / n
     return as_shape(_INWARD * np.c_[a * np.cos(t), b * np.sin(t)], name="ellipse")
 
@@ -108,12 +103,12 @@ def superellipse(a: float = 1.0, b: float = 1.0, p: float = 4.0, n: int = 128) -
     >>> bool(0.9999 * np.pi < s.area < np.pi)
     True
     """
-    a, b, p = _positive(a, "a"), _positive(b, "b"), _positive(p, "p")
+    a, b, p = as_positive(a, "a"), as_positive(b, "b"), as_positive(p, "p")
     if p < 1:
         raise InvalidParameterError(
             f"p must be >= 1 (convex superellipse; chords of a concave one leave it), got {p!r}"
         )
-    n = _count(n, "n", 4)
+    n = as_int(n, "n", low=4)
     t = 2 * np.pi * np.arange(n) / n
     c, s = np.cos(t), np.sin(t)
     x = a * np.sign(c) * np.abs(c) ** (2 / p)
@@ -127,8 +122,8 @@ def star(points: int = 5, outer: float = 1.0, inner: float = 0.4) -> Shape:
     >>> star(5).n_vertices
     10
     """
-    k = _count(points, "points", 3)
-    ro, ri = _positive(outer, "outer"), _positive(inner, "inner")
+    k = as_int(points, "points", low=3)
+    ro, ri = as_positive(outer, "outer"), as_positive(inner, "inner")
     if ri >= ro:
         raise InvalidParameterError(f"inner must be < outer, got inner={ri}, outer={ro}")
     a = np.pi / 2 + np.pi * np.arange(2 * k) / k
@@ -142,7 +137,7 @@ def l_shape(width: float = 2.0, height: float = 2.0, thickness: float = 1.0) -> 
     >>> l_shape(2, 2, 1).area
     3.0
     """
-    w, h, t = _positive(width, "width"), _positive(height, "height"), _positive(thickness, "thickness")
+    w, h, t = as_positive(width, "width"), as_positive(height, "height"), as_positive(thickness, "thickness")
     if t >= min(w, h):
         raise InvalidParameterError(f"thickness must be < width and height, got {t}")
     return as_shape([[0, 0], [w, 0], [w, t], [t, t], [t, h], [0, h]], name="l_shape")
@@ -154,7 +149,7 @@ def u_shape(width: float = 3.0, height: float = 2.0, thickness: float = 0.5) -> 
     >>> u_shape(3, 2, 0.5).area
     3.0
     """
-    w, h, t = _positive(width, "width"), _positive(height, "height"), _positive(thickness, "thickness")
+    w, h, t = as_positive(width, "width"), as_positive(height, "height"), as_positive(thickness, "thickness")
     if not (2 * t < w and t < h):
         raise InvalidParameterError(f"thickness must be < width / 2 and < height, got {t}")
     return as_shape(
@@ -168,7 +163,7 @@ def frame(outer: float = 2.0, inner: float = 1.0) -> Shape:
     >>> frame(2, 1).area
     3.0
     """
-    o, i = _positive(outer, "outer"), _positive(inner, "inner")
+    o, i = as_positive(outer, "outer"), as_positive(inner, "inner")
     if i >= o:
         raise InvalidParameterError(f"inner must be < outer, got inner={i}, outer={o}")
     m = (o - i) / 2
@@ -188,13 +183,13 @@ def ring_sector(r_inner: float = 0.5, r_outer: float = 1.0, angle: float = 1.5 *
     >>> bool(s.area < 0.5 * np.pi * (1.0 - 0.25))
     True
     """
-    ri, ro = _positive(r_inner, "r_inner"), _positive(r_outer, "r_outer")
-    ang = _positive(angle, "angle")
-    n = _count(n, "n", 2)
+    ri, ro = as_positive(r_inner, "r_inner"), as_positive(r_outer, "r_outer")
+    ang = as_positive(angle, "angle")
+    n = as_int(n, "n", low=2)
     if ang >= 2 * np.pi:
         raise InvalidParameterError(f"angle must be < 2 pi, got {ang!r}")
     delta = ang / n
-    rin = ri / math.cos(delta / 2) * (1 + 1e-12)
+    rin = ri / math.cos(delta / 2) * _OUTWARD
     if rin >= ro:
         raise InvalidParameterError("r_inner too close to r_outer for n chords; raise n")
     phi = np.linspace(0.0, ang, n + 1)
@@ -212,9 +207,9 @@ def gear(teeth: int = 12, r_root: float = 0.8, r_tip: float = 1.0, duty: float =
     >>> gear(10).n_vertices
     40
     """
-    k = _count(teeth, "teeth", 3)
-    r0, r1 = _positive(r_root, "r_root"), _positive(r_tip, "r_tip")
-    d = _positive(duty, "duty")
+    k = as_int(teeth, "teeth", low=3)
+    r0, r1 = as_positive(r_root, "r_root"), as_positive(r_tip, "r_tip")
+    d = as_positive(duty, "duty")
     if r1 <= r0 or d >= 1:
         raise InvalidParameterError("need r_tip > r_root and 0 < duty < 1")
     period = 2 * np.pi / k
@@ -240,14 +235,14 @@ def _font_path(font: str) -> str:
 
 
 @lru_cache(maxsize=256)
-def _glyph_cached(char: str, size: float, font: str, tolerance: float | None) -> Shape:
+def _glyph_cached(char: str, size: float, font: str, max_deviation: float | None) -> Shape:
     from matplotlib.font_manager import FontProperties
     from matplotlib.path import Path as MPath
     from matplotlib.textpath import TextPath
 
     prop = FontProperties(fname=_font_path(font))
     tp = TextPath((0, 0), char, size=size, prop=prop)
-    eps = tolerance if tolerance is not None else 1e-3 * size
+    eps = max_deviation if max_deviation is not None else DEFAULT_RELATIVE_DEVIATION * size
     rings, cur, last = [], [], None
     curved = False
     for verts, code in tp.iter_segments(curves=True, simplify=False):
@@ -261,7 +256,7 @@ def _glyph_cached(char: str, size: float, font: str, tolerance: float | None) ->
             last = v[-1]
         elif code in (MPath.CURVE3, MPath.CURVE4):
             curved = True
-            cur.append(_bezier_points(np.vstack([last[None], v]), eps)[1:])
+            cur.append(flatten_bezier(np.vstack([last[None], v]), eps)[1:])
             last = v[-1]
         elif code == MPath.CLOSEPOLY:
             if len(cur) > 1:
@@ -271,11 +266,11 @@ def _glyph_cached(char: str, size: float, font: str, tolerance: float | None) ->
         rings.append(np.concatenate(cur))
     if not rings:
         raise InvalidShapeError(f"glyph {char!r} of {font!r} has no outline")
-    return _inner_shape(rings, eps if curved else 0.0, f"glyph {char!r}")
+    return from_rings(rings, max_deviation=eps if curved else 0.0, name=f"glyph {char!r}")
 
 
 def glyph(char: str, *, size: float = 1.0, font: str = "DejaVu Sans",
-          tolerance: float | None = None) -> Shape:
+          max_deviation: float | None = None) -> Shape:
     """The outline of one character of a font that matplotlib ships, inner.
 
     Parameters
@@ -286,8 +281,10 @@ def glyph(char: str, *, size: float = 1.0, font: str = "DejaVu Sans",
         Font size in world units (the em square).
     font : str
         A font family found by matplotlib's font manager without fallback.
-    tolerance : float, optional
-        Certified chord tolerance, default ``1e-3 * size``; the flattened
+    max_deviation : float, optional
+        Certified flattening bound: the chords stay within it of the
+        outline's curves, default ``1e-3 * size``
+        (:data:`~corral.readers.DEFAULT_RELATIVE_DEVIATION`); the flattened
         outline is eroded by it (see :mod:`corral.readers`).
 
     Returns
@@ -303,9 +300,9 @@ def glyph(char: str, *, size: float = 1.0, font: str = "DejaVu Sans",
     """
     if not isinstance(char, str) or len(char) != 1 or char.isspace():
         raise InvalidParameterError(f"char must be one visible character, got {char!r}")
-    s = _positive(size, "size")
-    tol = None if tolerance is None else _positive(tolerance, "tolerance")
-    return _glyph_cached(char, s, str(font), tol)
+    s = as_positive(size, "size")
+    eps = None if max_deviation is None else as_positive(max_deviation, "max_deviation")
+    return _glyph_cached(char, s, str(font), eps)
 
 
 @lru_cache(maxsize=8)
@@ -319,7 +316,7 @@ def _horse_cached(downsample: int, size: float) -> Shape:
     H, W = fg.shape
     Hc, Wc = H // k, W // k
     coarse = fg[: Hc * k, : Wc * k].reshape(Hc, k, Wc, k).all(axis=(1, 3))
-    return _mask_to_shape(coarse, size * k / W, "largest", "horse")
+    return read_image(coarse, pixel_size=size * k / W)
 
 
 def horse(*, downsample: int = 2, size: float = 1.0) -> Shape:
@@ -339,8 +336,8 @@ def horse(*, downsample: int = 2, size: float = 1.0) -> Shape:
     >>> h.is_convex, bool(0.2 < h.area < 0.3)
     (False, True)
     """
-    k = _count(downsample, "downsample", 1)
-    return _horse_cached(k, _positive(size, "size"))
+    k = as_int(downsample, "downsample", low=1)
+    return _horse_cached(k, as_positive(size, "size"))
 
 
 def catalogue() -> dict[str, Shape]:

@@ -21,15 +21,21 @@ the true object, and says how:
   ``eps`` (see below).  The bounds used: ``|gamma - pi| <= h^2 M / 8`` with
   ``M >= sup |gamma''|`` (Bézier: ``M = d (d - 1) max |second difference of
   the control points|``; elliptic arc: ``M = sweep^2 max(rx, ry)``), or
-  ``<= h L / 2`` with a Lipschitz bound ``L >= sup |gamma'|``.
+  ``<= h L / 2`` with a Lipschitz bound ``L >= sup |gamma'|``.  The bound
+  ``eps`` is the ``max_deviation`` option of every curve reader.  The two
+  steps are public for outlines read elsewhere (font glyphs,
+  :func:`corral.examples.glyph`): :func:`flatten_bezier` flattens one
+  Bézier piece within ``eps`` and :func:`from_rings` returns the inner
+  polygon of the flattened rings.
 * **Erosion.**  GEOS ``buffer(-d)`` approximates the circular arcs it
-  creates at reflex corners by chords, which cuts slightly *into* the
-  circle: the eroded polygon can be a hair too large there.  corral erodes
-  by ``d (1 + 2e-3)`` (more than the chord sagitta ``d (1 - cos(pi / 64))``
-  of 16 segments a quarter circle) and then *verifies*: the eroded polygon
-  must be covered by the original and its boundary must be at distance
-  ``>= d`` from the original boundary (an exact segment-segment distance).
-  If the check fails it erodes further.
+  creates at reflex corners by chords, which cut slightly *into* the
+  circle: the eroded polygon can be a hair too large there.  corral offsets
+  by ``d / cos(pi / 64)`` (so that the chords of 16 segments a quarter
+  circle stay outside the circle of radius ``d``) and a little more, and
+  then *verifies*: the eroded
+  polygon must be covered by the original and its boundary must be at
+  distance ``>= d`` from the original boundary (an exact segment-segment
+  distance).  If the check fails it erodes further.
 * **Images** (:func:`read_image`): the polygon is the pixel-boundary outline
   of the chosen 4-connected component of foreground pixels, i.e. exactly
   the union of those closed pixel squares, holes included.  Pixels that
@@ -94,14 +100,18 @@ from pathlib import Path
 import numpy as np
 
 from ._checks import as_bool, as_int, as_nonnegative, as_positive, is_number
+from ._geometry import cross, erode_verified, signed_area
 from .errors import InvalidParameterError, InvalidShapeError, MissingDependencyError
 from .shapes import Shape, as_shape
 
 __all__ = [
+    "DEFAULT_RELATIVE_DEVIATION",
     "IMAGE_SUFFIXES",
     "SHAPE_SUFFIXES",
+    "flatten_bezier",
     "from_curve",
     "from_implicit",
+    "from_rings",
     "read_image",
     "read_shape",
     "read_svg",
@@ -110,6 +120,7 @@ __all__ = [
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".gif")
 SHAPE_SUFFIXES = (".json", ".wkt", ".geojson", ".svg", *IMAGE_SUFFIXES)
 
+#: Most chords (or parameter samples) one curve may be flattened into.
 _MAX_SAMPLES = 2_000_000
 
 
@@ -117,6 +128,7 @@ _MAX_SAMPLES = 2_000_000
 
 
 def _largest_part(geom):
+    """The polygon of largest area in ``geom``, or None when it has none."""
     import shapely
 
     if geom.is_empty:
@@ -132,26 +144,21 @@ def _largest_part(geom):
 def _erode(poly, d: float, *, name: str = "shape"):
     """Polygon ``poly`` eroded by at least ``d``, verified; the largest part.
 
-    Every point of the result is at distance >= d from the boundary of
-    ``poly`` and inside ``poly`` (checked exactly, see the module docstring).
+    Every point of the result is inside ``poly`` and at distance >= d from
+    its boundary (:func:`corral._geometry.erode_verified`); a part of the
+    verified region keeps both properties.
     """
     import shapely
 
     if d <= 0:
         return poly
-    factor = 1.0 + 2e-3
-    for _ in range(8):
-        e = _largest_part(shapely.make_valid(poly.buffer(-d * factor, quad_segs=16)))
-        if e is None or e.area <= 0:
-            raise InvalidShapeError(
-                f"{name} is thinner than twice the flattening tolerance {d:.3g}: "
-                "nothing is left after the inward offset; use a smaller tolerance"
-            )
-        e = shapely.Polygon(e.exterior, list(e.interiors))
-        if poly.covers(e) and shapely.distance(e.boundary, poly.boundary) >= d:
-            return e
-        factor = 1.0 + 2.0 * (factor - 1.0) + 1e-9
-    raise InvalidShapeError(f"{name}: could not erode by {d:.3g} verifiably")  # pragma: no cover
+    e = _largest_part(erode_verified(poly, d))
+    if e is None or e.area <= 0:
+        raise InvalidShapeError(
+            f"{name} is thinner than about twice max_deviation {d:.3g}: "
+            "nothing is left after the verified inward offset; use a smaller max_deviation"
+        )
+    return shapely.Polygon(e.exterior, list(e.interiors))
 
 
 def _region_from_rings(rings: list[np.ndarray], name: str):
@@ -195,7 +202,69 @@ def _inner_shape(rings: list[np.ndarray], eps: float, name: str) -> Shape:
     return as_shape(poly, name=name)
 
 
+def from_rings(rings, *, max_deviation: float = 0.0, name: str = "rings") -> Shape:
+    """The inner polygon of the even-odd region of closed rings.
+
+    The building block of the curve readers: flatten the true boundary into
+    rings that stay within ``max_deviation`` of it (e.g. with
+    :func:`flatten_bezier`), and this returns a shape inside the true object.
+
+    Parameters
+    ----------
+    rings : sequence of (k, 2) array_like
+        Closed rings (a repeated closing vertex is dropped), each simple.
+        The region is their even-odd union: a ring inside another is a hole.
+        Rings with fewer than 3 distinct vertices or no area are skipped.
+    max_deviation : float
+        ``eps >= 0``: how far each ring may lie from the true boundary it
+        stands for, at every parameter (0 for exact polygons).  With
+        ``eps > 0`` the region is eroded by ``eps``, verified (see the
+        module notes), so that the result lies inside the true object.
+    name : str
+        How error messages call the input.
+
+    Returns
+    -------
+    Shape
+        The largest connected part of the (eroded) region.
+
+    Raises
+    ------
+    InvalidShapeError
+        A ring that intersects itself or is not finite, no ring with area,
+        or nothing left after the erosion.
+    InvalidParameterError
+        A bad ``max_deviation`` or ``name``.
+
+    Examples
+    --------
+    >>> outer = [[0, 0], [4, 0], [4, 4], [0, 4]]
+    >>> hole = [[1, 1], [3, 1], [3, 3], [1, 3]]
+    >>> from_rings([outer, hole]).area
+    12.0
+    >>> s = from_rings([outer], max_deviation=0.5)
+    >>> bool(s.bounds[0] >= 0.5 and s.bounds[2] <= 3.5 and s.area > 8.9)
+    True
+    """
+    eps = as_nonnegative(max_deviation, "max_deviation")
+    if not isinstance(name, str):
+        raise InvalidParameterError(f"name must be a string, got {name!r}")
+    if isinstance(rings, np.ndarray) and rings.ndim == 2:
+        rings = [rings]
+    try:
+        arrays = [np.asarray(r, dtype=np.float64) for r in rings]
+    except (TypeError, ValueError):
+        raise InvalidShapeError(f"{name} must be a sequence of (k, 2) rings of numbers") from None
+    for k, r in enumerate(arrays):
+        if r.ndim != 2 or r.shape[1] != 2:
+            raise InvalidShapeError(f"{name}: ring {k} must have shape (k, 2), got {r.shape}")
+    return _inner_shape(arrays, eps, name)
+
+
 # ----------------------------------------------------------------------------- flattening
+
+#: Default ``max_deviation`` of the SVG reader, relative to the drawing's extent.
+DEFAULT_RELATIVE_DEVIATION = 1e-3
 
 
 def _steps_for(M: float, eps: float, span: float = 1.0) -> int:
@@ -205,17 +274,14 @@ def _steps_for(M: float, eps: float, span: float = 1.0) -> int:
     n = int(math.ceil(span * math.sqrt(M / (8.0 * eps))))
     if n > _MAX_SAMPLES:
         raise InvalidParameterError(
-            f"tolerance {eps:.3g} needs {n} chords for one curve piece; use a larger tolerance"
+            f"max_deviation {eps:.3g} needs {n} chords for one curve piece; "
+            "use a larger max_deviation"
         )
     return max(n, 1)
 
 
 def _bezier_points(ctrl: np.ndarray, eps: float) -> np.ndarray:
-    """Chord points of a Bézier curve (control points (d+1, 2)), with its end.
-
-    ``|B''| <= d (d - 1) max_k |P_{k+2} - 2 P_{k+1} + P_k|``, so the chord
-    polyline at uniform parameters is within ``eps`` of the curve.
-    """
+    """:func:`flatten_bezier` of trusted input (float (d + 1, 2), ``eps > 0``)."""
     deg = len(ctrl) - 1
     if deg <= 1:
         return ctrl[[0, -1]]
@@ -223,16 +289,62 @@ def _bezier_points(ctrl: np.ndarray, eps: float) -> np.ndarray:
     M = deg * (deg - 1) * float(np.hypot(dd[:, 0], dd[:, 1]).max())
     n = _steps_for(M, eps)
     t = np.linspace(0.0, 1.0, n + 1)[:, None]
-    # de Casteljau-free Bernstein evaluation (degree <= 3 here)
-    from math import comb
-
-    pts = sum(comb(deg, k) * (1 - t) ** (deg - k) * t**k * ctrl[k] for k in range(deg + 1))
+    # Bernstein form, exact at both ends
+    pts = sum(math.comb(deg, k) * (1 - t) ** (deg - k) * t**k * ctrl[k] for k in range(deg + 1))
     pts[0], pts[-1] = ctrl[0], ctrl[-1]
     return pts
 
 
-def _check_tolerance(tolerance, extent: float, name: str = "tolerance") -> float:
-    return 1e-3 * extent if tolerance is None else as_positive(tolerance, name)
+def flatten_bezier(control, max_deviation: float) -> np.ndarray:
+    """Chord points of a Bézier curve, within ``max_deviation`` of it.
+
+    ``|B''| <= d (d - 1) max_k |P_{k+2} - 2 P_{k+1} + P_k|`` for a curve of
+    degree ``d``, so chords at ``m`` uniform parameters with
+    ``h^2 |B''| / 8 <= max_deviation`` (``h = 1 / m``) stay within
+    ``max_deviation`` of the curve at every parameter.
+
+    Parameters
+    ----------
+    control : (d + 1, 2) array_like
+        The control points, ``d >= 1`` (a line, a quadratic, a cubic...).
+    max_deviation : float
+        ``eps > 0``, in the units of the control points.
+
+    Returns
+    -------
+    (m + 1, 2) float array
+        The curve at the parameters ``k / m``; the first and last rows are
+        the end control points, exactly.
+
+    Raises
+    ------
+    InvalidParameterError
+        Fewer than 2 control points or not finite, a bad ``max_deviation``,
+        or more than two million chords needed.
+
+    Examples
+    --------
+    >>> pts = flatten_bezier([[0, 0], [1, 2], [2, 0]], 0.01)
+    >>> len(pts), pts[0].tolist(), pts[-1].tolist(), pts[5].tolist()
+    (11, [0.0, 0.0], [2.0, 0.0], [1.0, 1.0])
+    """
+    eps = as_positive(max_deviation, "max_deviation")
+    try:
+        ctrl = np.array(control, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise InvalidParameterError("control must be numbers of shape (d + 1, 2)") from None
+    if ctrl.ndim != 2 or ctrl.shape[1] != 2 or len(ctrl) < 2:
+        raise InvalidParameterError(f"control must have shape (d + 1, 2) with d >= 1, got {ctrl.shape}")
+    if not np.isfinite(ctrl).all():
+        raise InvalidParameterError("control points must be finite")
+    return _bezier_points(ctrl, eps)
+
+
+def _check_max_deviation(max_deviation, extent: float) -> float:
+    """``max_deviation`` checked, or the default for a drawing of this extent."""
+    if max_deviation is None:
+        return DEFAULT_RELATIVE_DEVIATION * extent
+    return as_positive(max_deviation, "max_deviation")
 
 
 def _numbers(values, count: int, name: str, form: str) -> tuple[float, ...]:
@@ -263,6 +375,11 @@ def _svg_module():
 
 
 _SVG_NS = "http://www.w3.org/2000/svg"
+#: A sub-path without ``Z`` whose end lies farther than this fraction of its
+#: extent from its start is open (an error).  Nearer, the gap is rounding of
+#: the transforms; the SVG fill closes it with a straight line, as the
+#: polygon does, so nothing is lost.
+_OPEN_GAP = 1e-9
 #: The SVG elements read as shapes, in the order the ``index`` option counts them.
 _SVG_SHAPE_TAGS = ("path", "rect", "circle", "ellipse", "line", "polyline", "polygon")
 #: Attributes without which an element has no defined geometry.
@@ -433,7 +550,7 @@ def _flatten_svg_subpath(sub, se, eps: float, k: int, name: str) -> np.ndarray |
     if not closed:
         gap = float(np.hypot(*(ring[-1] - ring[0])))
         scale = float(np.ptp(ring, axis=0).max()) or 1.0
-        if gap > 1e-9 * scale:
+        if gap > _OPEN_GAP * scale:
             raise InvalidShapeError(
                 f"{name}: sub-path {k} is open (ends {gap:.6g} from its start); "
                 "close it with Z to describe a region"
@@ -479,7 +596,7 @@ def _svg_elements(path_or_string, se):
 
 
 def read_svg(path_or_string, *, path_id: str | None = None, index: int = 0,
-             tolerance: float | None = None, flip_y: bool = True) -> Shape:
+             max_deviation: float | None = None, flip_y: bool = True) -> Shape:
     """Read one closed path (or basic shape) of an SVG as an inner polygon.
 
     Parameters
@@ -491,10 +608,12 @@ def read_svg(path_or_string, *, path_id: str | None = None, index: int = 0,
     index : int
         Which shape element (path, rect, circle, ellipse, line, polyline,
         polygon) in document order, when ``path_id`` is not given.
-    tolerance : float, optional
-        Flattening tolerance ``eps`` in user units after transforms
-        (default ``1e-3`` of the bounding box size).  The polygon is eroded
-        by ``eps``, so it lies inside the true filled region.
+    max_deviation : float, optional
+        Flattening bound ``eps > 0``: the chords of every curve stay within
+        ``eps`` of it, in user units after transforms (default
+        :data:`DEFAULT_RELATIVE_DEVIATION` times the extent of the
+        element's end points).  A polygon with curves is eroded by ``eps``,
+        so it lies inside the true filled region.
     flip_y : bool
         True (default): world y points up, as for every reader.  SVG
         pictures are y-down, so a point at picture height ``v`` becomes
@@ -522,14 +641,14 @@ def read_svg(path_or_string, *, path_id: str | None = None, index: int = 0,
         negative or unreadable length; anywhere in the document), an open
         sub-path, a self-intersecting ring.
     InvalidParameterError
-        A bad ``index``, ``tolerance``, ``path_id`` or ``flip_y``.
+        A bad ``index``, ``max_deviation``, ``path_id`` or ``flip_y``.
 
     Examples
     --------
     >>> s = read_svg("M 0 0 L 4 0 L 4 3 L 0 3 Z", flip_y=False)
     >>> s.area
     12.0
-    >>> disc = read_svg('<svg><circle cx="0" cy="0" r="1"/></svg>', tolerance=1e-3)
+    >>> disc = read_svg('<svg><circle cx="0" cy="0" r="1"/></svg>', max_deviation=1e-3)
     >>> bool(0.99 * np.pi < disc.area < np.pi)
     True
 
@@ -561,12 +680,12 @@ def read_svg(path_or_string, *, path_id: str | None = None, index: int = 0,
     path = se.Path(el)
     path.reify()
     subs = _svg_subpaths(path, se)
-    # tolerance default from the control-point extent
+    # the default max_deviation scales with the extent of the end points
     ctrl = [_pt(p) for seg in path for p in (seg.start, seg.end) if p is not None]
     if not ctrl:
         raise InvalidShapeError(f"{name}: the element is empty")
     extent = float(np.ptp(np.array(ctrl), axis=0).max()) or 1.0
-    eps = _check_tolerance(tolerance, extent)
+    eps = _check_max_deviation(max_deviation, extent)
     rings = []
     exact = True
     for k, sub in enumerate(subs):
@@ -750,9 +869,7 @@ def _trace_pixels(mask: np.ndarray) -> list[np.ndarray]:
             k = nxt[int(end_keys[k])]
         r = np.array(ring, dtype=np.float64)
         # drop collinear vertices (axis-aligned: direction unchanged)
-        d_in = r - np.roll(r, 1, axis=0)
-        d_out = np.roll(r, -1, axis=0) - r
-        turn = d_in[:, 0] * d_out[:, 1] - d_in[:, 1] * d_out[:, 0]
+        turn = cross(np.roll(r, 1, axis=0), r, np.roll(r, -1, axis=0))
         rings.append(r[turn != 0])
     return rings
 
@@ -784,12 +901,7 @@ def _mask_to_shape(mask: np.ndarray, pixel_size: float, component, name: str,
     rings = _trace_pixels(labels == lab)
     if not flip_y:  # row i spans y in [i, i + 1]: the picture's own y-down coordinates
         rings = [np.c_[r[:, 0], mask.shape[0] - r[:, 1]] for r in rings]
-    areas = []
-    for r in rings:
-        d = r - r[0]
-        areas.append(abs(float(np.dot(d[:, 0], np.roll(d[:, 1], -1))
-                             - np.dot(np.roll(d[:, 0], -1), d[:, 1]))))
-    k = int(np.argmax(areas))  # the outer ring encloses the most
+    k = int(np.argmax([abs(signed_area(r)) for r in rings]))  # the outer ring encloses the most
     ext = rings[k] * pixel_size
     holes = [r * pixel_size for i, r in enumerate(rings) if i != k]
     return as_shape({"exterior": ext, "holes": holes}, name=name)
@@ -917,7 +1029,7 @@ def _call_curve(func, t: np.ndarray) -> np.ndarray:
     return pts
 
 
-def from_curve(func, *, tolerance: float, lipschitz: float | None = None,
+def from_curve(func, *, max_deviation: float, lipschitz: float | None = None,
                second_derivative: float | None = None,
                t_range: tuple[float, float] = (0.0, 1.0)) -> Shape:
     """The inner polygon of the region bounded by a closed parametric curve.
@@ -927,7 +1039,7 @@ def from_curve(func, *, tolerance: float, lipschitz: float | None = None,
     func : callable
         ``t -> (x, y)``; vectorized (``(k,) -> (k, 2)`` or ``(2, k)``) or
         scalar.  ``func(t_range[0]) == func(t_range[1])`` (closed).
-    tolerance : float
+    max_deviation : float
         ``eps > 0``: the chord polyline is within ``eps`` of the curve at
         every parameter, and the polygon is then eroded by ``eps``.
     lipschitz : float, optional
@@ -949,21 +1061,21 @@ def from_curve(func, *, tolerance: float, lipschitz: float | None = None,
     Raises
     ------
     InvalidParameterError
-        No bound, a bad tolerance, a non-finite value of ``func``.
+        No bound, a bad ``max_deviation``, a non-finite value of ``func``.
     InvalidShapeError
         The curve is not closed, or its polygon intersects itself.
 
     Examples
     --------
     >>> circle = lambda t: np.c_[np.cos(t), np.sin(t)]
-    >>> s = from_curve(circle, tolerance=1e-3, second_derivative=1.0,
+    >>> s = from_curve(circle, max_deviation=1e-3, second_derivative=1.0,
     ...                t_range=(0, 2 * np.pi))
     >>> bool(s.geometry.buffer(0).within(__import__("shapely").Point(0, 0).buffer(1.0, 256)))
     True
     """
     if not callable(func):
         raise InvalidParameterError(f"func must be a callable t -> (x, y), got {type(func).__name__}")
-    eps = _check_tolerance(tolerance, 1.0)
+    eps = as_positive(max_deviation, "max_deviation")
     t0, t1 = _numbers(t_range, 2, "t_range", "(t0, t1)")
     if not t1 > t0:
         raise InvalidParameterError(f"t_range must be finite with t0 < t1, got {t_range!r}")
@@ -984,13 +1096,14 @@ def from_curve(func, *, tolerance: float, lipschitz: float | None = None,
         )
     n = max(3, min(steps))
     if n > _MAX_SAMPLES:
-        raise InvalidParameterError(f"tolerance {eps:.3g} needs {n} chords; use a larger tolerance")
+        raise InvalidParameterError(
+            f"max_deviation {eps:.3g} needs {n} chords; use a larger max_deviation")
     t = np.linspace(t0, t1, n + 1)
     pts = _call_curve(func, t)
     gap = float(np.hypot(*(pts[-1] - pts[0])))
     if gap > eps:
         raise InvalidShapeError(
-            f"curve is not closed: func(t1) is {gap:.6g} from func(t0) (tolerance {eps:.3g})"
+            f"curve is not closed: func(t1) is {gap:.6g} from func(t0) (max_deviation {eps:.3g})"
         )
     return _inner_shape([pts[:-1]], eps, "curve")
 
@@ -1041,40 +1154,52 @@ def from_implicit(f, box, resolution: int = 256, *, lipschitz: float | None = No
     h = max(x1 - x0, y1 - y0) / resolution
     nx, ny = max(2, int(math.ceil((x1 - x0) / h))), max(2, int(math.ceil((y1 - y0) / h)))
 
-    def evaluate(X, Y):
-        with np.errstate(all="ignore"):  # a NaN of f is reported below, clearly
-            try:
-                V = np.asarray(f(X, Y), dtype=np.float64)
-                if V.shape != X.shape:
-                    V = np.broadcast_to(V, X.shape).copy()
-            except Exception:  # noqa: BLE001 - scalar fallback
-                V = np.array([float(f(a, b)) for a, b in zip(X.ravel(), Y.ravel())]).reshape(X.shape)
-        if not np.isfinite(V).all():
-            k = np.argwhere(~np.isfinite(V))[0]
-            raise InvalidParameterError(
-                f"f returned a non-finite value at (x, y) = ({X[tuple(k)]:.6g}, {Y[tuple(k)]:.6g})"
-            )
-        return V
-
     if L is not None:
-        # cell centers; row i from the top so the mask is image-like
-        xc = x0 + (np.arange(nx) + 0.5) * h
-        yc = y0 + (np.arange(ny)[::-1] + 0.5) * h
-        X, Y = np.meshgrid(xc, yc)
-        V = evaluate(X, Y)
-        mask = V < -L * h * math.sqrt(0.5)
-        if not mask.any():
-            raise InvalidShapeError("implicit region: no grid cell is certainly inside (f <= 0); "
-                                    "raise resolution or check f and the box")
-        s = _mask_to_shape(mask, 1.0, "largest", "implicit region")
-        return as_shape({"exterior": s.exterior * h + [x0, y0],
-                         "holes": [r * h + [x0, y0] for r in s.holes]}, name="implicit region")
+        return _implicit_certified(f, (x0, y0), (nx, ny), h, L)
+    return _implicit_contour(f, (x0, y0), (nx, ny), h)
+
+
+def _evaluate_implicit(f, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
+    """``f`` on the grid ``(X, Y)`` (vectorized, else point by point), finite."""
+    with np.errstate(all="ignore"):  # a NaN of f is reported below, clearly
+        try:
+            V = np.asarray(f(X, Y), dtype=np.float64)
+            if V.shape != X.shape:
+                V = np.broadcast_to(V, X.shape).copy()
+        except Exception:  # noqa: BLE001 - scalar fallback
+            V = np.array([float(f(a, b)) for a, b in zip(X.ravel(), Y.ravel())]).reshape(X.shape)
+    if not np.isfinite(V).all():
+        k = np.argwhere(~np.isfinite(V))[0]
+        raise InvalidParameterError(
+            f"f returned a non-finite value at (x, y) = ({X[tuple(k)]:.6g}, {Y[tuple(k)]:.6g})"
+        )
+    return V
+
+
+def _implicit_certified(f, origin, cells, h: float, L: float) -> Shape:
+    """The union of the grid cells where ``f(center) < -L * half_diagonal``."""
+    (x0, y0), (nx, ny) = origin, cells
+    # cell centers; row i from the top so the mask is image-like
+    xc = x0 + (np.arange(nx) + 0.5) * h
+    yc = y0 + (np.arange(ny)[::-1] + 0.5) * h
+    V = _evaluate_implicit(f, *np.meshgrid(xc, yc))
+    mask = V < -L * h * math.sqrt(0.5)
+    if not mask.any():
+        raise InvalidShapeError("implicit region: no grid cell is certainly inside (f <= 0); "
+                                "raise resolution or check f and the box")
+    s = _mask_to_shape(mask, 1.0, "largest", "implicit region")
+    return as_shape({"exterior": s.exterior * h + [x0, y0],
+                     "holes": [r * h + [x0, y0] for r in s.holes]}, name="implicit region")
+
+
+def _implicit_contour(f, origin, cells, h: float) -> Shape:
+    """The marching-squares contour of ``f = 0``, eroded by one cell diagonal."""
     from skimage import measure
 
+    (x0, y0), (nx, ny) = origin, cells
     xs = x0 + np.arange(nx + 1) * h
     ys = y0 + np.arange(ny + 1) * h
-    X, Y = np.meshgrid(xs, ys)  # rows = y
-    V = evaluate(X, Y)
+    V = _evaluate_implicit(f, *np.meshgrid(xs, ys))  # rows = y
     if (V <= 0).all():
         raise InvalidShapeError("implicit region covers the whole box; enlarge the box")
     if not (V < 0).any():
@@ -1143,7 +1268,7 @@ def read_shape(path, **options) -> Shape:
         or a bare Polygon), ``.svg`` (see :func:`read_svg`), or an image
         (``.png .jpg .jpeg .bmp .tif .tiff .gif``, see :func:`read_image`).
     **options
-        Passed to :func:`read_svg` (``path_id``, ``index``, ``tolerance``,
+        Passed to :func:`read_svg` (``path_id``, ``index``, ``max_deviation``,
         ``flip_y``) or :func:`read_image` (``foreground``, ``pixel_size``,
         ``component``, ``flip_y``).  An option given as None is left out (the
         reader's default applies); any other option that does not apply to
@@ -1181,7 +1306,7 @@ def read_shape(path, **options) -> Shape:
     if not p.exists():
         raise InvalidShapeError(f"shape file {str(p)!r} does not exist")
     allowed = {
-        ".svg": {"path_id", "index", "tolerance", "flip_y"},
+        ".svg": {"path_id", "index", "max_deviation", "flip_y"},
     }.get(suffix, {"foreground", "pixel_size", "component", "flip_y"} if suffix in IMAGE_SUFFIXES
           else set())
     extra = {k for k, v in options.items() if v is not None} - allowed
