@@ -11,6 +11,9 @@ memory of planning (tracemalloc, a separate run), ``validate()`` time, and
 the cost per unit of path length.
 
     python benchmarks/bench_transport.py [--quick] [--seed 0]
+
+``--seed S`` is the ``rng`` of the first repetition (``S + 1``, ... for the
+next); the planner's seed is drawn from it.
 """
 
 from __future__ import annotations
@@ -63,8 +66,8 @@ def obstacle_scenes(centers, radii, args) -> None:
     repeats = 1 if args.quick else 3
     for name, goal, obs in scenes(reach):
         for rep in range(repeats):
-            p = plan_transport(SQUARE, goal, radius=R, discs=(centers, radii), obstacles=obs,
-                               seed=args.seed + rep, max_iterations=args.iterations,
+            p = plan_transport(SQUARE, goal, R, discs=(centers, radii), obstacles=obs,
+                               rng=args.seed + rep, max_iterations=args.iterations,
                                bounds=(-8, -12, 48, 12))
             ok = bool(p.validate(icd_samples=500)) if p else False
             print(f"{name:<24}{'yes' if p else 'no':>4}{p.planning_time:>10.3f}"
@@ -76,7 +79,7 @@ def distance_sweep(centers, radii, args) -> None:
     discs = (centers, radii)
     distances = (10, 100, 1000) if args.quick else (10, 100, 1000, 10_000, 100_000)
     repeats = 1 if args.quick else 3
-    plan_transport(SQUARE, (1.0, 0.0, 0.0), radius=R, discs=discs)  # imports, caches
+    plan_transport(SQUARE, (1.0, 0.0, 0.0), R, discs=discs)  # imports, caches
     print(f"\ndistance sweep in free space ({len(radii)} user discs, min radius "
           f"{radii.min():.3g}):")
     print(f"{'distance':>10}{'sets':>9}{'plan (s)':>10}{'peak (MB)':>11}{'validate (s)':>14}"
@@ -87,10 +90,10 @@ def distance_sweep(centers, radii, args) -> None:
         best = np.inf
         for _ in range(repeats):
             t0 = time.perf_counter()
-            p = plan_transport(SQUARE, goal, radius=R, discs=discs)
+            p = plan_transport(SQUARE, goal, R, discs=discs)
             best = min(best, time.perf_counter() - t0)
         tracemalloc.start()
-        plan_transport(SQUARE, goal, radius=R, discs=discs)
+        plan_transport(SQUARE, goal, R, discs=discs)
         peak = tracemalloc.get_traced_memory()[1]
         tracemalloc.stop()
         t0 = time.perf_counter()
@@ -104,14 +107,14 @@ def distance_sweep(centers, radii, args) -> None:
     print(f"marginal cost between {d0:g} and {d1:g}: {1e6 * (t1 - t0) / (d1 - d0):.2f} us and "
           f"{(m1 - m0) / (d1 - d0):.1f} bytes of peak memory per unit of length")
     t0 = time.perf_counter()
-    far = plan_transport(SQUARE, (1e12, 0.0, 0.0), radius=R, discs=discs)
+    far = plan_transport(SQUARE, (1e12, 0.0, 0.0), R, discs=discs)
     print(f"goal 1e12 away: {far.reason} in {time.perf_counter() - t0:.4f} s")
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--quick", action="store_true")
-    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--seed", type=int, default=0, help="rng of the first repetition")
     ap.add_argument("--iterations", type=int, default=1000,
                     help="planner iterations per attempt")
     args = ap.parse_args()

@@ -1,3 +1,4 @@
+import dataclasses
 import hashlib
 import json
 import math
@@ -9,8 +10,15 @@ import numpy as np
 import pytest
 
 import corral.transport as transport
-from corral import InfeasibleError, InvalidParameterError, check_capture, check_capture_batch
-from corral.transport import MAX_STEPS, REASONS, plan_transport
+from corral import (
+    InfeasibleError,
+    InvalidParameterError,
+    Tolerance,
+    as_shape,
+    check_capture,
+    check_capture_batch,
+)
+from corral.transport import CHECK_REASONS, MAX_STEPS, REASONS, CageDiscs, plan_transport
 
 SQUARE = np.array([[-1.0, -1], [1, -1], [1, 1], [-1, 1]])
 A8 = np.linspace(0, 2 * np.pi, 8, endpoint=False)
@@ -138,8 +146,7 @@ def test_start_equal_to_goal():
 
 
 def test_plan_among_obstacles():
-    plan = plan_transport(SQUARE, (26.0, 0.0, 0.5), radius=R, discs=CAGE, obstacles=SLALOM,
-                          seed=3)
+    plan = plan_transport(SQUARE, (26.0, 0.0, 0.5), R, discs=CAGE, obstacles=SLALOM, rng=3)
     assert plan, plan.detail
     check_plan_by_sampling(plan)
     assert plan.validate().min_obstacle_clearance > 0
@@ -156,8 +163,8 @@ def test_start_and_goal_are_not_rotated_by_the_planner():
 
 @pytest.mark.parametrize("gap", [0.2 * PAD, 1e-9])
 def test_start_and_goal_touching_the_planning_margin(gap):
-    # clear of the obstacles, but closer to them than the planner's margin
-    assert gap < PAD / 4  # closer than the smallest margin of every attempt
+    # clear of the obstacles, but closer to them than the smallest planner
+    # margin of every attempt (PAD / 4)
     near_start = box(REACH + gap, -6, REACH + gap + 1, 6)
     near_goal = box(-8 - REACH - gap - 1, -6, -8 - REACH - gap, 6)
     plan = plan_transport(SQUARE, (-8.0, 0.0, 0.0), radius=R, discs=CAGE,
@@ -170,9 +177,9 @@ def test_start_and_goal_touching_the_planning_margin(gap):
 def test_walled_off_goal_is_a_failed_result():
     wall = box(3.0, -50.0, 3.5, 50.0)
     plan = plan_transport(SQUARE, (8.0, 0.0, 0.0), radius=R, discs=CAGE, obstacles=[wall],
-                          max_iterations=30, bounds=(-6, -10, 12, 10), seed=1)
+                          max_iterations=30, bounds=(-6, -10, 12, 10), rng=1)
     assert not plan and plan.reason == "no-path"
-    assert "30 iterations" in plan.detail
+    assert "30 iterations" in plan.detail and f"planner seed {plan.planner_seed}" in plan.detail
     assert plan.planner_iterations == 3 * 30
     assert plan.steps == 0 and plan.poses.shape == (0, 3)
 
@@ -279,7 +286,14 @@ def test_discs_shrunk_so_robots_cannot_collide():
     plan = plan_transport(SQUARE, (1.0, 0.0, 0.0), radius=R, discs=(centers, np.full(8, 5.0)))
     gap = np.hypot(*(centers[1] - centers[0]))
     assert 2 * plan.disc_radii.max() + 2 * R <= gap * (1 + 1e-9)
+    # the shrink keeps a relative margin of tolerance.rel of the room between discs
+    room = gap - 2 * R - 2 * plan.disc_radii.max()
+    assert room == pytest.approx(1e-9 * (gap - 2 * R), rel=1e-3)
     assert plan.reason == "discs-do-not-capture"  # still far too large to capture
+    # without a relative margin, robots are still kept strictly apart
+    exact = plan_transport(SQUARE, (1.0, 0.0, 0.0), R, discs=(centers, np.full(8, 5.0)),
+                           tolerance=Tolerance(rel=0.0))
+    assert 2 * exact.disc_radii.max() + 2 * R < gap
 
 
 def test_capturing_discs_carry_their_subset():
@@ -301,6 +315,78 @@ def test_zero_radius_discs_cannot_move():
     assert not plan and plan.reason == "no-path" and "radius 0" in plan.detail
     stay = plan_transport(SQUARE, (0.0, 0.0, 0.0), radius=R, discs=(ring, np.zeros(6)))
     assert stay and stay.steps == 2 and stay.validate(samples=5)
+
+
+# ----------------------------------------------------------------------------- validation
+
+
+@pytest.fixture(scope="module")
+def free_plan():
+    return plan_transport(SQUARE, (3.0, 1.0, 0.4), R, discs=CAGE)
+
+
+def test_validate_passes_a_plan_with_its_numbers(free_plan):
+    check = free_plan.validate(samples=50)
+    assert check and check.reason == "ok" and str(free_plan.steps) in check.detail
+    # the 8 discs of radius 0.2 sit 2 * 1.9 * sin(pi / 8) apart
+    gap = 2 * 1.9 * np.sin(np.pi / 8)
+    assert check.min_robot_separation == pytest.approx(gap - 0.4 - 2 * R)
+    assert 0 < check.min_disc_overlap < 0.4 and check.min_obstacle_clearance == np.inf
+    assert json.loads(json.dumps(check.to_dict()))["reason"] == "ok"
+
+
+@pytest.mark.parametrize("change, reason", [
+    (dict(goal=np.array([3.0, 1.0 + 1e-6, 0.4])), "goal-missed"),
+    (dict(goal=np.array([3.0, 1.0, 0.4 + 1e-6])), "goal-missed"),
+    (dict(start=np.array([0.0, 1e-6, 0.0])), "start-missed"),
+    (dict(speed=0.5), "too-fast"),
+    (dict(disc_radii=np.full(8, 0.06)), "sets-not-overlapping"),
+    (dict(shape=as_shape(2 * SQUARE)), "discs-not-capturing"),
+])
+def test_validate_finds_a_tampered_plan(free_plan, change, reason):
+    # the plan's own goal error is zero: only the requested pose moved
+    assert free_plan.validate()
+    check = dataclasses.replace(free_plan, **change).validate()
+    assert not check and check.reason == reason and check.reason in CHECK_REASONS
+    assert check.detail and check.reason not in check.detail
+
+
+def test_validate_finds_robots_that_can_touch(free_plan):
+    # discs this large capture at their centers, but robots in two of them can touch
+    big = dataclasses.replace(free_plan, disc_radii=np.full(8, 0.7))
+    check = big.validate(icd_samples=0)
+    assert check.reason == "robots-can-touch"
+    assert check.min_robot_separation == pytest.approx(2 * 1.9 * np.sin(np.pi / 8) - 1.6)
+
+
+def test_validate_finds_a_cage_too_close_to_an_obstacle():
+    plan = plan_transport(SQUARE, (4.0, 0.0, 0.0), R, discs=CAGE, obstacles=[box(0, 5, 4, 6)],
+                          clearance=0.5)
+    check = plan.validate()
+    assert check and check.min_obstacle_clearance == pytest.approx(5 - REACH)
+    stricter = dataclasses.replace(plan, clearance=5 - REACH + 0.1).validate()
+    assert stricter.reason == "meets-obstacle" and "clearance" in stricter.detail
+
+
+def test_validate_parameters_and_tolerance(free_plan):
+    with pytest.raises(InvalidParameterError, match="samples must be an int >= 0, got -1"):
+        free_plan.validate(samples=-1)
+    with pytest.raises(InvalidParameterError, match="icd_samples must be an int >= 0"):
+        free_plan.validate(icd_samples=2.5)
+    with pytest.raises(InvalidParameterError, match="rng must be a numpy Generator"):
+        free_plan.validate(rng="seed")
+    # a goal 1e-6 off passes under a looser policy, given to validate or to the plan
+    off = dataclasses.replace(free_plan, goal=np.array([3.0, 1.0 + 1e-6, 0.4]))
+    assert off.validate(tolerance=Tolerance(rel=1e-5))
+    assert not off.validate(tolerance=Tolerance(rel=1e-9))
+    loose = dataclasses.replace(off, tolerance=Tolerance(rel=1e-5))
+    assert loose.validate()
+
+
+def test_tolerance_is_kept_by_the_plan():
+    plan = plan_transport(SQUARE, (1.0, 0.0, 0.0), R, discs=CAGE, tolerance=1e-7)
+    assert plan.tolerance == Tolerance(rel=1e-7)
+    assert plan_transport(SQUARE, (1.0, 0.0, 0.0), R, discs=CAGE).tolerance == Tolerance()
 
 
 # ----------------------------------------------------------------------------- failed plans
@@ -332,17 +418,19 @@ def test_queries_on_a_failed_plan_raise(query):
         (dict(speed=True), "speed must be a number > 0, got True"),
         (dict(planner_time=-1), "planner_time must be a finite number > 0, got -1"),
         (dict(planner_time=0.0), "planner_time must be a finite number > 0"),
-        (dict(n_robots=True), "n_robots must be an int >= 3, got True"),
-        (dict(n_robots=2), "n_robots must be an int >= 3, got 2"),
-        (dict(n_robots=8.0), "n_robots must be an int >= 3"),
-        (dict(n_robots=5), "n_robots must match the 8 discs given, got 5"),
+        (dict(n=True), "n must be an int >= 3, got True"),
+        (dict(n=2), "n must be an int >= 3, got 2"),
+        (dict(n=8.0), "n must be an int >= 3"),
+        (dict(n=5), "n must match the 8 discs given, got 5"),
         (dict(radius=True), "radius must be a number >= 0, got True"),
         (dict(radius=-0.1), "radius must be a finite number >= 0"),
+        (dict(radius=1e200), r"radius must be <= 1e\+150"),
         (dict(clearance=-1.0), "clearance must be a finite number >= 0"),
         (dict(clearance=np.nan), "clearance must be a finite number >= 0"),
-        (dict(seed=-1), "seed must be an int >= 0, got -1"),
-        (dict(seed=None), "seed must be an int >= 0, got None"),
-        (dict(seed=1.5), "seed must be an int >= 0"),
+        (dict(rng=-1), "rng must be a numpy Generator, an int >= 0 or None, got -1"),
+        (dict(rng=1.5), "rng must be a numpy Generator, an int >= 0 or None, got 1.5"),
+        (dict(rng=True), "rng must be a numpy Generator, an int >= 0 or None, got True"),
+        (dict(tolerance="tight"), "tolerance must be a Tolerance or a float, got str"),
         (dict(max_iterations=0), "max_iterations must be an int >= 1"),
         (dict(bounds=(0, 0, 1)), r"bounds must be 4 finite numbers \(xmin, ymin, xmax, ymax\)"),
         (dict(bounds=(0, 0, np.inf, 1)), "bounds must be 4 finite numbers"),
@@ -374,15 +462,20 @@ def test_bad_goal():
 
 
 def test_same_input_same_plan():
-    a = plan_transport(SQUARE, (26.0, 0.0, 0.5), radius=R, discs=CAGE, obstacles=SLALOM)
-    b = plan_transport(SQUARE, (26.0, 0.0, 0.5), radius=R, discs=CAGE, obstacles=SLALOM)
-    assert a and a.seed == 0
+    a = plan_transport(SQUARE, (26.0, 0.0, 0.5), R, discs=CAGE, obstacles=SLALOM)
+    b = plan_transport(SQUARE, (26.0, 0.0, 0.5), R, discs=CAGE, obstacles=SLALOM)
+    # the default rng is 0: the planner's seed is the first draw of that generator
+    assert a and a.planner_seed == int(np.random.default_rng(0).integers(2**31))
     np.testing.assert_array_equal(a.path, b.path)
     np.testing.assert_array_equal(a.waypoints, b.waypoints)
     assert fingerprint(a) == fingerprint(b)
-    other = plan_transport(SQUARE, (26.0, 0.0, 0.5), radius=R, discs=CAGE, obstacles=SLALOM,
-                           seed=5)
-    assert other and fingerprint(other) != fingerprint(a)
+    other = plan_transport(SQUARE, (26.0, 0.0, 0.5), R, discs=CAGE, obstacles=SLALOM, rng=5)
+    assert other and other.planner_seed != a.planner_seed
+    assert fingerprint(other) != fingerprint(a)
+    # a Generator gives the same plan as the seed it was made from
+    same = plan_transport(SQUARE, (26.0, 0.0, 0.5), R, discs=CAGE, obstacles=SLALOM,
+                          rng=np.random.default_rng(5))
+    assert fingerprint(same) == fingerprint(other)
 
 
 def test_same_plan_in_another_process():
@@ -408,8 +501,11 @@ def test_to_dict_json():
     plan = plan_transport(SQUARE, (1.0, 1.0, 0.0), radius=R, discs=CAGE)
     d = json.loads(json.dumps(plan.to_dict()))
     assert d["success"] and d["reason"] == "ok" and d["steps"] == plan.steps
-    assert set(d) >= {"detail", "path", "segment_steps", "times", "subset", "seed", "speed",
-                      "disc_centers", "disc_radii", "goal", "obstacles", "planner_iterations"}
+    assert set(d) >= {"detail", "path", "segment_steps", "times", "subset", "planner_seed",
+                      "speed", "disc_centers", "disc_radii", "start", "goal", "obstacles",
+                      "planner_iterations", "tolerance"}
+    assert d["start"] == [0.0, 0.0, 0.0] and d["goal"] == [1.0, 1.0, 0.0]
+    assert Tolerance(**d["tolerance"]) == plan.tolerance
     # the poses follow from the path and its cut
     rebuilt = transport._path_poses(np.array(d["path"]), np.array(d["segment_steps"]),
                                     np.arange(d["steps"]))
@@ -419,15 +515,36 @@ def test_to_dict_json():
     assert f["reason"] == "path-too-long" and f["reason"] in REASONS and f["steps"] == 0
 
 
-def test_summary_rows():
-    plan = plan_transport(SQUARE, (1.0, 1.0, 0.0), radius=R, discs=CAGE)
-    rows = dict(plan.summary())
-    assert rows["success"] == "True (ok)" and rows["ICD sets"] == str(plan.steps)
+def test_plans_are_read_only_and_leave_the_inputs_alone():
+    centers, radii = CAGE[0].copy(), CAGE[1].copy()
+    goal = np.array([2.0, 1.0, 0.3])
+    plan = plan_transport(SQUARE, goal, R, discs=(centers, radii), obstacles=[box(6, 6, 7, 7)])
+    assert plan
+    for name in ("start", "goal", "path", "segment_steps", "times", "disc_centers",
+                 "disc_radii", "subset", "goal_error"):
+        arr = getattr(plan, name)
+        assert not arr.flags.writeable, name
+        with pytest.raises(ValueError, match="read-only"):
+            arr[...] = 0
+    assert not plan.obstacles[0].flags.writeable
+    assert centers.flags.writeable and radii.flags.writeable and goal.flags.writeable
+    goal[0] = 5.0  # the plan kept its own copy
+    np.testing.assert_array_equal(plan.goal, [2.0, 1.0, 0.3])
+    assert not hasattr(plan, "summary")  # display text lives in the command line
+
+
+def test_discs_at_is_a_named_pair():
+    plan = plan_transport(SQUARE, (2.0, 0.0, 0.0), R, discs=CAGE)
+    discs = plan.discs_at(plan.duration)
+    assert isinstance(discs, CageDiscs)
+    np.testing.assert_allclose(discs.centers, CAGE[0] + [2.0, 0.0], atol=1e-12)
+    np.testing.assert_array_equal(discs.radii, CAGE[1])
+    centers, radii = plan.discs_at(np.array([0.0, plan.duration]))
+    assert centers.shape == (2, 8, 2) and radii.shape == (8,)
+    np.testing.assert_allclose(centers[0], CAGE[0], atol=1e-12)
 
 
 def test_default_cage_from_formation():
-    pytest.importorskip("corral.discs")
-    pytest.importorskip("corral.formation")
     # a goal 10^4 away: the cost is the cage choice, the sets are cheap
     plan = plan_transport(SQUARE, (1e4, 1.0, 0.4), radius=0.15)
     assert plan, plan.detail
@@ -453,7 +570,8 @@ def test_progress_reports_every_stage_with_its_own_count():
 
 
 def test_progress_while_choosing_the_cage(monkeypatch):
-    monkeypatch.setattr(transport, "_default_cage", lambda *a: (CAGE[0], CAGE[1], SQUARE))
+    monkeypatch.setattr(transport, "_default_cage",
+                        lambda *a: transport._Cage(CAGE[0].copy(), CAGE[1].copy(), SQUARE.copy()))
     seen = []
     plan = plan_transport(SQUARE, (2.0, 0.0, 0.0), radius=R,
                           progress=lambda done, total, stage: seen.append((done, total, stage)))

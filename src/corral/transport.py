@@ -17,6 +17,15 @@ end of a step every robot lies in both sets, so the hand-over is safe).
 Poses are ``(x, y, theta)`` with ``theta`` in radians: a point ``p`` of the
 object is at ``R(theta) p + (x, y)`` in the world.
 
+:func:`plan_transport` runs in small steps, each of which may end the run
+with a failed plan (a falsy :class:`TransportPlan` whose ``reason`` is one of
+:data:`REASONS`): far goals are refused from a lower bound on the sets they
+need; the object is checked at the start and goal; the cage is chosen
+(:func:`corral.best_cage`) or the given discs are checked; the object's path
+is planned (a straight SE(2) segment in free space, OMPL among obstacles);
+the path is cut into ICD sets and scheduled.  :meth:`TransportPlan.validate`
+re-checks a plan independently and answers with a :class:`PlanCheck`.
+
 Storage
 -------
 A plan stores its object path (a polyline of poses), the number of ICD sets on
@@ -35,11 +44,11 @@ obstacles.  OMPL checks motions at a resolution, not continuously, so the
 planner asks for a little extra clearance; that margin grows from zero at the
 start and at the goal (which are checked exactly, without it) to its full
 value a short way from them.  The discrete cage of the final plan is then
-re-checked exactly.  The planner is seeded and stops after a number of
-iterations, so the same input gives the same plan on every run; a budget in
-seconds is only an opt-in safety cap.  Robots never overlap each other: the
-discs are shrunk, if needed, so that any two robots in two different discs
-are >= 2r apart.
+re-checked exactly.  The planner's seed is drawn from ``rng`` and it stops
+after a number of iterations, so the same input gives the same plan on every
+run; a budget in seconds is only an opt-in safety cap.  Robots never overlap
+each other: the discs are shrunk, if needed, so that any two robots in two
+different discs are >= 2r apart.
 
 References
 ----------
@@ -52,24 +61,56 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
+from functools import partial
+from typing import NamedTuple
 
 import numpy as np
 
-from ._checks import as_int, as_nonnegative, as_positive
+from ._checks import as_int, as_nonnegative, as_positive, as_radius, as_rng, freeze
+from ._geometry import close_pairs
+from .capture import check_capture, check_capture_batch
+from .discs import best_cage, is_capturing
 from .errors import InfeasibleError, InvalidParameterError, MissingDependencyError
-from .shapes import Shape, as_pose, as_shape, signed_area, transform_points
-from .tolerance import DEFAULT_TOLERANCE
+from .shapes import Shape, as_pose, as_shape, transform_points
+from .tolerance import Tolerance, as_tolerance
+from .width import width
 
-__all__ = ["MAX_STEPS", "REASONS", "PlanCheck", "TransportPlan", "plan_transport"]
+__all__ = [
+    "CHECK_REASONS",
+    "MAX_STEPS",
+    "REASONS",
+    "CageDiscs",
+    "PlanCheck",
+    "TransportPlan",
+    "plan_transport",
+]
 
 #: The largest number of ICD sets a plan may have; longer paths are refused
 #: with reason ``"path-too-long"`` before any set is built (a plan costs about
 #: 8 bytes per set, plus the work of validating it).
 MAX_STEPS = 1_000_000
 
-#: Every value of :attr:`TransportPlan.reason`.
+#: Every value of :attr:`TransportPlan.reason`: ``"ok"`` (a plan), or why
+#: there is none: ``"start-in-collision"`` and ``"goal-in-collision"`` (the
+#: object or the cage footprint meets an obstacle there),
+#: ``"discs-do-not-capture"`` (given discs fail the capture check or the
+#: independent-discs condition), ``"path-too-long"`` (more than
+#: :data:`MAX_STEPS` ICD sets) and ``"no-path"`` (no collision-free path
+#: found, or discs of radius 0 that cannot move).
 REASONS = ("ok", "start-in-collision", "goal-in-collision", "discs-do-not-capture",
            "path-too-long", "no-path")
+
+#: Every value of :attr:`PlanCheck.reason`, in the order the checks run:
+#: ``"ok"``, ``"discs-not-capturing"`` (a sampled robot choice inside the
+#: discs does not capture), ``"sets-not-overlapping"`` (a disc moves off its
+#: previous set), ``"waypoint-outside-disc"``, ``"too-fast"`` (a robot would
+#: exceed the speed), ``"robots-can-touch"``, ``"meets-obstacle"``,
+#: ``"sample-outside-disc"`` (a robot sampled in time lies outside its
+#: disc), ``"start-missed"`` and ``"goal-missed"`` (the first or last set's
+#: pose is not the start or the goal within the tolerance).
+CHECK_REASONS = ("ok", "discs-not-capturing", "sets-not-overlapping", "waypoint-outside-disc",
+                 "too-fast", "robots-can-touch", "meets-obstacle", "sample-outside-disc",
+                 "start-missed", "goal-missed")
 
 #: Planner attempts among obstacles; attempt ``a`` plans with the extra
 #: margin halved ``a`` times.
@@ -85,6 +126,33 @@ _PAD = 0.02
 #: fraction of the smallest disc radius.
 _STEP = 0.9
 
+#: Smallest relative shrink of the discs that keep robots apart, whatever the
+#: tolerance: a few rounding errors of the shrunk radii.
+_SHRINK_FLOOR = 4 * np.finfo(float).eps
+
+#: Planner seeds are drawn in ``[0, _SEED_RANGE)``; OMPL takes seeds in
+#: ``[1, _SEED_RANGE - 1]``.
+_SEED_RANGE = 2**31
+
+#: Progress stages of :func:`plan_transport`, in order.
+_CHOOSING, _PLANNING, _BUILDING = "choosing the cage", "planning", "building the cage sequence"
+
+
+class CageDiscs(NamedTuple):
+    """The ICDs in force at some time, in world coordinates (see
+    :meth:`TransportPlan.discs_at`).
+
+    Attributes
+    ----------
+    centers : (n, 2) float array
+        Disc centers; ``(..., n, 2)`` when asked for an array of times.
+    radii : (n,) float array
+        Disc radii (the same at every time).
+    """
+
+    centers: np.ndarray
+    radii: np.ndarray
+
 
 @dataclass(frozen=True)
 class PlanCheck:
@@ -95,7 +163,9 @@ class PlanCheck:
     ok : bool
         True when the plan passed every check.
     reason : str
-        ``"ok"`` or the first failed check.
+        ``"ok"`` or the first failed check, one of :data:`CHECK_REASONS`.
+    detail : str
+        One sentence on the outcome (by how much a check failed).
     min_disc_overlap : float
         Smallest ``rho_i^k + rho_i^{k+1} - |c_i^k - c_i^{k+1}|`` (> 0).
     min_robot_separation : float
@@ -107,6 +177,7 @@ class PlanCheck:
 
     ok: bool
     reason: str
+    detail: str
     min_disc_overlap: float
     min_robot_separation: float
     min_obstacle_clearance: float
@@ -115,9 +186,31 @@ class PlanCheck:
         return bool(self.ok)
 
     def to_dict(self) -> dict:
-        """Plain-JSON form."""
-        return {k: (float(v) if isinstance(v, (float, np.floating)) else v)
-                for k, v in self.__dict__.items()}
+        """Plain-JSON form (infinite clearances stay ``inf`` floats)."""
+        return {
+            "ok": bool(self.ok),
+            "reason": self.reason,
+            "detail": self.detail,
+            "min_disc_overlap": float(self.min_disc_overlap),
+            "min_robot_separation": float(self.min_robot_separation),
+            "min_obstacle_clearance": float(self.min_obstacle_clearance),
+        }
+
+
+class _SetScan(NamedTuple):
+    """The worst values over all ICD sets of a plan (see :meth:`TransportPlan.validate`)."""
+
+    overlap: float  # smallest 2 rho_i - |c_i^k - c_i^{k+1}|
+    apart: bool  # some disc moved and does not meet its next set's disc
+    outside: float  # largest waypoint distance from its disc's center, minus the radius
+    overspeed: float  # largest move minus speed times the step's duration
+    clearance: float  # smallest footprint clearance (inf without obstacles)
+
+    @staticmethod
+    def merge(a: _SetScan, b: _SetScan) -> _SetScan:
+        return _SetScan(min(a.overlap, b.overlap), a.apart or b.apart,
+                        max(a.outside, b.outside), max(a.overspeed, b.overspeed),
+                        min(a.clearance, b.clearance))
 
 
 @dataclass(frozen=True, eq=False)
@@ -127,22 +220,22 @@ class TransportPlan:
     The ICD sets are stored as a path and a schedule; :attr:`poses` and
     :attr:`waypoints` build the full arrays, the queries (:meth:`robots_at`,
     :meth:`discs_at`, :meth:`pose_at`, :meth:`set_pose`) compute only what
-    they are asked for.
+    they are asked for.  Arrays are read-only.
 
     Attributes
     ----------
     success : bool
         True when the plan reaches the goal.
     reason : str
-        A short code, one of :data:`REASONS`: ``"ok"``,
-        ``"start-in-collision"``, ``"goal-in-collision"``,
-        ``"discs-do-not-capture"``, ``"path-too-long"`` or ``"no-path"``.
+        A short code, one of :data:`REASONS`.
     detail : str
         One sentence on the outcome (which obstacle, which gap, how long).
     shape : Shape
         The object, in its own coordinates (pose ``(0, 0, 0)``).
     radius : float
         Robot radius.
+    start, goal : (3,) float array
+        The requested start and goal poses.
     path : (P, 3) float array
         The object's path: poses ``(x, y, theta)`` (radians) joined by
         straight SE(2) segments, from the start to the goal (empty when no
@@ -150,6 +243,9 @@ class TransportPlan:
     segment_steps : (P - 1,) int array
         ICD sets on each segment: segment ``j`` is cut into
         ``segment_steps[j]`` equal parts whose ends are the sets' poses.
+    times : (K + 2,) float array
+        Start time of each step (and the end time); step ``k`` runs from
+        ``times[k]`` to ``times[k + 1]`` inside the ICD set of pose ``q_k``.
     disc_centers : (n, 2) float array
         ICD centers in object coordinates; at pose ``q`` they are
         ``R(theta) c + (x, y)`` (empty when the cage was not chosen).
@@ -159,50 +255,53 @@ class TransportPlan:
         The convex subset ``B`` of the object the discs capture through:
         :func:`corral.check_capture` with ``subset=plan.subset`` agrees with
         the plan (empty when the cage was not chosen).
-    times : (K + 2,) float array
-        Start time of each step (and the end time); step ``k`` runs from
-        ``times[k]`` to ``times[k + 1]`` inside the ICD set of pose ``q_k``.
-    goal : (3,) float array
-        The requested goal pose.
     goal_error : (2,) float array
-        Distance and angle (radians) between ``q_K`` and the goal.
-    obstacles : tuple of (m, 2) arrays
+        Distance and angle (radians) between ``q_K`` and the goal (inf
+        without a plan).
+    obstacles : tuple of (m, 2) float arrays
         The obstacles.
     clearance : float
         The required distance between the cage footprint and the obstacles.
     speed : float
         The largest robot speed the schedule respects.
-    seed : int
-        Seed of the planner.
+    tolerance : Tolerance
+        The tolerance policy the plan was made with (and is validated with).
+    planner_seed : int
+        The seed of the planner among obstacles, drawn from ``rng``.
     planner_iterations : int
         Planner iterations used over all attempts (0 in free space).
     planning_time : float
         Seconds spent planning (OMPL included); a measurement, not part of
         the plan.
     ompl_time : float
-        Seconds spent inside OMPL (0 in free space).
+        Seconds spent inside OMPL (0 in free space); a measurement.
     """
 
     success: bool
     reason: str
     detail: str
-    shape: Shape
+    shape: Shape = field(repr=False)
     radius: float
-    path: np.ndarray
-    segment_steps: np.ndarray
+    start: np.ndarray
+    goal: np.ndarray
+    path: np.ndarray = field(repr=False)
+    segment_steps: np.ndarray = field(repr=False)
+    times: np.ndarray = field(repr=False)
     disc_centers: np.ndarray
     disc_radii: np.ndarray
     subset: np.ndarray = field(repr=False)
-    times: np.ndarray = field(repr=False)
-    goal: np.ndarray = field(default_factory=lambda: np.zeros(3))
-    goal_error: np.ndarray = field(default_factory=lambda: np.array([np.inf, np.inf]))
-    obstacles: tuple = field(default=(), repr=False)
-    clearance: float = 0.0
-    speed: float = 1.0
-    seed: int = 0
-    planner_iterations: int = 0
-    planning_time: float = 0.0
-    ompl_time: float = 0.0
+    goal_error: np.ndarray
+    obstacles: tuple = field(repr=False)
+    clearance: float
+    speed: float
+    tolerance: Tolerance = field(repr=False)
+    planner_seed: int
+    planner_iterations: int
+    planning_time: float
+    ompl_time: float
+
+    def __post_init__(self) -> None:
+        freeze(self)
 
     def __bool__(self) -> bool:
         return bool(self.success)
@@ -352,10 +451,16 @@ class TransportPlan:
         self._require_plan("give the object's pose")
         return self.set_pose(self.set_index_at(t))
 
-    def discs_at(self, t) -> tuple[np.ndarray, np.ndarray]:
-        """ICD centers (n, 2) and radii (n,) in force at time ``t``.
+    def discs_at(self, t) -> CageDiscs:
+        """The ICDs in force at time ``t``, in world coordinates.
 
         Times are clamped to ``[0, duration]`` as in :meth:`robots_at`.
+
+        Returns
+        -------
+        CageDiscs
+            ``(centers, radii)``: centers (n, 2), or (..., n, 2) for an
+            array of times, and radii (n,).
 
         Raises
         ------
@@ -363,158 +468,259 @@ class TransportPlan:
             The plan failed.
         """
         self._require_plan("give the discs in force")
-        return transform_points(self.disc_centers, self.pose_at(t)), self.disc_radii
+        return CageDiscs(transform_points(self.disc_centers, self.pose_at(t)), self.disc_radii)
 
     # -------------------------------------------------------------- checks
-    def validate(self, *, samples: int = 0, icd_samples: int = 2000, seed=0) -> PlanCheck:
+    def validate(self, *, samples: int = 0, icd_samples: int = 2000, rng=0,
+                 tolerance=None) -> PlanCheck:
         """Re-check the whole plan independently of how it was made.
 
-        Checks: consecutive ICD sets overlap disc by disc (or coincide);
-        each step's
-        straight robot moves start and end inside that step's discs (hence
-        stay inside: discs are convex) and respect the speed; robots of
-        different discs can never touch; the cage footprint of every set is
-        clear of the obstacles; the last pose is the goal.  With
-        ``samples > 0`` also samples that many times and checks the robots
-        lie in their discs.  The discs themselves are re-checked as
-        capturing discs by :func:`corral.check_capture_batch` (with the
-        plan's subset) on ``icd_samples`` random robot choices inside them
-        (plus the centers): a test, not a proof -- the proof is the check of
-        :func:`plan_transport` before planning.  Work and memory are linear
-        in the number of sets, handled a chunk at a time.
+        Checks, in the order of :data:`CHECK_REASONS`: the discs are
+        capturing discs, re-checked by :func:`corral.check_capture_batch`
+        (with the plan's subset) on ``icd_samples`` random robot choices
+        inside them (plus the centers) -- a test, not a proof: the proof is
+        the check of :func:`plan_transport` before planning; consecutive ICD
+        sets overlap disc by disc (or coincide); each step's straight robot
+        moves start and end inside that step's discs (hence stay inside:
+        discs are convex) and respect the speed; robots of different discs
+        can never touch; the cage footprint of every set is clear of the
+        obstacles; with ``samples > 0``, the robots at that many times lie
+        in their discs; the first set's pose is the start and the last
+        set's pose the goal, within the tolerance (distance within its
+        margin at the scale of the plan, angle within ``tolerance.angle``).
+        Work and memory are linear in the number of sets, handled a chunk
+        at a time.
+
+        Parameters
+        ----------
+        samples : int
+            Times (``>= 0``) at which the robots are placed and checked.
+        icd_samples : int
+            Random robot choices (``>= 0``) inside the discs to check.
+        rng : numpy.random.Generator, int or None
+            Randomness of the robot choices (default 0: the same check
+            every time).
+        tolerance : Tolerance or float, optional
+            The tolerance policy; default the plan's own.
+
+        Returns
+        -------
+        PlanCheck
+            Truthy iff every check holds.
 
         Raises
         ------
         InfeasibleError
             The plan failed: there is nothing to validate.
+        InvalidParameterError
+            A parameter is malformed.
         """
         self._require_plan("validate")
-        rho = self.disc_radii
-        K = self.steps - 1
-        scale = max(1.0, float(np.abs(self.path[:, :2]).max()) + float(
-            np.hypot(*self.disc_centers.T).max()))
-        tol = DEFAULT_TOLERANCE.margin(scale)
-        overlap, worst_in, worst_speed = np.inf, -np.inf, -np.inf
-        apart = False  # consecutive discs that moved and do not overlap
-        clear = np.inf
-        obs = _obstacle_union(self.obstacles)
-        for a in range(0, K + 1, _CHUNK):
-            b = min(K + 1, a + _CHUNK)  # steps (and sets) a .. b - 1
-            ks = np.arange(a, b)
-            C = self._centers(ks)
-            nxt = self._centers(np.minimum(ks + 1, K))
-            if K > 0:
-                d = np.hypot(*(nxt - C)[: min(b, K) - a].transpose(2, 0, 1))
-                overlap = min(overlap, float((2 * rho - d).min(initial=np.inf)))
-                apart = apart or bool(((2 * rho - d <= 0) & (d > 0)).any())
-            W = self._waypoints(np.arange(a, b + 1))
-            for w in (W[:-1], W[1:]):  # step k: W[k] -> W[k + 1] inside set k
-                worst_in = max(worst_in, float((np.hypot(*(w - C).transpose(2, 0, 1))
-                                                - rho).max()))
-            move = np.hypot(*(W[1:] - W[:-1]).transpose(2, 0, 1)).max(1)
-            dur = np.diff(self.times[a:b + 1])
-            worst_speed = max(worst_speed, float((move - self.speed * dur).max()))
-            if obs is not None:
-                clear = min(clear, float(_footprint_clearance(
-                    self.shape.exterior, self.disc_centers, rho, self.radius, obs,
-                    self.set_pose(ks)).min()))
-        if K == 0 or overlap == np.inf:
-            overlap = float(2 * rho.min())
-        # robot separation inside every set: disc i and disc j never closer than 2r
-        n = len(rho)
-        cc = self.disc_centers
-        dd = np.hypot(*(cc[:, None] - cc[None]).transpose(2, 0, 1))
-        sep = dd - rho[:, None] - rho[None] - 2 * self.radius
-        sep[np.arange(n), np.arange(n)] = np.inf
-        min_sep = float(sep.min()) if n > 1 else np.inf
-        last = self.set_pose(K)
-        err = (float(np.hypot(*(last[:2] - self.goal[:2]))),
-               abs(float(_wrap(last[2] - self.goal[2]))))
+        samples = as_int(samples, "samples", low=0)
+        icd_samples = as_int(icd_samples, "icd_samples", low=0)
+        gen = as_rng(rng)
+        tol = self.tolerance if tolerance is None else as_tolerance(tolerance)
+        scan = self._scan()
+        separation = _robot_separation(self.disc_centers, self.disc_radii, self.radius)
+        failure = self._first_failure(scan, separation, tol, samples, icd_samples, gen)
+        reason, detail = failure or ("ok", f"all {self.steps} ICD sets of the plan pass "
+                                           "every check")
+        return PlanCheck(ok=failure is None, reason=reason, detail=detail,
+                         min_disc_overlap=scan.overlap, min_robot_separation=separation,
+                         min_obstacle_clearance=scan.clearance)
 
-        def verdict(reason):
-            return PlanCheck(False, reason, overlap, min_sep, clear)
+    def _scale(self) -> float:
+        """The length scale of the plan's comparisons."""
+        return max(1.0, float(np.abs(self.path[:, :2]).max())
+                   + float(np.hypot(*self.disc_centers.T).max()))
 
-        if not self._discs_capture(icd_samples, seed):
-            return verdict("the discs are not capturing discs")
-        if apart:
-            return verdict("consecutive ICD sets do not overlap")
-        if worst_in > tol:
-            return verdict("a robot waypoint lies outside its disc")
-        if worst_speed > tol:
-            return verdict("a robot moves faster than the speed")
-        if min_sep < -tol:
-            return verdict("two robots can touch")
-        if clear < self.clearance - tol:
-            return verdict("the cage meets an obstacle")
+    def _first_failure(self, scan: _SetScan, separation: float, tol: Tolerance, samples: int,
+                       icd_samples: int, rng: np.random.Generator):
+        """The first failed check as (code, detail), or None."""
+        margin = tol.margin(self._scale())
+        if not self._discs_capture(icd_samples, rng, tol):
+            return ("discs-not-capturing", f"some of {icd_samples} robot choices inside the "
+                                           "discs do not capture the object")
+        if scan.apart:
+            return ("sets-not-overlapping", "a disc moves off its disc of the previous ICD set")
+        if scan.outside > margin:
+            return ("waypoint-outside-disc",
+                    f"a robot waypoint lies {scan.outside:.3g} outside its disc")
+        if scan.overspeed > margin:
+            return ("too-fast", f"a robot moves {scan.overspeed:.3g} farther in a step than "
+                                f"speed {self.speed:g} allows")
+        if separation < -margin:
+            return ("robots-can-touch",
+                    f"robots in two discs can come {-separation:.3g} closer than 2r")
+        if scan.clearance < self.clearance - margin:
+            return ("meets-obstacle", f"the cage footprint comes {scan.clearance:.6g} from the "
+                                      f"obstacles; clearance {self.clearance:.6g} required")
         if samples:
-            ts = np.linspace(0, self.duration, samples)
-            P = self.robots_at(ts)
-            C = self._centers(self.set_index_at(ts))
-            if (np.hypot(*(P - C).transpose(2, 0, 1)) - rho).max() > tol:
-                return verdict("a sampled robot lies outside its disc")
-        if not (err[0] <= tol and err[1] <= DEFAULT_TOLERANCE.angle):
-            return verdict("goal not reached")
-        return PlanCheck(True, "ok", overlap, min_sep, clear)
+            outside = self._sampled_outside(samples)
+            if outside > margin:
+                return ("sample-outside-disc",
+                        f"a robot sampled in time lies {outside:.3g} outside its disc")
+        for k, end, pose in ((0, "start", self.start), (self.steps - 1, "goal", self.goal)):
+            dist, angle = _pose_error(self.set_pose(k), pose)
+            if not (dist <= margin and angle <= tol.angle):
+                return (f"{end}-missed", f"ICD set {k} is {dist:.3g} and {angle:.3g} rad from "
+                                         f"the {end} pose")
+        return None
 
-    def _discs_capture(self, k: int, seed) -> bool:
-        from .capture import check_capture_batch
+    def _scan(self) -> _SetScan:
+        """The worst values over every ICD set, a chunk of sets at a time."""
+        K = self.steps - 1
+        obs = _obstacle_union(self.obstacles)
+        scan = _SetScan(np.inf, False, -np.inf, -np.inf, np.inf)
+        for a in range(0, K + 1, _CHUNK):
+            scan = _SetScan.merge(scan, self._scan_chunk(a, min(K + 1, a + _CHUNK), obs))
+        if K == 0 or scan.overlap == np.inf:
+            scan = scan._replace(overlap=float(2 * self.disc_radii.min()))
+        return scan
 
-        rng = np.random.default_rng(seed)
+    def _scan_chunk(self, a: int, b: int, obs) -> _SetScan:
+        """The worst values over steps (and sets) ``a .. b - 1``."""
+        rho, K = self.disc_radii, self.steps - 1
+        ks = np.arange(a, b)
+        both = self._centers(np.minimum(np.arange(a, b + 1), K))  # sets a .. b (K at most)
+        C = both[:-1]
+        overlap, apart = np.inf, False
+        if K > 0:
+            d = np.hypot(*(both[1:] - C)[: min(b, K) - a].transpose(2, 0, 1))
+            overlap = float((2 * rho - d).min(initial=np.inf))
+            apart = bool(((2 * rho - d <= 0) & (d > 0)).any())
+        W = self._waypoints(np.arange(a, b + 1))  # step k: W[k] -> W[k + 1] inside set k
+        outside = max(float((np.hypot(*(w - C).transpose(2, 0, 1)) - rho).max())
+                      for w in (W[:-1], W[1:]))
+        move = np.hypot(*(W[1:] - W[:-1]).transpose(2, 0, 1)).max(1)
+        overspeed = float((move - self.speed * np.diff(self.times[a:b + 1])).max())
+        clearance = np.inf
+        if obs is not None:
+            clearance = float(_footprint_clearance(self.shape.exterior, self.disc_centers, rho,
+                                                   self.radius, obs, self.set_pose(ks)).min())
+        return _SetScan(overlap, apart, outside, overspeed, clearance)
+
+    def _sampled_outside(self, samples: int) -> float:
+        """Largest distance of a robot, at ``samples`` times, outside its disc."""
+        ts = np.linspace(0, self.duration, samples)
+        P = self.robots_at(ts)
+        C = self._centers(self.set_index_at(ts))
+        return float((np.hypot(*(P - C).transpose(2, 0, 1)) - self.disc_radii).max())
+
+    def _discs_capture(self, k: int, rng: np.random.Generator, tol: Tolerance) -> bool:
+        """Whether ``k`` random robot choices inside the discs (half of them on
+        the disc boundaries), and the centers, all capture the object."""
         n = len(self.disc_radii)
         ang = rng.uniform(0, 2 * np.pi, (k, n))
         rad = self.disc_radii * np.sqrt(rng.uniform(0, 1, (k, n)))
-        rad[: k // 2] = self.disc_radii  # half of them on the disc boundaries
+        rad[: k // 2] = self.disc_radii
         P = self.disc_centers + np.stack([rad * np.cos(ang), rad * np.sin(ang)], -1)
         P = np.concatenate([self.disc_centers[None], P])
-        return bool(check_capture_batch(self.shape, P, self.radius, subset=self.subset).all())
-
-    def summary(self) -> list[tuple[str, str]]:
-        """Rows for a summary table."""
-        return [
-            ("success", f"{self.success} ({self.reason})"),
-            ("detail", self.detail),
-            ("robots", f"{len(self.disc_radii)} of radius {self.radius:g}"),
-            ("ICD sets", str(self.steps)),
-            ("path length", f"{self.path_length:.4g}"),
-            ("duration", f"{self.duration:.4g}"),
-            ("min ICD radius", f"{self.min_disc_radius:.4g}"),
-            ("goal error", f"{self.goal_error[0]:.3g} (dist), {self.goal_error[1]:.3g} (rad)"),
-            ("planner", f"{self.planner_iterations} iterations, seed {self.seed}"),
-            ("planning time", f"{self.planning_time:.3f} s (OMPL {self.ompl_time:.3f} s)"),
-        ]
+        return bool(check_capture_batch(self.shape, P, self.radius, subset=self.subset,
+                                        tolerance=tol).all())
 
     def to_dict(self) -> dict:
         """Plain-JSON form: every field (the poses follow from ``path`` and
-        ``segment_steps``, see :meth:`set_pose`)."""
+        ``segment_steps``, see :meth:`set_pose`), and ``steps``."""
         return {
             "success": bool(self.success),
             "reason": self.reason,
             "detail": self.detail,
             "shape": self.shape.to_dict(),
             "radius": float(self.radius),
+            "start": self.start.tolist(),
+            "goal": self.goal.tolist(),
             "steps": self.steps,
             "path": self.path.tolist(),
             "segment_steps": self.segment_steps.tolist(),
+            "times": self.times.tolist(),
             "disc_centers": self.disc_centers.tolist(),
             "disc_radii": self.disc_radii.tolist(),
-            "subset": np.asarray(self.subset).tolist(),
-            "times": self.times.tolist(),
-            "goal": self.goal.tolist(),
+            "subset": self.subset.tolist(),
             "goal_error": self.goal_error.tolist(),
-            "obstacles": [np.asarray(o).tolist() for o in self.obstacles],
+            "obstacles": [o.tolist() for o in self.obstacles],
             "clearance": float(self.clearance),
             "speed": float(self.speed),
-            "seed": int(self.seed),
+            "tolerance": self.tolerance.to_dict(),
+            "planner_seed": int(self.planner_seed),
             "planner_iterations": int(self.planner_iterations),
             "planning_time": float(self.planning_time),
             "ompl_time": float(self.ompl_time),
         }
 
 
-# ----------------------------------------------------------------------------- checks
+def _robot_separation(centers: np.ndarray, radii: np.ndarray, r: float) -> float:
+    """Smallest distance between two discs, minus 2r: how close robots in two
+    different discs can come, beyond touching (inf for fewer than 2 discs)."""
+    i, j, d = close_pairs(centers, np.inf)  # every pair
+    return float((d - radii[i] - radii[j] - 2 * r).min(initial=np.inf))
 
 
-def _as_bounds(bounds, q_s, q_g):
+def _pose_error(q: np.ndarray, target: np.ndarray) -> tuple[float, float]:
+    """Distance and angle (radians, the short way) from pose q to target."""
+    return (float(np.hypot(*(q[:2] - target[:2]))), abs(float(_wrap(q[2] - target[2]))))
+
+
+# ----------------------------------------------------------------------------- request
+
+
+class _Cage(NamedTuple):
+    """ICDs in object coordinates and the convex subset they capture through."""
+
+    centers: np.ndarray  # (n, 2)
+    radii: np.ndarray  # (n,)
+    subset: np.ndarray | None  # (k, 2); None for given discs without a subset
+
+    @staticmethod
+    def none() -> _Cage:
+        return _Cage(np.empty((0, 2)), np.empty(0), np.empty((0, 2)))
+
+
+class _Request(NamedTuple):
+    """The validated parameters of :func:`plan_transport`."""
+
+    shape: Shape
+    radius: float
+    start: np.ndarray
+    goal: np.ndarray
+    n: int | None
+    obstacles: tuple
+    speed: float
+    subset: object
+    given: _Cage | None  # the discs passed in, if any
+    clearance: float
+    max_iterations: int
+    planner_time: float | None
+    bounds: np.ndarray | None
+    seed: int
+    tolerance: Tolerance
+
+
+def _request(shape, goal, radius, *, n, start, obstacles, speed, subset, discs, clearance,
+             max_iterations, planner_time, bounds, rng, tolerance, progress) -> _Request:
+    """Every parameter checked, before any work; arrays are private copies."""
+    A, r = as_shape(shape), as_radius(radius)
+    q_s = np.array(as_pose(start, name="start"))
+    q_g = np.array(as_pose(goal, name="goal"))
+    if n is not None:
+        n = as_int(n, "n", low=3)
+    speed = as_positive(speed, "speed")
+    clearance = as_nonnegative(clearance, "clearance")
+    max_iterations = as_int(max_iterations, "max_iterations", low=1)
+    if planner_time is not None:
+        planner_time = as_positive(planner_time, "planner_time")
+    seed = int(as_rng(rng).integers(_SEED_RANGE))
+    if progress is not None and not callable(progress):
+        raise InvalidParameterError(f"progress must be callable, got {progress!r}")
+    return _Request(
+        shape=A, radius=r, start=q_s, goal=q_g, n=n, obstacles=_as_obstacles(obstacles),
+        speed=speed, subset=subset, given=None if discs is None else _as_discs(discs, n),
+        clearance=clearance, max_iterations=max_iterations, planner_time=planner_time,
+        bounds=None if bounds is None else _as_bounds(bounds, q_s, q_g), seed=seed,
+        tolerance=as_tolerance(tolerance))
+
+
+def _as_bounds(bounds, q_s, q_g) -> np.ndarray:
     try:
         vals = list(bounds)
     except TypeError:
@@ -538,21 +744,26 @@ def _as_bounds(bounds, q_s, q_g):
     return b
 
 
-def _as_discs(discs, n_robots):
-    """Centers (n, 2), radii (n,) and the subset a CapturingDiscs carries."""
+def _disc_arrays(discs):
+    """Centers, radii and subset of ``discs`` as given (a CapturingDiscs or a pair)."""
     if hasattr(discs, "centers") and hasattr(discs, "radii"):
-        centers, radii, sub = discs.centers, discs.radii, getattr(discs, "subset", None)
-    else:
-        try:
-            centers, radii = discs
-        except (TypeError, ValueError):
-            raise InvalidParameterError(
-                "discs must be (centers (n, 2), radii (n,)) or a CapturingDiscs, "
-                f"got {type(discs).__name__}") from None
-        sub = None
+        return discs.centers, discs.radii, getattr(discs, "subset", None)
     try:
-        centers = np.asarray(centers, dtype=np.float64)
-        radii = np.asarray(radii, dtype=np.float64)
+        centers, radii = discs
+    except (TypeError, ValueError):
+        raise InvalidParameterError(
+            "discs must be (centers (n, 2), radii (n,)) or a CapturingDiscs, "
+            f"got {type(discs).__name__}") from None
+    return centers, radii, None
+
+
+def _as_discs(discs, n) -> _Cage:
+    """The given discs, checked, as private float arrays."""
+    centers, radii, sub = _disc_arrays(discs)
+    try:
+        centers = np.array(centers, dtype=np.float64)
+        radii = np.array(radii, dtype=np.float64)
+        sub = None if sub is None else np.array(sub, dtype=np.float64)
     except (TypeError, ValueError):
         raise InvalidParameterError("discs must be centers (n, 2) and radii (n,) of numbers") \
             from None
@@ -568,33 +779,37 @@ def _as_discs(discs, n_robots):
         raise InvalidParameterError(
             f"disc radii must be >= 0, got {float(radii.min())!r} for disc "
             f"{int(np.argmin(radii))}")
-    if n_robots is not None and n_robots != len(centers):
-        raise InvalidParameterError(
-            f"n_robots must match the {len(centers)} discs given, got {n_robots}")
-    return centers, radii, sub
+    if n is not None and n != len(centers):
+        raise InvalidParameterError(f"n must match the {len(centers)} discs given, got {n}")
+    return _Cage(centers, radii, sub)
 
 
 def _as_obstacles(obstacles) -> tuple:
-    out = []
-    for i, o in enumerate(obstacles or ()):
-        out.append(as_shape(o, name=f"obstacle {i}").exterior)
-    return tuple(out)
+    return tuple(np.array(as_shape(o, name=f"obstacle {i}").exterior)
+                 for i, o in enumerate(obstacles or ()))
 
 
-def _capture_problem(A: Shape, subset, r: float, centers, radii, sub) -> tuple:
-    """(B, None) when the discs capture the object, else (B, detail)."""
-    from .capture import check_capture
-    from .discs import is_capturing
-
-    res = check_capture(A, centers, r, subset=subset if subset is not None else sub)
-    B = np.asarray(res.subset, dtype=np.float64)
+def _capture_problem(A: Shape, subset, r: float, centers, radii, tol: Tolerance):
+    """The subset the discs capture through, and None when they are
+    independent capturing discs, else a sentence on what fails."""
+    res = check_capture(A, centers, r, subset=subset, tolerance=tol)
+    B = np.array(res.subset, dtype=np.float64)
     if not res:
         return B, f"the disc centers do not capture the object ({res.reason}: {res.detail})"
-    if not is_capturing(A, centers, radii, r, subset=B):
+    if not is_capturing(A, centers, radii, r, subset=B, tolerance=tol):
         return B, ("the disc centers capture the object, but the discs fail the sufficient "
                    "condition of independent capturing discs (some robot choice inside "
                    "them may let it escape); corral.capturing_discs gives discs that pass")
     return B, None
+
+
+def _default_cage(shape: Shape, radius: float, n, subset, tolerance: Tolerance,
+                  progress=None) -> _Cage:
+    """The formation (strategy and number of robots) with the largest
+    smallest capturing disc, and its maximal discs."""
+    d = best_cage(shape, radius, n=n, subset=subset, maximal=True, tolerance=tolerance,
+                  progress=progress)
+    return _Cage(np.array(d.centers, float), np.array(d.radii, float), np.array(d.subset, float))
 
 
 # ----------------------------------------------------------------------------- geometry
@@ -642,6 +857,8 @@ class _Footprint:
                          float(np.hypot(*exterior.T).max()))
         self.body = float(np.hypot(*exterior.T).max())  # the object's reach
         self.lever = max(float(np.hypot(*centers.T).max()), self.body)
+        # the discs' reach: the scale of the planner's margin and default bounds
+        self.reach = float(np.hypot(*centers.T).max() + radii.max() + r)
 
     def clearance(self, poses) -> np.ndarray:
         """Exact clearance of the footprint at poses (k, 3): (k,)."""
@@ -688,6 +905,31 @@ class _Footprint:
         return ok
 
 
+class _RampedValidity:
+    """The planner's validity test: the footprint must be farther than
+    ``clearance + pad * min(1, d_s / L, d_g / L)`` from the obstacles.
+
+    ``d_s`` and ``d_g`` bound how far any footprint point is from where it
+    is at the start and at the goal (``|dxy| + lever |dtheta|``) and ``L =
+    2 pad``: the start and goal need only ``clearance`` (they were checked
+    exactly), and a footprint moving away from an obstacle outruns the
+    margin.
+    """
+
+    def __init__(self, fp: _Footprint, start, goal, clearance: float, pad: float):
+        self.fp, self.start, self.goal = fp, start, goal
+        self.clearance, self.pad, self.ramp = clearance, pad, 2.0 * pad
+
+    def _away(self, Q, q) -> np.ndarray:
+        return np.hypot(Q[:, 0] - q[0], Q[:, 1] - q[1]) + self.fp.lever * np.abs(
+            _wrap(Q[:, 2] - q[2]))
+
+    def __call__(self, Q) -> np.ndarray:
+        """Which poses (k, 3) are valid: (k,) bool."""
+        near = np.minimum(self._away(Q, self.start), self._away(Q, self.goal))
+        return self.fp.clear(Q, self.clearance + self.pad * np.minimum(1.0, near / self.ramp))
+
+
 def _object_collision(exterior, obstacles, q, clearance, name):
     """A sentence when the object at pose q is within ``clearance`` of an
     obstacle (touching counts), else None."""
@@ -727,20 +969,22 @@ def _path_waypoints(path: np.ndarray, steps: np.ndarray, centers: np.ndarray, j)
     return 0.5 * (lo + hi)
 
 
-def _separate(centers: np.ndarray, radii: np.ndarray, r: float) -> np.ndarray:
-    """Shrink radii (uniformly) so robots in different discs stay >= 2r apart
-    (None when two centers are closer than 2r)."""
-    n = len(radii)
-    dd = np.hypot(*(centers[:, None] - centers[None]).transpose(2, 0, 1))
-    rs = radii[:, None] + radii[None]
-    iu = np.triu_indices(n, 1)
-    gap = dd[iu] - 2 * r
-    if (gap <= 0).any():
+def _separate(centers: np.ndarray, radii: np.ndarray, r: float, tol: Tolerance):
+    """Radii shrunk (uniformly) so robots in different discs stay >= 2r
+    apart, with a relative margin of ``tol.rel`` (at most half) of the room
+    between two discs (None when two centers are at most 2r apart)."""
+    margin = min(max(tol.rel, _SHRINK_FLOOR), 0.5)
+    # discs more than 4 (r + max radius) apart have room >= 2 (rho_i + rho_j):
+    # they need no shrink, whatever the margin
+    reach = max(4.0 * (r + float(radii.max())), np.finfo(float).tiny)
+    i, j, d = close_pairs(centers, reach)
+    room = d - 2 * r
+    if (room <= 0).any():
         return None
+    rs = radii[i] + radii[j]
     with np.errstate(divide="ignore"):
-        need = np.where(rs[iu] > 0, gap / rs[iu], np.inf)
-    s = min(1.0, float(need.min()) * (1 - 1e-9))
-    return radii * s
+        need = np.where(rs > 0, room / rs, np.inf)
+    return radii * min(1.0, float(need.min(initial=np.inf)) * (1.0 - margin))
 
 
 def _segment_steps(path: np.ndarray, centers, radii) -> np.ndarray:
@@ -775,15 +1019,29 @@ def _schedule(path, steps, centers, speed: float, report) -> np.ndarray:
 # ----------------------------------------------------------------------------- OMPL
 
 
-def _ompl_path(valid, lever, step, start, goal, bounds, max_iterations, deadline, seed):
-    """An SE(2) path from OMPL's RRTConnect, simplified, yaw unwrapped, or
-    None; and the planner iterations used.
+class _Search(NamedTuple):
+    """What one OMPL search found."""
 
-    ``valid(Q)`` tells which poses (k, 3) are valid; a motion is valid when
-    its end and the states between, spaced so that no footprint point moves
-    more than ``step`` (a point moves at most ``|dxy| + lever |dtheta|``),
-    are valid -- checked in one vectorized call per motion.
-    """
+    path: np.ndarray | None  # (P, 3) poses, yaw unwrapped; None when no path
+    iterations: int  # planner iterations used
+
+
+class _IterationBudget:
+    """The planner's termination condition: at most ``max_iterations``
+    iterations, and an optional wall-clock deadline."""
+
+    def __init__(self, max_iterations: int, deadline: float | None):
+        self.max_iterations, self.deadline, self.used = max_iterations, deadline, 0
+
+    def __call__(self) -> bool:  # evaluated by the planner once per iteration
+        self.used += 1
+        if self.used > self.max_iterations:
+            return True
+        return self.deadline is not None and time.perf_counter() > self.deadline
+
+
+def _ompl():
+    """OMPL's base, geometric and util modules, logging silenced."""
     try:
         from ompl import base as ob
         from ompl import geometric as og
@@ -796,9 +1054,22 @@ def _ompl_path(valid, lever, step, start, goal, bounds, max_iterations, deadline
         ou.setLogLevel(ou.LogLevel.LOG_NONE)
     except Exception:  # pragma: no cover - older bindings
         pass
-    # before any state space, sampler or planner exists: each RNG they create
-    # takes its seed from this one
-    ou.RNG.setSeed(int(seed) % (2**31 - 2) + 1)
+    return ob, og, ou
+
+
+def _state(s) -> tuple[float, float, float]:
+    return (s.getX(), s.getY(), s.getYaw())
+
+
+def _se2_state(space, q):
+    st = space.allocState()
+    st.setX(float(q[0]))
+    st.setY(float(q[1]))
+    st.setYaw(float(_wrap(q[2])))
+    return st
+
+
+def _se2_space(ob, bounds):
     space = ob.SE2StateSpace()
     b = ob.RealVectorBounds(2)
     b.setLow(0, float(bounds[0]))
@@ -806,17 +1077,17 @@ def _ompl_path(valid, lever, step, start, goal, bounds, max_iterations, deadline
     b.setHigh(0, float(bounds[2]))
     b.setHigh(1, float(bounds[3]))
     space.setBounds(b)
-    ss = og.SimpleSetup(space)
-    si = ss.getSpaceInformation()
+    return space
 
-    def state(s):
-        return (s.getX(), s.getY(), s.getYaw())
 
-    ss.setStateValidityChecker(lambda s: bool(valid(np.array([state(s)]))[0]))
+def _motion_validator(ob, si, valid, lever: float, step: float):
+    """A motion is valid when its end and the states between, spaced so that
+    no footprint point moves more than ``step`` (a point moves at most
+    ``|dxy| + lever |dtheta|``), are valid -- one vectorized call per motion."""
 
     class Motions(ob.MotionValidator):
         def checkMotion(self, s1, s2):
-            a, c = np.array(state(s1)), np.array(state(s2))
+            a, c = np.array(_state(s1)), np.array(_state(s2))
             d = c - a
             d[2] = _wrap(d[2])  # the short way, as OMPL interpolates SO(2)
             move = float(np.hypot(d[0], d[1]) + lever * abs(d[2]))
@@ -824,58 +1095,297 @@ def _ompl_path(valid, lever, step, start, goal, bounds, max_iterations, deadline
             Q = a + np.arange(1, k + 1)[:, None] / k * d
             return bool(valid(Q).all())
 
-    motions = Motions(si)
+    return Motions(si)
+
+
+def _ompl_path(valid, lever, step, start, goal, bounds, max_iterations, deadline,
+               seed) -> _Search:
+    """An SE(2) path from OMPL's RRTConnect, simplified, yaw unwrapped.
+
+    ``valid(Q)`` tells which poses (k, 3) are valid; motions are checked by
+    :func:`_motion_validator` at resolution ``step``.
+    """
+    ob, og, ou = _ompl()
+    # before any state space, sampler or planner exists: each RNG they create
+    # takes its seed from this one
+    ou.RNG.setSeed(int(seed) % (_SEED_RANGE - 2) + 1)
+    space = _se2_space(ob, bounds)
+    ss = og.SimpleSetup(space)
+    si = ss.getSpaceInformation()
+    ss.setStateValidityChecker(lambda s: bool(valid(np.array([_state(s)]))[0]))
+    motions = _motion_validator(ob, si, valid, lever, step)
     si.setMotionValidator(motions)
-    st = space.allocState()
-    st.setX(float(start[0]))
-    st.setY(float(start[1]))
-    st.setYaw(float(_wrap(start[2])))
-    gl = space.allocState()
-    gl.setX(float(goal[0]))
-    gl.setY(float(goal[1]))
-    gl.setYaw(float(_wrap(goal[2])))
-    ss.setStartAndGoalStates(st, gl)
+    ss.setStartAndGoalStates(_se2_state(space, start), _se2_state(space, goal))
     ss.setPlanner(og.RRTConnect(si))
-    used = [0]
-
-    def stop() -> bool:  # evaluated by the planner once per iteration
-        used[0] += 1
-        if used[0] > max_iterations:
-            return True
-        return deadline is not None and time.perf_counter() > deadline
-
-    ss.solve(ob.PlannerTerminationCondition(stop))
-    iterations = min(used[0], max_iterations)
+    budget = _IterationBudget(max_iterations, deadline)
+    ss.solve(ob.PlannerTerminationCondition(budget))
+    iterations = min(budget.used, max_iterations)
     if not ss.haveExactSolutionPath():
-        return None, iterations
+        return _Search(None, iterations)
     ss.simplifySolution()
     p = ss.getSolutionPath()
-    out = np.array([state(p.getState(i)) for i in range(p.getStateCount())])
+    out = np.array([_state(p.getState(i)) for i in range(p.getStateCount())])
     # unwrap yaw so straight interpolation follows the short way
     out[:, 2] = np.unwrap(out[:, 2])
     out[:, 2] += np.round((start[2] - out[0, 2]) / (2 * np.pi)) * 2 * np.pi
-    return out, iterations
+    return _Search(out, iterations)
 
 
-def _default_cage(shape: Shape, radius: float, n_robots, subset, progress=None):
-    """The formation (strategy and number of robots) with the largest
-    smallest capturing disc, and its maximal discs."""
-    from .discs import best_cage
+class _Attempt(NamedTuple):
+    """One planner attempt among obstacles."""
 
-    d = best_cage(shape, radius, n=n_robots, subset=subset, maximal=True, progress=progress)
-    return (np.asarray(d.centers, float), np.asarray(d.radii, float),
-            np.asarray(d.subset, float))
+    path: np.ndarray | None  # the cut-ready path, None when refused
+    sets: float  # ICD sets the found path needs (0 when none was found)
+    iterations: int  # planner iterations used
+    seconds: float  # time spent inside OMPL
+
+
+def _attempt(fp: _Footprint, req: _Request, bounds, pad: float, seed: int) -> _Attempt:
+    """One planner attempt with extra margin ``pad`` (see :class:`_RampedValidity`).
+
+    Motions are checked at states where the footprint moves by at most
+    ``pad / 2``, so every point of the path is within ``pad / 4`` of a
+    checked state.  The poses of the cut path are then re-checked exactly;
+    a path of more than :data:`MAX_STEPS` sets is refused before they are
+    built.
+    """
+    valid = _RampedValidity(fp, req.start, req.goal, req.clearance, pad)
+    deadline = None if req.planner_time is None else time.perf_counter() + req.planner_time
+    t0 = time.perf_counter()
+    found = _ompl_path(valid, fp.lever, 0.5 * pad, req.start, req.goal, bounds,
+                       req.max_iterations, deadline, seed)
+    spent = time.perf_counter() - t0
+    if found.path is None:
+        return _Attempt(None, 0.0, found.iterations, spent)
+    path = found.path
+    path[0], path[-1] = req.start, np.r_[req.goal[:2], path[-1, 2]]
+    steps = _segment_steps(path, fp.centers, fp.radii)
+    sets = float(steps.sum()) + 1
+    if not sets <= MAX_STEPS or not _path_clear(fp, path, steps.astype(np.int64), req.clearance):
+        return _Attempt(None, sets, found.iterations, spent)
+    return _Attempt(path, sets, found.iterations, spent)
+
+
+def _path_clear(fp: _Footprint, path, steps, clearance: float) -> bool:
+    """Whether the footprint at every ICD set of the cut path is farther than
+    ``clearance`` from the obstacles, exactly, a chunk of sets at a time."""
+    K = int(steps.sum())
+    for a in range(0, K + 1, _CHUNK):
+        poses = _path_poses(path, steps, np.arange(a, min(K + 1, a + _CHUNK)))
+        if not fp.clear(poses, clearance).all():
+            return False
+    return True
 
 
 # ----------------------------------------------------------------------------- planner
 
 
+class _Refused(Exception):
+    """Ends a planning run with a failed plan (never leaves this module)."""
+
+    def __init__(self, reason: str, detail: str):
+        super().__init__(reason)
+        self.reason, self.detail = reason, detail
+
+
+def _too_long(sets: float) -> _Refused:
+    return _Refused("path-too-long",
+                    f"the path needs at least {sets:.4g} ICD sets, more than the limit "
+                    f"MAX_STEPS = {MAX_STEPS}; split the transport into shorter legs or "
+                    "use larger discs")
+
+
+class _Transport:
+    """One run of :func:`plan_transport`: the request, the cage once chosen
+    and the planner's effort, carried from step to step."""
+
+    def __init__(self, req: _Request, progress, clock: float):
+        self.req, self.progress, self.clock = req, progress, clock
+        self.cage = _Cage.none()
+        self.iterations, self.ompl_time = 0, 0.0
+        with np.errstate(over="ignore"):
+            self.shift = float(np.hypot(*(req.goal[:2] - req.start[:2])))
+        self.moves = bool(self.shift > 0 or _wrap(req.goal[2] - req.start[2]) != 0)
+
+    def report(self, done, total, stage: str) -> None:
+        if self.progress is not None:
+            self.progress(done, total, stage)
+
+    def run(self) -> TransportPlan:
+        try:
+            self._refuse_far_goal(self._disc_radius_bound())
+            self._check_object_at_ends()
+            self._take_cage()
+            path = self._path()
+            steps = self._cut(path)
+        except _Refused as stop:
+            return self._result(success=False, reason=stop.reason, detail=stop.detail)
+        return self._finish(path, steps)
+
+    # ---- the steps
+    def _disc_radius_bound(self) -> float:
+        """An upper bound on the smallest ICD radius the cage can have."""
+        if self.req.given is not None:
+            return float(self.req.given.radii.min())  # shrinking the discs only adds sets
+        # every ICD radius is below W + 2r (the gap rule), and W is at most
+        # the width of the object's hull
+        return float(width(self.req.shape.exterior).value) + 2 * self.req.radius
+
+    def _refuse_far_goal(self, rho: float) -> None:
+        """Refuse at once a goal that needs more than MAX_STEPS sets of discs
+        of radius at most ``rho``."""
+        if rho > 0:
+            with np.errstate(over="ignore", invalid="ignore"):
+                least = self.shift / (_STEP * rho)
+            if not least <= MAX_STEPS:
+                raise _too_long(least)
+
+    def _check_object_at_ends(self) -> None:
+        """The object itself at the start and goal, exactly, before the cage."""
+        req = self.req
+        if not req.obstacles:
+            return
+        for q, name in ((req.start, "start"), (req.goal, "goal")):
+            why = _object_collision(req.shape.exterior, req.obstacles, q, req.clearance, name)
+            if why is not None:
+                raise _Refused(f"{name}-in-collision", why)
+
+    def _take_cage(self) -> None:
+        """The cage: chosen, or the given discs checked; then refuse what it
+        cannot carry."""
+        if self.req.given is None:
+            self._choose_cage()
+        else:
+            self._check_given_cage()
+        radii = self.cage.radii
+        if not radii.min() > 0 and self.moves:
+            raise _Refused("no-path", f"disc {int(np.argmin(radii))} has radius 0: the cage "
+                                      "cannot move (consecutive ICD sets would not overlap)")
+        self._refuse_far_goal(float(radii.min()))
+
+    def _choose_cage(self) -> None:
+        req = self.req
+        self.report(0, 1, _CHOOSING)
+        cage = _default_cage(req.shape, req.radius, req.n, req.subset, req.tolerance,
+                             partial(self.report, stage=_CHOOSING))
+        self.report(1, 1, _CHOOSING)
+        shrunk = _separate(cage.centers, cage.radii, req.radius, req.tolerance)
+        if shrunk is None:  # pragma: no cover - best_cage keeps robots apart
+            raise InfeasibleError("the chosen cage puts two robots closer than 2r")
+        self.cage = cage._replace(radii=shrunk)
+
+    def _check_given_cage(self) -> None:
+        req = self.req
+        centers, radii, sub = req.given
+        shrunk = _separate(centers, radii, req.radius, req.tolerance)  # None: centers too close
+        radii = radii if shrunk is None else shrunk
+        B, problem = _capture_problem(req.shape, sub if req.subset is None else req.subset,
+                                      req.radius, centers, radii, req.tolerance)
+        self.cage = _Cage(centers, radii, B)
+        if problem is None and shrunk is None:  # pragma: no cover - check_capture sees it
+            problem = "two disc centers are closer than 2r: the robots would collide"
+        if problem is not None:
+            raise _Refused("discs-do-not-capture", problem)
+
+    def _path(self) -> np.ndarray:
+        """The object's path: planned among obstacles, else a straight segment."""
+        if self.req.obstacles:
+            fp = _Footprint(self.req.shape.exterior, self.cage.centers, self.cage.radii,
+                            self.req.radius, self.req.obstacles)
+            self._check_footprint_at_ends(fp)
+            if self.moves:
+                return self._plan_among_obstacles(fp)
+        return self._straight_path()
+
+    def _check_footprint_at_ends(self, fp: _Footprint) -> None:
+        req = self.req
+        for q, name in ((req.start, "start"), (req.goal, "goal")):
+            c = float(fp.clearance(q)[0])
+            if not c > req.clearance:
+                raise _Refused(
+                    f"{name}-in-collision",
+                    f"the cage footprint (object and discs grown by r) at the {name} pose is "
+                    f"{c:.6g} from the obstacles"
+                    + (f"; clearance {req.clearance:.6g} required" if req.clearance else
+                       "; it must not touch them"))
+
+    def _default_bounds(self, reach: float) -> np.ndarray:
+        """The box around the start, goal and obstacles, 2 reach wider."""
+        req = self.req
+        pts = np.vstack([np.concatenate(req.obstacles), [req.start[:2], req.goal[:2]]])
+        lo, hi = pts.min(0) - 2 * reach, pts.max(0) + 2 * reach
+        return np.array([lo[0], lo[1], hi[0], hi[1]])
+
+    def _plan_among_obstacles(self, fp: _Footprint) -> np.ndarray:
+        req = self.req
+        bounds = self._default_bounds(fp.reach) if req.bounds is None else req.bounds
+        self.report(0, _ATTEMPTS, _PLANNING)
+        for attempt in range(_ATTEMPTS):
+            found = _attempt(fp, req, bounds, _PAD * fp.reach * 0.5**attempt, req.seed + attempt)
+            self.iterations += found.iterations
+            self.ompl_time += found.seconds
+            self.report(attempt + 1, _ATTEMPTS, _PLANNING)
+            if not found.sets <= MAX_STEPS:
+                raise _too_long(found.sets)
+            if found.path is not None:
+                return found.path
+        cap = f" or {req.planner_time:g} s" if req.planner_time is not None else ""
+        raise _Refused("no-path", f"no collision-free cage path found in {_ATTEMPTS} planner "
+                                  f"attempts of {req.max_iterations} iterations{cap} each "
+                                  f"(planner seed {req.seed})")
+
+    def _straight_path(self) -> np.ndarray:
+        """The straight SE(2) segment, turning the short way."""
+        q_s, q_g = self.req.start, self.req.goal
+        self.report(0, 1, _PLANNING)
+        g = q_g.copy()
+        g[2] = q_s[2] + _wrap(q_g[2] - q_s[2])
+        self.report(1, 1, _PLANNING)
+        return np.array([q_s, g])
+
+    def _cut(self, path: np.ndarray) -> np.ndarray:
+        """ICD sets per path segment, refused above MAX_STEPS in all."""
+        steps = _segment_steps(path, self.cage.centers, self.cage.radii)
+        total = float(steps.sum()) + 1
+        if not total <= MAX_STEPS:
+            raise _too_long(total)
+        return steps.astype(np.int64)
+
+    def _finish(self, path: np.ndarray, steps: np.ndarray) -> TransportPlan:
+        """The schedule, and the plan."""
+        req, cage = self.req, self.cage
+        times = _schedule(path, steps, cage.centers, req.speed,
+                          partial(self.report, stage=_BUILDING))
+        error = np.array(_pose_error(path[-1], req.goal))
+        length = float(np.hypot(*np.diff(path[:, :2], axis=0).T).sum())
+        detail = (f"{int(steps.sum()) + 1} ICD sets of {len(cage.radii)} discs carry the object "
+                  f"along a path of length {length:.6g} in time {float(times[-1]):.6g}")
+        return self._result(success=True, reason="ok", detail=detail, path=path, steps=steps,
+                            times=times, goal_error=error)
+
+    def _result(self, *, success: bool, reason: str, detail: str, path=None, steps=None,
+                times=None, goal_error=None) -> TransportPlan:
+        req, cage = self.req, self.cage
+        return TransportPlan(
+            success=success, reason=reason, detail=detail, shape=req.shape, radius=req.radius,
+            start=req.start, goal=req.goal,
+            path=np.empty((0, 3)) if path is None else path,
+            segment_steps=np.empty(0, np.int64) if steps is None else steps,
+            times=np.empty(0) if times is None else times,
+            disc_centers=cage.centers, disc_radii=cage.radii,
+            subset=np.empty((0, 2)) if cage.subset is None else cage.subset,
+            goal_error=np.array([np.inf, np.inf]) if goal_error is None else goal_error,
+            obstacles=req.obstacles, clearance=req.clearance, speed=req.speed,
+            tolerance=req.tolerance, planner_seed=req.seed, planner_iterations=self.iterations,
+            planning_time=time.perf_counter() - self.clock, ompl_time=self.ompl_time)
+
+
 def plan_transport(
     shape,
     goal,
-    *,
     radius: float,
-    n_robots: int | None = None,
+    *,
+    n: int | None = None,
     start=(0.0, 0.0, 0.0),
     obstacles=(),
     speed: float = 1.0,
@@ -885,7 +1395,8 @@ def plan_transport(
     max_iterations: int = 1000,
     planner_time: float | None = None,
     bounds=None,
-    seed: int = 0,
+    rng=0,
+    tolerance=None,
     progress=None,
 ) -> TransportPlan:
     """Plan a moving-cage transport of ``shape`` from ``start`` to ``goal``.
@@ -894,11 +1405,12 @@ def plan_transport(
     ----------
     shape : (m, 2) array_like, shapely.Polygon or Shape
         The object, in its own coordinates.
-    goal, start : (x, y, theta)
-        Object poses, ``theta`` in radians (``world = R(theta) p + (x, y)``).
+    goal, start : (3,) array_like
+        Object poses ``(x, y, theta)``, ``theta`` in radians
+        (``world = R(theta) p + (x, y)``).
     radius : float
         Robot radius ``r >= 0``.
-    n_robots : int, optional
+    n : int, optional
         Robots to use (``>= 3``); default the fewest the formation needs.
         With ``discs``, it must match their number.
     obstacles : sequence of (k, 2) polygons
@@ -932,8 +1444,16 @@ def plan_transport(
     bounds : (xmin, ymin, xmax, ymax), optional
         Planning area among obstacles (it must contain the start and goal
         positions); default the box around start, goal and obstacles.
-    seed : int
-        Seed (``>= 0``) of the planner's random generator.
+    rng : numpy.random.Generator, int or None
+        Randomness of the planner among obstacles: one seed is drawn from
+        it (``plan.planner_seed``).  Default 0: the same plan every run;
+        None asks for fresh entropy.  The default cage is chosen by
+        :func:`corral.best_cage` with its own deterministic default.
+    tolerance : Tolerance or float, optional
+        The tolerance policy (a float is a relative margin), passed to the
+        capture checks and the cage choice and kept by the plan for
+        :meth:`TransportPlan.validate`; its relative margin also keeps the
+        robots of two discs strictly apart when the discs are shrunk.
     progress : callable, optional
         ``progress(done, total, stage)``, for a progress bar; nothing is
         printed.  Stages, in order: ``"choosing the cage"`` (the steps of
@@ -962,213 +1482,20 @@ def plan_transport(
     --------
     >>> square = [[-1, -1], [1, -1], [1, 1], [-1, 1]]
     >>> a = np.linspace(0, 2 * np.pi, 8, endpoint=False)
-    >>> centers = 1.9 * np.c_[np.cos(a), np.sin(a)]
-    >>> plan = plan_transport(square, (3.0, 0.0, 0.0), radius=0.1,
-    ...                       discs=(centers, np.full(8, 0.2)))
+    >>> discs = (1.9 * np.c_[np.cos(a), np.sin(a)], np.full(8, 0.2))
+    >>> plan = plan_transport(square, (3.0, 0.0, 0.0), 0.1, discs=discs)
     >>> bool(plan), plan.reason, plan.steps, bool(plan.validate())
     (True, 'ok', 18, True)
-    >>> far = plan_transport(square, (1e12, 0.0, 0.0), radius=0.1,
-    ...                      discs=(centers, np.full(8, 0.2)))
+    >>> centers, radii = plan.discs_at(plan.duration)
+    >>> centers.shape, float(radii.min())
+    ((8, 2), 0.2)
+    >>> far = plan_transport(square, (1e12, 0.0, 0.0), 0.1, discs=discs)
     >>> bool(far), far.reason
     (False, 'path-too-long')
     """
-    t_start = time.perf_counter()
-    # ---- parameters, all before any work
-    A = as_shape(shape)
-    r = as_nonnegative(radius, "radius")
-    q_s, q_g = as_pose(start, name="start"), as_pose(goal, name="goal")
-    if n_robots is not None:
-        n_robots = as_int(n_robots, "n_robots", low=3)
-    speed = as_positive(speed, "speed")
-    clearance = as_nonnegative(clearance, "clearance")
-    max_iterations = as_int(max_iterations, "max_iterations", low=1)
-    if planner_time is not None:
-        planner_time = as_positive(planner_time, "planner_time")
-    seed = as_int(seed, "seed", low=0)
-    if progress is not None and not callable(progress):
-        raise InvalidParameterError(f"progress must be callable, got {progress!r}")
-    if bounds is not None:
-        bounds = _as_bounds(bounds, q_s, q_g)
-    user = None if discs is None else _as_discs(discs, n_robots)
-    obs = _as_obstacles(obstacles)
-
-    def report(done, total, stage):
-        if progress is not None:
-            progress(done, total, stage)
-
-    empty2 = np.empty((0, 2))
-    cage = [empty2, np.empty(0), empty2]  # centers, radii, subset once chosen
-    counters = {"iterations": 0, "ompl": 0.0}
-
-    def fail(reason, detail):
-        return TransportPlan(False, reason, detail, A, r, np.empty((0, 3)),
-                             np.empty(0, np.int64), cage[0], cage[1], cage[2], np.empty(0),
-                             q_g, np.array([np.inf, np.inf]), obs, clearance, speed, seed,
-                             counters["iterations"], time.perf_counter() - t_start,
-                             counters["ompl"])
-
-    def too_long(sets):
-        return fail("path-too-long",
-                    f"the path needs at least {sets:.4g} ICD sets, more than the limit "
-                    f"MAX_STEPS = {MAX_STEPS}; split the transport into shorter legs or "
-                    "use larger discs")
-
-    with np.errstate(over="ignore"):
-        dxy = float(np.hypot(*(q_g[:2] - q_s[:2])))
-    moves = bool(dxy > 0 or _wrap(q_g[2] - q_s[2]) != 0)
-
-    # ---- far goals are refused at once: a lower bound on the sets needed
-    if user is None:
-        from .width import width
-
-        # every ICD radius is below W + 2r (the gap rule), and W is at most
-        # the width of the object's hull
-        rho_hi = float(width(A.exterior).value) + 2 * r
-    else:
-        rho_hi = float(user[1].min())  # shrinking the discs only adds sets
-    if rho_hi > 0:
-        with np.errstate(over="ignore", invalid="ignore"):
-            least = dxy / (_STEP * rho_hi)
-        if not least <= MAX_STEPS:
-            return too_long(least)
-
-    # ---- the object itself at start and goal, exactly, before the cage
-    if obs:
-        for q, name in ((q_s, "start"), (q_g, "goal")):
-            why = _object_collision(A.exterior, obs, q, clearance, name)
-            if why is not None:
-                return fail(f"{name}-in-collision", why)
-
-    # ---- the cage
-    if user is None:
-        report(0, 1, "choosing the cage")
-        centers, radii, B = _default_cage(
-            A, r, n_robots, subset, lambda d, t: report(d, t, "choosing the cage"))
-        report(1, 1, "choosing the cage")
-        shrunk = _separate(centers, radii, r)
-        if shrunk is None:  # pragma: no cover - best_cage keeps robots apart
-            raise InfeasibleError("the chosen cage puts two robots closer than 2r")
-        radii = shrunk
-        cage[:] = [centers, radii, B]
-    else:
-        centers, radii, sub = user
-        shrunk = _separate(centers, radii, r)  # None: centers closer than 2r
-        radii = radii if shrunk is None else shrunk
-        B, problem = _capture_problem(A, subset, r, centers, radii, sub)
-        cage[:] = [centers, radii, B]
-        if problem is None and shrunk is None:  # pragma: no cover - check_capture sees it
-            problem = "two disc centers are closer than 2r: the robots would collide"
-        if problem is not None:
-            return fail("discs-do-not-capture", problem)
-    if not radii.min() > 0 and moves:
-        return fail("no-path", f"disc {int(np.argmin(radii))} has radius 0: the cage cannot "
-                               "move (consecutive ICD sets would not overlap)")
-    rho_min = float(radii.min())
-    with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
-        least = dxy / (_STEP * rho_min) if rho_min > 0 else 0.0
-    if not least <= MAX_STEPS:
-        return too_long(least)
-
-    # ---- the path of the object
-    if obs:
-        fp = _Footprint(A.exterior, centers, radii, r, obs)
-        reach = float(np.hypot(*centers.T).max() + radii.max() + r)
-        for q, name in ((q_s, "start"), (q_g, "goal")):
-            c = float(fp.clearance(q)[0])
-            if not c > clearance:
-                return fail(f"{name}-in-collision",
-                            f"the cage footprint (object and discs grown by r) at the {name} "
-                            f"pose is {c:.6g} from the obstacles"
-                            + (f"; clearance {clearance:.6g} required" if clearance else
-                               "; it must not touch them"))
-    if obs and moves:
-        if bounds is None:
-            allpts = np.vstack([np.concatenate(obs), [q_s[:2], q_g[:2]]])
-            lo, hi = allpts.min(0) - 2 * reach, allpts.max(0) + 2 * reach
-            bounds = (lo[0], lo[1], hi[0], hi[1])
-        path, detail = None, None
-        report(0, _ATTEMPTS, "planning")
-        for attempt in range(_ATTEMPTS):
-            pad = _PAD * reach * 0.5**attempt
-            path, detail = _plan_among_obstacles(
-                fp, q_s, q_g, bounds, clearance, pad, max_iterations, planner_time,
-                seed + attempt, counters)
-            report(attempt + 1, _ATTEMPTS, "planning")
-            if path is not None or detail == "path-too-long":
-                break
-        if path is None:
-            if detail == "path-too-long":
-                return too_long(counters["sets"])
-            cap = f" or {planner_time:g} s" if planner_time is not None else ""
-            return fail("no-path",
-                        f"no collision-free cage path found in {_ATTEMPTS} planner attempts "
-                        f"of {max_iterations} iterations{cap} each (seed {seed})")
-    else:  # a straight segment
-        report(0, 1, "planning")
-        g = q_g.copy()
-        g[2] = q_s[2] + _wrap(q_g[2] - q_s[2])
-        path = np.array([q_s, g])
-        report(1, 1, "planning")
-    steps = _segment_steps(path, centers, radii)
-    total = float(steps.sum()) + 1
-    if not total <= MAX_STEPS:
-        return too_long(total)
-
-    # ---- the schedule
-    steps = steps.astype(np.int64)
-    stage = "building the cage sequence"
-    times = _schedule(path, steps, centers, speed, lambda done, tot: report(done, tot, stage))
-    last = path[-1]
-    err = np.array([float(np.hypot(*(last[:2] - q_g[:2]))), abs(float(_wrap(last[2] - q_g[2])))])
-    length = float(np.hypot(*np.diff(path[:, :2], axis=0).T).sum())
-    detail = (f"{int(total)} ICD sets of {len(radii)} discs carry the object along a path "
-              f"of length {length:.6g} in time {float(times[-1]):.6g}")
-    return TransportPlan(True, "ok", detail, A, r, path, steps, centers, radii, B, times, q_g,
-                         err, obs, clearance, speed, seed, counters["iterations"],
-                         time.perf_counter() - t_start, counters["ompl"])
-
-
-def _plan_among_obstacles(fp, q_s, q_g, bounds, clearance, pad, max_iterations,
-                          planner_time, seed, counters):
-    """One planner attempt with extra margin ``pad``: (path, None), or
-    (None, why) with why "no-path" or "path-too-long".
-
-    A state's required clearance is ``clearance + pad * min(1, d_s / L,
-    d_g / L)``, where ``d_s`` and ``d_g`` bound how far any footprint point
-    is from where it is at the start and at the goal (``|dxy| + lever
-    |dtheta|``) and ``L = 2 pad``: the start and goal need only
-    ``clearance`` (they were checked exactly), and a footprint moving away
-    from an obstacle outruns the margin.  Motions are checked at states
-    where the footprint moves by at most ``pad / 2``, so every point of the
-    path is within ``pad / 4`` of a checked state.  The poses of the cut
-    path are then re-checked exactly.
-    """
-    ramp = 2.0 * pad
-
-    def valid(Q):  # (k, 3) -> (k,) bool
-        ds = np.hypot(Q[:, 0] - q_s[0], Q[:, 1] - q_s[1]) + fp.lever * np.abs(
-            _wrap(Q[:, 2] - q_s[2]))
-        dg = np.hypot(Q[:, 0] - q_g[0], Q[:, 1] - q_g[1]) + fp.lever * np.abs(
-            _wrap(Q[:, 2] - q_g[2]))
-        return fp.clear(Q, clearance + pad * np.minimum(1.0, np.minimum(ds, dg) / ramp))
-
-    deadline = None if planner_time is None else time.perf_counter() + planner_time
-    t0 = time.perf_counter()
-    found, used = _ompl_path(valid, fp.lever, 0.5 * pad, q_s, q_g, bounds, max_iterations,
-                             deadline, seed)
-    counters["ompl"] += time.perf_counter() - t0
-    counters["iterations"] += used
-    if found is None:
-        return None, "no-path"
-    found[0], found[-1] = q_s, np.r_[q_g[:2], found[-1, 2]]
-    steps = _segment_steps(found, fp.centers, fp.radii)
-    counters["sets"] = float(steps.sum()) + 1
-    if not counters["sets"] <= MAX_STEPS:
-        return None, "path-too-long"
-    steps = steps.astype(np.int64)
-    K = int(steps.sum())
-    for a in range(0, K + 1, _CHUNK):
-        poses = _path_poses(found, steps, np.arange(a, min(K + 1, a + _CHUNK)))
-        if not fp.clear(poses, clearance).all():
-            return None, "no-path"
-    return found, None
+    clock = time.perf_counter()
+    req = _request(shape, goal, radius, n=n, start=start, obstacles=obstacles, speed=speed,
+                   subset=subset, discs=discs, clearance=clearance,
+                   max_iterations=max_iterations, planner_time=planner_time, bounds=bounds,
+                   rng=rng, tolerance=tolerance, progress=progress)
+    return _Transport(req, progress, clock).run()
