@@ -7,8 +7,7 @@ import argparse
 from pathlib import Path
 
 import corral
-from corral._plot_formation import plot_formation
-from corral.plotting import save
+import corral.plot
 
 ap = argparse.ArgumentParser()
 ap.add_argument("--out", type=Path, default=Path("."))
@@ -18,7 +17,8 @@ letter = corral.examples.glyph("R", size=2.0)  # DejaVu Sans outline, holes incl
 sub = corral.convex_subset(letter, "best", rng=0)
 print(f"R: widest convex subset found W = {sub.width:.4f} ({sub.method}), "
       f"optimum in [{sub.bounds[0]:.4f}, {sub.bounds[1]:.4f}]")
-f = corral.formation(letter, radius=0.04, subset=sub.polygon)
+f = corral.formation(letter, 0.04, subset=sub.polygon)
 print(f"fewest formation: {f.n} robots (lower bound {f.n_min_bound}); {f.capture.reason}")
-print("independent check:", corral.verify(letter, f.robots, 0.04, seed=0).status)
-print("wrote", save(plot_formation(letter, f)["ax"], args.out / "glyph_capture.png"))
+print("independent check:", corral.verify(letter, f.robots, 0.04).status)
+ax = corral.plot.plot_formation(letter, f)
+print("wrote", corral.plot.save(ax, args.out / "glyph_capture.png"))

@@ -7,8 +7,7 @@ import argparse
 from pathlib import Path
 
 import corral
-from corral._plot_formation import plot_discs
-from corral.plotting import save
+import corral.plot
 
 ap = argparse.ArgumentParser()
 ap.add_argument("--out", type=Path, default=Path("."))
@@ -23,4 +22,5 @@ print(f"{f.n} robots; smallest disc: uniform {uni.min_radius:.4g}, maximal {mx.m
 samples = mx.sample(2000, rng=0)
 print("2000 random robot choices inside the discs all captured:",
       bool(corral.check_capture_batch(horse, samples, r, subset=f.subset).all()))
-print("wrote", save(plot_discs(horse, mx)["ax"], args.out / "horse_discs.png"))
+ax = corral.plot.plot_discs(horse, mx)
+print("wrote", corral.plot.save(ax, args.out / "horse_discs.png"))

@@ -7,8 +7,7 @@ import argparse
 from pathlib import Path
 
 import corral
-from corral._plot_transport import animate_plan, plot_plan
-from corral.plotting import save
+import corral.plot
 
 ap = argparse.ArgumentParser()
 ap.add_argument("--out", type=Path, default=Path("."))
@@ -17,10 +16,12 @@ args = ap.parse_args()
 square = [[-1, -1], [1, -1], [1, 1], [-1, 1]]
 posts = [[[5 + 4 * i, y - 0.5], [5.6 + 4 * i, y - 0.5], [5.6 + 4 * i, y + 0.5], [5 + 4 * i, y + 0.5]]
          for i, y in enumerate([1.5, -1.5, 1.5, -1.5])]
-plan = corral.plan_transport(square, (22.0, 0.0, 1.0), radius=0.1, n_robots=8,
-                             obstacles=posts, seed=0)
-for key, value in plan.summary():
-    print(f"{key:>15}: {value}")
+cage = corral.best_cage(square, 0.1, n=8)  # 8 robots, the largest smallest ICD
+plan = corral.plan_transport(square, (22.0, 0.0, 1.0), radius=0.1, discs=cage, obstacles=posts)
+print(f"plan: {plan.reason} ({plan.detail})")
+print(f"  {len(plan.disc_radii)} robots of radius {plan.radius:g}, {plan.steps} ICD sets, "
+      f"path length {plan.path_length:.4g}, duration {plan.duration:.4g}, "
+      f"smallest ICD {plan.min_disc_radius:.4g}")
 print("validate:", plan.validate(samples=500).reason)
-print("wrote", save(plot_plan(plan), args.out / "transport_slalom.png"))
-print("wrote", animate_plan(plan, args.out / "transport_slalom.gif", frames=40))
+print("wrote", corral.plot.save(corral.plot.plot_plan(plan), args.out / "transport_slalom.png"))
+print("wrote", corral.plot.animate_plan(plan, args.out / "transport_slalom.gif", frames=40))

@@ -147,7 +147,7 @@ def _picture(path: Path | None, draw) -> None:
     """Write ``draw()``'s figure to ``path`` (after the verdict was printed)."""
     if path is None:
         return
-    from .plotting import save
+    from .plot import save
 
     with _spinner(f"drawing {_shown(path)}"):
         save(_axes_of(draw()), path)
@@ -578,7 +578,7 @@ def check_cmd(shape, robots, radius, json_out, plot, reader):
         _table("capture check", rows)
 
     def draw():
-        from .plotting import plot_capture
+        from .plot import plot_capture
 
         return plot_capture(obj, P, radius, res)
 
@@ -616,7 +616,7 @@ def subset_cmd(shape, method, seed, json_out, plot, reader):
         ])
 
     def draw():
-        from ._plot_subsets import plot_subset
+        from .plot import plot_subset
 
         return plot_subset(obj, res)
 
@@ -659,7 +659,7 @@ def formation_cmd(shape, radius, strategy, n, clearance, json_out, plot, reader)
         ])
 
     def draw():
-        from ._plot_formation import plot_formation
+        from .plot import plot_formation
 
         return plot_formation(obj, f)
 
@@ -705,7 +705,7 @@ def discs_cmd(shape, robots, radius, maximal, n, json_out, plot, reader):
         ])
 
     def draw():
-        from ._plot_formation import plot_discs
+        from .plot import plot_discs
 
         return plot_discs(obj, d)
 
@@ -749,14 +749,14 @@ def verify_cmd(shape, robots, radius, resolution, budget, json_out, plot, gif, r
         ])
 
     def draw():
-        from ._plot_verify import plot_verdict
+        from .plot import plot_verdict
 
         return plot_verdict(obj, P, radius, v)
 
     _picture(plot, draw)
     if gif is not None:
         if v.status == "escapes":
-            from ._plot_verify import animate_escape
+            from .plot import animate_escape
 
             _animation(gif, animate_escape, obj, P, radius, v)
         else:
@@ -817,14 +817,14 @@ def transport_cmd(shape, goal, start, radius, n, obstacles, speed, planner_time,
         _table("moving cage", rows)
 
     def draw():
-        from ._plot_transport import plot_plan
+        from .plot import plot_plan
 
         return plot_plan(plan)
 
     _picture(plot, draw)
     if gif is not None:
         if plan:
-            from ._plot_transport import animate_plan
+            from .plot import animate_plan
 
             _animation(gif, animate_plan, plan)
         else:
@@ -862,7 +862,7 @@ def demo_cmd(out, gif, json_out):
     Exit 0 when the formation captures and the transport reaches its goal.
     """
     from .demo import run
-    from .plotting import draw_demo
+    from .plot import draw_demo
 
     with _spinner("running the pipeline: subset, formation, discs, verify, transport..."):
         res = run()
@@ -873,7 +873,7 @@ def demo_cmd(out, gif, json_out):
     out.mkdir(exist_ok=True)
     _picture(out / "demo.png", lambda: draw_demo(res))
     if gif and res.plan:
-        from ._plot_transport import animate_plan
+        from .plot import animate_plan
 
         _animation(out / "transport.gif", animate_plan, res.plan)
     _exit(EXIT_YES if res.capture and res.plan else EXIT_NO)

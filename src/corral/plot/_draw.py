@@ -1,0 +1,217 @@
+"""Drawing primitives shared by the modules of :mod:`corral.plot`.
+
+Axes, object patches at a pose, legend proxies and the one legend per axes
+that every picture function adds to, the checks of animation options and the
+GIF writer.  matplotlib is imported
+inside the functions; nothing here changes the backend.
+"""
+
+from __future__ import annotations
+
+import weakref
+
+import numpy as np
+
+from .._checks import as_int, as_positive
+from ..errors import InvalidParameterError, MissingDependencyError
+from ..shapes import as_points, as_shape, transform_points
+from ..width import width
+
+__all__ = [
+    "OBJECT",
+    "ROBOT",
+    "add_key",
+    "axes",
+    "check_animation",
+    "disc_key",
+    "draw_shape",
+    "draw_width",
+    "line_key",
+    "marker_size",
+    "patch_key",
+    "require_pillow",
+    "shape_patch",
+    "shape_path",
+    "write_gif",
+]
+
+#: Colours of the object and of the robots, shared by every picture.
+OBJECT = {"facecolor": "#c9d6e8", "edgecolor": "#1f3b63"}
+ROBOT = {"facecolor": "#f2c14e", "edgecolor": "#333333"}
+
+# The smallest drawn disc radius, as a fraction of the scene's span (robots of
+# radius 0 are drawn as dots of this size).
+_MIN_MARKER = 1e-3
+
+# The legend entries drawn so far on each axes, so that the functions that
+# draw on the same axes build one legend between them.
+_KEYS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def axes(ax, figsize=(9, 6)):
+    """``ax``, or the axes of a new pyplot figure of ``figsize`` inches; equal
+    aspect either way.
+
+    >>> from matplotlib.figure import Figure
+    >>> axes(Figure().add_subplot()).get_aspect()
+    1.0
+    """
+    if ax is None:
+        try:
+            import matplotlib.pyplot as plt
+        except ImportError:  # pragma: no cover - matplotlib is installed for the tests
+            raise MissingDependencyError(
+                "pictures need matplotlib: pip install matplotlib") from None
+        _, ax = plt.subplots(figsize=figsize)
+    ax.set_aspect("equal")
+    return ax
+
+
+def require_pillow() -> None:
+    """Raise :class:`~corral.errors.MissingDependencyError` without pillow (GIFs need it)."""
+    try:
+        import PIL  # noqa: F401
+    except ImportError:  # pragma: no cover - pillow is installed for the tests
+        raise MissingDependencyError(
+            "animations need matplotlib and pillow: pip install matplotlib pillow") from None
+
+
+def shape_path(shape, pose=(0.0, 0.0, 0.0)):
+    """The matplotlib Path of a :class:`~corral.shapes.Shape` (holes included) at ``pose``.
+
+    >>> from corral.shapes import as_shape
+    >>> shape_path(as_shape([[0, 0], [1, 0], [0, 1]]), (1, 0, 0)).vertices[:3].tolist()
+    [[1.0, 0.0], [2.0, 0.0], [1.0, 1.0]]
+    """
+    from matplotlib.path import Path
+
+    verts, codes = [], []
+    for ring in (shape.exterior, *shape.holes):
+        ring = transform_points(ring, pose)
+        verts.extend(ring.tolist() + [ring[0].tolist()])
+        codes.extend([Path.MOVETO] + [Path.LINETO] * (len(ring) - 1) + [Path.CLOSEPOLY])
+    return Path(verts, codes)
+
+
+def shape_patch(shape, pose=(0.0, 0.0, 0.0), **kw):
+    """A PathPatch of a Shape (holes left open) at ``pose``; ``kw`` are its properties."""
+    from matplotlib.patches import PathPatch
+
+    return PathPatch(shape_path(shape, pose), **kw)
+
+
+def patch_key(**kw):
+    """A legend proxy for a filled area."""
+    from matplotlib.patches import Patch
+
+    return Patch(**kw)
+
+
+def line_key(**kw):
+    """A legend proxy for a line or a marker."""
+    from matplotlib.lines import Line2D
+
+    return Line2D([], [], **kw)
+
+
+def disc_key(facecolor, edgecolor, alpha=1.0):
+    """A legend proxy for a disc (a round marker)."""
+    return line_key(marker="o", ls="none", ms=9, markerfacecolor=facecolor,
+                    markeredgecolor=edgecolor, alpha=alpha)
+
+
+def add_key(ax, entries, **kw):
+    """Add ``(handle, label)`` entries to the legend of ``ax`` and redraw it.
+
+    Entries already there (same label) are kept once; the legend lists
+    every entry added by any function that drew on ``ax``.  It stands to
+    the right of the axes, so that it hides nothing.  ``kw`` are more
+    options of ``ax.legend``.  Returns the Legend.
+
+    >>> from matplotlib.figure import Figure
+    >>> ax = Figure().add_subplot()
+    >>> _ = add_key(ax, [(line_key(color="k"), "a")])
+    >>> [t.get_text() for t in add_key(ax, [(line_key(color="r"), "b")]).get_texts()]
+    ['a', 'b']
+    """
+    keys = _KEYS.setdefault(ax, {})
+    for handle, label in entries:
+        keys.setdefault(label, handle)
+    opts = {"loc": "upper left", "bbox_to_anchor": (1.02, 1.0), "borderaxespad": 0.0,
+            "fontsize": "small"}
+    opts.update(kw)
+    return ax.legend(handles=list(keys.values()), labels=list(keys), **opts)
+
+
+def draw_shape(ax, shape, *, facecolor=OBJECT["facecolor"], edgecolor=OBJECT["edgecolor"],
+               label="object", **kw):
+    """Add an object's patch (holes left open, role ``"object"``) to ``ax``;
+    returns its legend entry.  ``kw`` are more PathPatch properties (``lw``
+    defaults to 1.2)."""
+    kw.setdefault("lw", 1.2)
+    ax.add_patch(shape_patch(as_shape(shape), facecolor=facecolor, edgecolor=edgecolor,
+                             gid="object", **kw))
+    return patch_key(facecolor=facecolor, edgecolor=edgecolor, alpha=kw.get("alpha")), label
+
+
+def draw_width(ax, points, *, color="#b5442b", extent=None, label=None, **kw):
+    """Add the two supporting lines of the width of ``points`` (role
+    ``"width-line"``) to ``ax``; returns their legend entry.
+
+    ``extent`` is the half-length of the lines (default 3/4 of the set's
+    extent), ``kw`` are more Line2D properties (``ls`` defaults to ``"--"``,
+    ``lw`` to 1).
+    """
+    pts = as_points(points)
+    w = width(pts)
+    kw.setdefault("ls", "--")
+    kw.setdefault("lw", 1)
+    half = extent or 0.75 * float(np.ptp(pts, axis=0).max())
+    u = np.array([np.cos(w.angle), np.sin(w.angle)])
+    for p in (w.edge.mean(axis=0), w.vertex):
+        a, b = p - half * u, p + half * u
+        ax.plot([a[0], b[0]], [a[1], b[1]], color=color, gid="width-line", **kw)
+    return line_key(color=color, **kw), label or f"support lines of the width W = {w.value:.4g}"
+
+
+def marker_size(points, radius) -> float:
+    """A visible disc radius for robots of radius ``radius`` at ``points``
+    ((n, 2) array): ``radius``, or a dot for ``radius = 0``.
+
+    >>> marker_size(np.array([[0.0, 0.0], [10.0, 0.0]]), 0.0)
+    0.01
+    """
+    span = float(np.ptp(points, axis=0).max()) if len(points) else 1.0
+    return max(float(radius), _MIN_MARKER * (span or 1.0))
+
+
+def check_animation(frames, fps, progress) -> tuple[int, float]:
+    """Check an animation's options: ``frames`` an int >= 2 (start and end),
+    ``fps`` a number > 0, ``progress`` callable or None.  Returns ``(frames, fps)``.
+
+    >>> check_animation(np.int64(5), 10, None)
+    (5, 10.0)
+    """
+    frames = as_int(frames, "frames", low=2)
+    fps = as_positive(fps, "fps")
+    if progress is not None and not callable(progress):
+        raise InvalidParameterError(
+            f"progress must be a callable progress(done, total) or None, got {progress!r}")
+    return frames, fps
+
+
+def write_gif(fig, draw, frames: int, path_out, fps: float, progress) -> str:
+    """Render ``draw(i)`` for ``i < frames`` into a GIF at ``path_out``; returns the path.
+
+    ``progress(done, frames)`` is called after each frame is rendered.
+    """
+    from matplotlib.animation import PillowWriter
+
+    writer = PillowWriter(fps=fps)
+    with writer.saving(fig, str(path_out), dpi=fig.dpi):
+        for i in range(frames):
+            draw(i)
+            writer.grab_frame()
+            if progress is not None:
+                progress(i + 1, frames)
+    return str(path_out)
