@@ -13,12 +13,17 @@ from corral.capture import check_capture
 from corral.errors import InvalidParameterError
 from corral.shapes import as_shape, signed_area
 from corral.subsets import (
+    SOURCES,
+    Circle,
     ConvexSubset,
+    Inradius,
     convex_pieces,
     convex_subset,
+    default_subset,
     inradius_bounds,
     minimum_convex_partition,
 )
+from corral.tolerance import Tolerance
 
 CAT = ex.catalogue()
 NONCONVEX = [k for k, s in CAT.items() if not s.is_convex]
@@ -58,6 +63,9 @@ def test_subset_valid_on_catalogue(name, method):
         return
     res = convex_subset(A, method, rng=0)
     assert_valid_subset(A, res)
+    assert res.method in SOURCES
+    if method in ("partition", "optimal-partition"):
+        assert res.method == method
 
 
 @pytest.mark.parametrize("name", list(CAT))
@@ -212,11 +220,53 @@ def test_deterministic_with_seed():
 def test_to_dict_is_json():
     import json
 
-    d = convex_subset(CAT["l_shape"], rng=0).to_dict()
-    back = json.loads(json.dumps(d))
-    assert back["width"] == d["width"] and len(back["polygon"]) >= 3
-    assert set(back) >= {"polygon", "width", "method", "bounds", "inradius", "fraction",
-                         "circle", "pieces"}
+    res = convex_subset(CAT["l_shape"], rng=0)
+    back = json.loads(json.dumps(res.to_dict()))
+    assert back["polygon"] == res.polygon.tolist() and len(back["polygon"]) >= 3
+    assert back["width"] == res.width and back["method"] == res.method
+    assert back["circle"] == {"center": res.circle.center.tolist(), "radius": res.inradius}
+    assert back["bounds"] == list(res.bounds) and back["fraction"] == res.fraction
+    assert back["pieces"] == [p.tolist() for p in res.pieces]
+    assert back["candidates"]["best"] == res.width
+
+
+def test_inradius_bounds_is_a_named_triple():
+    got = inradius_bounds([[0, 0], [4, 0], [4, 2], [0, 2]])
+    assert isinstance(got, Inradius)
+    c, lo, hi = got  # still unpacks as (center, lower, upper)
+    assert (got.center is c) and got.lower == lo and got.upper == hi
+    assert got.center.shape == (2,) and lo <= 1.0 <= hi
+
+
+def test_results_are_read_only_and_circle_is_named():
+    res = convex_subset(CAT["u_shape"], "optimize", rng=1)
+    assert isinstance(res.circle, Circle) and res.circle.radius == res.inradius
+    for arr in (res.polygon, res.circle.center, *res.pieces):
+        with pytest.raises(ValueError, match="read-only"):
+            arr[0] = 0.0
+
+
+def test_method_names_the_winning_candidate():
+    """The gear's partition piece is already the widest: "optimize" says so."""
+    gear = CAT["gear"]
+    res = convex_subset(gear, "optimize", rng=0)
+    assert res.method == "partition"
+    assert res.width == res.candidates["partition"] >= res.candidates["optimize"]
+    L = convex_subset(CAT["l_shape"], "optimize", rng=0)
+    assert L.method == "optimize" and L.width > L.candidates["partition"]
+
+
+def test_tolerance_is_passed_to_the_search():
+    L = CAT["l_shape"]
+    assert convex_subset(L, tolerance=Tolerance()) is default_subset(L)
+    assert convex_subset(L, tolerance=1e-9) is default_subset(L)  # the same margins
+    S = CAT["glyph_S"]
+    coarse = convex_subset(S, tolerance=Tolerance(rel=0.05))
+    assert coarse is not default_subset(S)
+    assert_valid_subset(S, coarse)
+    # the margins steer the search (here it stops short of the default's region),
+    # never the certificate
+    assert coarse.candidates["optimize"] != default_subset(S).candidates["optimize"]
 
 
 def test_errors():
@@ -224,10 +274,19 @@ def test_errors():
         convex_subset(CAT["glyph_S"], "optimal-partition", max_vertices=10)
     with pytest.raises(InvalidParameterError, match="without holes .* this one has 2"):
         minimum_convex_partition(CAT["glyph_B"])
-    with pytest.raises(InvalidParameterError, match="method must be one of best, partition"):
+    with pytest.raises(InvalidParameterError,
+                       match="^method must be one of 'best', 'partition', 'optimal-partition', "
+                             "'optimize'; got 'widest'$"):
         convex_subset(CAT["l_shape"], "widest")
-    with pytest.raises(InvalidParameterError, match="max_evals must be an int >= 0"):
+    with pytest.raises(InvalidParameterError, match="^max_evals must be an int >= 0, got -1$"):
         convex_subset(CAT["l_shape"], max_evals=-1)
+    with pytest.raises(InvalidParameterError, match="^rng must be a numpy Generator, an int >= 0 "
+                                                    "or None, got 1.5$"):
+        convex_subset(CAT["l_shape"], rng=1.5)
+    with pytest.raises(InvalidParameterError, match="^tolerance must be a Tolerance or a float"):
+        convex_subset(CAT["l_shape"], tolerance="tight")
+    with pytest.raises(InvalidParameterError, match="^max_vertices must be an int >= 3, got 2$"):
+        minimum_convex_partition(CAT["l_shape"], max_vertices=2)
 
 
 def star_polygon(radii):
@@ -254,14 +313,9 @@ def test_random_star_polygons(radii, theta, dx, dy):
 # ----------------------------------------------------------------------------- capture
 
 
-def ring(center, radius, n):
-    a = 2 * np.pi * np.arange(n) / n
-    return np.c_[center[0] + radius * np.cos(a), center[1] + radius * np.sin(a)]
-
-
-def test_check_capture_uses_best_subset_for_nonconvex():
+def test_check_capture_uses_best_subset_for_nonconvex(ring):
     L = ex.l_shape(3, 3, 1)
-    robots = ring((1.2, 1.2), 2.4, 12)  # gap 2*2.4*sin(pi/12) = 1.242
+    robots = ring(12, 2.4, center=(1.2, 1.2))  # gap 2*2.4*sin(pi/12) = 1.242
     r = 0.05
     best = convex_subset(L, rng=0)
     part = convex_subset(L, "partition")
@@ -273,4 +327,4 @@ def test_check_capture_uses_best_subset_for_nonconvex():
     # the paper's partition piece alone is too narrow for this ring
     assert check_capture(L, robots, r, subset=part.polygon).reason == "gap-too-wide"
     # and a sparser ring is not captured by any subset
-    assert not check_capture(L, ring((1.2, 1.2), 2.4, 9), r)
+    assert not check_capture(L, ring(9, 2.4, center=(1.2, 1.2)), r)

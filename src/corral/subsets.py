@@ -25,7 +25,8 @@ find the widest subset.  :func:`convex_subset` offers:
 ``"best"``
     The widest of the above (``"optimize"`` already contains the
     partition pieces; ``"optimal-partition"`` is included for polygons
-    without holes of at most 150 vertices).
+    without holes of at most 150 vertices).  The result's ``method`` says
+    which candidate won, one of :data:`SOURCES`.
 
 ``"optimal-partition"``
     The paper's "fewest pieces" heuristic done exactly: a minimum convex
@@ -48,8 +49,13 @@ certified lower bound on ``width / W*``.
 
 **Soundness.**  Every returned polygon is the convex hull of a candidate,
 checked with an exact ``covers`` against ``A`` (holes included) and shrunk
-toward its centroid by a relative ``1e-12`` steps until it passes; the
-reported width is the :func:`~corral.width.width` of the returned polygon.
+toward its centroid in growing relative steps (from ``1e-12``) until it
+passes; the reported width is the :func:`~corral.width.width` of the
+returned polygon.  The search itself compares lengths through a
+:class:`~corral.tolerance.Tolerance` (``tolerance=``): a reflex vertex
+reaches into a region when it lies within ``margin`` of it, a width
+improves when it grows by more than ``margin``; these choices steer the
+search only, never the certificate.
 
 References
 ----------
@@ -71,17 +77,23 @@ from __future__ import annotations
 
 from collections import OrderedDict
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 
-from ._checks import as_int
+from ._checks import as_choice, as_int, as_rng, freeze
+from ._geometry import cross
 from .errors import InvalidParameterError
 from .shapes import Shape, as_shape
+from .tolerance import DEFAULT_TOLERANCE, Tolerance, as_tolerance
 from .width import convex_hull, width
 
 __all__ = [
     "METHODS",
+    "SOURCES",
+    "Circle",
     "ConvexSubset",
+    "Inradius",
     "convex_pieces",
     "convex_subset",
     "default_subset",
@@ -91,10 +103,79 @@ __all__ = [
 
 #: Methods accepted by :func:`convex_subset`.
 METHODS = ("best", "partition", "optimal-partition", "optimize")
+#: Where the polygon of a :class:`ConvexSubset` comes from (its ``method``):
+#: the widest certified piece of the Hertel-Mehlhorn partition, of the
+#: minimum convex partition, the polygon inscribed in the largest inscribed
+#: circle, or a region grown and improved by the local search.
+SOURCES = ("partition", "optimal-partition", "circle", "optimize")
+
+#: ``"best"`` adds the minimum convex partition for polygons without holes
+#: of at most this many vertices.
 _BEST_OPTIMAL_LIMIT = 150
+#: The defaults of :func:`convex_subset` (those of :func:`default_subset`).
+_DEFAULT_MAX_EVALS = 300
+_DEFAULT_SEEDS = 3
+_DEFAULT_MAX_VERTICES = 300
 #: How many default subsets (one per shape digest) are kept in memory.
 _CACHE_SIZE = 256
 _DEFAULT_CACHE: OrderedDict[str, "ConvexSubset"] = OrderedDict()
+
+# -- numeric constants of the inradius bounds (not tolerances) ---------------
+#: GEOS's inscribed circle, only the first centre, is asked to this
+#: fraction of the object's extent.
+_MIC_PRECISION = 1e-4
+#: The branch and bound starts with this many cells along the longer side.
+_BB_START_CELLS = 32
+#: A cell's upper bound ``d + s sqrt(2)`` is widened by this relative amount,
+#: far above the few roundings of the distance and the half diagonal.
+_BB_ROUNDING = 1e-12
+#: Cells are not halved below this fraction of the extent.
+_BB_MIN_CELL = 1e-12
+#: Looser bounds for the inscribed centres of partition pieces (seed points).
+_SEED_REL = 0.05
+_SEED_MAX_CELLS = 4000
+
+# -- numeric constants of the search -----------------------------------------
+#: The origin, for cross products of vectors: ``cross(_ORIGIN, u, v) = u x v``.
+_ORIGIN = np.zeros(2)
+#: Vertices of the regular polygon inscribed in the largest inscribed circle.
+_CIRCLE_VERTICES = 64
+#: Certification shrinks a hull toward its centroid: first not at all, then
+#: by ``_SHRINK_FIRST`` times growing powers of ``_SHRINK_GROWTH``, at most
+#: ``_SHRINK_TRIES`` times.
+_SHRINK_FIRST = 1e-12
+_SHRINK_GROWTH = 4.0
+_SHRINK_TRIES = 20
+#: The growth starts from the bounding box, padded by this fraction of the extent.
+_BOX_PAD = 0.01
+#: Most supporting lines one region may get (bounded by the reflex count).
+_MAX_LINES = 400
+#: The local search moves a line parameter by ``_STEP_FIRST``, halved when
+#: no move improves, until below ``_STEP_LAST``.
+_STEP_FIRST = 0.25
+_STEP_LAST = 2e-3
+
+
+class Inradius(NamedTuple):
+    """Certified bounds on the radius of the largest disc inside an object
+    (see :func:`inradius_bounds`)."""
+
+    center: np.ndarray
+    """(2,) float array: a point inside the object."""
+    lower: float
+    """The exact distance from ``center`` to the boundary: a disc of this
+    radius at ``center`` lies in the object."""
+    upper: float
+    """No disc of radius ``> upper`` lies in the object."""
+
+
+class Circle(NamedTuple):
+    """A disc inside an object."""
+
+    center: np.ndarray
+    """(2,) float array: its centre."""
+    radius: float
+    """Its radius."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -109,8 +190,8 @@ class ConvexSubset:
     width : float
         ``W(B)``, the width of ``polygon``.
     method : str
-        The method that produced ``polygon`` (for ``"best"``, the winner:
-        ``"partition"``, ``"circle"`` or ``"optimize"``).
+        Where ``polygon`` comes from, one of :data:`SOURCES`: for
+        ``"best"`` and ``"optimize"``, the candidate that won.
     bounds : (float, float)
         ``(2 R_lo, 3 R_hi)``: certified bounds on the width ``W*`` of the
         widest convex subset of the object.
@@ -120,12 +201,15 @@ class ConvexSubset:
         ``R_hi``, a certified upper value of it.
     fraction : float
         ``width / (3 R_hi)``: ``width >= fraction * W*``.
-    circle : ((2,) float array, float)
-        Centre and radius ``R_lo`` of an inscribed circle.
+    circle : Circle
+        Centre ((2,) float array) and radius ``R_lo`` of an inscribed circle.
     pieces : tuple of (m, 2) float arrays
         The convex partition pieces (for plotting).
     candidates : dict of str to float
-        The width each method reached.
+        The width each candidate of :data:`SOURCES` reached (and, after a
+        search, ``"best"``: the widest of them).
+
+    Every array is read-only: results are shared (:func:`default_subset`).
     """
 
     polygon: np.ndarray
@@ -135,9 +219,12 @@ class ConvexSubset:
     inradius: float
     inradius_upper: float
     fraction: float
-    circle: tuple[np.ndarray, float] = field(repr=False)
+    circle: Circle = field(repr=False)
     pieces: tuple[np.ndarray, ...] = field(repr=False, default=())
     candidates: dict = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        freeze(self)
 
     def to_dict(self) -> dict:
         """Plain-JSON form."""
@@ -149,8 +236,8 @@ class ConvexSubset:
             "inradius": float(self.inradius),
             "inradius_upper": float(self.inradius_upper),
             "fraction": float(self.fraction),
-            "circle": {"center": np.asarray(self.circle[0]).tolist(),
-                       "radius": float(self.circle[1])},
+            "circle": {"center": np.asarray(self.circle.center).tolist(),
+                       "radius": float(self.circle.radius)},
             "pieces": [np.asarray(p).tolist() for p in self.pieces],
             "candidates": {k: float(v) for k, v in self.candidates.items()},
         }
@@ -159,7 +246,7 @@ class ConvexSubset:
 # ----------------------------------------------------------------------------- inradius
 
 
-def inradius_bounds(shape, *, rel: float = 1e-3, max_cells: int = 400_000):
+def inradius_bounds(shape, *, rel: float = 1e-3, max_cells: int = 400_000) -> Inradius:
     """Certified bounds on the radius of the largest disc inside an object.
 
     Parameters
@@ -174,13 +261,9 @@ def inradius_bounds(shape, *, rel: float = 1e-3, max_cells: int = 400_000):
 
     Returns
     -------
-    center : (2,) float array
-        A point inside the object.
-    r_lo : float
-        The exact distance from ``center`` to the boundary (a disc of this
-        radius at ``center`` lies in the object).
-    r_hi : float
-        No disc of radius ``> r_hi`` lies in the object.
+    Inradius
+        ``(center, lower, upper)``: a disc of radius ``lower`` at ``center``
+        lies in the object, no disc of radius ``> upper`` does.
 
     Examples
     --------
@@ -191,21 +274,17 @@ def inradius_bounds(shape, *, rel: float = 1e-3, max_cells: int = 400_000):
     import shapely
 
     A = as_shape(shape)
-    geom = A.geometry
     x0, y0, x1, y1 = A.bounds
     extent = max(x1 - x0, y1 - y0)
-    line = shapely.maximum_inscribed_circle(geom, extent * 1e-4)
+    line = shapely.maximum_inscribed_circle(A.geometry, extent * _MIC_PRECISION)
     c0 = np.asarray(line.coords[0], dtype=np.float64)
-    best_c = c0
-    best = float(-A.signed_distance(c0[None])[0])
-    # branch and bound over square cells (half side s, half diagonal s*sqrt2)
-    n0 = 32
-    s = extent / n0 / 2
+    best_c, best = c0, float(-A.signed_distance(c0[None])[0])
+    # branch and bound over square cells (half side s, half diagonal s sqrt 2)
+    s = extent / _BB_START_CELLS / 2
     gx = x0 + s + 2 * s * np.arange(int(np.ceil((x1 - x0) / (2 * s))) + 1)
     gy = y0 + s + 2 * s * np.arange(int(np.ceil((y1 - y0) / (2 * s))) + 1)
     X, Y = np.meshgrid(gx, gy)
     cells = np.c_[X.ravel(), Y.ravel()]
-    r_hi = None
     total = 0
     while len(cells):
         d = -A.signed_distance(cells)
@@ -213,25 +292,51 @@ def inradius_bounds(shape, *, rel: float = 1e-3, max_cells: int = 400_000):
         k = int(np.argmax(d))
         if d[k] > best:
             best, best_c = float(d[k]), cells[k].copy()
-        ub = d + s * np.sqrt(2.0) * (1 + 1e-12)
+        ub = d + s * np.sqrt(2.0) * (1 + _BB_ROUNDING)
         keep = ub > best * (1 + rel)
         cells = cells[keep]
-        if total + 4 * len(cells) > max_cells or s < extent * 1e-12:
-            r_hi = float(max(best * (1 + rel), ub[keep].max(initial=-np.inf)))
-            break
+        if total + 4 * len(cells) > max_cells or s < extent * _BB_MIN_CELL:
+            return Inradius(best_c, best, float(max(best * (1 + rel), ub[keep].max(initial=-np.inf))))
         s = s / 2
         off = np.array([[-s, -s], [s, -s], [-s, s], [s, s]])
         cells = (cells[:, None, :] + off[None]).reshape(-1, 2)
-    if r_hi is None:
-        r_hi = best * (1 + rel)
-    return best_c, best, r_hi
+    return Inradius(best_c, best, best * (1 + rel))
 
 
 # ----------------------------------------------------------------------------- partition
 
 
-def _cross(o, a, b):
-    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+def _triangles(A: Shape) -> tuple[np.ndarray, np.ndarray]:
+    """A constrained Delaunay triangulation of ``A``: the vertices (v, 2) and
+    the counter-clockwise triangles as vertex indices (t, 3)."""
+    import shapely
+
+    tris = shapely.constrained_delaunay_triangles(A.geometry)
+    polys = [g for g in getattr(tris, "geoms", [tris]) if not g.is_empty]
+    coords = np.array([np.asarray(g.exterior.coords)[:3] for g in polys])  # (t, 3, 2)
+    verts, inv = np.unique(coords.reshape(-1, 2), axis=0, return_inverse=True)
+    tri = inv.reshape(-1, 3)
+    cw = cross(verts[tri[:, 0]], verts[tri[:, 1]], verts[tri[:, 2]]) < 0
+    tri[cw] = tri[cw][:, ::-1]
+    return verts, tri
+
+
+def _merged(P: list[int], Q: list[int], u: int, v: int) -> tuple[list[int], int]:
+    """The ring of pieces ``P`` (with edge ``u -> v``) and ``Q`` (with
+    ``v -> u``) joined across the diagonal, from ``v``; and where ``u`` is."""
+    iu, jv = P.index(u), Q.index(v)
+    walk_p = [P[(iu + 1 + k) % len(P)] for k in range(len(P))]  # v ... u
+    walk_q = [Q[(jv + 1 + k) % len(Q)] for k in range(len(Q))]  # u ... v
+    return walk_p + walk_q[1:-1], len(walk_p) - 1
+
+
+def _stays_convex(verts: np.ndarray, ring: list[int], corners: tuple[int, int]) -> bool:
+    """Whether the ring turns left (or goes straight) at both ``corners``."""
+    m = len(ring)
+    prv = [ring[i - 1] for i in corners]
+    nxt = [ring[(i + 1) % m] for i in corners]
+    here = [ring[i] for i in corners]
+    return bool((cross(verts[prv], verts[here], verts[nxt]) >= 0).all())
 
 
 def convex_pieces(shape) -> list[np.ndarray]:
@@ -258,21 +363,10 @@ def convex_pieces(shape) -> list[np.ndarray]:
     >>> len(pieces) <= 4, round(sum(signed_area(p) for p in pieces), 12)
     (True, 3.0)
     """
-    import shapely
-
     A = as_shape(shape)
     if A.is_convex:
         return [convex_hull(A.exterior)]
-    tris = shapely.constrained_delaunay_triangles(A.geometry)
-    polys = [g for g in getattr(tris, "geoms", [tris]) if not g.is_empty]
-    coords = np.array([np.asarray(g.exterior.coords)[:3] for g in polys])  # (t, 3, 2)
-    flat = coords.reshape(-1, 2)
-    verts, inv = np.unique(flat, axis=0, return_inverse=True)
-    tri = inv.reshape(-1, 3)
-    # orient counter-clockwise
-    a, b, c = verts[tri[:, 0]], verts[tri[:, 1]], verts[tri[:, 2]]
-    cw = ((b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])) < 0
-    tri[cw] = tri[cw][:, ::-1]
+    verts, tri = _triangles(A)
     pieces: dict[int, list[int]] = {i: list(map(int, t)) for i, t in enumerate(tri)}
     owner: dict[tuple[int, int], int] = {}
     for i, t in pieces.items():
@@ -281,32 +375,18 @@ def convex_pieces(shape) -> list[np.ndarray]:
     diagonals = [(u, v) for (u, v) in owner if (v, u) in owner and u < v]
     # longest diagonals first: merging across them tends to give wider pieces
     lengths = [float(np.hypot(*(verts[u] - verts[v]))) for u, v in diagonals]
-    order = np.argsort(lengths)[::-1]
-    for idx in order:
+    for idx in np.argsort(lengths)[::-1]:
         u, v = diagonals[idx]
         p, q = owner.get((u, v)), owner.get((v, u))
         if p is None or q is None or p == q:
             continue
-        P, Q = pieces[p], pieces[q]
-        iu = P.index(u)  # P has u -> v
-        jv = Q.index(v)  # Q has v -> u
-        walk_p = [P[(iu + 1 + k) % len(P)] for k in range(len(P))]  # v ... u
-        walk_q = [Q[(jv + 1 + k) % len(Q)] for k in range(len(Q))]  # u ... v
-        merged = walk_p + walk_q[1:-1]  # v, ..., u, q..., (v closes)
-        m = len(merged)
-        iu_m = len(walk_p) - 1
-        ok = True
-        for i in (0, iu_m):
-            o = verts[merged[i]]
-            pv, nx = verts[merged[i - 1]], verts[merged[(i + 1) % m]]
-            if _cross(pv, o, nx) < 0:
-                ok = False
-                break
-        if not ok:
+        merged, iu = _merged(pieces[p], pieces[q], u, v)
+        if not _stays_convex(verts, merged, (0, iu)):
             continue
         del pieces[q]
         pieces[p] = merged
         del owner[(u, v)], owner[(v, u)]
+        m = len(merged)
         for k in range(m):
             owner[(merged[k], merged[(k + 1) % m])] = p
     return [verts[np.array(P)] for P in pieces.values()]
@@ -315,112 +395,135 @@ def convex_pieces(shape) -> list[np.ndarray]:
 # ----------------------------------------------------------------------------- minimum partition
 
 
-def _orient2(p, q, r):
-    return (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0])
-
-
-def _angle(o, u, v):
-    """Unsigned angle at o between o->u and o->v."""
-    a, b = u - o, v - o
-    return abs(np.arctan2(a[0] * b[1] - a[1] * b[0], a @ b))
-
-
-def _mcp_tables(P, valid):
-    """Keil's tables for the CCW polygon P (n, 2); ``valid[i, j]`` (i < j) marks
-    edges and interior diagonals.
+class _Keil:
+    """Keil's dynamic program for the CCW polygon ``P`` (n, 2); ``valid[i, j]``
+    (``i < j``) marks its edges and interior diagonals.
 
     ``f[(i, j)]`` is the fewest convex pieces of the sub-polygon ``i..j``;
-    ``S[(i, j)]`` the Pareto list of ``(first, last, entry)``: the neighbours
-    of ``i`` and ``j`` in the piece on the chord, with the back pointer
-    ``entry = (first, last, k, left, right, merged_left, merged_right)``.
+    ``S[(i, j)]`` the Pareto list of ``(first, last, entry)``: the
+    neighbours of ``i`` and ``j`` in the piece on the chord, with the back
+    pointer ``entry = (first, last, k, left, right, merged_left,
+    merged_right)``.  Orientations come from :func:`corral._geometry.cross`,
+    in vectors along a chord and memoized for the corners of merged pieces.
     """
-    n = len(P)
-    INF = 10**9
-    f = {}
-    S = {}
-    for i in range(n - 1):
-        f[(i, i + 1)] = 0
-    for span in range(2, n):
-        for i in range(0, n - span):
-            j = i + span
-            if not valid[i, j]:
+
+    _INF = 10**9
+
+    def __init__(self, P: np.ndarray, valid: np.ndarray):
+        self.P = P
+        self.valid = valid
+        self.f: dict[tuple[int, int], int] = {(i, i + 1): 0 for i in range(len(P) - 1)}
+        self.S: dict[tuple[int, int], list] = {}
+        self._corner: dict[tuple[int, int, int], bool] = {}
+
+    def run(self) -> "_Keil":
+        """Fill the tables, shortest chords first."""
+        n = len(self.P)
+        for span in range(2, n):
+            for i in range(0, n - span):
+                j = i + span
+                if self.valid[i, j]:
+                    self._chord(i, j)
+        return self
+
+    def _reflex(self, a: int, k: int, c: int) -> bool:
+        """Whether ``a -> k -> c`` turns right (memoized)."""
+        key = (a, k, c)
+        got = self._corner.get(key)
+        if got is None:
+            P = self.P
+            got = self._corner[key] = bool(cross(P[a], P[k], P[c]) < 0)
+        return got
+
+    def _chord(self, i: int, j: int) -> None:
+        """The optimal sub-partitions of ``i..j`` and their Pareto list."""
+        P, f, S, valid, INF = self.P, self.f, self.S, self.valid, self._INF
+        turn = cross(P[i], P[i:j + 1], P[j])  # at k: i -> k -> j
+        back = cross(P[j], P[i], P[i:j + 1])  # at m: j -> i -> m
+        ahead = cross(P[i:j + 1], P[j], P[i])  # at m: m -> j -> i
+        best, entries = INF, []
+        for k in range(i + 1, j):
+            if not (valid[i, k] and valid[k, j]) or turn[k - i] <= 0:
                 continue
-            best = INF
-            entries = []
-            for k in range(i + 1, j):
-                if not (valid[i, k] and valid[k, j]):
-                    continue
-                if _orient2(P[i], P[k], P[j]) <= 0:
-                    continue
-                fl, fr = f.get((i, k), INF), f.get((k, j), INF)
-                if fl >= INF or fr >= INF:
-                    continue
-                base = fl + fr + 1
-                if base - 2 > best:
-                    continue
-                SL = S.get((i, k), [None]) if k > i + 1 else [None]
-                SR = S.get((k, j), [None]) if j > k + 1 else [None]
-                for sl in SL:
-                    for sr in SR:
-                        for mL in ((1, 0) if sl is not None else (0,)):
-                            if mL and _orient2(P[j], P[i], P[sl[0]]) < 0:
+            fl, fr = f.get((i, k), INF), f.get((k, j), INF)
+            if fl >= INF or fr >= INF:
+                continue
+            base = fl + fr + 1
+            if base - 2 > best:
+                continue
+            SL = S.get((i, k), [None]) if k > i + 1 else [None]
+            SR = S.get((k, j), [None]) if j > k + 1 else [None]
+            for sl in SL:
+                for sr in SR:
+                    for mL in ((1, 0) if sl is not None else (0,)):
+                        if mL and back[sl[0] - i] < 0:
+                            continue
+                        for mR in ((1, 0) if sr is not None else (0,)):
+                            if mR and ahead[sr[1] - i] < 0:
                                 continue
-                            for mR in ((1, 0) if sr is not None else (0,)):
-                                if mR and _orient2(P[sr[1]], P[j], P[i]) < 0:
-                                    continue
-                                prv = sl[1] if mL else i
-                                nxt = sr[0] if mR else j
-                                if (mL or mR) and _orient2(P[prv], P[k], P[nxt]) < 0:
-                                    continue
-                                cost = base - mL - mR
-                                if cost > best:
-                                    continue
-                                if cost < best:
-                                    best, entries = cost, []
-                                first = sl[0] if mL else k
-                                last = sr[1] if mR else k
-                                entries.append((first, last, k, sl if mL else None,
-                                                sr if mR else None, mL, mR))
-            if best >= INF:
-                continue
+                            prv = sl[1] if mL else i
+                            nxt = sr[0] if mR else j
+                            if (mL or mR) and self._reflex(prv, k, nxt):
+                                continue
+                            cost = base - mL - mR
+                            if cost > best:
+                                continue
+                            if cost < best:
+                                best, entries = cost, []
+                            entries.append((sl[0] if mL else k, sr[1] if mR else k, k,
+                                            sl if mL else None, sr if mR else None, mL, mR))
+        if best < INF:
             f[(i, j)] = best
-            # Pareto on (alpha, beta)
-            cand = {}
-            for e in entries:
-                key = (e[0], e[1])
-                if key not in cand:
-                    cand[key] = e
-            lst = []
-            for (first, last), e in cand.items():
-                a = _angle(P[i], P[j], P[first])
-                b = _angle(P[j], P[i], P[last])
-                lst.append((a, b, e))
-            lst.sort(key=lambda t: (t[0], t[1]))
-            pareto = []
-            bmin = np.inf
-            for a, b, e in lst:
-                if b < bmin:
-                    pareto.append((e[0], e[1], e))
-                    bmin = b
-            S[(i, j)] = pareto
-    return f, S
+            S[(i, j)] = self._pareto(i, j, entries)
 
+    def _pareto(self, i: int, j: int, entries: list) -> list:
+        """The entries whose pair of angles at ``i`` and ``j`` no other entry
+        beats in both (the first entry of each ``(first, last)`` pair)."""
+        P = self.P
+        cand: dict[tuple[int, int], tuple] = {}
+        for e in entries:
+            cand.setdefault((e[0], e[1]), e)
+        firsts = np.array([key[0] for key in cand])
+        lasts = np.array([key[1] for key in cand])
+        a = _angles(P[i], P[j], P[firsts])
+        b = _angles(P[j], P[i], P[lasts])
+        lst = sorted(zip(a.tolist(), b.tolist(), cand.values()), key=lambda t: (t[0], t[1]))
+        pareto = []
+        bmin = np.inf
+        for _, bb, e in lst:
+            if bb < bmin:
+                pareto.append((e[0], e[1], e))
+                bmin = bb
+        return pareto
 
-def _mcp_build(P, S, i, j, e):
-    """Pieces from the back pointers: (the chord's piece i..j, the other pieces)."""
-    _, _, k, slE, srE, mL, mR = e
+    def pieces(self) -> list[list[int]]:
+        """The pieces of the optimal partition of the whole polygon, as vertex indices."""
+        n = len(self.P)
+        top, others = self._build(0, n - 1, self.S[(0, n - 1)][0][2])
+        return [top, *others]
 
-    def side(a, b, sE, m):
-        if m:
-            pc, oth = _mcp_build(P, S, a, b, sE[2])
-            return pc, oth
+    def _build(self, i: int, j: int, e: tuple) -> tuple[list[int], list[list[int]]]:
+        """Pieces from the back pointers: (the chord's piece ``i..j``, the others)."""
+        _, _, k, left, right, mL, mR = e
+        Lp, Lo = self._side(i, k, left, mL)
+        Rp, Ro = self._side(k, j, right, mR)
+        return Lp + Rp[1:], Lo + Ro
+
+    def _side(self, a: int, b: int, entry, merged: int) -> tuple[list[int], list[list[int]]]:
+        """The part of the chord's piece on the side ``a..b``, and the other pieces there."""
+        if merged:
+            return self._build(a, b, entry[2])
         if b > a + 1:
-            pc, oth = _mcp_build(P, S, a, b, S[(a, b)][0][2])
-            return [a, b], [pc] + oth
+            piece, others = self._build(a, b, self.S[(a, b)][0][2])
+            return [a, b], [piece, *others]
         return [a, b], []
-    Lp, Lo = side(i, k, slE, mL)
-    Rp, Ro = side(k, j, srE, mR)
-    return Lp + Rp[1:], Lo + Ro
+
+
+def _angles(o: np.ndarray, u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Unsigned angles at ``o`` between ``o -> u`` and ``o -> v`` ((m, 2) ``v``)."""
+    d = u - o
+    w = v - o
+    return np.abs(np.arctan2(cross(o, u, v), d[0] * w[:, 0] + d[1] * w[:, 1]))
 
 
 def minimum_convex_partition(shape, *, max_vertices: int = 300) -> list[np.ndarray]:
@@ -458,9 +561,8 @@ def minimum_convex_partition(shape, *, max_vertices: int = 300) -> list[np.ndarr
     >>> len(minimum_convex_partition([[0, 0], [3, 0], [3, 1], [1, 1], [1, 3], [0, 3]]))
     2
     """
-    import shapely
-
     A = as_shape(shape)
+    max_vertices = as_int(max_vertices, "max_vertices", low=3)
     if A.holes:
         raise InvalidParameterError(
             "minimum_convex_partition needs a polygon without holes "
@@ -475,6 +577,16 @@ def minimum_convex_partition(shape, *, max_vertices: int = 300) -> list[np.ndarr
         )
     if A.is_convex:
         return [P.copy()]
+    pieces = _Keil(P, _chords(A)).run().pieces()
+    return [P[np.array(p)] for p in pieces]
+
+
+def _chords(A: Shape) -> np.ndarray:
+    """``valid[i, j]`` (``i < j``): the edges and interior diagonals of ``A``'s exterior."""
+    import shapely
+
+    P = A.exterior
+    n = len(P)
     valid = np.zeros((n, n), dtype=bool)
     ii, jj = np.triu_indices(n, 2)
     lines = shapely.linestrings(np.stack([P[ii], P[jj]], axis=1))
@@ -484,9 +596,7 @@ def minimum_convex_partition(shape, *, max_vertices: int = 300) -> list[np.ndarr
     idx = np.arange(n - 1)
     valid[idx, idx + 1] = True
     valid[0, n - 1] = True
-    _, S = _mcp_tables(P, valid)
-    top, others = _mcp_build(P, S, 0, n - 1, S[(0, n - 1)][0][2])
-    return [P[np.array(p)] for p in [top, *others]]
+    return valid
 
 
 # ----------------------------------------------------------------------------- certification
@@ -499,12 +609,11 @@ def _certify(A: Shape, pts: np.ndarray) -> np.ndarray | None:
     hull = convex_hull(pts)
     if len(hull) < 3:
         return None
-    geom = A.geometry
     cen = hull.mean(axis=0)
-    for k in range(20):
-        f = 1.0 - (0.0 if k == 0 else 1e-12 * 4.0 ** (k - 1))
+    for k in range(_SHRINK_TRIES):
+        f = 1.0 - (0.0 if k == 0 else _SHRINK_FIRST * _SHRINK_GROWTH ** (k - 1))
         h = cen + f * (hull - cen)
-        if geom.covers(shapely.Polygon(h)):
+        if A.geometry.covers(shapely.Polygon(h)):
             return h
     return None
 
@@ -524,29 +633,31 @@ def _quick_width(poly: np.ndarray) -> float:
     e, base, ln = e[ok], poly[ok], ln[ok]
     if len(e) < 3:
         return 0.0
-    rel = poly[None, :, :] - base[:, None, :]
-    h = np.abs(e[:, None, 0] * rel[..., 1] - e[:, None, 1] * rel[..., 0]) / ln[:, None]
-    return float(h.max(axis=1).min())
+    # distance of every vertex from every edge's line: |e x (vertex - base)| / |e|
+    h = np.abs(cross(_ORIGIN, e[:, None, :], poly[None, :, :] - base[:, None, :]))
+    return float((h / ln[:, None]).max(axis=1).min())
 
 
 class _Grower:
-    """Convex regions of A bounded by supporting lines at reflex vertices."""
+    """Convex regions of ``A`` bounded by supporting lines at reflex vertices.
 
-    def __init__(self, A: Shape):
+    A supporting line at reflex vertex ``k`` has the normal at angle
+    ``lo[k] + t (hi[k] - lo[k])``, ``t`` in [0, 1] (the normals that keep the
+    vertex's exterior wedge on the far side); a region is given by the
+    parameters ``piv`` (``{k: t}``) of its lines.
+    """
+
+    def __init__(self, A: Shape, tolerance: Tolerance):
         import shapely
 
-        self.A = A
         self.geom = A.geometry
         shapely.prepare(self.geom)
         pos, lo, hi = [], [], []
         for ring in (A.exterior, *A.holes):
             prv, nxt = np.roll(ring, 1, axis=0), np.roll(ring, -1, axis=0)
-            a, b = prv - ring, nxt - ring  # the two boundary rays
-            turn = (ring[:, 0] - prv[:, 0]) * (nxt[:, 1] - ring[:, 1]) - (
-                ring[:, 1] - prv[:, 1]) * (nxt[:, 0] - ring[:, 0])
-            for k in np.flatnonzero(turn < 0):  # reflex (interior on the left)
-                aa, bb = a[k], b[k]
-                if aa[0] * bb[1] - aa[1] * bb[0] < 0:
+            for k in np.flatnonzero(cross(prv, ring, nxt) < 0):  # reflex (interior on the left)
+                aa, bb = prv[k] - ring[k], nxt[k] - ring[k]  # the two boundary rays
+                if cross(ring[k], prv[k], nxt[k]) < 0:
                     aa, bb = bb, aa  # now bb is counter-clockwise from aa
                 alpha, beta = np.arctan2(aa[1], aa[0]), np.arctan2(bb[1], bb[0])
                 if beta < alpha:
@@ -559,10 +670,13 @@ class _Grower:
         self.lo = np.array(lo)
         self.hi = np.array(hi)
         x0, y0, x1, y1 = A.bounds
-        pad = 0.01 * max(x1 - x0, y1 - y0)
+        self.scale = max(x1 - x0, y1 - y0)
+        pad = _BOX_PAD * self.scale
         self.box = np.array([[x0 - pad, y0 - pad], [x1 + pad, y0 - pad],
                              [x1 + pad, y1 + pad], [x0 - pad, y1 + pad]])
-        self.scale = max(x1 - x0, y1 - y0)
+        self.tolerance = tolerance
+        #: within this distance a reflex vertex reaches a region, a line touches it
+        self.reach = tolerance.margin(self.scale)
         self.evals = 0
 
     def default_t(self, k: int, c: np.ndarray) -> float:
@@ -575,6 +689,11 @@ class _Grower:
         if hi - lo <= 0:
             return 0.5
         return float(np.clip((phi - lo) / (hi - lo), 0.0, 1.0))
+
+    def _normal(self, k: int, t: float) -> np.ndarray:
+        """The unit normal of the supporting line at reflex vertex ``k``."""
+        phi = self.lo[k] + t * (self.hi[k] - self.lo[k])
+        return np.array([np.cos(phi), np.sin(phi)])
 
     @staticmethod
     def _clip(poly: np.ndarray, n: np.ndarray, off: float) -> np.ndarray:
@@ -593,69 +712,87 @@ class _Grower:
         pts = np.concatenate([poly[ins], xp])
         return pts[np.argsort(keys, kind="stable")]
 
-    def region(self, c: np.ndarray, piv: dict[int, float], max_add: int = 400):
-        """Complete ``piv`` (adding lines at reflex vertices that reach in) and
-        return (convex region as (k, 2) array or None, completed pivots)."""
+    def _cut(self, piv: dict[int, float]) -> np.ndarray | None:
+        """The box cut by the half-planes of ``piv``; None when nothing is left."""
+        Q = self.box
+        for k, t in piv.items():
+            n = self._normal(k, t)
+            Q = self._clip(Q, n, float(n @ self.pos[k]))
+            if len(Q) < 3:
+                return None
+        return Q
+
+    def _component(self, Q: np.ndarray, c: np.ndarray):
+        """The part of ``A ∩ Q`` around ``c`` (else the largest); None if empty."""
         import shapely
 
+        P = shapely.intersection(shapely.Polygon(Q), self.geom)
+        parts = [g for g in getattr(P, "geoms", [P])
+                 if isinstance(g, shapely.Polygon) and not g.is_empty]
+        if not parts:
+            return None
+        pt = shapely.Point(c)
+        comp = next((g for g in parts if g.covers(pt)), None)
+        return comp if comp is not None else max(parts, key=lambda g: g.area)
+
+    def _reaching(self, Q: np.ndarray, comp, piv: dict[int, float]) -> list[int]:
+        """Reflex vertices without a line, strictly inside ``Q`` and on ``comp``."""
+        import shapely
+
+        if not len(self.pos):
+            return []
+        # strictly left of every edge of Q: a turn whose sine, against the
+        # extent, is above the collinearity margin
+        nxt = np.roll(Q, -1, axis=0)
+        turn = cross(Q[:, None, :], nxt[:, None, :], self.pos[None, :, :])
+        limit = self.tolerance.collinear * self.scale * np.hypot(*(nxt - Q).T)
+        inside = (turn > limit[:, None]).all(axis=0)
+        cand = [k for k in np.flatnonzero(inside) if k not in piv]
+        if not cand:
+            return []
+        near = shapely.dwithin(comp, shapely.points(self.pos[cand]), self.reach)
+        return [k for k, ok in zip(cand, near) if ok]
+
+    def _active(self, ext: np.ndarray, piv: dict[int, float]) -> dict[int, float]:
+        """The lines of ``piv`` that still touch the region ``ext`` (the others
+        are redundant there)."""
+        active = {}
+        for k, t in piv.items():
+            n = self._normal(k, t)
+            if (ext @ n - n @ self.pos[k]).max() > -self.reach:
+                active[k] = t
+        return active
+
+    def region(self, c: np.ndarray, piv: dict[int, float], max_lines: int = _MAX_LINES):
+        """Complete ``piv`` (adding lines at reflex vertices that reach in,
+        nearest first) and return (convex region as (k, 2) array or None,
+        completed pivots)."""
         piv = dict(piv)
-        for _ in range(max_add):
+        for _ in range(max_lines):
             self.evals += 1
-            Q = self.box
-            for k, t in piv.items():
-                phi = self.lo[k] + t * (self.hi[k] - self.lo[k])
-                n = np.array([np.cos(phi), np.sin(phi)])
-                Q = self._clip(Q, n, float(n @ self.pos[k]))
-                if len(Q) < 3:
-                    return None, piv
-            P = shapely.intersection(shapely.Polygon(Q), self.geom)
-            parts = [g for g in getattr(P, "geoms", [P]) if isinstance(g, shapely.Polygon) and not g.is_empty]
-            if not parts:
-                return None, piv
-            pt = shapely.Point(c)
-            comp = next((g for g in parts if g.covers(pt)), None)
+            Q = self._cut(piv)
+            comp = None if Q is None else self._component(Q, c)
             if comp is None:
-                comp = max(parts, key=lambda g: g.area)
-            # reflex vertices of A strictly inside Q and on this component
-            if len(self.pos):
-                sQ = np.ones(len(self.pos), dtype=bool)
-                e = np.roll(Q, -1, axis=0) - Q
-                for i in range(len(Q)):
-                    crs = e[i, 0] * (self.pos[:, 1] - Q[i, 1]) - e[i, 1] * (self.pos[:, 0] - Q[i, 0])
-                    sQ &= crs > 1e-12 * self.scale * np.hypot(*e[i])
-                cand = np.flatnonzero(sQ)
-                cand = [k for k in cand if k not in piv]
-            else:
-                cand = []
-            if cand:
-                near = shapely.dwithin(comp, shapely.points(self.pos[cand]), 1e-9 * self.scale)
-                cand = [k for k, ok in zip(cand, near) if ok]
+                return None, piv
+            cand = self._reaching(Q, comp, piv)
             if not cand:
                 ext = np.asarray(comp.exterior.coords)[:-1]
-                # drop lines that no longer touch the region (redundant here)
-                active = {}
-                for k, t in piv.items():
-                    phi = self.lo[k] + t * (self.hi[k] - self.lo[k])
-                    n = np.array([np.cos(phi), np.sin(phi)])
-                    if (ext @ n - n @ self.pos[k]).max() > -1e-9 * self.scale:
-                        active[k] = t
-                return ext, active
+                return ext, self._active(ext, piv)
             dist = np.hypot(*(self.pos[cand] - c).T)
             k = int(cand[int(np.argmin(dist))])
             piv[k] = self.default_t(k, c)
         return None, piv  # pragma: no cover - bounded by the reflex count
 
 
-def _local_search(g: _Grower, c: np.ndarray, rng, max_evals: int):
-    """Seeded coordinate search on the supporting-line angles."""
+def _local_search(g: _Grower, c: np.ndarray, rng: np.random.Generator, max_evals: int):
+    """Seeded coordinate search on the supporting-line parameters."""
     poly, piv = g.region(c, {})
     if poly is None:
         return None
-    best_w = _quick_width(poly)
-    best_poly = poly
-    step = 0.25
+    best_w, best_poly = _quick_width(poly), poly
+    step = _STEP_FIRST
     start = g.evals
-    while step > 2e-3 and g.evals - start < max_evals:
+    while step > _STEP_LAST and g.evals - start < max_evals:
         improved = False
         keys = list(piv)
         rng.shuffle(keys)
@@ -666,13 +803,11 @@ def _local_search(g: _Grower, c: np.ndarray, rng, max_evals: int):
                 t = float(np.clip(piv[k] + sgn * step, 0.0, 1.0))
                 if t == piv[k]:
                     continue
-                trial = dict(piv)
-                trial[k] = t
-                p2, piv2 = g.region(c, trial)
+                p2, piv2 = g.region(c, {**piv, k: t})
                 if p2 is None:
                     continue
                 w2 = _quick_width(p2)
-                if w2 > best_w * (1 + 1e-9):
+                if g.tolerance.less(best_w, w2, scale=best_w):
                     best_w, best_poly, piv = w2, p2, piv2
                     improved = True
                     break
@@ -686,7 +821,24 @@ def _local_search(g: _Grower, c: np.ndarray, rng, max_evals: int):
 # ----------------------------------------------------------------------------- API
 
 
-def _regular_in_circle(c: np.ndarray, r: float, n: int = 64) -> np.ndarray:
+class _Search(NamedTuple):
+    """The arguments of one call of :func:`convex_subset`, checked."""
+
+    rng: np.random.Generator
+    max_evals: int
+    seeds: int
+    max_vertices: int
+    tolerance: Tolerance
+
+
+class _Candidate(NamedTuple):
+    """A certified convex subset and its width."""
+
+    width: float
+    polygon: np.ndarray
+
+
+def _regular_in_circle(c: np.ndarray, r: float, n: int = _CIRCLE_VERTICES) -> np.ndarray:
     a = 2 * np.pi * np.arange(n) / n
     return c + r * np.c_[np.cos(a), np.sin(a)]
 
@@ -695,11 +847,12 @@ def default_subset(shape) -> ConvexSubset:
     """The convex subset every default of corral rests on, computed once per shape.
 
     This is ``convex_subset(shape)`` with its default arguments (method
-    ``"best"``, ``rng=0``): deterministic, and cached under the shape's
-    :attr:`~corral.shapes.Shape.digest`, so :func:`~corral.check_capture`,
-    :func:`~corral.formation`, :func:`~corral.capturing_discs`,
-    :func:`~corral.best_cage` and :func:`~corral.plan_transport` called with
-    the same object all use the same ``B`` (and pay for it once).
+    ``"best"``, ``rng=0``, the default tolerance): deterministic, and cached
+    under the shape's :attr:`~corral.shapes.Shape.digest`, so
+    :func:`~corral.check_capture`, :func:`~corral.formation`,
+    :func:`~corral.capturing_discs`, :func:`~corral.best_cage` and
+    :func:`~corral.plan_transport` called with the same object all use the
+    same ``B`` (and pay for it once).
 
     Parameters
     ----------
@@ -709,7 +862,7 @@ def default_subset(shape) -> ConvexSubset:
     Returns
     -------
     ConvexSubset
-        Read-only arrays; shared between callers, do not modify.
+        Read-only arrays; shared between callers.
 
     Examples
     --------
@@ -721,7 +874,9 @@ def default_subset(shape) -> ConvexSubset:
     key = A.digest
     got = _DEFAULT_CACHE.get(key)
     if got is None:
-        got = _frozen(_convex_subset(A, "best", np.random.default_rng(0), 300, 3, 300))
+        search = _Search(as_rng(0), _DEFAULT_MAX_EVALS, _DEFAULT_SEEDS, _DEFAULT_MAX_VERTICES,
+                         DEFAULT_TOLERANCE)
+        got = _convex_subset(A, "best", search)
         _DEFAULT_CACHE[key] = got
         while len(_DEFAULT_CACHE) > _CACHE_SIZE:
             _DEFAULT_CACHE.popitem(last=False)
@@ -730,16 +885,19 @@ def default_subset(shape) -> ConvexSubset:
     return got
 
 
-def _frozen(res: ConvexSubset) -> ConvexSubset:
-    """Make the arrays of a result read-only before it is shared."""
-    for a in (res.polygon, res.circle[0], *res.pieces):
-        if isinstance(a, np.ndarray):
-            a.setflags(write=False)
-    return res
+def _is_default(method: str, rng, search: _Search) -> bool:
+    """Whether a call is :func:`default_subset`'s (then its cached result is returned)."""
+    seed_zero = (isinstance(rng, (int, np.integer)) and not isinstance(rng, (bool, np.bool_))
+                 and rng == 0)
+    return (method == "best" and seed_zero
+            and (search.max_evals, search.seeds, search.max_vertices)
+            == (_DEFAULT_MAX_EVALS, _DEFAULT_SEEDS, _DEFAULT_MAX_VERTICES)
+            and search.tolerance == DEFAULT_TOLERANCE)
 
 
-def convex_subset(shape, method: str = "best", *, rng=0, max_evals: int = 300,
-                  seeds: int = 3, max_vertices: int = 300) -> ConvexSubset:
+def convex_subset(shape, method: str = "best", *, rng=0, max_evals: int = _DEFAULT_MAX_EVALS,
+                  seeds: int = _DEFAULT_SEEDS, max_vertices: int = _DEFAULT_MAX_VERTICES,
+                  tolerance: Tolerance | float | None = None) -> ConvexSubset:
     """A wide convex subset of an object, with certified bounds on the widest one.
 
     Parameters
@@ -759,6 +917,9 @@ def convex_subset(shape, method: str = "best", *, rng=0, max_evals: int = 300,
         Number of widest partition pieces used as extra seeds.
     max_vertices : int
         Vertex limit of ``"optimal-partition"`` (cubic time).
+    tolerance : Tolerance, float or None
+        The margins of the search (see the module notes); default
+        :data:`~corral.tolerance.DEFAULT_TOLERANCE`.
 
     Returns
     -------
@@ -770,8 +931,9 @@ def convex_subset(shape, method: str = "best", *, rng=0, max_evals: int = 300,
     Raises
     ------
     InvalidParameterError
-        Unknown method; ``"optimal-partition"`` on a shape with holes or
-        more than ``max_vertices`` vertices.
+        Unknown method, a bad ``rng``, budget or tolerance;
+        ``"optimal-partition"`` on a shape with holes or more than
+        ``max_vertices`` vertices.
     InvalidShapeError
         Invalid shape.
 
@@ -782,96 +944,93 @@ def convex_subset(shape, method: str = "best", *, rng=0, max_evals: int = 300,
     >>> best = convex_subset(L, "best", rng=0)
     >>> round(part.width, 6), bool(best.width > 1.4), bool(best.bounds[0] <= best.bounds[1])
     (1.0, True, True)
+    >>> best.method in SOURCES
+    True
     """
-    if method not in METHODS:
-        raise InvalidParameterError(f"method must be one of {', '.join(METHODS)}; got {method!r}")
-    max_evals = as_int(max_evals, "max_evals", low=0)
-    seeds = as_int(seeds, "seeds", low=0)
-    max_vertices = as_int(max_vertices, "max_vertices", low=3)
-    if (method == "best" and isinstance(rng, (int, np.integer)) and not isinstance(rng, bool)
-            and rng == 0 and (max_evals, seeds, max_vertices) == (300, 3, 300)):
+    method = as_choice(method, "method", METHODS)
+    search = _Search(as_rng(rng), as_int(max_evals, "max_evals", low=0),
+                     as_int(seeds, "seeds", low=0), as_int(max_vertices, "max_vertices", low=3),
+                     as_tolerance(tolerance))
+    if _is_default(method, rng, search):
         return default_subset(shape)
-    return _convex_subset(as_shape(shape), method, np.random.default_rng(rng), max_evals,
-                          seeds, max_vertices)
+    return _convex_subset(as_shape(shape), method, search)
 
 
-def _convex_subset(A: Shape, method: str, gen, max_evals: int, seeds: int,
-                   max_vertices: int) -> ConvexSubset:
-    center, r_lo, r_hi = inradius_bounds(A)
-    bounds = (2.0 * r_lo, 3.0 * r_hi)
+def _result(inr: Inradius, cand: _Candidate, source: str, pieces, widths) -> ConvexSubset:
+    """The :class:`ConvexSubset` of a winning candidate."""
+    center, r_lo, r_hi = inr
+    upper = 3.0 * r_hi
+    return ConvexSubset(
+        polygon=cand.polygon, width=cand.width, method=source, bounds=(2.0 * r_lo, upper),
+        inradius=r_lo, inradius_upper=r_hi, fraction=cand.width / upper,
+        circle=Circle(center, r_lo), pieces=tuple(pieces), candidates=dict(widths),
+    )
 
-    def result(poly, label, pieces, cands):
-        w = float(width(poly).value)
-        return ConvexSubset(
-            polygon=poly, width=w, method=label, bounds=bounds, inradius=r_lo,
-            inradius_upper=r_hi, fraction=w / bounds[1], circle=(center, r_lo),
-            pieces=tuple(pieces), candidates=cands,
-        )
 
+def _candidate(poly: np.ndarray | None) -> _Candidate | None:
+    """A certified polygon with its width (None stays None)."""
+    return None if poly is None else _Candidate(float(width(poly).value), poly)
+
+
+def _widest_piece(A: Shape, pieces) -> tuple[_Candidate | None, np.ndarray]:
+    """The widest piece that certifies, and the pieces' order by decreasing width."""
+    order = np.argsort(-np.array([width(p).value for p in pieces]))
+    for k in order:
+        cert = _certify(A, pieces[k])
+        if cert is not None:
+            return _candidate(cert), order
+    return None, order  # pragma: no cover - pieces of A are inside A
+
+
+def _optimized(A: Shape, inr: Inradius, pieces, order, search: _Search) -> _Candidate | None:
+    """The widest certified region grown from the inscribed centre and the
+    centres of the widest pieces, each improved by the local search."""
+    g = _Grower(A, search.tolerance)
+    seed_points = [inr.center]
+    for k in order[:search.seeds]:
+        seed_points.append(inradius_bounds(as_shape(pieces[k]), rel=_SEED_REL,
+                                           max_cells=_SEED_MAX_CELLS).center)
+    best = None
+    for c in seed_points:
+        poly = _local_search(g, np.asarray(c, dtype=np.float64), search.rng, search.max_evals)
+        cand = _candidate(None if poly is None else _certify(A, poly))
+        if cand is not None and (best is None or cand.width > best.width):
+            best = cand
+    return best
+
+
+def _convex_subset(A: Shape, method: str, search: _Search) -> ConvexSubset:
+    inr = inradius_bounds(A)
     if A.is_convex:
         hull = convex_hull(A.exterior)
-        w = float(width(hull).value)
-        return result(hull, method if method != "best" else "partition", [hull],
-                      {"partition": w, "optimize": w})
-
-    def widest_piece(pcs):
-        pw = np.array([width(p).value for p in pcs])
-        order = np.argsort(-pw)
-        for k in order:
-            cert = _certify(A, pcs[k])
-            if cert is not None:
-                return cert, order
-        return None, order  # pragma: no cover - pieces of A are inside A
-
+        cand = _candidate(hull)
+        return _result(inr, cand, method if method != "best" else "partition", [hull],
+                       {"partition": cand.width, "optimize": cand.width})
     if method == "optimal-partition":
-        opt_pieces = minimum_convex_partition(A, max_vertices=max_vertices)
-        poly, _ = widest_piece(opt_pieces)
-        w = float(width(poly).value)
-        return result(poly, "optimal-partition", opt_pieces, {"optimal-partition": w})
-
+        opt_pieces = minimum_convex_partition(A, max_vertices=search.max_vertices)
+        cand, _ = _widest_piece(A, opt_pieces)
+        return _result(inr, cand, "optimal-partition", opt_pieces, {"optimal-partition": cand.width})
     pieces = convex_pieces(A)
-    part_poly, order = widest_piece(pieces)
-    cands: dict[str, float] = {}
-    options: list[tuple[float, str, np.ndarray]] = []
-    if part_poly is not None:
-        cands["partition"] = float(width(part_poly).value)
-        options.append((cands["partition"], "partition", part_poly))
+    found: dict[str, _Candidate] = {}  # by source, in the order ties are decided
+    part, order = _widest_piece(A, pieces)
+    if part is not None:
+        found["partition"] = part
     if method == "partition":
-        if part_poly is None:  # pragma: no cover - pieces of a CDT are inside A
-            part_poly = _certify(A, _regular_in_circle(center, r_lo))
-        return result(part_poly, "partition", pieces, cands)
-
-    circ = _certify(A, _regular_in_circle(center, r_lo))
-    if circ is not None:
-        w = float(width(circ).value)
-        cands["circle"] = w
-        options.append((w, "circle", circ))
-    g = _Grower(A)
-    seed_points = [center]
-    for k in order[:seeds]:
-        c2, _, _ = inradius_bounds(as_shape(pieces[k]), rel=0.05, max_cells=4000)
-        seed_points.append(c2)
-    best_opt = None
-    for c in seed_points:
-        poly = _local_search(g, np.asarray(c, dtype=np.float64), gen, max_evals)
-        if poly is None:
-            continue
-        cert = _certify(A, poly)
-        if cert is None:
-            continue
-        w = float(width(cert).value)
-        if best_opt is None or w > best_opt[0]:
-            best_opt = (w, "optimize", cert)
-    if best_opt is not None:
-        cands["optimize"] = best_opt[0]
-        options.append(best_opt)
+        if part is None:  # pragma: no cover - pieces of a CDT are inside A
+            return _result(inr, _candidate(_certify(A, _regular_in_circle(inr.center, inr.lower))),
+                           "circle", pieces, {})
+        return _result(inr, part, "partition", pieces, {"partition": part.width})
+    circle = _candidate(_certify(A, _regular_in_circle(inr.center, inr.lower)))
+    if circle is not None:
+        found["circle"] = circle
+    grown = _optimized(A, inr, pieces, order, search)
+    if grown is not None:
+        found["optimize"] = grown
     if method == "best" and not A.holes and len(A.exterior) <= _BEST_OPTIMAL_LIMIT:
-        poly, _ = widest_piece(minimum_convex_partition(A, max_vertices=_BEST_OPTIMAL_LIMIT))
-        if poly is not None:
-            cands["optimal-partition"] = float(width(poly).value)
-            options.append((cands["optimal-partition"], "optimal-partition", poly))
-    w, label, poly = max(options, key=lambda o: o[0])
-    cands["best"] = w
-    if method == "optimize":
-        label = "optimize" if label == "optimize" else f"optimize ({label})"
-    return result(poly, label, pieces, cands)
+        exact, _ = _widest_piece(A, minimum_convex_partition(A, max_vertices=_BEST_OPTIMAL_LIMIT))
+        if exact is not None:
+            found["optimal-partition"] = exact
+    source = max(found, key=lambda k: found[k].width)
+    widths = {k: c.width for k, c in found.items()}
+    widths["best"] = found[source].width
+    return _result(inr, found[source], source, pieces, widths)
