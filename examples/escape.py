@@ -26,4 +26,5 @@ for n, R in ((12, 1.6), (8, 1.8)):
     if v.status == "escapes":
         ok = corral.check_path(rect, ring, 0.0, v.path)
         print(f"  escape path of {len(v.path)} poses re-checked: {bool(ok)}")
-        print("  wrote", corral.plot.animate_escape(rect, ring, 0.0, v, args.out / "escape.gif"))
+        print("  wrote", corral.plot.animate_escape(rect, ring, 0.0, v, args.out / "escape.gif",
+                                                      frames=40))

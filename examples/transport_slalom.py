@@ -14,8 +14,8 @@ ap.add_argument("--out", type=Path, default=Path("."))
 args = ap.parse_args()
 
 square = [[-1, -1], [1, -1], [1, 1], [-1, 1]]
-posts = [[[5 + 4 * i, y - 0.5], [5.6 + 4 * i, y - 0.5], [5.6 + 4 * i, y + 0.5], [5 + 4 * i, y + 0.5]]
-         for i, y in enumerate([1.5, -1.5, 1.5, -1.5])]
+posts = [[[x, y - 0.5], [x + 0.6, y - 0.5], [x + 0.6, y + 0.5], [x, y + 0.5]]
+         for x, y in zip([5, 9, 13, 17], [1.5, -1.5, 1.5, -1.5])]
 cage = corral.best_cage(square, 0.1, n=8)  # 8 robots, the largest smallest ICD
 plan = corral.plan_transport(square, (22.0, 0.0, 1.0), radius=0.1, discs=cage, obstacles=posts)
 print(f"plan: {plan.reason} ({plan.detail})")

@@ -21,7 +21,7 @@ from matplotlib.figure import Figure  # noqa: E402
 
 import corral.plot  # noqa: E402
 from corral import InvalidParameterError, capturing_discs, check_capture, formation  # noqa: E402
-from corral import convex_subset, plan_transport, verify  # noqa: E402
+from corral import STRATEGIES, best_cage, convex_subset, plan_transport, verify  # noqa: E402
 from corral.plot import (  # noqa: E402
     GAP_COLORS,
     ROLES,
@@ -51,6 +51,7 @@ CAGE = (RING8, np.full(8, 0.2))
 R = 0.1
 GAP_LABELS = ["gap < W + 2r", f"tight: gap < W + 2r by < {TIGHT:.0%}", "too wide: gap >= W + 2r"]
 WALL = np.array([[4.0, -1.0], [5.0, -1.0], [5.0, 1.0], [4.0, 1.0]])
+START = (-2.0, 1.0, np.pi / 4)
 
 
 def new_ax():
@@ -73,8 +74,9 @@ def plan():
 
 @pytest.fixture(scope="module")
 def failed_plan():
-    p = plan_transport(CENTERED, (4.5, 0.0, 0.0), radius=R, discs=CAGE, obstacles=[WALL])
-    assert not p
+    p = plan_transport(CENTERED, (4.5, 0.0, 0.0), radius=R, discs=CAGE, obstacles=[WALL],
+                       start=START)
+    assert not p and p.reason == "goal-in-collision"
     return p
 
 
@@ -318,6 +320,15 @@ def test_plot_formation_and_discs_legends():
                           "independent capturing discs (maximal)",
                           "robot centers of the formation (r = 0.1)"]
     assert [d.get_radius() for d in artists(ax, "icd")] == pytest.approx(icd.radii)
+    assert ax.get_title() == f"maximal ICDs: min radius {icd.min_radius:.4g}"
+
+
+def test_plot_discs_names_the_strategy_of_a_best_cage():
+    cage = best_cage(CENTERED, R, n=6)
+    assert cage.strategy in STRATEGIES
+    ax = plot_discs(CENTERED, cage, ax=new_ax())
+    assert ax.get_title() == (f"maximal ICDs ({cage.strategy} formation): "
+                              f"min radius {cage.min_radius:.4g}")
 
 
 def test_formation_and_discs_share_one_legend_on_one_axes():
@@ -392,12 +403,10 @@ def test_plot_plan_overview_legend(plan):
 def test_failed_plan_shows_object_goal_obstacles_and_reason(failed_plan):
     ax = plot_plan(failed_plan, ax=new_ax())
     assert ax.get_title().startswith(f"no plan: {failed_plan.reason}")
-    start_label = ("object at the start pose" if hasattr(failed_plan, "start")
-                   else "object at the pose (0, 0, 0)")
-    assert labels(ax) == ["obstacles", start_label, "goal (4.5, 0, 0 rad)",
+    assert labels(ax) == ["obstacles", "object at the start pose", "goal (4.5, 0, 0 rad)",
                           "object at the goal pose"]
     (obj,) = artists(ax, "object")
-    np.testing.assert_allclose(obj.get_path().vertices[:4], CENTERED)            # start (0, 0, 0)
+    np.testing.assert_allclose(obj.get_path().vertices[:4], transform_points(CENTERED, START))
     (goal,) = artists(ax, "goal-outline")
     np.testing.assert_allclose(goal.get_path().vertices[:4], CENTERED + [4.5, 0.0])
     (wall,) = artists(ax, "obstacle")

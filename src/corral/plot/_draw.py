@@ -1,8 +1,9 @@
 """Drawing primitives shared by the modules of :mod:`corral.plot`.
 
-Axes, object patches at a pose, legend proxies and the one legend per axes
-that every picture function adds to, the checks of animation options and the
-GIF writer.  matplotlib is imported
+Axes, object patches at a pose, the object and width marks that several
+pictures share (each returns its legend entry, so that a picture builds its
+legend once), legend proxies and the one legend per axes that every picture
+function adds to, the checks of animation options and the GIF writer.  matplotlib is imported
 inside the functions; nothing here changes the backend.
 """
 

@@ -119,6 +119,9 @@ def plot_discs(shape, discs, ax=None):
     entries.append((line_key(marker=".", ls="none", color="k", ms=3),
                     f"robot centers of the formation (r = {discs.radius:.4g})"))
     ax.autoscale_view()
-    ax.set_title(f"{kind} ICDs: min radius {discs.min_radius:.4g}")
+    # the strategy the robots came from, when the discs record it
+    strategy = getattr(discs, "strategy", None)
+    source = f" ({strategy} formation)" if strategy else ""
+    ax.set_title(f"{kind} ICDs{source}: min radius {discs.min_radius:.4g}")
     add_key(ax, entries)
     return ax

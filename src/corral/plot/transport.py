@@ -23,6 +23,7 @@ _START, _GOAL, _TRACK, _OBSTACLE = "#2b7bb5", "#1a9641", "#b5442b", "#555555"
 _TRACK_SAMPLES = 400   # times sampled for the robot tracks of the overview
 _FRAME_SAMPLES = 50    # times sampled (at least) for the fixed limits of a GIF
 _TITLE_WIDTH = 80      # characters per line of a failed plan's title
+_GIF_DOT = 0.005       # smallest robot drawn in a GIF, as a fraction of the scene's span
 
 
 def _draw_obstacles(ax, plan) -> list:
@@ -46,15 +47,6 @@ def _draw_goal(ax, plan) -> list:
             (patch_key(fc="none", ec=_GOAL, ls="--", alpha=0.7), "object at the goal pose")]
 
 
-def _start_pose(plan) -> tuple[np.ndarray, str]:
-    """The start pose of a plan and its legend label: ``plan.start`` when the
-    plan records it, else the object's own frame, labelled as such."""
-    start = getattr(plan, "start", None)
-    if start is None:
-        return np.zeros(3), "object at the pose (0, 0, 0)"
-    return np.asarray(start, float), "object at the start pose"
-
-
 def _failure_title(plan) -> str:
     """The reason code and the detail sentence of a failed plan, wrapped."""
     text = f"no plan: {plan.reason}" + (f" -- {plan.detail}" if plan.detail else "")
@@ -64,10 +56,10 @@ def _failure_title(plan) -> str:
 def _plot_failure(plan, ax):
     """A failed plan: the obstacles, the object at its start, the goal, the reason."""
     entries = _draw_obstacles(ax, plan)
-    start, label = _start_pose(plan)
-    ax.add_patch(shape_patch(plan.shape, start, fc=OBJECT["facecolor"], ec=OBJECT["edgecolor"],
-                             lw=1.0, zorder=2, gid="object"))
-    entries.append((patch_key(fc=OBJECT["facecolor"], ec=OBJECT["edgecolor"]), label))
+    ax.add_patch(shape_patch(plan.shape, plan.start, fc=OBJECT["facecolor"],
+                             ec=OBJECT["edgecolor"], lw=1.0, zorder=2, gid="object"))
+    entries.append((patch_key(fc=OBJECT["facecolor"], ec=OBJECT["edgecolor"]),
+                    "object at the start pose"))
     entries += _draw_goal(ax, plan)
     ax.set_title(_failure_title(plan), fontsize=9)
     ax.autoscale_view()
@@ -196,7 +188,7 @@ class _PlanMovie:
         self.discs = [ax.add_patch(Circle(c, rho, facecolor=_START, alpha=0.2, zorder=3,
                                           gid="icd"))
                       for c, rho in zip(centers, radii)]
-        r_draw = max(float(plan.radius), 0.005 * float((hi - lo).max()))
+        r_draw = max(float(plan.radius), _GIF_DOT * float((hi - lo).max()))
         self.robots = [ax.add_patch(Circle(p, r_draw, facecolor=ROBOT["facecolor"],
                                            edgecolor=ROBOT["edgecolor"], zorder=4, gid="robot"))
                        for p in plan.robots_at(0.0)]
