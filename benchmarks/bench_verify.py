@@ -12,11 +12,15 @@ caged and the smallest it shows escaping, relative to the capture bound
 Run::
 
     PYTHONPATH=src python benchmarks/bench_verify.py [--quick] [--seed 0]
+
+``--seed`` seeds the scene jitter, verify's ``rng`` and OMPL's generators
+(OMPL's times still depend on the machine: it plans against a wall clock).
 """
 
 from __future__ import annotations
 
 import argparse
+import collections
 import statistics
 import sys
 import time
@@ -90,6 +94,15 @@ def scenes(quick: bool, seed: int):
 # ----------------------------------------------------------------------------- OMPL peer
 
 
+def seed_ompl(seed: int) -> None:
+    """Seed OMPL's generators once, before the first planner (OMPL refuses 0)."""
+    try:
+        from ompl import util as ou
+    except ImportError:  # pragma: no cover
+        return
+    ou.RNG.setSeed(int(seed) + 1)
+
+
 def ompl_escape(shape, robots, r, timeout):
     """Seconds RRTConnect needs to bring the object far out, or None."""
     try:
@@ -158,14 +171,15 @@ def main(argv=None):
     ap.add_argument("--no-threshold", action="store_true", help="skip the gap-threshold table")
     args = ap.parse_args(argv)
     timeout = 5.0 if args.quick else 20.0
-    verify(_shapes()["rect2x1"][0], _regular(8, 1.8, 1.8))  # warm-up (imports)
+    seed_ompl(args.seed)
+    verify(_shapes()["rect2x1"][0], _regular(8, 1.8, 1.8), 0.0)  # warm-up (imports)
 
     rows, times, decided, ratios = [], [], 0, []
     print(f"{'scene':42s} {'verts':>5s} {'verdict':>8s} {'slices':>6s} {'corral s':>9s} "
           f"{'OMPL s':>9s} {'ratio':>7s}")
     for name, S, P, r in scenes(args.quick, args.seed):
         A = as_shape(S)
-        v = verify(A, P, r, seed=args.seed)
+        v = verify(A, P, r, rng=args.seed)
         times.append(v.elapsed)
         decided += v.status != "unknown"
         o_txt, ratio_txt = "", ""
@@ -185,6 +199,8 @@ def main(argv=None):
     print()
     print(f"scenes: {n}; decided: {decided} ({100 * decided / n:.0f}%), unknown "
           f"{n - decided} ({100 * (n - decided) / n:.0f}%)")
+    counts = collections.Counter(v.reason for _, v in rows)
+    print("verdict reasons: " + ", ".join(f"{code} {k}" for code, k in sorted(counts.items())))
     print(f"corral time to verdict: median {statistics.median(times):.3f} s, "
           f"max {max(times):.3f} s")
     if ratios:
@@ -201,35 +217,36 @@ def main(argv=None):
     if not args.quick:
         cases += [("rect2x1", 0.2), ("ellipse100", 0.1), ("triangle", 0.2)]
     iters = 4 if args.quick else 6
+    n = 8
     for name, r in cases:
         S = _shapes()[name][0]
         W = width(S).value
-        n = 8
         t0 = time.perf_counter()
-
-        def status(ratio):
-            g = ratio * (W + 2 * r)
-            Rc = g / (2 * np.sin(np.pi / n))
-            a = np.linspace(0, 2 * np.pi, n, endpoint=False) + 0.3
-            return verify(S, np.c_[Rc * np.cos(a), Rc * np.sin(a)], r).status
-
         lo, hi = 0.90, 1.0       # caged at lo; search the largest caged
         for _ in range(iters):
             mid = 0.5 * (lo + hi)
-            if status(mid) == "caged":
+            if ring_status(S, W, r, n, mid) == "caged":
                 lo = mid
             else:
                 hi = mid
         elo, ehi = 1.0, 1.06     # escapes at ehi; search the smallest escaping
         for _ in range(iters - 2):
             mid = 0.5 * (elo + ehi)
-            if status(mid) == "escapes":
+            if ring_status(S, W, r, n, mid) == "escapes":
                 ehi = mid
             else:
                 elo = mid
         print(f"{name:12s} {n:3d} {r:5.2f} {lo:12.4f} {ehi:13.4f} "
               f"{time.perf_counter() - t0:7.1f}", flush=True)
     return 0
+
+
+def ring_status(S, W, r, n, ratio):
+    """verify's status for n robots on a circle with gaps ratio * (W + 2r)."""
+    g = ratio * (W + 2 * r)
+    Rc = g / (2 * np.sin(np.pi / n))
+    a = np.linspace(0, 2 * np.pi, n, endpoint=False) + 0.3
+    return verify(S, np.c_[Rc * np.cos(a), Rc * np.sin(a)], r).status
 
 
 if __name__ == "__main__":

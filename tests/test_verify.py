@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib
 import json
 
 import numpy as np
@@ -13,17 +14,22 @@ from hypothesis import strategies as st
 from corral.capture import check_capture
 from corral.errors import InvalidParameterError
 from corral.shapes import as_shape, transform_points
+from corral.tolerance import Tolerance
 from corral.verify import (
+    PATH_REASONS,
+    STATUSES,
+    VERDICT_REASONS,
     PathCheck,
     Verdict,
     _clearances,
-    _eroded_inside,
     _grown_inside,
     _Scene,
     check_path,
     verify,
 )
 from corral.width import width
+
+verify_module = importlib.import_module("corral.verify")  # corral.verify is also the function
 
 RECT = np.array([[-1.0, -0.5], [1.0, -0.5], [1.0, 0.5], [-1.0, 0.5]])
 L_SHAPE = np.array([[0, 0], [2, 0], [2, 0.8], [0.8, 0.8], [0.8, 2], [0, 2]], float)
@@ -49,7 +55,8 @@ def ring_with_gap(shape, n, ratio, r, phase=0.1):
 
 
 def assert_escape(shape, robots, r, v):
-    assert v.status == "escapes", v.reason
+    assert v.status == "escapes", v.detail
+    assert v.reason in VERDICT_REASONS[1:5]
     assert v.path.shape[1] == 3 and len(v.path) >= 1
     np.testing.assert_array_equal(v.path[0], [0.0, 0.0, 0.0])
     chk = check_path(shape, robots, r, v.path)
@@ -63,26 +70,29 @@ def assert_escape(shape, robots, r, v):
 def test_rectangle_tight_ring_is_caged():
     robots = ring(12, 1.6)
     assert np.hypot(*(robots[1] - robots[0])) == pytest.approx(0.8282, abs=1e-3)
-    v = verify(RECT, robots)
-    assert v.status == "caged" and bool(v)
+    v = verify(RECT, robots, 0.0)
+    assert v.status == "caged" and bool(v) and v.caged
     assert v.path.shape == (0, 3)
-    assert "proven" in v.reason
+    assert v.reason == "caged-proof" and "proven" in v.detail
+    assert v.slices >= v.intervals >= 32 and v.finest <= 2 * np.pi / 32
 
 
 def test_rectangle_loose_ring_escapes():
     robots = ring(8, 1.8)
     assert np.hypot(*(robots[1] - robots[0])) == pytest.approx(1.3777, abs=1e-3)
-    v = verify(RECT, robots)
-    assert not v
+    v = verify(RECT, robots, 0.0)
+    assert not v and not v.caged
     assert_escape(RECT, robots, 0.0, v)
+    assert v.reason == "translation-escape"
 
 
-@pytest.mark.parametrize("n, R, status", [(10, 1.7, "caged"), (6, 2.4, "escapes"),
-                                          (7, 2.0, "escapes")])
-def test_l_shape_tight_and_loose(n, R, status):
+@pytest.mark.parametrize("n, R, status, reason", [(10, 1.7, "caged", "caged-proof"),
+                                                  (6, 2.4, "escapes", "straight-escape"),
+                                                  (7, 2.0, "escapes", "translation-escape")])
+def test_l_shape_tight_and_loose(n, R, status, reason):
     robots = ring(n, R, (0.8, 0.8))
     v = verify(L_SHAPE, robots, 0.1)
-    assert v.status == status, v.reason
+    assert (v.status, v.reason) == (status, reason), v.detail
     if status == "escapes":
         assert_escape(L_SHAPE, robots, 0.1, v)
 
@@ -90,22 +100,25 @@ def test_l_shape_tight_and_loose(n, R, status):
 @pytest.mark.parametrize("r", [0.0, 0.3, 0.99])
 def test_robot_inside_hole_cages(r):
     v = verify(FRAME, [[0.0, 0.0]], r)
-    assert v.status == "caged", v.reason
+    assert v.status == "caged", v.detail
 
 
 def test_robot_outside_frame_escapes_immediately():
     v = verify(FRAME, [[3.0, 0.0]], 0.3)
     assert_escape(FRAME, [[3.0, 0.0]], 0.3, v)
+    assert v.reason == "separated" and v.path.shape == (1, 3) and v.slices == 0
 
 
-@pytest.mark.parametrize("g, status", [(1e-6, "caged"), (0.18, "caged"), (0.22, "escapes")])
-def test_disc_ring_with_narrow_openings(g, status):
+@pytest.mark.parametrize("g, status, reason", [(1e-6, "caged", "caged-proof"),
+                                               (0.18, "caged", "caged-proof"),
+                                               (0.22, "escapes", "path-escape")])
+def test_disc_ring_with_narrow_openings(g, status, reason):
     """Discs r = 0.5 whose rims are g apart around a 0.2 square (W = 0.2)."""
     n, r = 8, 0.5
     robots = ring(n, (2 * r + g) / (2 * np.sin(np.pi / n)))
     sq = np.array([[-0.1, -0.1], [0.1, -0.1], [0.1, 0.1], [-0.1, 0.1]])
     v = verify(sq, robots, r)
-    assert v.status == status, v.reason
+    assert (v.status, v.reason) == (status, reason), v.detail
     if status == "escapes":
         assert_escape(sq, robots, r, v)
 
@@ -120,7 +133,7 @@ def test_robots_touching_the_object():
     assert_escape(sq, robots[:2], r, v)
     # three robots leave a channel exactly as wide as the square: an escape only
     # in permanent contact with two robots, which no clearance bound certifies
-    assert verify(sq, robots[:3], r, budget=100).status in ("unknown", "escapes")
+    assert verify(sq, robots[:3], r, max_slices=100).status in ("unknown", "escapes")
 
 
 def test_point_robots_touching_a_vertex():
@@ -132,39 +145,104 @@ def test_start_in_collision_names_the_robot():
     robots = ring(8, 1.8)
     robots[3] = [0.2, 0.1]
     with pytest.raises(InvalidParameterError, match="robot 3 .* overlaps the object"):
-        verify(RECT, robots)
+        verify(RECT, robots, 0.0)
     with pytest.raises(InvalidParameterError, match="robot 0 .*by 0.1"):
         verify(RECT, [[1.3, 0.0]], 0.4)
 
 
-@pytest.mark.parametrize("kw, msg", [({"resolution": 2}, "resolution must be an int >= 4, got 2"),
-                                     ({"budget": 3}, "budget must be an int >= 32, got 3"),
-                                     ({"resolution": "x"}, "resolution must be an int >= 4"),
-                                     ({"resolution": True}, "resolution must be an int >= 4, got True"),
-                                     ({"budget": 100.0}, "budget must be an int >= 32, got 100.0")])
+@pytest.mark.parametrize("kw, msg", [
+    ({"resolution": 2}, "resolution must be an int >= 4, got 2"),
+    ({"max_slices": 3}, "max_slices must be an int >= 32, got 3"),
+    ({"resolution": "x"}, "resolution must be an int >= 4"),
+    ({"resolution": True}, "resolution must be an int >= 4, got True"),
+    ({"max_slices": 100.0}, "max_slices must be an int >= 32, got 100.0"),
+    ({"rng": -1}, "rng must be a numpy Generator, an int >= 0 or None, got -1"),
+    ({"rng": 1.5}, "rng must be a numpy Generator"),
+    ({"progress": 3}, "progress must be callable or None, got 3"),
+    ({"tolerance": Tolerance(proof_margin=0.0)}, r"tolerance.proof_margin must be >= 1e-11"),
+    ({"tolerance": "tight"}, "tolerance must be a Tolerance or a float"),
+])
 def test_bad_parameters(kw, msg):
     with pytest.raises(InvalidParameterError, match=msg):
-        verify(RECT, ring(8, 1.8), **kw)
+        verify(RECT, ring(8, 1.8), 0.0, **kw)
+
+
+@pytest.mark.parametrize("radius, msg", [(-0.1, "radius must be a finite number >= 0"),
+                                         (True, "radius must be a number >= 0, got True"),
+                                         (None, "radius must be a number >= 0, got None")])
+def test_bad_radius(radius, msg):
+    with pytest.raises(InvalidParameterError, match=msg):
+        verify(RECT, ring(8, 1.8), radius)
+    with pytest.raises(InvalidParameterError, match=msg):
+        check_path(RECT, ring(8, 1.8), radius, [[0, 0, 0]])
+
+
+def test_radius_and_path_are_required():
+    with pytest.raises(TypeError, match="radius"):
+        verify(RECT, ring(8, 1.8))
+    with pytest.raises(TypeError, match="path"):
+        check_path(RECT, ring(8, 1.8), 0.0)
+    with pytest.raises(TypeError):
+        verify(RECT, ring(8, 1.8), 0.0, 32)   # everything after radius is keyword-only
 
 
 def test_tiny_budget_gives_unknown_not_a_wrong_answer():
     robots = ring_with_gap(RECT, 12, 0.995, 0.0)
-    v = verify(RECT, robots, resolution=8, budget=40)
-    assert v.status in ("unknown", "caged")
-    assert v.status == "unknown"
-    assert "budget" in v.reason
+    v = verify(RECT, robots, 0.0, resolution=8, max_slices=40)
+    assert (v.status, v.reason) == ("unknown", "budget-spent")
+    assert "slice budget is spent" in v.detail
+    assert 8 <= v.slices <= 40 and v.path.shape == (0, 3) and v.check is None
+    assert not v
+
+
+def test_finest_resolution_gives_unknown(monkeypatch):
+    """No interval may be halved: the same ring is left undecided, for that reason."""
+    monkeypatch.setattr(verify_module, "_MAX_LEVEL", 0)
+    v = verify(RECT, ring_with_gap(RECT, 12, 0.995, 0.0), 0.0, resolution=8)
+    assert (v.status, v.reason) == ("unknown", "finest-resolution")
+    assert "finest resolution is reached" in v.detail
+    assert v.slices == v.intervals == 8
+
+
+def test_lost_start_gives_unknown(monkeypatch):
+    """If the outer approximation ever lost the start, the answer is no claim."""
+    monkeypatch.setattr(verify_module, "_outer_reach", lambda sc, slices: None)
+    v = verify(RECT, ring(12, 1.6), 0.0)
+    assert (v.status, v.reason) == ("unknown", "lost") and not v
+    assert "no claim" in v.detail
+
+
+def test_reason_codes_are_documented():
+    assert STATUSES == ("caged", "escapes", "unknown")
+    assert len(set(VERDICT_REASONS)) == len(VERDICT_REASONS) == 8
+    assert PATH_REASONS == ("ok", "collision", "ends-inside", "undecided", "empty")
+
+
+def test_verdict_is_read_only_and_repeatable():
+    robots = ring(8, 1.8)
+    v = verify(RECT, robots, 0.0)
+    with pytest.raises(ValueError, match="read-only"):
+        v.path[0, 0] = 1.0
+    with pytest.raises(AttributeError):
+        v.status = "caged"
+    w = verify(RECT, robots, 0.0, rng=np.random.default_rng(0))
+    d, e = v.to_dict(), w.to_dict()
+    d.pop("elapsed"), e.pop("elapsed")
+    assert d == e
 
 
 def test_verdict_to_dict_is_json_and_progress_is_called():
     calls = []
     robots = ring(8, 1.8)
-    v = verify(RECT, robots)
+    v = verify(RECT, robots, 0.0)
     d = json.loads(json.dumps(v.to_dict()))
     assert d["status"] == "escapes" and len(d["path"]) == len(v.path)
-    assert d["check"]["ok"] is True
+    assert (d["reason"], d["detail"]) == (v.reason, v.detail)
+    assert d["check"]["ok"] is True and d["check"]["reason"] == "ok"
     assert isinstance(v, Verdict) and isinstance(v.check, PathCheck)
-    c = verify(RECT, ring(12, 1.6), progress=lambda a, b: calls.append((a, b)))
+    c = verify(RECT, ring(12, 1.6), 0.0, progress=lambda a, b: calls.append((a, b)))
     assert json.loads(json.dumps(c.to_dict()))["status"] == "caged"
+    assert len(calls) >= 2                                   # a refinement round, the verdict
     # the decided fraction of the orientation circle: in [0, 1], never falling, 1 at the end
     assert calls and all(0.0 <= a <= b == 1.0 for a, b in calls)
     assert [a for a, _ in calls] == sorted(a for a, _ in calls)
@@ -179,7 +257,7 @@ def test_verdict_to_dict_is_json_and_progress_is_called():
 def test_gap_threshold_for_convex_objects(shape, r):
     """Rings with gap 0.97 (W + 2r) are proven caged, 1.05 (W + 2r) escape."""
     tight = ring_with_gap(shape, 8, 0.97, r)
-    assert verify(shape, tight, r).status == "caged"
+    assert verify(shape, tight, r).reason == "caged-proof"
     loose = ring_with_gap(shape, 8, 1.05, r)
     v = verify(shape, loose, r)
     assert_escape(shape, loose, r, v)
@@ -204,42 +282,36 @@ def _random_scene(rng):
 
 
 def _valid(A, P, r):
-    return _clearances(as_shape(A), as_shape(A).edges, P, r, np.zeros((1, 3))).min() > 0
+    return _clearances(as_shape(A), P, r, np.zeros((1, 3))).min() > 0
 
 
-def test_captured_is_never_escapes_random():
-    rng = np.random.default_rng(7)
+def _attack(seed, count, **kw):
+    """``count`` random valid scenes: an escape found by verify is checked
+    exactly and never contradicts a captured verdict of check_capture, and
+    no captured scene is shown escaping.  Returns how many were captured."""
+    rng = np.random.default_rng(seed)
     seen = captured = 0
-    while seen < 100:
+    while seen < count:
         A, P, r = _random_scene(rng)
         if not _valid(A, P, r):
             continue
         seen += 1
         cap = check_capture(A, P, r)
-        v = verify(A, P, r, resolution=16, budget=240)
+        v = verify(A, P, r, **kw)
         if v.status == "escapes":
             assert check_path(A, P, r, v.path).ok
             assert not cap, f"capture.py says captured but an escape exists: {A=} {P=} {r=}"
         captured += bool(cap)
-        if cap:
-            assert v.status != "escapes"
-    assert captured >= 25
+    return captured
+
+
+def test_captured_is_never_escapes_random():
+    assert _attack(7, 100, resolution=16, max_slices=240) >= 25
 
 
 @pytest.mark.slow
 def test_captured_is_never_escapes_sweep():
-    rng = np.random.default_rng(11)
-    seen = 0
-    while seen < 1500:
-        A, P, r = _random_scene(rng)
-        if not _valid(A, P, r):
-            continue
-        seen += 1
-        cap = check_capture(A, P, r)
-        v = verify(A, P, r)
-        if v.status == "escapes":
-            assert check_path(A, P, r, v.path).ok
-            assert not cap, f"capture.py says captured but an escape exists: {A=} {P=} {r=}"
+    _attack(11, 1500)
 
 
 @settings(max_examples=8, deadline=None)
@@ -250,7 +322,7 @@ def test_verdict_invariant_under_rigid_motion(x, y, th, case):
     q = (x, y, th)
     A2 = transform_points(RECT, q)
     P2 = transform_points(robots, q)
-    v = verify(A2, P2)
+    v = verify(A2, P2, 0.0)
     assert v.status == case
     if case == "escapes":
         assert_escape(A2, P2, 0.0, v)
@@ -267,9 +339,8 @@ def test_outer_slice_contains_every_free_pose(shape, r, level):
     P = np.vstack([P, [[0.1, 0.05]]]) if shape is FRAME else P
     if shape is FRAME:
         P = np.vstack([ring(9, 3.2), [[0.1, 0.05]]])
-    sc = _Scene(A, P, r, 8)
+    sc = _Scene(A, P, r, 8, Tolerance())
     outer, _ = sc.shapes(level)
-    seg = A.edges
     n_int = 8 * 2 ** level
     hits = 0
     for k in rng.choice(n_int, size=3, replace=False):
@@ -277,10 +348,10 @@ def test_outer_slice_contains_every_free_pose(shape, r, level):
         parts, _ = sc.free(outer, 0.5 * (a + b))
         U = shapely.union_all(parts)
         th = rng.uniform(a, b, size=400)
-        t_int = sc.m + rng.uniform(-sc.R * 0.9, sc.R * 0.9, size=(400, 2))
+        t_int = rng.uniform(-sc.R * 0.9, sc.R * 0.9, size=(400, 2))
         # internal translation -> given pose
         poses = sc.to_given(t_int, th)
-        cl = _clearances(A, seg, P, r, poses).min(1)
+        cl = _clearances(A, P, r, poses).min(1)
         free = cl >= 0
         hits += int(free.sum())
         assert shapely.covers(U, shapely.points(t_int[free])).all()
@@ -292,7 +363,7 @@ def test_outer_contains_touching_poses():
     A = as_shape(RECT)
     for r in (0.0, 0.3):
         P = np.array([[1.0 + r, 0.0], [-1.0 - r, 0.2], [0.0, 0.5 + r]])
-        sc = _Scene(A, P, r, 8)
+        sc = _Scene(A, P, r, 8, Tolerance())
         for level in (0, 3):
             outer, _ = sc.shapes(level)
             for k in (0, 1, 8 * 2 ** level - 1):
@@ -315,14 +386,34 @@ def test_grown_shape_lies_inside_true_sum(shape, s):
 
 
 @pytest.mark.parametrize("shape", [L_SHAPE, STAR, FRAME], ids=["L", "star", "frame"])
-@pytest.mark.parametrize("e", [0.01, 0.1])
-def test_eroded_shape_lies_inside_true_erosion(shape, e):
-    g = as_shape(shape).geometry
-    E = _eroded_inside(g, e)
+@pytest.mark.parametrize("r, level", [(0.0, 2), (0.0, 4), (0.05, 2)])
+def test_eroded_outer_shape_lies_inside_true_erosion(shape, r, level):
+    """With r < eps the outer shape is an erosion by eps - r (and the proof
+    margin): every point of it lies that deep inside the object."""
+    A = as_shape(shape)
+    sc = _Scene(A, ring(9, 3.2), r, 8, Tolerance())
+    e = sc.eps(level) - r
+    assert e > 0
+    E = sc.shapes(level).outer
     assert not E.is_empty
     pts = _sample_inside(E, 4000)
+    g = sc.geom
     assert shapely.contains_xy(g, pts[:, 0], pts[:, 1]).all()
-    assert (shapely.distance(g.boundary, shapely.points(pts)) >= e).all()
+    assert (shapely.distance(g.boundary, shapely.points(pts)) >= e + sc.mu_out).all()
+    # and not much smaller than the true erosion
+    assert E.area > 0.99 * g.buffer(-(e + sc.mu_out), quad_segs=64).area
+
+
+def test_proof_margin_is_taken_from_the_tolerance():
+    A = as_shape(RECT)
+    wide = _Scene(A, ring(8, 1.8), 0.1, 8, Tolerance(proof_margin=1e-3))
+    default = _Scene(A, ring(8, 1.8), 0.1, 8, Tolerance())
+    assert wide.mu_out == pytest.approx(1e-3 * wide.L + 1e-12 * wide.R)
+    assert default.mu_out == pytest.approx(1e-8 * default.L + 1e-12 * default.R)
+    assert wide.shapes(3).outer.area < default.shapes(3).outer.area
+    # a larger margin can only make the proof harder, never wrong
+    assert verify(RECT, ring(12, 1.6), 0.0, tolerance=Tolerance(proof_margin=1e-3)).status in (
+        "caged", "unknown")
 
 
 def _sample_inside(G, k):
@@ -345,6 +436,23 @@ def test_check_path_analytic_clearance():
     assert res.ok and res.reason == "ok" and res.exits
     assert res.clearance == pytest.approx(0.3, abs=1e-9)
     assert 0 < res.bound <= res.clearance
+    assert "certified clearance" in res.detail and res.samples >= 2
+
+
+def test_check_path_without_robots_is_free():
+    res = check_path(SQ, np.zeros((0, 2)), 0.3, [[0, 0, 0], [1, 0, 0]])
+    assert res.ok and res.exits and res.clearance == np.inf and res.samples == 2
+
+
+def test_check_path_undecided_when_samples_run_out():
+    """A motion that grazes a robot needs many samples: with few, no claim."""
+    robots = [[1.0, 0.5 + 0.2 + 1e-4]]
+    path = [[0, 0, 0], [2, 0, 0]]
+    res = check_path(SQ, robots, 0.2, path, require_exit=False, max_samples=20)
+    assert not res and res.reason == "undecided" and res.bound == -np.inf
+    assert "within 20 samples" in res.detail and res.samples <= 20
+    full = check_path(SQ, robots, 0.2, path, require_exit=False)
+    assert full.ok and 0 < full.bound <= 1e-4 and full.samples > 20
 
 
 def test_check_path_finds_collision_between_samples():
@@ -352,6 +460,15 @@ def test_check_path_finds_collision_between_samples():
     res = check_path(SQ, [[2.0, 0.0]], 0.1, [[0, 0, 0], [4, 0, 0]], require_exit=False)
     assert not res and res.reason == "collision"
     assert res.index == 0 and res.clearance < 0
+    assert "inside segment 0" in res.detail and res.bound == -np.inf
+
+
+def test_check_path_collision_at_a_given_pose_names_robot_and_pose():
+    res = check_path(SQ, [[5.0, 5.0], [2.0, 0.0]], 0.1, [[0, 0, 0], [1, 0, 0], [2, 0, 0]],
+                     require_exit=False)
+    assert res.reason == "collision" and res.index == 1
+    assert res.detail == "robot 1 overlaps the object at pose 2 by 0.6"
+    assert res.clearance == pytest.approx(-0.6)
 
 
 def test_check_path_rotation_collision():
@@ -373,7 +490,14 @@ def test_check_path_end_inside_is_not_an_escape():
 def test_check_path_bad_input():
     with pytest.raises(InvalidParameterError, match=r"path must have shape \(k, 3\)"):
         check_path(SQ, [[2.0, 0.0]], 0.1, [[0, 0]])
-    assert check_path(SQ, [[2.0, 0.0]], 0.1, np.zeros((0, 3))).reason == "empty"
+    with pytest.raises(InvalidParameterError, match="path must be finite"):
+        check_path(SQ, [[2.0, 0.0]], 0.1, [[0, 0, np.nan]])
+    with pytest.raises(InvalidParameterError, match="max_samples must be an int >= 1, got 0"):
+        check_path(SQ, [[2.0, 0.0]], 0.1, [[0, 0, 0]], max_samples=0)
+    with pytest.raises(InvalidParameterError, match="require_exit must be True or False"):
+        check_path(SQ, [[2.0, 0.0]], 0.1, [[0, 0, 0]], require_exit="yes")
+    empty = check_path(SQ, [[2.0, 0.0]], 0.1, np.zeros((0, 3)))
+    assert not empty and empty.reason == "empty" and empty.samples == 0
 
 
 # ----------------------------------------------------------------------------- plotting
@@ -384,10 +508,10 @@ def test_plot_verdict_and_gif(tmp_path):
     import matplotlib.pyplot as plt
     from PIL import Image
 
-    from corral._plot_verify import animate_escape, plot_verdict
+    from corral.plot import animate_escape, plot_verdict
 
     robots = ring(8, 1.8)
-    v = verify(RECT, robots)
+    v = verify(RECT, robots, 0.0)
     fig, ax = plt.subplots()
     assert plot_verdict(RECT, robots, 0.0, v, ax=ax, ghosts=3) is ax
     assert len(ax.patches) == 1 + 3 and len(ax.lines) == 1   # object, ghosts; track
@@ -398,6 +522,6 @@ def test_plot_verdict_and_gif(tmp_path):
     out = animate_escape(RECT, robots, 0.0, v, tmp_path / "esc.gif", fps=10, frames=12)
     with Image.open(out) as im:
         assert im.n_frames == 12
-    caged = verify(RECT, ring(12, 1.6))
+    caged = verify(RECT, ring(12, 1.6), 0.0)
     with pytest.raises(InvalidParameterError, match="must be an escape"):
         animate_escape(RECT, ring(12, 1.6), 0.0, caged, tmp_path / "no.gif")

@@ -55,6 +55,11 @@ class Tolerance:
         to resolve the normals of ``B_r`` at a chord's ends; the capture
         condition then takes conservative normals from ``B``'s edges.
         Default ``1e-6``.
+    proof_margin : float
+        Safety margin of :func:`corral.verify`'s caging proof, relative to
+        the scene's length scale: every piece of its outer approximation is
+        shrunk by it, so no rounding can close a passage (``verify`` rejects
+        values below ``1e-11``).  Default ``1e-8``.
     """
 
     rel: float = 1e-9
@@ -62,11 +67,12 @@ class Tolerance:
     angle: float = 1e-9
     collinear: float = 1e-12
     normal_resolution: float = 1e-6
+    proof_margin: float = 1e-8
 
     def __post_init__(self) -> None:
         from ._checks import as_nonnegative
 
-        for name in ("rel", "abs", "angle", "collinear", "normal_resolution"):
+        for name in ("rel", "abs", "angle", "collinear", "normal_resolution", "proof_margin"):
             object.__setattr__(self, name, as_nonnegative(getattr(self, name), f"tolerance.{name}"))
 
     def margin(self, scale: float) -> float:

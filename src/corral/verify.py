@@ -2,7 +2,9 @@
 
 An independent judge of any placement of disc robots around an object ``A``,
 by slicing the object's configuration space ``(x, y, theta)`` into intervals
-of orientation, in the spirit of Varava et al. [2]_.
+of orientation, in the spirit of Varava et al. [2]_.  It depends only on the
+shapes, the shared geometry and validators and the tolerance policy, never on
+the capture condition [1]_ it judges.
 
 At a fixed orientation ``theta`` the translations at which ``A_theta`` (the
 object rotated about its reference point) meets robot ``i`` form the
@@ -19,13 +21,14 @@ distance of ``A`` from its reference point.
   of pieces each inside the true sum (the polygon, its edges thickened by the
   radius, regular polygons *inscribed* in the vertex discs); the eroded shape
   is eroded a little more than asked and then checked exactly by a distance
-  computation.  Every piece is shrunk by a safety margin ``mu`` (far above
-  GEOS's rounding), so no rounding can close a passage.  The free regions of
-  all intervals contain every real motion; their components are linked where
-  consecutive intervals' components meet (a path crossing the shared angle
-  lies in both).  If the start's linked set holds no component that reaches
-  the outer box (beyond every robot disc grown by ``rho``), no motion leads
-  out: the object is **caged**.
+  computation.  Every piece is shrunk by a safety margin ``mu``
+  (:attr:`Tolerance.proof_margin <corral.tolerance.Tolerance.proof_margin>`
+  of the scene's scale, far above GEOS's rounding), so no rounding can close
+  a passage.  The free regions of all intervals contain every real motion;
+  their components are linked where consecutive intervals' components meet (a
+  path crossing the shared angle lies in both).  If the start's linked set
+  holds no component that reaches the outer box (beyond every robot disc
+  grown by ``rho``), no motion leads out: the object is **caged**.
 * **Inner approximation** (finds an *escape*).  The object dilated by
   ``eps + mu_in`` with circumscribed buffers: its free components are free for
   every orientation of the interval.  A chain of such components from the
@@ -36,11 +39,23 @@ distance of ``A`` from its reference point.
 * **Refinement.**  Where the two approximations disagree (an outer component
   that holds several inner ones, none, or an unbounded one around a bounded
   inner one; an outer link without an inner one), the interval is halved,
-  until the verdict is decided or the slice budget is spent ("unknown").
+  until the verdict is decided or ``max_slices`` slices are spent
+  ("unknown").
+
+Before slicing, :func:`verify` tries the cheap escapes: the object already
+separated from the robots by a line, straight translations through the widest
+gaps between the robots, and a translation routed through the free space at
+``theta = 0``.
 
 Poses act on the *given* coordinates, ``world = R(theta) @ p + (x, y)``;
 internally the object rotates about the centre of its bounding box (a smaller
 ``rho``), and paths are converted back.
+
+The module reads top down: the results and their reason codes, the exact
+clearance of a motion (:func:`check_path`), the object-side shapes of the two
+approximations, the scene (the internal frame and the free space of one
+slice), the decision on a partition of orientations, the slicer that refines
+it, escape paths, and :func:`verify`.
 
 References
 ----------
@@ -56,26 +71,108 @@ from __future__ import annotations
 import time
 from collections import deque
 from dataclasses import dataclass, field
+from functools import partial
+from typing import NamedTuple
 
 import numpy as np
 
-from ._checks import as_int
-from .capture import as_radius, as_robots
+from ._checks import as_bool, as_int, as_radius, as_rng, as_robots, freeze
+from ._geometry import erode_verified, point_segment_distance
 from .errors import InvalidParameterError
 from .shapes import Shape, as_shape
 from .tolerance import Tolerance, as_tolerance
 
-__all__ = ["STATUSES", "PathCheck", "Verdict", "check_path", "verify"]
+__all__ = [
+    "PATH_REASONS",
+    "STATUSES",
+    "VERDICT_REASONS",
+    "PathCheck",
+    "Verdict",
+    "check_path",
+    "verify",
+]
 
 #: The possible values of :attr:`Verdict.status`.
 STATUSES = ("caged", "escapes", "unknown")
 
-_QUAD_SEGS = 16          # segments per quarter circle, outer (proof) buffers
-_QUAD_SEGS_IN = 8        # segments per quarter circle, inner (escape) buffers
-_MAX_LEVEL = 10          # at most resolution * 2**10 intervals
-_REL_MU_OUT = 1e-8       # outer safety margin, relative to the scene scale
-_REL_MU_IN = 0.05        # inner margin, relative to eps
-_ABS_MU_IN = 1e-6        # inner margin floor, relative to the scene scale
+#: Reason codes of :class:`Verdict`, with the status each goes with:
+#: ``"caged-proof"`` (caged: the outer approximation links the start to no
+#: unbounded region); ``"separated"`` (escapes: a line already separates the
+#: object from the robots); ``"straight-escape"`` (escapes: a straight
+#: translation through a gap between the robots); ``"translation-escape"``
+#: (escapes: a translation at the start orientation, routed through the free
+#: space); ``"path-escape"`` (escapes: a motion through free regions of several
+#: orientation intervals); ``"budget-spent"`` (unknown: ``max_slices`` would
+#: be exceeded); ``"finest-resolution"`` (unknown: every open interval is as
+#: narrow as allowed); ``"lost"`` (unknown: numerical trouble, the start pose
+#: lies in no outer free region).
+VERDICT_REASONS = (
+    "caged-proof",
+    "separated",
+    "straight-escape",
+    "translation-escape",
+    "path-escape",
+    "budget-spent",
+    "finest-resolution",
+    "lost",
+)
+
+#: Reason codes of :class:`PathCheck`: ``"ok"`` (a valid motion), ``"collision"``
+#: (a sampled pose overlaps a robot), ``"ends-inside"`` (free, but the last pose
+#: cannot leave along a straight line), ``"undecided"`` (``max_samples`` ran
+#: out before the clearance bound became positive), ``"empty"`` (no poses).
+PATH_REASONS = ("ok", "collision", "ends-inside", "undecided", "empty")
+
+# --- numeric constants (none of them decides soundness: the proof margin is a
+# Tolerance field, every escape is re-checked exactly)
+
+#: Segments per quarter circle of the outer (proof) buffers and erosions.
+_QUAD_SEGS = 16
+#: Segments per quarter circle of the inner (escape) buffers.
+_QUAD_SEGS_IN = 8
+#: Intervals are halved at most this often: at most ``resolution * 2**10``.
+_MAX_LEVEL = 10
+#: Inner (escape) margin, relative to the interval's ``eps`` ...
+_REL_MU_IN = 0.05
+#: ... plus this much of the scene scale ``rho + r``.
+_ABS_MU_IN = 1e-6
+#: Coordinate rounding allowed for in the outer margin, relative to the box size.
+_COORD_ROUNDING = 1e-12
+#: Smallest accepted ``Tolerance.proof_margin`` (far above float rounding).
+_MIN_PROOF_MARGIN = 1e-11
+#: The outer box reaches this many ``rho`` beyond every robot disc grown by ``rho`` ...
+_BOX_PAD = 0.75
+#: ... plus this much of the scene scale.
+_BOX_SLACK = 1e-3
+#: The "outside" point sits this many ``rho`` inside the box corner.
+_CORNER_INSET = 0.02
+#: Outer components within this many outer margins of the start hold it.
+_START_REACH = 10.0
+#: Inner components this close to the nearest one (relative to the scale) start a chain.
+_START_TIE = 1e-12
+#: Inner margin of the translation-only escape, relative to the scene scale.
+_TRANSLATION_MU = 1e-4
+#: Smallest step from the start into the first inner component, relative to the scale.
+_ENTRY_STEP = 1e-3
+#: Largest rotation (radians) between two poses of an escape path.
+_MAX_TURN = 0.05
+#: Straight escapes tried through this many of the widest gaps.
+_STRAIGHT_TRIES = 4
+#: Directions sampled by the separating-line test.
+_EXIT_DIRECTIONS = 256
+#: Random interior points: batches tried, points per batch.
+_INTERIOR_TRIES, _INTERIOR_BATCH = 50, 32
+#: Point-edge distance pairs evaluated per chunk of the clearance computation.
+_DISTANCE_CHUNK = 2_000_000
+#: A piece of a motion is split into at least 2 and at most this many parts a round ...
+_MAX_SPLIT = 64
+#: ... about this much more finely than the clearance bound asks.
+_SPLIT_FACTOR = 1.05
+#: Sample budgets of check_path: the default, and verify's own checks.
+_MAX_SAMPLES = 400_000
+_SAMPLES_SEPARATED = 1000
+_SAMPLES_STRAIGHT = 3000
+_SAMPLES_TRANSLATION = 100_000
 
 
 # ============================================================================ results
@@ -92,9 +189,7 @@ class PathCheck:
         object) and, with ``require_exit``, the last pose can leave along a
         straight line to infinity.
     reason : str
-        ``"ok"``, ``"collision"``, ``"ends-inside"``, ``"undecided"`` (the
-        sample budget ran out before the clearance bound became positive) or
-        ``"empty"``.
+        A code from :data:`PATH_REASONS`.
     detail : str
         A sentence naming the segment, the robot and the depth.
     clearance : float
@@ -146,16 +241,19 @@ class Verdict:
     Attributes
     ----------
     status : str
-        ``"caged"`` (proven: no motion takes the object to infinity),
-        ``"escapes"`` (``path`` is an escape, checked by :func:`check_path`)
-        or ``"unknown"`` (the slice budget ended first).
-    path : (k, 3) float array
+        One of :data:`STATUSES`: ``"caged"`` (proven: no motion takes the
+        object to infinity), ``"escapes"`` (``path`` is an escape, checked by
+        :func:`check_path`) or ``"unknown"`` (undecided, no claim).
+    path : (k, 3) float array, read-only
         For ``"escapes"``: poses ``(x, y, theta)`` acting on the given
         coordinates, from ``(0, 0, 0)`` (the object as given) to a pose from
         which a straight translation leads to infinity; the object moves by
         linear interpolation between rows.  Empty ``(0, 3)`` otherwise.
     reason : str
-        A sentence explaining the verdict.
+        A code from :data:`VERDICT_REASONS`: how the verdict was reached.
+    detail : str
+        A sentence explaining the verdict (resolution, path, certified
+        clearance).
     slices : int
         Number of orientation slices computed.
     intervals : int
@@ -163,7 +261,7 @@ class Verdict:
     finest : float
         Width (radians) of the narrowest interval used.
     elapsed : float
-        Wall-clock seconds.
+        Wall-clock seconds (the only field that differs between runs).
     check : PathCheck or None
         The exact re-check of ``path`` (``"escapes"`` only).
     """
@@ -171,11 +269,15 @@ class Verdict:
     status: str
     path: np.ndarray
     reason: str
+    detail: str
     slices: int
     intervals: int
     finest: float
     elapsed: float
     check: PathCheck | None = field(default=None, repr=False)
+
+    def __post_init__(self) -> None:
+        freeze(self)
 
     def __bool__(self) -> bool:
         return self.status == "caged"
@@ -191,6 +293,7 @@ class Verdict:
             "status": self.status,
             "path": np.asarray(self.path).tolist(),
             "reason": self.reason,
+            "detail": self.detail,
             "slices": int(self.slices),
             "intervals": int(self.intervals),
             "finest": float(self.finest),
@@ -202,20 +305,18 @@ class Verdict:
 # ============================================================================ exact clearance
 
 
-def _clearances(A: Shape, seg: tuple, robots: np.ndarray, r: float, poses: np.ndarray):
-    """Signed clearance of every robot disc to the object at every pose.
+def _clearances(A: Shape, robots: np.ndarray, r: float, poses: np.ndarray) -> np.ndarray:
+    """Signed clearance (K, n) of every robot disc to the object at every pose.
 
-    Returns ``(K, n)``: ``distance(center, A(q)) - r``, and minus the depth
-    to the boundary minus ``r`` for a center inside the object.
+    ``distance(center, A(q)) - r``, and minus the depth to the boundary minus
+    ``r`` for a center inside the object.
     """
     import shapely
 
+    sa, sb = A.edges
     K, n = len(poses), len(robots)
     out = np.empty((K, n))
-    sa, sb = seg
-    e = sb - sa
-    ee = np.maximum((e * e).sum(-1), np.finfo(float).tiny)
-    step = max(1, int(2_000_000 // max(1, n * len(sa))))
+    step = max(1, _DISTANCE_CHUNK // max(1, n * len(sa)))
     for s in range(0, K, step):
         q = poses[s:s + step]
         c, si = np.cos(q[:, 2]), np.sin(q[:, 2])
@@ -224,23 +325,19 @@ def _clearances(A: Shape, seg: tuple, robots: np.ndarray, r: float, poses: np.nd
         px = c[:, None] * d[..., 0] + si[:, None] * d[..., 1]
         py = -si[:, None] * d[..., 0] + c[:, None] * d[..., 1]
         pts = np.stack([px, py], -1).reshape(-1, 2)
-        rel = pts[:, None, :] - sa[None]
-        t = np.clip((rel * e).sum(-1) / ee, 0.0, 1.0)
-        w = rel - t[..., None] * e
-        dist = np.sqrt((w * w).sum(-1)).min(-1)
+        dist = point_segment_distance(pts, sa, sb).min(-1)
         inside = shapely.contains_xy(A.geometry, pts[:, 0], pts[:, 1])
-        val = np.where(inside, -dist, dist) - r
-        out[s:s + step] = val.reshape(len(q), n)
+        out[s:s + step] = (np.where(inside, -dist, dist) - r).reshape(len(q), n)
     return out
 
 
 def _exits(A: Shape, robots: np.ndarray, r: float, pose: np.ndarray, margin: float) -> bool:
     """True when a line separates the object at ``pose`` from every robot disc."""
-    c, s = np.cos(pose[2]), np.sin(pose[2])
-    X = A.exterior @ np.array([[c, s], [-s, c]]) + pose[:2]
     if len(robots) == 0:
         return True
-    ang = np.linspace(0.0, 2 * np.pi, 256, endpoint=False)
+    c, s = np.cos(pose[2]), np.sin(pose[2])
+    X = A.exterior @ np.array([[c, s], [-s, c]]) + pose[:2]
+    ang = np.linspace(0.0, 2 * np.pi, _EXIT_DIRECTIONS, endpoint=False)
     U = np.c_[np.cos(ang), np.sin(ang)]
     g = X.mean(0) - robots.mean(0)
     ng = np.hypot(*g)
@@ -251,8 +348,26 @@ def _exits(A: Shape, robots: np.ndarray, r: float, pose: np.ndarray, margin: flo
     return bool((lo_obj >= hi_rob - margin).any())
 
 
-def check_path(shape, robots, radius=0.0, path=None, *, tolerance=None,
-               require_exit: bool = True, max_samples: int = 400_000) -> PathCheck:
+def _contact_margin(A: Shape, r: float, tol: Tolerance) -> float:
+    """How deep a robot may seem to touch the object and still count as touching."""
+    return tol.margin(float(np.ptp(A.exterior, axis=0).max()) + 2 * r)
+
+
+def _as_path(path) -> np.ndarray:
+    """Validate poses: a finite (k, 3) float array."""
+    try:
+        Q = np.asarray(path, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise InvalidParameterError(f"path must be numbers of shape (k, 3), got {path!r}") from None
+    if Q.ndim != 2 or Q.shape[1] != 3:
+        raise InvalidParameterError(f"path must have shape (k, 3), got {Q.shape}")
+    if not np.isfinite(Q).all():
+        raise InvalidParameterError("path must be finite")
+    return Q
+
+
+def check_path(shape, robots, radius, path, *, tolerance=None, require_exit: bool = True,
+               max_samples: int = _MAX_SAMPLES) -> PathCheck:
     """Check exactly that a motion of the object avoids every robot disc.
 
     The object moves by linear interpolation of ``(x, y, theta)`` between
@@ -275,18 +390,24 @@ def check_path(shape, robots, radius=0.0, path=None, *, tolerance=None,
     radius : float
         Common robot radius ``r >= 0``.
     path : (k, 3) array_like
-        Poses ``(x, y, theta)``, ``k >= 1``.
+        Poses ``(x, y, theta)``.
     tolerance : Tolerance or float, optional
         Contacts within the tolerance count as touching (allowed).
     require_exit : bool
         Also require that the last pose can leave along a straight line.
     max_samples : int
-        Bound on the number of poses evaluated.
+        Largest number of poses evaluated (>= 1).
 
     Returns
     -------
     PathCheck
-        Truthy iff the motion is free (and exits, when required).
+        Truthy iff the motion is free (and exits, when required); ``reason``
+        from :data:`PATH_REASONS`.
+
+    Raises
+    ------
+    InvalidParameterError
+        Bad robots, radius, path, require_exit or max_samples.
 
     Examples
     --------
@@ -302,103 +423,170 @@ def check_path(shape, robots, radius=0.0, path=None, *, tolerance=None,
     P = as_robots(robots)
     r = as_radius(radius)
     tol = as_tolerance(tolerance)
-    try:
-        Q = np.asarray(path, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise InvalidParameterError(f"path must be numbers of shape (k, 3), got {path!r}") from None
-    if Q.ndim != 2 or Q.shape[1] != 3:
-        raise InvalidParameterError(f"path must have shape (k, 3), got {Q.shape}")
-    if not np.isfinite(Q).all():
-        raise InvalidParameterError("path must be finite")
+    Q = _as_path(path)
+    require_exit = as_bool(require_exit, "require_exit")
+    max_samples = as_int(max_samples, "max_samples", low=1)
     if len(Q) == 0:
-        return PathCheck(False, "empty", "the path has no poses", -np.inf, -np.inf, 0, 0, False)
-    return _check_path(A, P, r, Q, tol, require_exit, int(max_samples))
+        return PathCheck(ok=False, reason="empty", detail="the path has no poses",
+                         clearance=-np.inf, bound=-np.inf, index=0, samples=0, exits=False)
+    return _MotionCheck(A, P, r, tol, max_samples).run(Q, require_exit)
 
 
-def _check_path(A: Shape, P: np.ndarray, r: float, Q: np.ndarray, tol: Tolerance,
-                require_exit: bool, max_samples: int) -> PathCheck:
-    seg = A.edges
-    ext = A.exterior
-    rho0 = float(np.hypot(ext[:, 0], ext[:, 1]).max())
-    scale = float(np.ptp(ext, axis=0).max()) + 2 * r
-    margin = tol.margin(scale)
-    last = max(0, len(Q) - 2)
-    if len(P) == 0:
-        return PathCheck(True, "ok", "no robots", np.inf, np.inf, 0, len(Q), True)
-    cl = _clearances(A, seg, P, r, Q)
-    samples = len(Q)
-    cmin = cl.min(1)
-    worst, worst_idx = float(cmin.min()), min(int(np.argmin(cmin)), last)
-    bad = np.flatnonzero(cmin < -margin)
-    if bad.size:
-        j = int(bad[0])
-        i = int(np.argmin(cl[j]))
-        return PathCheck(False, "collision",
-                         f"robot {i} overlaps the object at pose {j} by {-cmin[j]:.6g}",
-                         worst, -np.inf, min(j, last), samples, False)
-    bound = worst
-    # work list of pieces: endpoints, clearances and the segment they belong to
-    qa, qb = Q[:-1], Q[1:]
-    ca, cb = cmin[:-1], cmin[1:]
-    sid = np.arange(len(Q) - 1)
-    while len(qa):
-        dt = np.hypot(qb[:, 0] - qa[:, 0], qb[:, 1] - qa[:, 1])
-        d = dt + rho0 * np.abs(qb[:, 2] - qa[:, 2])
-        lb = np.maximum(0.5 * (ca + cb - d), np.maximum(ca, cb) - d)
-        good = lb >= -margin
-        if good.any():
-            bound = min(bound, float(lb[good].min()))
-        split = ~good
-        if not split.any():
-            break
-        qa, qb, ca, cb, sid, d = qa[split], qb[split], ca[split], cb[split], sid[split], d[split]
-        m = np.ceil(d / np.maximum(ca + cb, 1e-300) * 1.05)
-        m = np.clip(np.nan_to_num(m, nan=64.0, posinf=64.0), 2, 64).astype(int)
-        m = np.where(np.minimum(ca, cb) > 0, m, 2)
-        if samples + int((m - 1).sum()) > max_samples:
-            return PathCheck(False, "undecided",
-                             f"clearance near segment {int(sid[0])} too small to certify "
-                             f"within {max_samples} samples", worst, -np.inf, int(sid[0]),
-                             samples, False)
-        # subdivide each piece into m parts
-        reps = np.repeat(np.arange(len(qa)), m)
+class _Pieces(NamedTuple):
+    """Pieces of a motion still to certify."""
+
+    qa: np.ndarray    #: (p, 3) first poses
+    qb: np.ndarray    #: (p, 3) last poses
+    ca: np.ndarray    #: (p,) clearance at qa
+    cb: np.ndarray    #: (p,) clearance at qb
+    seg: np.ndarray   #: (p,) the path segment each piece belongs to
+
+    def take(self, mask: np.ndarray) -> _Pieces:
+        return _Pieces(*(x[mask] for x in self))
+
+
+class _MotionCheck:
+    """The exact check of one motion: samples, the worst clearance, the bound."""
+
+    def __init__(self, A: Shape, P: np.ndarray, r: float, tol: Tolerance, max_samples: int):
+        ext = A.exterior
+        self.A, self.P, self.r = A, P, r
+        self.max_samples = max_samples
+        self.rho0 = float(np.hypot(ext[:, 0], ext[:, 1]).max())
+        self.margin = _contact_margin(A, r, tol)
+        self.samples = 0
+        self.worst = np.inf        # smallest sampled clearance ...
+        self.worst_index = 0       # ... and the path segment holding it
+
+    def _sample(self, poses: np.ndarray, seg: np.ndarray) -> np.ndarray:
+        """Clearances (k, n) at the poses; counts them and tracks the worst."""
+        cl = _clearances(self.A, self.P, self.r, poses)
+        self.samples += len(poses)
+        if len(poses):
+            low = cl.min(1)
+            k = int(np.argmin(low))
+            if low[k] < self.worst:
+                self.worst, self.worst_index = float(low[k]), int(seg[k])
+        return cl
+
+    def _result(self, ok: bool, reason: str, detail: str, *, index: int | None = None,
+                bound: float = -np.inf, exits: bool = False) -> PathCheck:
+        return PathCheck(ok=ok, reason=reason, detail=detail, clearance=self.worst,
+                         bound=bound, index=self.worst_index if index is None else index,
+                         samples=self.samples, exits=exits)
+
+    def run(self, Q: np.ndarray, require_exit: bool) -> PathCheck:
+        if len(self.P) == 0:
+            self.samples, self.worst = len(Q), np.inf
+            return self._result(True, "ok", "no robots", bound=np.inf, exits=True)
+        last = max(0, len(Q) - 2)
+        cl = self._sample(Q, np.minimum(np.arange(len(Q)), last))
+        cmin = cl.min(1)
+        bad = np.flatnonzero(cmin < -self.margin)
+        if bad.size:
+            j = int(bad[0])
+            return self._result(False, "collision",
+                                f"robot {int(np.argmin(cl[j]))} overlaps the object at pose {j} "
+                                f"by {-cmin[j]:.6g}", index=min(j, last))
+        bound = self._certify(_Pieces(Q[:-1], Q[1:], cmin[:-1], cmin[1:], np.arange(len(Q) - 1)))
+        if isinstance(bound, PathCheck):
+            return bound
+        exits = _exits(self.A, self.P, self.r, Q[-1], self.margin)
+        if require_exit and not exits:
+            return self._result(False, "ends-inside",
+                                "the motion is free but its last pose is not separated from "
+                                "the robots by a line", bound=bound)
+        return self._result(True, "ok", f"free motion, certified clearance >= {bound:.6g}",
+                            bound=bound, exits=exits)
+
+    def _certify(self, pieces: _Pieces) -> float | PathCheck:
+        """The certified clearance bound over all pieces, or the failed check."""
+        bound = self.worst
+        while len(pieces.qa):
+            dt = np.hypot(pieces.qb[:, 0] - pieces.qa[:, 0], pieces.qb[:, 1] - pieces.qa[:, 1])
+            d = dt + self.rho0 * np.abs(pieces.qb[:, 2] - pieces.qa[:, 2])
+            ca, cb = pieces.ca, pieces.cb
+            lb = np.maximum(0.5 * (ca + cb - d), np.maximum(ca, cb) - d)
+            good = lb >= -self.margin
+            if good.any():
+                bound = min(bound, float(lb[good].min()))
+            if good.all():
+                break
+            pieces, d = pieces.take(~good), d[~good]
+            parts = self._parts(pieces, d)
+            if self.samples + int((parts - 1).sum()) > self.max_samples:
+                seg = int(pieces.seg[0])
+                return self._result(False, "undecided",
+                                    f"clearance near segment {seg} too small to certify within "
+                                    f"{self.max_samples} samples", index=seg)
+            pieces = self._subdivide(pieces, parts)
+            if isinstance(pieces, PathCheck):
+                return pieces
+        return bound
+
+    @staticmethod
+    def _parts(pieces: _Pieces, d: np.ndarray) -> np.ndarray:
+        """Into how many parts each uncertified piece is cut."""
+        ca, cb = pieces.ca, pieces.cb
+        with np.errstate(over="ignore"):       # a huge ratio only means "many parts"
+            m = np.ceil(d / np.maximum(ca + cb, np.finfo(float).tiny) * _SPLIT_FACTOR)
+        m = np.clip(np.nan_to_num(m, nan=_MAX_SPLIT, posinf=_MAX_SPLIT), 2, _MAX_SPLIT).astype(int)
+        return np.where(np.minimum(ca, cb) > 0, m, 2)
+
+    def _subdivide(self, pieces: _Pieces, m: np.ndarray) -> _Pieces | PathCheck:
+        """Cut every piece into ``m`` parts and sample the new poses."""
+        reps = np.repeat(np.arange(len(pieces.qa)), m)
         offs = np.concatenate([np.arange(k) for k in m])
         mm = np.repeat(m, m)
-        s0 = (offs / mm)[:, None]
-        s1 = ((offs + 1) / mm)[:, None]
-        na = qa[reps] + s0 * (qb[reps] - qa[reps])
-        nb = qa[reps] + s1 * (qb[reps] - qa[reps])
+        qa, step = pieces.qa[reps], pieces.qb[reps] - pieces.qa[reps]
+        na = qa + (offs / mm)[:, None] * step
+        nb = qa + ((offs + 1) / mm)[:, None] * step
         inner = offs + 1 < mm
+        seg = pieces.seg[reps]
         newq = nb[inner]
-        cnew = _clearances(A, seg, P, r, newq).min(1) if len(newq) else np.empty(0)
-        samples += len(newq)
-        if len(cnew) and cnew.min() < worst:
-            worst, worst_idx = float(cnew.min()), int(sid[reps[inner][int(np.argmin(cnew))]])
-        if (cnew < -margin).any():
-            k = int(np.argmax(cnew < -margin))
-            owner = int(sid[reps[inner][k]])
-            return PathCheck(False, "collision",
-                             f"the object hits a robot inside segment {owner} "
-                             f"(depth {-cnew[k]:.6g})", worst, -np.inf, owner, samples, False)
-        # clearances of the piece endpoints
+        cnew = self._sample(newq, seg[inner]).min(1) if len(newq) else np.empty(0)
+        hit = np.flatnonzero(cnew < -self.margin)
+        if hit.size:
+            k = int(hit[0])
+            owner = int(seg[inner][k])
+            return self._result(False, "collision",
+                                f"the object hits a robot inside segment {owner} "
+                                f"(depth {-cnew[k]:.6g})", index=owner)
         full_b = np.empty(len(nb))
         full_b[inner] = cnew
-        full_b[~inner] = cb[reps[~inner]]
+        full_b[~inner] = pieces.cb[reps[~inner]]
         full_a = np.empty(len(na))
         first = offs == 0
-        full_a[first] = ca[reps[first]]
+        full_a[first] = pieces.ca[reps[first]]
         full_a[~first] = np.roll(full_b, 1)[~first]
-        qa, qb, ca, cb, sid = na, nb, full_a, full_b, sid[reps]
-    ex = _exits(A, P, r, Q[-1], margin)
-    if require_exit and not ex:
-        return PathCheck(False, "ends-inside",
-                         "the motion is free but its last pose is not separated from the robots "
-                         "by a line", worst, bound, worst_idx, samples, False)
-    return PathCheck(True, "ok", f"free motion, certified clearance >= {bound:.6g}",
-                     worst, bound, worst_idx, samples, ex)
+        return _Pieces(na, nb, full_a, full_b, seg)
+
+
+class _Judge(NamedTuple):
+    """The scene as :func:`check_path` sees it, for verify's own exact checks."""
+
+    A: Shape
+    P: np.ndarray
+    r: float
+    tol: Tolerance
+
+    @property
+    def margin(self) -> float:
+        """The contact tolerance of the scene."""
+        return _contact_margin(self.A, self.r, self.tol)
+
+    def check(self, path: np.ndarray, max_samples: int = _MAX_SAMPLES) -> PathCheck:
+        """The exact check of an escape path (it must end outside)."""
+        return _MotionCheck(self.A, self.P, self.r, self.tol, max_samples).run(path, True)
 
 
 # ============================================================================ buffers
+
+
+def _circumscribing(d: float, quad_segs: int) -> float:
+    """Buffer distance whose polygonal arcs (``quad_segs`` segments a quarter
+    circle, vertices on the arc) enclose the true disc of radius ``d``."""
+    return d / np.cos(np.pi / (4 * quad_segs))
 
 
 def _grown_inside(A, s: float):
@@ -411,8 +599,7 @@ def _grown_inside(A, s: float):
         return A
     rings = [np.asarray(A.exterior.coords)[:-1]] + [np.asarray(h.coords)[:-1] for h in A.interiors]
     pieces = [A]
-    k = 4 * _QUAD_SEGS
-    ang = np.linspace(0.0, 2 * np.pi, k, endpoint=False)
+    ang = np.linspace(0.0, 2 * np.pi, 4 * _QUAD_SEGS, endpoint=False)
     circ = s * np.c_[np.cos(ang), np.sin(ang)]
     for ring in rings:
         a, b = ring, np.roll(ring, -1, axis=0)
@@ -427,56 +614,55 @@ def _grown_inside(A, s: float):
     return shapely.union_all(np.array(pieces, dtype=object))
 
 
-def _eroded_inside(A, e: float):
-    """A polygon that provably lies inside ``A (-) D(e)`` (may be empty)."""
-    import shapely
-
-    half = np.pi / (4 * _QUAD_SEGS)
-    d = e / np.cos(half)
-    bnd = A.boundary
-    for _ in range(6):
-        G = A.buffer(-d, quad_segs=_QUAD_SEGS)
-        if G.is_empty:
-            return G
-        if shapely.within(G, A) and shapely.distance(G.boundary, bnd) >= e:
-            return G
-        d *= 1.02
-    return shapely.Polygon()
-
-
 # ============================================================================ the scene
 
 
-class _Scene:
-    """Internal frame: the object about its bounding-box centre ``ref``."""
+class _Shapes(NamedTuple):
+    """The object-side shapes of one refinement level."""
 
-    def __init__(self, A: Shape, P: np.ndarray, r: float, resolution: int):
+    outer: object  #: inside ``A_theta (+) D(r)`` for every theta of an interval
+    inner: object  #: contains ``A_theta (+) D(r)`` for every theta of an interval
+
+
+class _Free(NamedTuple):
+    """The free translations of one slice."""
+
+    parts: np.ndarray      #: (c,) polygons, the components
+    unbounded: np.ndarray  #: (c,) bool, which reach the outside
+
+
+def _forbidden(xy: np.ndarray, P: np.ndarray, Rt: np.ndarray) -> np.ndarray:
+    """Coordinates of ``n`` copies of a geometry mapped to ``P_i - R(theta) xy``."""
+    n = len(P)
+    return (P[:, None, :] - (xy.reshape(n, len(xy) // n, 2) @ Rt)).reshape(-1, 2)
+
+
+class _Scene:
+    """Internal frame: the object about its bounding-box centre ``ref``,
+    translations relative to the robots' centroid (small coordinates, small
+    rounding), inside a box ``[-R, R]^2`` whose corner is "outside"."""
+
+    def __init__(self, A: Shape, P: np.ndarray, r: float, resolution: int, tol: Tolerance):
         import shapely
 
-        self.A, self.r = A, r
-        lo, hi = A.exterior.min(0), A.exterior.max(0)
-        self.ref = 0.5 * (lo + hi)
+        self.r = r
+        self.ref = 0.5 * (A.exterior.min(0) + A.exterior.max(0))
         ext = A.exterior - self.ref
         self.rho = float(np.hypot(ext[:, 0], ext[:, 1]).max())
         self.geom = shapely.Polygon(ext, [h - self.ref for h in A.holes])
         self.L = self.rho + r
-        # internal translations are relative to the robots' centroid (small
-        # coordinates, small rounding)
         self.shift = P.mean(0)
         self.P = P - self.shift
         self.t0 = self.ref - self.shift    # internal translation of the identity pose
-        self.m = np.zeros(2)
         reach = float(np.hypot(*self.P.T).max()) + self.rho + r
-        start = float(np.hypot(*(self.t0 - self.m))) + self.rho
-        self.R = max(reach, start) + 0.75 * self.rho + r + 1e-3 * self.L
-        self.box = shapely.box(self.m[0] - self.R, self.m[1] - self.R,
-                               self.m[0] + self.R, self.m[1] + self.R)
-        h = 0.02 * self.rho
-        self.corner = self.m + (self.R - h)
+        start = float(np.hypot(*self.t0)) + self.rho
+        self.R = max(reach, start) + _BOX_PAD * self.rho + r + _BOX_SLACK * self.L
+        self.box = shapely.box(-self.R, -self.R, self.R, self.R)
+        self.corner = np.full(2, self.R - _CORNER_INSET * self.rho)
         self.corner_pt = shapely.Point(*self.corner)
-        self.mu_out = _REL_MU_OUT * self.L + 1e-12 * self.R
+        self.mu_out = tol.proof_margin * self.L + _COORD_ROUNDING * self.R
         self.N0 = int(resolution)
-        self._shapes: dict[int, tuple] = {}
+        self._shapes: dict[int, _Shapes] = {}
 
     def half(self, level: int) -> float:
         return np.pi / (self.N0 * 2 ** level)
@@ -487,18 +673,18 @@ class _Scene:
     def mu_in(self, level: int) -> float:
         return _REL_MU_IN * self.eps(level) + _ABS_MU_IN * self.L
 
-    def shapes(self, level: int):
-        """(outer, inner) object-side shapes for intervals of this level."""
+    def shapes(self, level: int) -> _Shapes:
+        """The outer and inner object-side shapes for intervals of this level."""
         if level not in self._shapes:
             eps = self.eps(level)
             s = self.r - eps - self.mu_out
-            outer = _grown_inside(self.geom, s) if s > 0 else _eroded_inside(self.geom, -s)
-            half = np.pi / (4 * _QUAD_SEGS)
-            grow = (self.r + eps + self.mu_in(level)) / np.cos(half)
-            half_in = np.pi / (4 * _QUAD_SEGS_IN)
-            grow = (self.r + eps + self.mu_in(level)) / np.cos(half_in)
+            if s > 0:
+                outer = _grown_inside(self.geom, s)
+            else:
+                outer = erode_verified(self.geom, -s, quad_segs=_QUAD_SEGS)
+            grow = _circumscribing(self.r + eps + self.mu_in(level), _QUAD_SEGS_IN)
             inner = self.geom.buffer(grow, quad_segs=_QUAD_SEGS_IN)
-            self._shapes[level] = (outer, inner)
+            self._shapes[level] = _Shapes(outer, inner)
         return self._shapes[level]
 
     def interval(self, level: int, k: int) -> tuple[float, float]:
@@ -506,31 +692,22 @@ class _Scene:
         a = -self.half(0) + k * w
         return a, a + w
 
-    def free(self, geom, theta: float):
+    def free(self, geom, theta: float) -> _Free:
         """Components of the free translations and their unbounded flags."""
         import shapely
 
         if geom.is_empty:
-            parts = np.array([self.box], dtype=object)
-            return parts, np.array([True])
+            return _Free(np.array([self.box], dtype=object), np.array([True]))
         c, s = np.cos(theta), np.sin(theta)
         Rt = np.array([[c, s], [-s, c]])       # row vectors: xy @ Rt = (R xy^T)^T
-        n = len(self.P)
-        arr = np.array([geom] * n, dtype=object)
-        P = self.P
-
-        def f(xy):
-            k = len(xy) // n
-            return (P[:, None, :] - (xy.reshape(n, k, 2) @ Rt)).reshape(-1, 2)
-
-        forb = shapely.union_all(shapely.transform(arr, f))
-        fr = shapely.difference(self.box, forb)
-        parts = shapely.get_parts(fr)
+        copies = np.array([geom] * len(self.P), dtype=object)
+        forb = shapely.union_all(shapely.transform(copies, partial(_forbidden, P=self.P, Rt=Rt)))
+        parts = shapely.get_parts(shapely.difference(self.box, forb))
         parts = parts[shapely.area(parts) > 0]
-        unb = shapely.intersects(parts, self.corner_pt)
-        return parts, unb
+        return _Free(parts, shapely.intersects(parts, self.corner_pt))
 
     def to_given(self, t: np.ndarray, theta: np.ndarray) -> np.ndarray:
+        """Poses (k, 3) on the given coordinates from internal translations."""
         c, s = np.cos(theta), np.sin(theta)
         rx = c * self.ref[0] - s * self.ref[1]
         ry = s * self.ref[0] + c * self.ref[1]
@@ -538,219 +715,42 @@ class _Scene:
 
 
 class _Slice:
+    """One orientation interval ``[a, b]`` (``k``-th of its ``level``): the
+    free components of the outer approximation, those of the inner one (built
+    when first needed) and the memo of its links to neighbouring slices."""
+
     __slots__ = ("level", "k", "a", "b", "outer", "outer_unb", "inner", "inner_unb", "links")
 
+    def __init__(self, level: int, k: int, a: float, b: float, outer: _Free | None = None,
+                 inner: _Free | None = None):
+        self.level, self.k, self.a, self.b = level, k, a, b
+        self.outer, self.outer_unb = outer if outer is not None else (None, None)
+        self.inner, self.inner_unb = inner if inner is not None else (None, None)
+        self.links: dict = {}
 
-# ============================================================================ verify
-
-
-def verify(shape, robots, radius=0.0, *, resolution: int = 32, budget: int = 6000,
-           seed=0, progress=None, tolerance=None) -> Verdict:
-    """Decide whether the robots cage the object: a proof, or an escape path.
-
-    Parameters
-    ----------
-    shape : (m, 2) array_like, shapely.Polygon or Shape
-        The object ``A`` (holes allowed), at the identity pose.
-    robots : (n, 2) array_like
-        Robot centers (any order; no cycle is assumed).
-    radius : float
-        Common robot radius ``r >= 0``.
-    resolution : int
-        Number of orientation intervals of the first pass (>= 4); intervals
-        are halved where needed, at most ``resolution * 2**10`` of them.
-    budget : int
-        Largest number of orientation slices computed before answering
-        ``"unknown"``.
-    seed : int or numpy.random.Generator, optional
-        Randomness for re-routing an escape path whose exact check failed
-        (default 0: the same input gives the same verdict and path).
-    progress : callable, optional
-        Called as ``progress(done, 1.0)`` after each refinement round, with
-        ``done`` the fraction of the orientation circle that is decided
-        (no longer refined), and ``progress(1.0, 1.0)`` at the verdict; for a
-        progress bar (the verifier never prints).
-    tolerance : Tolerance or float, optional
-        Contact tolerance for the start pose and :func:`check_path`.
-
-    Returns
-    -------
-    Verdict
-        ``status`` ``"caged"``, ``"escapes"`` (with a checked ``path``) or
-        ``"unknown"``; truthy iff caged.
-
-    Raises
-    ------
-    InvalidParameterError
-        Bad robots, radius, resolution or budget, or a robot that overlaps
-        the object at the start pose (the message names it).
-    InvalidShapeError
-        A bad shape.
-
-    Examples
-    --------
-    >>> rect = [[-1, -0.5], [1, -0.5], [1, 0.5], [-1, 0.5]]
-    >>> a = np.linspace(0, 2 * np.pi, 12, endpoint=False)
-    >>> v = verify(rect, np.c_[1.6 * np.cos(a), 1.6 * np.sin(a)])
-    >>> v.status, bool(v)
-    ('caged', True)
-    >>> a = np.linspace(0, 2 * np.pi, 8, endpoint=False)
-    >>> loose = np.c_[1.8 * np.cos(a), 1.8 * np.sin(a)]
-    >>> v = verify(rect, loose)
-    >>> v.status, v.path[0].tolist(), bool(check_path(rect, loose, 0.0, v.path))
-    ('escapes', [0.0, 0.0, 0.0], True)
-    """
-    t_start = time.perf_counter()
-    A = as_shape(shape)
-    P = as_robots(robots)
-    r = as_radius(radius)
-    tol = as_tolerance(tolerance)
-    resolution = as_int(resolution, "resolution", low=4)
-    budget = as_int(budget, "budget", low=resolution)
-    rng = np.random.default_rng(seed)
-    scale = float(np.ptp(A.exterior, axis=0).max()) + 2 * r
-    margin = tol.margin(scale)
-    ident = np.zeros((1, 3))
-
-    def done(status, reason, path=None, slices=0, intervals=0, finest=0.0, check=None):
-        if progress is not None:
-            progress(1.0, 1.0)
-        p = np.zeros((0, 3)) if path is None else np.asarray(path, dtype=np.float64)
-        p.setflags(write=False)
-        return Verdict(status, p, reason, int(slices), int(intervals), float(finest),
-                       time.perf_counter() - t_start, check)
-
-    if len(P):
-        cl = _clearances(A, A.edges, P, r, ident)[0]
-        if (cl < -margin).any():
-            i = int(np.argmin(cl))
-            raise InvalidParameterError(
-                f"robots: robot {i} at ({P[i, 0]:.6g}, {P[i, 1]:.6g}) overlaps the object "
-                f"at the start pose by {-cl[i]:.6g} (radius {r:.6g}); the start must be free")
-    if _exits(A, P, r, ident[0], margin):
-        chk = _check_path(A, P, r, ident, tol, True, 1000)
-        return done("escapes", "the object is already separated from the robots by a line",
-                    ident, check=chk)
-
-    # cheap first tries: straight translations through the widest angular gaps
-    for path in _straight_candidates(A, P, r):
-        chk = _check_path(A, P, r, path, tol, True, 3000)
-        if chk.ok:
-            return done("escapes", f"escape by a straight translation, checked exactly "
-                        f"(certified clearance >= {chk.bound:.3g})", path, 0, 0, 0.0, chk)
-    sc = _Scene(A, P, r, resolution)
-    # then a translation at theta = 0 routed through the free space
-    path = _translation_escape(sc)
-    if path is not None:
-        chk = _check_path(A, P, r, path, tol, True, 100_000)
-        if chk.ok:
-            return done("escapes", f"escape by translation, path of {len(path)} poses checked "
-                        f"exactly (certified clearance >= {chk.bound:.3g})", path, 1, 1, 0.0,
-                        chk)
-    cache: dict[tuple[int, int], _Slice] = {}
-    active = [(0, k) for k in range(resolution)]
-    n_slices = 0
-    tried_paths = 0
-    decided = 0.0  # shown as progress: never falls back
-
-    def compute(key):
-        nonlocal n_slices
-        if key in cache:
-            return cache[key]
-        level, k = key
-        sl = _Slice()
-        sl.level, sl.k = level, k
-        sl.links = {}
-        sl.a, sl.b = sc.interval(level, k)
-        mid = 0.5 * (sl.a + sl.b)
-        outer, _ = sc.shapes(level)
-        sl.outer, sl.outer_unb = sc.free(outer, mid)
-        sl.inner = None
-        cache[key] = sl
-        n_slices += 1
-        return sl
-
-    def with_inner(sl):
-        if sl.inner is None:
-            _, inner = sc.shapes(sl.level)
-            sl.inner, sl.inner_unb = sc.free(inner, 0.5 * (sl.a + sl.b))
-        return sl
-
-    while True:
-        for key in active:
-            compute(key)
-        slices = [cache[key] for key in active]
-        res = _decide(sc, slices, with_inner)
-        finest = min(s.b - s.a for s in slices)
-        if res["status"] == "lost":
-            return done("unknown", "the start pose was lost in the outer approximation "
-                        "(numerical trouble); no claim", slices=n_slices,
-                        intervals=len(active), finest=finest)
-        if res["status"] == "caged":
-            return done("caged", f"no component reachable from the start reaches beyond the "
-                        f"robots in any of {len(active)} orientation intervals (finest "
-                        f"{np.degrees(finest):.3g} deg): caged, proven by the outer "
-                        f"approximation", slices=n_slices, intervals=len(active), finest=finest)
-        def fine_enough(ids):
-            return {i for i in ids if slices[i].level < _MAX_LEVEL}
-
-        refine = fine_enough(res["primary"]) or fine_enough(res["ambiguous"])
-        chain = _inner_chain(sc, slices)
-        if chain is not None:
-            path = _build_path(sc, slices, chain, rng if tried_paths else None)
-            tried_paths += 1
-            if path is not None:
-                chk = _check_path(A, P, r, path, tol, True, 400_000)
-                if chk.ok:
-                    return done("escapes", f"escape path of {len(path)} poses through "
-                                f"{len(chain)} free components, checked exactly "
-                                f"(certified clearance >= {chk.bound:.3g})", path, n_slices,
-                                len(active), finest, chk)
-            refine.update(fine_enough(_slices_of_chain(chain)))
-        if not refine:
-            refine = fine_enough(res["reached"])
-        if progress is not None:  # the orientation range no longer in question
-            open_range = sum(slices[i].b - slices[i].a for i in refine)
-            decided = max(decided, 1.0 - open_range / (2 * np.pi))
-            progress(decided, 1.0)
-        new = len(refine) * 2
-        if not refine or n_slices + new > budget:
-            why = ("the slice budget is spent" if refine else "the finest resolution is reached")
-            return done("unknown", f"undecided: {why} ({n_slices} slices, finest interval "
-                        f"{np.degrees(finest):.3g} deg); the outer approximation still links "
-                        "the start to the outside but no exact escape path was found",
-                        slices=n_slices, intervals=len(active), finest=finest)
-        nxt = []
-        for i, key in enumerate(active):
-            if i in refine:
-                lv, k = key
-                nxt.extend([(lv + 1, 2 * k), (lv + 1, 2 * k + 1)])
-            else:
-                nxt.append(key)
-        active = nxt
+    def holds_start(self) -> bool:
+        """Whether the interval holds the start orientation 0 (mod 2 pi)."""
+        return self.a <= 0.0 <= self.b or self.a <= 2 * np.pi <= self.b
 
 
-def _slices_of_chain(chain):
-    return {i for i, _ in chain}
+# ============================================================================ the decision
 
 
-def _contains_zero(sl) -> bool:
-    a, b = sl.a, sl.b
-    return a <= 0.0 <= b or a <= 2 * np.pi <= b
-
-
-def _node_index(slices, which: str):
-    offs = np.zeros(len(slices) + 1, dtype=np.int64)
-    for i, s in enumerate(slices):
-        offs[i + 1] = offs[i] + len(getattr(s, which))
-    return offs
+def _node_offsets(slices, which: str) -> np.ndarray:
+    """Start index of each slice's components in the list of all of them."""
+    return np.concatenate([[0], np.cumsum([len(getattr(s, which)) for s in slices])]).astype(
+        np.int64)
 
 
 def _links(slices, which: str, strict: bool):
-    """Edges between components of consecutive intervals (wrapping)."""
+    """Edges between components of consecutive intervals (wrapping).
+
+    Returns the node offsets and a list of ``(u, v, i, j)``: global component
+    indices and the two intervals.
+    """
     import shapely
 
-    offs = _node_index(slices, which)
+    offs = _node_offsets(slices, which)
     edges = []
     N = len(slices)
     for i in range(N):
@@ -759,61 +759,78 @@ def _links(slices, which: str, strict: bool):
         a, b = getattr(si, which), getattr(sj, which)
         if not len(a) or not len(b):
             continue
-        memo = si.links.get((which, strict, sj.level, sj.k))
+        key = (which, strict, sj.level, sj.k)
+        memo = si.links.get(key)
         if memo is None:
-            A_, B_ = a[:, None], b[None, :]
             if strict:
-                m = shapely.relate_pattern(A_, B_, "2********")
+                m = shapely.relate_pattern(a[:, None], b[None, :], "2********")
             else:
-                m = shapely.intersects(A_, B_)
-            memo = np.nonzero(m)
-            si.links[(which, strict, sj.level, sj.k)] = memo
-        for u, v in zip(*memo):
-            edges.append((offs[i] + u, offs[j] + v, i, j))
+                m = shapely.intersects(a[:, None], b[None, :])
+            memo = si.links[key] = np.nonzero(m)
+        edges.extend((offs[i] + u, offs[j] + v, i, j) for u, v in zip(*memo))
     return offs, edges
 
 
-def _decide(sc: _Scene, slices, with_inner):
-    """Outer graph: caged, or the reached intervals and the ambiguous ones."""
+class _Reach(NamedTuple):
+    """The outer graph: which components the start's linked set holds."""
+
+    offs: np.ndarray      #: (N + 1,) node offsets of the intervals
+    edges: list           #: ``(u, v, i, j)`` outer links
+    linked: np.ndarray    #: (nodes,) bool, in the start's linked set
+    escapes: bool         #: the linked set holds an unbounded component
+
+
+class _Decision(NamedTuple):
+    """What the approximations say about the current partition."""
+
+    status: str                     #: ``"caged"``, ``"open"`` or ``"lost"``
+    reached: tuple[int, ...] = ()   #: intervals holding a linked outer component
+    primary: tuple[int, ...] = ()   #: intervals where an escape is won or lost
+    ambiguous: tuple[int, ...] = ()  #: intervals where the approximations disagree
+
+
+def _outer_reach(sc: _Scene, slices) -> _Reach | None:
+    """The start's linked set in the outer graph (None: the start is lost)."""
     import shapely
     from scipy.sparse import coo_matrix
     from scipy.sparse.csgraph import connected_components
 
     offs, edges = _links(slices, "outer", strict=False)
     n = int(offs[-1])
-    unb = np.concatenate([s.outer_unb for s in slices]) if n else np.zeros(0, bool)
-    roots = []
     pt = shapely.Point(*sc.t0)
+    roots = []
     for i, s in enumerate(slices):
-        if _contains_zero(s) and len(s.outer):
-            near = shapely.dwithin(s.outer, pt, 10 * sc.mu_out)
+        if s.holds_start() and len(s.outer):
+            near = shapely.dwithin(s.outer, pt, _START_REACH * sc.mu_out)
             roots.extend((offs[i] + np.flatnonzero(near)).tolist())
     if not roots:
-        return {"status": "lost"}
-    if edges:
-        e = np.array([(u, v) for u, v, _, _ in edges])
-        g = coo_matrix((np.ones(len(e)), (e[:, 0], e[:, 1])), shape=(n, n))
-    else:
-        g = coo_matrix((n, n))
+        return None
+    e = np.array([(u, v) for u, v, _, _ in edges], dtype=np.int64).reshape(-1, 2)
+    g = coo_matrix((np.ones(len(e)), (e[:, 0], e[:, 1])), shape=(n, n))
     _, lab = connected_components(g, directed=False)
-    reach_lab = set(lab[roots].tolist())
-    in_S = np.isin(lab, list(reach_lab))
-    if not (in_S & unb).any():
-        return {"status": "caged"}
-    owner = np.repeat(np.arange(len(slices)), np.diff(offs))
-    reached = sorted(set(owner[in_S].tolist()))
-    for s in slices:                     # the inner approximation, only when needed
-        with_inner(s)
-    # ambiguity: per interval, outer components in S vs the inner ones inside
-    amb = set()
-    primary = set()
-    inner_of = {}
+    linked = np.isin(lab, np.unique(lab[roots]))
+    unb = np.concatenate([s.outer_unb for s in slices])
+    return _Reach(offs, edges, linked, bool((linked & unb).any()))
+
+
+def _mismatched_components(slices, reach: _Reach, reached):
+    """Intervals whose linked outer components do not hold exactly one inner
+    component of the same kind (bounded or not).
+
+    Returns ``(ambiguous, primary, inner_of)``: two sets of interval indices
+    (primary: an unbounded outer component around a bounded inner one, where
+    an escape is won or lost) and the inner components inside each linked
+    outer one, keyed by ``(interval, outer component)``.
+    """
+    import shapely
+
+    amb, primary, inner_of = set(), set(), {}
     for i in reached:
         s = slices[i]
-        o_idx = np.flatnonzero(in_S[offs[i]:offs[i + 1]])
+        o_idx = np.flatnonzero(reach.linked[reach.offs[i]:reach.offs[i + 1]])
         if len(s.inner):
-            rp = shapely.point_on_surface(s.inner)
-            hit = shapely.intersects(s.outer[o_idx][:, None], rp[None, :])
+            hit = shapely.intersects(s.outer[o_idx][:, None],
+                                     shapely.point_on_surface(s.inner)[None, :])
         else:
             hit = np.zeros((len(o_idx), 0), bool)
         for row, o in enumerate(o_idx):
@@ -821,22 +838,202 @@ def _decide(sc: _Scene, slices, with_inner):
             inner_of[(i, o)] = set(kids.tolist())
             if len(kids) != 1 or bool(s.inner_unb[kids[0]]) != bool(s.outer_unb[o]):
                 amb.add(i)
-                # the outer region joins the outside to a region the inner one
-                # keeps bounded: where an escape is won or lost
                 if s.outer_unb[o] and not s.inner_unb[kids].all():
                     primary.add(i)
-    # outer links inside S without an inner link between their children
+    return amb, primary, inner_of
+
+
+def _unmatched_links(slices, reach: _Reach, inner_of) -> set:
+    """Intervals of outer links in the linked set without an inner link
+    between the inner components of their two ends."""
     ioffs, iedges = _links(slices, "inner", strict=True)
     ilinks = {(int(u - ioffs[i]), int(v - ioffs[j]), i, j) for u, v, i, j in iedges}
-    for u, v, i, j in edges:
-        if not in_S[u]:
+    amb = set()
+    offs = reach.offs
+    for u, v, i, j in reach.edges:
+        if not reach.linked[u]:
             continue
         ku = inner_of.get((i, int(u - offs[i])), set())
         kv = inner_of.get((j, int(v - offs[j])), set())
         if not any((x, y, i, j) in ilinks for x in ku for y in kv):
             amb.update((i, j))
-    return {"status": "open", "reached": reached, "primary": sorted(primary),
-            "ambiguous": sorted(amb)}
+    return amb
+
+
+# ============================================================================ the slicer
+
+
+class _Outcome(NamedTuple):
+    """A verdict before it is timed."""
+
+    status: str
+    reason: str
+    detail: str
+    path: np.ndarray | None = None
+    check: PathCheck | None = None
+    slices: int = 0
+    intervals: int = 0
+    finest: float = 0.0
+
+
+def _finest(slices) -> float:
+    """Width (radians) of the narrowest interval."""
+    return min(s.b - s.a for s in slices)
+
+
+class _Slicer:
+    """The partition of the orientation circle, refined until decided.
+
+    Holds the scene, the cache of computed slices (by ``(level, k)``), the
+    active partition and the refinement state (slices computed, escape paths
+    tried, the decided fraction reported as progress).
+    """
+
+    def __init__(self, sc: _Scene, judge: _Judge, *, max_slices: int,
+                 rng: np.random.Generator, progress):
+        self.sc, self.judge = sc, judge
+        self.max_slices, self.rng, self.progress = max_slices, rng, progress
+        self.cache: dict[tuple[int, int], _Slice] = {}
+        self.active = [(0, k) for k in range(sc.N0)]
+        self.computed = 0
+        self.tried_paths = 0
+        self.decided = 0.0    # shown as progress: never falls back
+
+    def run(self) -> _Outcome:
+        """Refine until a verdict; each round adds slices, at most ``max_slices``."""
+        outcome = self.round()
+        while outcome is None:
+            outcome = self.round()
+        return outcome
+
+    def slice(self, key: tuple[int, int]) -> _Slice:
+        """The slice of ``key = (level, k)``, its outer free space computed once."""
+        sl = self.cache.get(key)
+        if sl is None:
+            level, k = key
+            a, b = self.sc.interval(level, k)
+            outer = self.sc.free(self.sc.shapes(level).outer, 0.5 * (a + b))
+            sl = self.cache[key] = _Slice(level, k, a, b, outer=outer)
+            self.computed += 1
+        return sl
+
+    def with_inner(self, sl: _Slice) -> _Slice:
+        """The slice with its inner free space (computed on first need)."""
+        if sl.inner is None:
+            free = self.sc.free(self.sc.shapes(sl.level).inner, 0.5 * (sl.a + sl.b))
+            sl.inner, sl.inner_unb = free
+        return sl
+
+    def decide(self, slices) -> _Decision:
+        """Caged, lost, or the intervals that the outer graph reaches and
+        those where the two approximations disagree."""
+        reach = _outer_reach(self.sc, slices)
+        if reach is None:
+            return _Decision("lost")
+        if not reach.escapes:
+            return _Decision("caged")
+        owner = np.repeat(np.arange(len(slices)), np.diff(reach.offs))
+        reached = sorted(set(owner[reach.linked].tolist()))
+        for s in slices:                     # the inner approximation, only when needed
+            self.with_inner(s)
+        amb, primary, inner_of = _mismatched_components(slices, reach, reached)
+        amb |= _unmatched_links(slices, reach, inner_of)
+        return _Decision("open", tuple(reached), tuple(sorted(primary)), tuple(sorted(amb)))
+
+    def _outcome(self, status, reason, detail, slices, **kw) -> _Outcome:
+        return _Outcome(status, reason, detail, slices=self.computed, intervals=len(self.active),
+                        finest=_finest(slices), **kw)
+
+    def _refinable(self, ids) -> set:
+        return {i for i in ids if self.active[i][0] < _MAX_LEVEL}
+
+    def round(self) -> _Outcome | None:
+        """One round: decide the active partition, try an escape, refine."""
+        slices = [self.slice(key) for key in self.active]
+        dec = self.decide(slices)
+        if dec.status == "lost":
+            return self._outcome("unknown", "lost", "the start pose was lost in the outer "
+                                 "approximation (numerical trouble); no claim", slices)
+        if dec.status == "caged":
+            return self._outcome("caged", "caged-proof", (
+                f"no component reachable from the start reaches beyond the robots in any of "
+                f"{len(self.active)} orientation intervals (finest "
+                f"{np.degrees(_finest(slices)):.3g} deg): caged, proven by the "
+                "outer approximation"), slices)
+        refine = self._refinable(dec.primary) or self._refinable(dec.ambiguous)
+        chain = _inner_chain(self.sc, slices)
+        if chain is not None:
+            escape = self._try_chain(slices, chain)
+            if escape is not None:
+                return escape
+            refine |= self._refinable(i for i, _ in chain)
+        if not refine:
+            refine = self._refinable(dec.reached)
+        self._report(slices, refine)
+        if not refine or self.computed + 2 * len(refine) > self.max_slices:
+            return self._undecided(slices, refine)
+        self._split(refine)
+        return None
+
+    def _try_chain(self, slices, chain) -> _Outcome | None:
+        """An escape along a chain of inner components, if its path checks."""
+        path = _build_path(self.sc, slices, chain, self.rng if self.tried_paths else None)
+        self.tried_paths += 1
+        if path is None:
+            return None
+        chk = self.judge.check(path)
+        if not chk.ok:
+            return None
+        return self._outcome("escapes", "path-escape", (
+            f"escape path of {len(path)} poses through {len(chain)} free components, checked "
+            f"exactly (certified clearance >= {chk.bound:.3g})"), slices, path=path, check=chk)
+
+    def _report(self, slices, refine) -> None:
+        """Progress: the fraction of the orientation circle no longer in question."""
+        if self.progress is not None:
+            open_range = sum(slices[i].b - slices[i].a for i in refine)
+            self.decided = max(self.decided, 1.0 - open_range / (2 * np.pi))
+            self.progress(self.decided, 1.0)
+
+    def _undecided(self, slices, refine) -> _Outcome:
+        code, why = (("budget-spent", "the slice budget is spent") if refine else
+                     ("finest-resolution", "the finest resolution is reached"))
+        return self._outcome("unknown", code, (
+            f"undecided: {why} ({self.computed} slices, finest interval "
+            f"{np.degrees(_finest(slices)):.3g} deg); the outer approximation still links the "
+            "start to the outside but no exact escape path was found"), slices)
+
+    def _split(self, refine) -> None:
+        """Halve the intervals to refine."""
+        nxt = []
+        for i, (lv, k) in enumerate(self.active):
+            if i in refine:
+                nxt.extend([(lv + 1, 2 * k), (lv + 1, 2 * k + 1)])
+            else:
+                nxt.append((lv, k))
+        self.active = nxt
+
+
+# ============================================================================ escape paths
+
+
+def _bfs(adj, starts, goal: np.ndarray) -> list[int] | None:
+    """Shortest (fewest hops) node path from any of ``starts`` to a node with
+    ``goal[node]``, or None."""
+    prev = {u: -1 for u in starts}
+    queue = deque(starts)
+    while queue:
+        u = queue.popleft()
+        if goal[u]:
+            path = [u]
+            while prev[path[-1]] >= 0:
+                path.append(prev[path[-1]])
+            return path[::-1]
+        for v in adj[u]:
+            if v not in prev:
+                prev[v] = u
+                queue.append(v)
+    return None
 
 
 def _inner_chain(sc: _Scene, slices):
@@ -851,7 +1048,6 @@ def _inner_chain(sc: _Scene, slices):
     if n == 0:
         return None
     owner = np.repeat(np.arange(len(slices)), np.diff(offs))
-    unb = np.concatenate([s.inner_unb for s in slices])
     adj = [[] for _ in range(n)]
     for u, v, _, _ in edges:
         adj[u].append(v)
@@ -859,33 +1055,37 @@ def _inner_chain(sc: _Scene, slices):
     pt = shapely.Point(*sc.t0)
     roots = []
     for i, s in enumerate(slices):
-        if _contains_zero(s) and len(s.inner):
+        if s.holds_start() and len(s.inner):
             d = shapely.distance(s.inner, pt)
             roots.append((float(d.min()), offs[i] + int(np.argmin(d))))
     if not roots:
         return None
     dmin = min(d for d, _ in roots)
-    starts = [u for d, u in roots if d <= dmin + 1e-12 * sc.L]
-    prev = {u: -1 for u in starts}
-    dq = deque(starts)
-    goal = -1
-    while dq:
-        u = dq.popleft()
-        if unb[u]:
-            goal = u
-            break
-        for v in adj[u]:
-            if v not in prev:
-                prev[v] = u
-                dq.append(v)
-    if goal < 0:
+    starts = [u for d, u in roots if d <= dmin + _START_TIE * sc.L]
+    nodes = _bfs(adj, starts, np.concatenate([s.inner_unb for s in slices]))
+    if nodes is None:
         return None
-    chain = []
-    u = goal
-    while u >= 0:
-        chain.append((int(owner[u]), int(u - offs[owner[u]])))
-        u = prev[u]
-    return chain[::-1]
+    return [(int(owner[u]), int(u - offs[owner[u]])) for u in nodes]
+
+
+def _triangle_graph(tris):
+    """Adjacency of triangles sharing an edge, and the midpoints of those edges."""
+    import shapely
+
+    xy = shapely.get_coordinates(tris).reshape(len(tris), 4, 2)[:, :3]
+    edge_map: dict = {}
+    for t, vs in enumerate([[tuple(x) for x in t] for t in xy.tolist()]):
+        for a in range(3):
+            edge_map.setdefault(frozenset((vs[a], vs[(a + 1) % 3])), []).append(t)
+    adj = [[] for _ in range(len(tris))]
+    mids = {}
+    for k, ts in edge_map.items():
+        if len(ts) == 2:
+            a, b = ts
+            mids[(a, b)] = mids[(b, a)] = np.mean(np.array(list(k)), axis=0)
+            adj[a].append(b)
+            adj[b].append(a)
+    return adj, mids
 
 
 def _route(poly, p: np.ndarray, q: np.ndarray):
@@ -894,56 +1094,23 @@ def _route(poly, p: np.ndarray, q: np.ndarray):
 
     if np.allclose(p, q):
         return [p]
-    line = shapely.LineString([p, q])
-    if shapely.covers(poly, line):
+    if shapely.covers(poly, shapely.LineString([p, q])):
         return [p, q]
     tris = shapely.get_parts(shapely.constrained_delaunay_triangles(poly))
     if len(tris) == 0:
         return None
-    xy = shapely.get_coordinates(tris).reshape(len(tris), 4, 2)[:, :3]
     tp = shapely.intersects(tris, shapely.Point(*p))
     tq = shapely.intersects(tris, shapely.Point(*q))
     if not tp.any() or not tq.any():
         return None
-    s_set = set(np.flatnonzero(tp).tolist())
-    goal_set = set(np.flatnonzero(tq).tolist())
-    edge_map: dict = {}
-    keys = [[tuple(x) for x in t] for t in xy.tolist()]
-    for t, vs in enumerate(keys):
-        for a in range(3):
-            k = frozenset((vs[a], vs[(a + 1) % 3]))
-            edge_map.setdefault(k, []).append(t)
-    adj = [[] for _ in range(len(tris))]
-    for k, ts in edge_map.items():
-        if len(ts) == 2:
-            a, b = ts
-            mid = np.mean(np.array(list(k)), axis=0)
-            adj[a].append((b, mid))
-            adj[b].append((a, mid))
-    prev = {t: None for t in s_set}
-    dq = deque(s_set)
-    end = None
-    while dq:
-        t = dq.popleft()
-        if t in goal_set:
-            end = t
-            break
-        for v, mid in adj[t]:
-            if v not in prev:
-                prev[v] = (t, mid)
-                dq.append(v)
-    if end is None:
+    adj, mids = _triangle_graph(tris)
+    hops = _bfs(adj, np.flatnonzero(tp).tolist(), tq)
+    if hops is None:
         return None
-    pts = [q]
-    t = end
-    while prev[t] is not None:
-        t, mid = prev[t]
-        pts.append(mid)
-    pts.append(p)
-    return pts[::-1]
+    return [p] + [mids[(a, b)] for a, b in zip(hops[:-1], hops[1:])] + [q]
 
 
-def _straight_candidates(A: Shape, P: np.ndarray, r: float, k: int = 4):
+def _straight_candidates(A: Shape, P: np.ndarray, r: float):
     """Straight escape paths at theta = 0 through the widest angular gaps
     between the robots as seen from the object's centre."""
     c = 0.5 * (A.exterior.min(0) + A.exterior.max(0))
@@ -953,103 +1120,249 @@ def _straight_candidates(A: Shape, P: np.ndarray, r: float, k: int = 4):
     far = float(dist.max()) + 2 * rho + r
     ang = np.sort(np.arctan2(d[:, 1], d[:, 0]))
     gaps = np.diff(np.r_[ang, ang[0] + 2 * np.pi])
-    order = np.argsort(-gaps)[:k]
-    for i in order:
+    for i in np.argsort(-gaps)[:_STRAIGHT_TRIES]:
         mid = ang[i] + 0.5 * gaps[i]
-        u = np.array([np.cos(mid), np.sin(mid)])
-        yield np.array([[0.0, 0.0, 0.0], [far * u[0], far * u[1], 0.0]])
+        yield np.array([[0.0, 0.0, 0.0], [far * np.cos(mid), far * np.sin(mid), 0.0]])
 
 
 def _translation_escape(sc: _Scene):
     """Poses of an escape by translation alone (theta = 0), or None."""
     import shapely
 
-    mu = 1e-4 * sc.L
-    grow = (sc.r + mu) / np.cos(np.pi / (4 * _QUAD_SEGS_IN))
-    parts, unb = sc.free(sc.geom.buffer(grow, quad_segs=_QUAD_SEGS_IN), 0.0)
-    if not len(parts):
+    mu = _TRANSLATION_MU * sc.L
+    grown = sc.geom.buffer(_circumscribing(sc.r + mu, _QUAD_SEGS_IN), quad_segs=_QUAD_SEGS_IN)
+    free = sc.free(grown, 0.0)
+    if not len(free.parts):
         return None
-    d = shapely.distance(parts, shapely.Point(*sc.t0))
-    k = int(np.argmin(d))
-    if not unb[k]:
+    k = int(np.argmin(shapely.distance(free.parts, shapely.Point(*sc.t0))))
+    if not free.unbounded[k]:
         return None
-    sl = _Slice()
-    sl.level, sl.k, sl.a, sl.b = 0, 0, 0.0, 0.0
-    sl.inner, sl.inner_unb = parts, unb
-    return _build_path(sc, [sl], [(0, k)], None, mu)
+    return _build_path(sc, [_Slice(0, 0, 0.0, 0.0, inner=free)], [(0, k)], None, mu)
 
 
 def _interior_point(geom, rng):
+    """A point inside ``geom``: random (rejection in the bounding box) with an
+    rng, else (or when rejection fails) GEOS's point on surface."""
     import shapely
 
-    if rng is None:
-        return np.asarray(shapely.get_coordinates(shapely.point_on_surface(geom))[0])
-    # random point inside (rejection in the bounding box), else point on surface
-    x0, y0, x1, y1 = geom.bounds
-    for _ in range(50):
-        xy = rng.uniform([x0, y0], [x1, y1], size=(32, 2))
-        ok = shapely.contains_xy(geom, xy[:, 0], xy[:, 1])
-        if ok.any():
-            return xy[int(np.argmax(ok))]
+    if rng is not None:
+        x0, y0, x1, y1 = geom.bounds
+        for _ in range(_INTERIOR_TRIES):
+            xy = rng.uniform([x0, y0], [x1, y1], size=(_INTERIOR_BATCH, 2))
+            ok = shapely.contains_xy(geom, xy[:, 0], xy[:, 1])
+            if ok.any():
+                return xy[int(np.argmax(ok))]
     return np.asarray(shapely.get_coordinates(shapely.point_on_surface(geom))[0])
 
 
-def _build_path(sc: _Scene, slices, chain, rng, mu=None):
-    """Poses (given coordinates) along a chain of inner components."""
+def _entry(sc: _Scene, comp):
+    """The first waypoints: the start, and a point inside ``comp`` near it
+    when the start is not inside (None: no way in)."""
+    import shapely
+
+    cur = sc.t0.copy()
+    if shapely.contains_xy(comp, *cur):
+        return [cur]
+    near = shapely.get_coordinates(shapely.shortest_line(shapely.Point(*cur), comp))[1]
+    rad = max(_ENTRY_STEP * sc.L, 2 * float(np.hypot(*(near - cur))))
+    zone = shapely.intersection(comp, shapely.Point(*near).buffer(rad, quad_segs=4))
+    if zone.is_empty:
+        return None
+    return [cur, _interior_point(zone, None)]
+
+
+def _waypoints(sc: _Scene, slices, chain, rng):
+    """Translations and orientations ``[(t, theta), ...]`` along a chain of
+    inner components (internal frame), or None."""
     import shapely
 
     i0, c0 = chain[0]
-    comp = slices[i0].inner[c0]
-    t0 = sc.t0
-    pts = [(t0.copy(), 0.0)]
-    cur = t0.copy()
-    if not shapely.contains_xy(comp, *cur):
-        # step from the start into the component, at theta = 0
-        near = shapely.get_coordinates(shapely.shortest_line(shapely.Point(*cur), comp))[1]
-        rad = max(1e-3 * sc.L, 2 * float(np.hypot(*(near - cur))))
-        zone = shapely.intersection(comp, shapely.Point(*near).buffer(rad, quad_segs=4))
-        if zone.is_empty:
-            return None
-        cur = _interior_point(zone, None)
-        pts.append((cur.copy(), 0.0))
-    theta = 0.0
+    entry = _entry(sc, slices[i0].inner[c0])
+    if entry is None:
+        return None
+    pts = [(p, 0.0) for p in entry]
+    cur, theta = entry[-1], 0.0
     for (i, c), (j, d) in zip(chain[:-1], chain[1:]):
-        A_, B_ = slices[i].inner[c], slices[j].inner[d]
-        ov = shapely.intersection(A_, B_)
+        here = slices[i].inner[c]
+        ov = shapely.intersection(here, slices[j].inner[d])
         if ov.is_empty:
             return None
         w = _interior_point(ov, rng)
-        route = _route(A_, cur, w)
+        route = _route(here, cur, w)
         if route is None:
             return None
         pts.extend((p, theta) for p in route[1:])
         # rotate at w to the boundary angle shared by intervals i and j
         beta = slices[i].b if (i + 1) % len(slices) == j else slices[i].a
-        delta = (beta - theta + np.pi) % (2 * np.pi) - np.pi
-        theta = theta + delta
+        theta = theta + (beta - theta + np.pi) % (2 * np.pi) - np.pi
         pts.append((w.copy(), theta))
         cur = w
-    last = slices[chain[-1][0]].inner[chain[-1][1]]
-    route = _route(last, cur, sc.corner)
+    route = _route(slices[chain[-1][0]].inner[chain[-1][1]], cur, sc.corner)
     if route is None:
         return None
     pts.extend((p, theta) for p in route[1:])
-    # to poses, with rotations subdivided so that the linear interpolation of the
-    # given-coordinate pose stays close to the intended rotation about ref
+    return pts
+
+
+def _to_poses(sc: _Scene, pts, mu: float) -> np.ndarray:
+    """Poses (given coordinates) from waypoints, rotations subdivided so that
+    the linear interpolation of the given-coordinate pose stays within ``mu``
+    of the intended rotation about ``ref``."""
     refn = float(np.hypot(*sc.ref))
-    if mu is None:
-        mu = sc.mu_in(max(s.level for s in slices))
-    dmax = 0.05 if refn == 0 else min(0.05, np.sqrt(2 * mu / refn))
+    dmax = _MAX_TURN if refn == 0 else min(_MAX_TURN, np.sqrt(2 * mu / refn))
     T, TH = [pts[0][0]], [pts[0][1]]
     for (p, th) in pts[1:]:
-        dth = th - TH[-1]
-        k = max(1, int(np.ceil(abs(dth) / dmax)))
         th0 = TH[-1]
-        for s in range(1, k):
-            T.append(p)
-            TH.append(th0 + dth * s / k)
-        T.append(p)
+        k = max(1, int(np.ceil(abs(th - th0) / dmax)))
+        T.extend([p] * k)
+        TH.extend(th0 + (th - th0) * s / k for s in range(1, k))
         TH.append(th)
     out = sc.to_given(np.asarray(T), np.asarray(TH))
     out[0] = 0.0
     return out
+
+
+def _build_path(sc: _Scene, slices, chain, rng, mu=None):
+    """Poses (given coordinates) along a chain of inner components, or None."""
+    pts = _waypoints(sc, slices, chain, rng)
+    if pts is None:
+        return None
+    if mu is None:
+        mu = sc.mu_in(max(s.level for s in slices))
+    return _to_poses(sc, pts, mu)
+
+
+# ============================================================================ verify
+
+
+def _check_start(A: Shape, P: np.ndarray, r: float, margin: float) -> None:
+    """Raise when a robot overlaps the object at the start pose."""
+    if not len(P):
+        return
+    cl = _clearances(A, P, r, np.zeros((1, 3)))[0]
+    if (cl < -margin).any():
+        i = int(np.argmin(cl))
+        raise InvalidParameterError(
+            f"robots: robot {i} at ({P[i, 0]:.6g}, {P[i, 1]:.6g}) overlaps the object "
+            f"at the start pose by {-cl[i]:.6g} (radius {r:.6g}); the start must be free")
+
+
+def _direct_escape(A: Shape, P: np.ndarray, r: float, judge: _Judge) -> _Outcome | None:
+    """The cheap escapes: already separated, or a straight translation."""
+    ident = np.zeros((1, 3))
+    if _exits(A, P, r, ident[0], judge.margin):
+        chk = judge.check(ident, _SAMPLES_SEPARATED)
+        return _Outcome("escapes", "separated",
+                        "the object is already separated from the robots by a line",
+                        path=ident, check=chk)
+    for path in _straight_candidates(A, P, r):
+        chk = judge.check(path, _SAMPLES_STRAIGHT)
+        if chk.ok:
+            return _Outcome("escapes", "straight-escape",
+                            f"escape by a straight translation, checked exactly (certified "
+                            f"clearance >= {chk.bound:.3g})", path=path, check=chk)
+    return None
+
+
+def _routed_translation(sc: _Scene, judge: _Judge) -> _Outcome | None:
+    """An escape by translation at the start orientation, routed through the free space."""
+    path = _translation_escape(sc)
+    if path is None:
+        return None
+    chk = judge.check(path, _SAMPLES_TRANSLATION)
+    if not chk.ok:
+        return None
+    return _Outcome("escapes", "translation-escape",
+                    f"escape by translation, path of {len(path)} poses checked exactly "
+                    f"(certified clearance >= {chk.bound:.3g})", path=path, check=chk,
+                    slices=1, intervals=1)
+
+
+def verify(shape, robots, radius, *, resolution: int = 32, max_slices: int = 6000, rng=0,
+           progress=None, tolerance=None) -> Verdict:
+    """Decide whether the robots cage the object: a proof, or an escape path.
+
+    Parameters
+    ----------
+    shape : (m, 2) array_like, shapely.Polygon or Shape
+        The object ``A`` (holes allowed), at the identity pose.
+    robots : (n, 2) array_like
+        Robot centers (any order; no cycle is assumed).
+    radius : float
+        Common robot radius ``r >= 0``.
+    resolution : int
+        Number of orientation intervals of the first pass (>= 4); intervals
+        are halved where needed, at most ``resolution * 2**10`` of them.
+    max_slices : int
+        Largest number of orientation slices computed before answering
+        ``"unknown"`` (>= ``resolution``).
+    rng : numpy.random.Generator, int or None
+        Randomness for re-routing an escape path whose exact check failed
+        (default 0: the same input gives the same verdict and path; None:
+        fresh entropy).
+    progress : callable, optional
+        Called as ``progress(done, 1.0)`` after each refinement round, with
+        ``done`` the fraction of the orientation circle that is decided
+        (no longer refined, never falling), and ``progress(1.0, 1.0)`` at the
+        verdict; for a progress bar (the verifier never prints).
+    tolerance : Tolerance or float, optional
+        Contact tolerance for the start pose and :func:`check_path`, and the
+        proof's safety margin (``Tolerance.proof_margin``, at least 1e-11).
+
+    Returns
+    -------
+    Verdict
+        ``status`` ``"caged"``, ``"escapes"`` (with a checked ``path``) or
+        ``"unknown"``; ``reason`` from :data:`VERDICT_REASONS`; truthy iff
+        caged.
+
+    Raises
+    ------
+    InvalidParameterError
+        Bad robots, radius, resolution, max_slices, rng, progress or
+        tolerance, or a robot that overlaps the object at the start pose (the
+        message names it).
+    InvalidShapeError
+        A bad shape.
+
+    Examples
+    --------
+    >>> rect = [[-1, -0.5], [1, -0.5], [1, 0.5], [-1, 0.5]]
+    >>> a = np.linspace(0, 2 * np.pi, 12, endpoint=False)
+    >>> v = verify(rect, np.c_[1.6 * np.cos(a), 1.6 * np.sin(a)], 0.0)
+    >>> v.status, v.reason, bool(v)
+    ('caged', 'caged-proof', True)
+    >>> a = np.linspace(0, 2 * np.pi, 8, endpoint=False)
+    >>> loose = np.c_[1.8 * np.cos(a), 1.8 * np.sin(a)]
+    >>> v = verify(rect, loose, 0.0)
+    >>> v.status, v.path[0].tolist(), bool(check_path(rect, loose, 0.0, v.path))
+    ('escapes', [0.0, 0.0, 0.0], True)
+    """
+    t_start = time.perf_counter()
+    A = as_shape(shape)
+    P = as_robots(robots)
+    r = as_radius(radius)
+    tol = as_tolerance(tolerance)
+    resolution = as_int(resolution, "resolution", low=4)
+    max_slices = as_int(max_slices, "max_slices", low=resolution)
+    rng = as_rng(rng)
+    if progress is not None and not callable(progress):
+        raise InvalidParameterError(f"progress must be callable or None, got {progress!r}")
+    if tol.proof_margin < _MIN_PROOF_MARGIN:
+        raise InvalidParameterError(
+            f"tolerance.proof_margin must be >= {_MIN_PROOF_MARGIN:g} (rounding could close a "
+            f"passage), got {tol.proof_margin!r}")
+    judge = _Judge(A, P, r, tol)
+    _check_start(A, P, r, judge.margin)
+    outcome = _direct_escape(A, P, r, judge)
+    if outcome is None:
+        sc = _Scene(A, P, r, resolution, tol)
+        outcome = _routed_translation(sc, judge) or _Slicer(
+            sc, judge, max_slices=max_slices, rng=rng, progress=progress).run()
+    if progress is not None:
+        progress(1.0, 1.0)
+    path = np.zeros((0, 3)) if outcome.path is None else np.array(outcome.path, dtype=np.float64)
+    return Verdict(status=outcome.status, path=path, reason=outcome.reason,
+                   detail=outcome.detail, slices=outcome.slices, intervals=outcome.intervals,
+                   finest=outcome.finest, elapsed=time.perf_counter() - t_start,
+                   check=outcome.check)
