@@ -433,6 +433,25 @@ def test_failed_plan_uses_its_start_pose_and_detail():
     assert "obstacles" not in labels(ax)
 
 
+def test_demo_figure_has_four_panels_with_legends_and_titles(plan):
+    f = formation(CENTERED, R, strategy="enclosing-circle", n=8)
+    demo = SimpleNamespace(shape=as_shape(CENTERED), subset=convex_subset(CENTERED),
+                           formation=f, capture=f.capture,
+                           discs=capturing_discs(CENTERED, f.robots, R, maximal=True),
+                           verdict=verify(CENTERED, f.robots, R), plan=plan)
+    ax = corral.plot.draw_demo(demo)
+    try:
+        panels = ax.figure.axes
+        assert len(panels) == 4 and panels[0] is ax
+        assert all(p.get_legend() is not None for p in panels)
+        assert panels[1].get_title() == "fewest-robot formation: captured; verify: caged"
+        assert panels[2].get_title().startswith("maximal capturing discs (smallest ")
+        assert panels[3].get_title().startswith("moving cage: 8 robots")
+        assert len(artists(panels[0], "subset")) == 1 and len(artists(panels[2], "icd")) == 8
+    finally:
+        plt.close(ax.figure)
+
+
 # ----------------------------------------------------------------------------- animations
 
 
