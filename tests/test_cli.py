@@ -117,7 +117,7 @@ def test_units_and_cycle_order_in_help():
         (["check", "{shape}", "--robots", "{good}", "--radius", "inf"],
          "--radius must be a finite number, got inf"),
         (["width", "{shape}", "--pixel-size", "-1"], "--pixel-size must be > 0, got -1"),
-        (["width", "{shape}", "--tolerance", "0"], "--tolerance must be > 0, got 0"),
+        (["width", "{shape}", "--max-deviation", "0"], "--max-deviation must be > 0, got 0"),
         (["width", "{shape}", "--svg-index", "-1"], "--svg-index"),
         (["width", "{shape}", "--component", "-1"],
          "--component must be 'largest' or an integer >= 0, got '-1'"),
@@ -239,7 +239,7 @@ def test_obstacles_wrapped_in_an_object_are_read(files, monkeypatch):
     res = invoke("transport", shape, "--goal", "3,0,0", "--radius", 0.1, "--obstacles", o)
     assert res.exit_code == 2 and res.stderr == "error: --speed must be > 0, got 0\n"
     assert [ob.tolist() for ob in seen["obstacles"]] == [box]
-    assert seen["start"] == (0.0, 0.0, 0.0) and seen["n_robots"] is None
+    assert seen["start"] == (0.0, 0.0, 0.0) and seen["n"] is None
 
 
 # ----------------------------------------------------------------------------- output paths
@@ -305,7 +305,7 @@ def test_failed_picture_prints_the_verdict_first(files, monkeypatch):
     def full(ax, path):
         raise OSError(errno.ENOSPC, "No space left on device", str(path))
 
-    monkeypatch.setattr(module("plotting"), "save", full)
+    monkeypatch.setattr(module("plot"), "save", full)
     res = invoke("check", shape, "--robots", good, "--radius", 0.1, "--plot", tmp / "c.png")
     assert res.exit_code == 2
     assert "captured" in res.stdout
@@ -373,7 +373,7 @@ def test_reader_option_that_does_not_apply_names_the_flag(files):
         ([], {}),
         (["--flip-y"], {"flip_y": True}),
         (["--no-flip-y"], {"flip_y": False}),
-        (["--svg-id", "g[1]", "--tolerance", "0.01"], {"path_id": "g[1]", "tolerance": 0.01}),
+        (["--svg-id", "g[1]", "--max-deviation", "0.01"], {"path_id": "g[1]", "max_deviation": 0.01}),
         (["--svg-index", "2"], {"index": 2}),
         (["--pixel-size", "0.5", "--foreground", "dark"], {"pixel_size": 0.5,
                                                            "foreground": "dark"}),

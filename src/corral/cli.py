@@ -51,7 +51,7 @@ EXIT_INTERRUPTED = 130
 _ROBOTS_SCHEMA = 'JSON [[x, y], ...] or {"robots": [[x, y], ...]}'
 _OBSTACLES_SCHEMA = 'JSON [[[x, y], ...], ...] or {"obstacles": [[[x, y], ...], ...]}'
 # library keywords whose command-line option has another name
-_KEYWORD_OPTION = {"path_id": "svg_id", "index": "svg_index", "n_robots": "n"}
+_KEYWORD_OPTION = {"path_id": "svg_id", "index": "svg_index"}
 
 
 # ----------------------------------------------------------------------------- output
@@ -138,11 +138,6 @@ def _call(description: str, fn, *args, **kwargs):
         return fn(*args, **kwargs)
 
 
-def _axes_of(drawn):
-    """The axes of what a plotting function returned (axes, or a dict with "ax")."""
-    return drawn["ax"] if isinstance(drawn, dict) else drawn
-
-
 def _picture(path: Path | None, draw) -> None:
     """Write ``draw()``'s figure to ``path`` (after the verdict was printed)."""
     if path is None:
@@ -150,7 +145,7 @@ def _picture(path: Path | None, draw) -> None:
     from .plot import save
 
     with _spinner(f"drawing {_shown(path)}"):
-        save(_axes_of(draw()), path)
+        save(draw(), path)
     _say(f"wrote {_shown(path)}")
 
 
@@ -382,9 +377,9 @@ def _reader_options(fn):
     """The options of every command that reads a shape, passed on as ``reader``."""
 
     @functools.wraps(fn)
-    def wrapper(*args, svg_id, svg_index, tolerance, pixel_size, foreground, component, flip_y,
-                **kwargs):
-        given = {"path_id": svg_id, "index": svg_index, "tolerance": tolerance,
+    def wrapper(*args, svg_id, svg_index, max_deviation, pixel_size, foreground, component,
+                flip_y, **kwargs):
+        given = {"path_id": svg_id, "index": svg_index, "max_deviation": max_deviation,
                  "pixel_size": pixel_size, "foreground": foreground, "component": component,
                  "flip_y": flip_y}
         return fn(*args, reader={k: v for k, v in given.items() if v is not None}, **kwargs)
@@ -393,8 +388,9 @@ def _reader_options(fn):
         click.option("--svg-id", metavar="ID", help="SVG: the id of the element to read"),
         click.option("--svg-index", type=click.IntRange(min=0), metavar="K",
                      help="SVG: read the K-th shape element, in document order (default 0)"),
-        click.option("--tolerance", type=_Number(0.0, strict=True), metavar="EPS",
-                     help="SVG: curve flattening tolerance, in the drawing's units"),
+        click.option("--max-deviation", type=_Number(0.0, strict=True), metavar="EPS",
+                     help="SVG: largest distance of the flattened outline from the curves, in "
+                          "the drawing's units"),
         click.option("--pixel-size", type=_Number(0.0, strict=True), metavar="S",
                      help="image: side of a pixel, in world units (default 1)"),
         click.option("--foreground", metavar="WHICH",
@@ -719,13 +715,13 @@ def discs_cmd(shape, robots, radius, maximal, n, json_out, plot, reader):
 @_RADIUS
 @click.option("--resolution", type=int, default=32, show_default=True, metavar="K",
               help="initial number of rotation slices")
-@click.option("--budget", type=int, default=6000, show_default=True, metavar="K",
-              help="largest number of rotation slices")
+@click.option("--max-slices", type=int, default=6000, show_default=True, metavar="K",
+              help="largest number of rotation slices before answering undecided")
 @_JSON
 @_PLOT
 @_gif_option("write an animation of the escape (when the object escapes)")
 @_reader_options
-def verify_cmd(shape, robots, radius, resolution, budget, json_out, plot, gif, reader):
+def verify_cmd(shape, robots, radius, resolution, max_slices, json_out, plot, gif, reader):
     """Prove that the robots cage SHAPE, or find an escape path.
 
     Exit 0 caged, 1 escapes, 3 undecided, 2 bad input.
@@ -735,13 +731,14 @@ def verify_cmd(shape, robots, radius, resolution, budget, json_out, plot, gif, r
     P = _read_robots(robots)
     obj = _read_shape(shape, reader)
     v = _call("orientations decided", verify, obj, P, radius, resolution=resolution,
-              budget=budget)
+              max_slices=max_slices)
     if json_out:
         _print_json(v.to_dict())
     else:
         _table("verify", [
             ("verdict", _verdict(v.status, {"caged": True, "escapes": False}.get(v.status))),
             ("reason", v.reason),
+            ("detail", v.detail),
             ("slices", v.slices),
             ("finest interval", f"{np.degrees(v.finest):.3g} deg"),
             ("path poses", len(v.path)),
@@ -802,8 +799,8 @@ def transport_cmd(shape, goal, start, radius, n, obstacles, speed, planner_time,
     obs = _read_obstacles(obstacles)
     obj = _read_shape(shape, reader)
     cap = {} if planner_time is None else {"planner_time": planner_time}
-    plan = _call("moving cage", plan_transport, obj, goal, radius=radius, n_robots=n,
-                 start=start, obstacles=obs, speed=speed, seed=seed,
+    plan = _call("moving cage", plan_transport, obj, goal, radius, n=n,
+                 start=start, obstacles=obs, speed=speed, rng=seed,
                  max_iterations=planner_iterations, **cap)
     check = None
     if plan:
@@ -812,8 +809,10 @@ def transport_cmd(shape, goal, start, radius, n, obstacles, speed, planner_time,
     if json_out:
         _print_json(plan.to_dict())
     else:
-        rows = [*plan.summary(),
+        rows = [*_plan_rows(plan, seed),
                 ("validate", _verdict(check.reason, bool(check)) if check is not None else "-")]
+        if check is not None and not check:
+            rows.append(("validate detail", check.detail))
         _table("moving cage", rows)
 
     def draw():
@@ -830,6 +829,24 @@ def transport_cmd(shape, goal, start, radius, n, obstacles, speed, planner_time,
         else:
             _say(f"no plan to animate; {_shown(gif)} not written")
     _exit(EXIT_YES if plan and check else EXIT_NO)
+
+
+def _plan_rows(plan, seed) -> list[tuple[str, str]]:
+    """The transport summary table."""
+    rows = [("success", f"{bool(plan)} ({plan.reason})"), ("detail", plan.detail)]
+    if plan:
+        rows += [
+            ("robots", f"{len(plan.disc_radii)} of radius {plan.radius:g}"),
+            ("ICD sets", str(plan.steps)),
+            ("path length", f"{plan.path_length:.4g}"),
+            ("duration", f"{plan.duration:.4g}"),
+            ("min ICD radius", f"{plan.min_disc_radius:.4g}"),
+            ("goal error", f"{plan.goal_error[0]:.3g} (dist), {plan.goal_error[1]:.3g} (rad)"),
+        ]
+    rows += [("planner", f"{plan.planner_iterations} iterations, seed {plan.planner_seed} "
+                         f"(--seed {seed})"),
+             ("planning time", f"{plan.planning_time:.3f} s (OMPL {plan.ompl_time:.3f} s)")]
+    return rows
 
 
 def _demo_rows(res) -> list[tuple[str, str]]:

@@ -81,8 +81,9 @@ class DemoResult:
         }
 
 
-def run(radius: float = 0.1, *, goal=(19.0, 0.0, np.pi / 2), seed: int = 0) -> DemoResult:
-    """Run the demonstration pipeline and return every step's result."""
+def run(radius: float = 0.1, *, goal=(19.0, 0.0, np.pi / 2), rng: int = 0) -> DemoResult:
+    """Run the demonstration pipeline and return every step's result (``rng``:
+    the seed of every randomized step)."""
     from .discs import best_cage
     from .formation import formation
     from .subsets import convex_subset
@@ -92,7 +93,7 @@ def run(radius: float = 0.1, *, goal=(19.0, 0.0, np.pi / 2), seed: int = 0) -> D
     timings = {}
     shape = demo_object()
     t = time.perf_counter()
-    sub = convex_subset(shape, "best", rng=seed)
+    sub = convex_subset(shape, "best", rng=rng)
     timings["subset"] = time.perf_counter() - t
     t = time.perf_counter()
     f = formation(shape, radius, strategy="fewest", subset=sub.polygon)
@@ -101,10 +102,10 @@ def run(radius: float = 0.1, *, goal=(19.0, 0.0, np.pi / 2), seed: int = 0) -> D
     discs = best_cage(shape, radius, subset=sub.polygon)
     timings["discs"] = time.perf_counter() - t
     t = time.perf_counter()
-    verdict = verify(shape, f.robots, radius, seed=seed)
+    verdict = verify(shape, f.robots, radius, rng=rng)
     timings["verify"] = time.perf_counter() - t
     t = time.perf_counter()
-    plan = plan_transport(shape, goal, radius=radius, discs=discs, obstacles=DEMO_OBSTACLES,
-                          seed=seed, bounds=(-5, -9, 25, 9))
+    plan = plan_transport(shape, goal, radius, discs=discs, obstacles=DEMO_OBSTACLES,
+                          rng=rng, bounds=(-5, -9, 25, 9))
     timings["transport"] = time.perf_counter() - t
     return DemoResult(shape, sub, f, f.capture, discs, verdict, plan, timings)
