@@ -58,7 +58,7 @@ for name, kw in (("enclosing", dict(strategy="enclosing-circle")), ("hull", dict
 a = np.linspace(0, 2 * np.pi, 8, endpoint=False)
 loose = np.c_[1.8 * np.cos(a), 1.8 * np.sin(a)]
 rect = [[-1, -0.5], [1, -0.5], [1, 0.5], [-1, 0.5]]
-v = corral.verify(rect, loose)
+v = corral.verify(rect, loose, 0.0)
 out["rect/verify-escape"] = clean(v.to_dict())
 out["rect/check_path"] = clean(corral.check_path(rect, loose, 0.0, v.path).to_dict())
 print(json.dumps(out, sort_keys=True))

@@ -861,7 +861,7 @@ def _demo_rows(res) -> list[tuple[str, str]]:
                       f"{res.capture.reason}  [{t['formation']:.2f} s]"),
         ("capturing discs", f"{len(d.radii)} maximal discs, smallest radius "
                             f"{d.min_radius:.3g}  [{t['discs']:.2f} s]"),
-        ("verify", f"{v.status}: {getattr(v, 'detail', v.reason)}  [{t['verify']:.2f} s]"),
+        ("verify", f"{v.status}: {v.detail}  [{t['verify']:.2f} s]"),
         ("transport", f"{'reached the goal' if p else p.reason}: {p.steps} ICD sets, "
                       f"OMPL {p.ompl_time:.2f} s  [{t['transport']:.2f} s]"),
     ]
