@@ -87,7 +87,7 @@ def table_icds(names, r, extra, iters, samples):
                 f = formation(A, r, strategy=strategy, n=n)
                 u, tu = _timed(capturing_discs, A, f.robots, r, subset=f.subset)
                 m, tm = _timed(capturing_discs, A, f.robots, r, subset=f.subset,
-                               maximal=True, iterations=iters)
+                               maximal=True, max_iterations=iters)
                 ok = all(check_capture_batch(A, d.sample(samples, rng=1), r, subset=f.subset).all()
                          for d in (u, m))
                 cells.append(f"n={n}: {u.min_radius:.4f}/{m.min_radius:.4f}"
@@ -119,16 +119,17 @@ def table_best_cage(names, r, iters):
     cat = ex.catalogue()
     print(f"\n## best_cage vs plain formation + maximal ICDs (r = {r}, {iters} iterations)")
     print(f"{'shape':<12}{'plain n':>8}{'plain rho':>11}{'time':>8}"
-          f"{'best n':>8}{'best rho':>11}{'time':>8}")
+          f"{'best n':>8}{'best rho':>11}{'time':>8}  winner (clearance)")
     for name in names:
         A = cat[name]
         t = time.perf_counter()
         f = formation(A, r)
-        p = capturing_discs(A, f.robots, r, subset=f.subset, maximal=True, iterations=iters)
+        p = capturing_discs(A, f, r, maximal=True, max_iterations=iters)
         tp = time.perf_counter() - t
-        c, tc = _timed(best_cage, A, r, iterations=iters)
+        c, tc = _timed(best_cage, A, r, max_iterations=iters)
         print(f"{name:<12}{f.n:>8d}{p.min_radius:>11.4f}{tp:>7.2f}s"
-              f"{len(c.robots):>8d}{c.min_radius:>11.4f}{tc:>7.2f}s")
+              f"{len(c.robots):>8d}{c.min_radius:>11.4f}{tc:>7.2f}s"
+              f"  {c.strategy} ({c.clearance:.3g})")
 
 
 def table_scale():
@@ -148,7 +149,6 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true")
     args = ap.parse_args()
-    np.random.seed(0)  # nothing here is random but the seeded ICD search
     thin = [("bar 1 x 0.001", 0.1), ("triangle 10 x 0.3", 0.05), ("triangle 10 x 0.3", 0.5),
             ("sliver rect 1e-3", 0.01), ("sliver rect 1e-3", 1.0), ("sliver tri 1e-3", 0.1)]
     if args.quick:

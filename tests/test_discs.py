@@ -5,11 +5,14 @@ import json
 import numpy as np
 import pytest
 
+from helpers import make_ring
+
 from corral import examples as ex
 from corral.capture import check_capture, check_capture_batch
-from corral.discs import capturing_discs
+from corral.discs import best_cage, capturing_discs, is_capturing
 from corral.errors import InfeasibleError, InvalidParameterError
-from corral.formation import formation
+from corral.formation import STRATEGIES, formation
+from corral.tolerance import Tolerance
 
 L_SUBSET = [[0, 0], [2, 0], [2, 1], [0, 1]]
 
@@ -35,9 +38,9 @@ def _min_pair_distance(X):
     return d.min((1, 2))
 
 
-def _samples(icd, k, seed):
+def _samples(icd, k, rng):
     """Uniform samples plus samples on the disc boundaries (the worst case)."""
-    g = np.random.default_rng(seed)
+    g = np.random.default_rng(rng)
     X = icd.sample(k // 2, rng=g)
     ang = 2 * np.pi * g.random((k - k // 2, len(icd.radii)))
     rad = icd.radii * (1 - 1e-12)
@@ -57,7 +60,7 @@ def case(request):
     name, shape, r, strategy, extra, subset = request.param
     f = _formation(shape, r, strategy, extra, subset)
     uni = capturing_discs(shape, f.robots, r, subset=f.subset)
-    mx = capturing_discs(shape, f.robots, r, subset=f.subset, maximal=True, iterations=40)
+    mx = capturing_discs(shape, f.robots, r, subset=f.subset, maximal=True, max_iterations=40)
     return shape, r, f, uni, mx
 
 
@@ -66,7 +69,7 @@ def test_every_choice_captures(case, kind):
     shape, r, f, uni, mx = case
     icd = uni if kind == "uniform" else mx
     assert icd.min_radius > 0
-    X = _samples(icd, 10_000, seed=7)
+    X = _samples(icd, 10_000, rng=7)
     assert icd.contains(X).all()
     ok = check_capture_batch(shape, X, r, subset=f.subset)
     assert ok.all(), f"{(~ok).sum()} of {len(X)} choices fail"
@@ -128,7 +131,7 @@ def test_collinear_robots_get_zero_discs():
     assert icd.min_radius == 0
     assert check_capture(A, icd.centers, 0.05)
     # maximal discs move the centers off the lines and get room
-    mx = capturing_discs(A, f.robots, 0.05, maximal=True, iterations=60)
+    mx = capturing_discs(A, f.robots, 0.05, maximal=True, max_iterations=60)
     assert mx.radii.sum() > 0
     assert check_capture_batch(A, _samples(mx, 2000, 5), 0.05).all()
 
@@ -144,9 +147,8 @@ def test_clockwise_input():
 
 def test_not_captured_raises():
     A = ex.rectangle(1.0, 1.0)
-    a = np.linspace(0, 2 * np.pi, 4, endpoint=False)
     with pytest.raises(InfeasibleError, match="robots do not capture the object"):
-        capturing_discs(A, 3 * np.c_[np.cos(a), np.sin(a)], 0.0)
+        capturing_discs(A, make_ring(4, 3.0), 0.0)
 
 
 def test_contains_and_dict():
@@ -168,9 +170,13 @@ def test_contains_and_dict():
 def test_seeded():
     A = ex.ellipse()
     f = formation(A, 0.05, strategy="enclosing-circle", n=7)
-    a = capturing_discs(A, f.robots, 0.05, maximal=True, iterations=20, rng=3)
-    b = capturing_discs(A, f.robots, 0.05, maximal=True, iterations=20, rng=3)
+    a = capturing_discs(A, f.robots, 0.05, maximal=True, max_iterations=20, rng=3)
+    b = capturing_discs(A, f.robots, 0.05, maximal=True, max_iterations=20, rng=3)
     assert np.array_equal(a.radii, b.radii) and np.array_equal(a.centers, b.centers)
+    # a Generator drives the same search as its seed
+    c = capturing_discs(A, f.robots, 0.05, maximal=True, max_iterations=20,
+                        rng=np.random.default_rng(3))
+    assert np.array_equal(a.radii, c.radii) and np.array_equal(a.centers, c.centers)
 
 
 def test_robots_apart_analytic():
@@ -187,42 +193,37 @@ def test_robots_apart_analytic():
     icd = capturing_discs(A, f.robots, r)
     assert icd.min_radius == pytest.approx(cap, rel=1e-5)
     assert icd.min_radius <= cap
-    X = _samples(icd, 10_000, seed=11)
+    X = _samples(icd, 10_000, rng=11)
     assert _min_pair_distance(X).min() >= 2 * r * (1 - 1e-9)
-    mx = capturing_discs(A, f.robots, r, maximal=True, iterations=30)
+    mx = capturing_discs(A, f.robots, r, maximal=True, max_iterations=30)
     C = mx.centers
     i, j = np.triu_indices(10, 1)
     assert (np.hypot(*(C[i] - C[j]).T) >= mx.radii[i] + mx.radii[j] + 2 * r - 1e-12).all()
-    assert _min_pair_distance(_samples(mx, 10_000, seed=12)).min() >= 2 * r * (1 - 1e-9)
+    assert _min_pair_distance(_samples(mx, 10_000, rng=12)).min() >= 2 * r * (1 - 1e-9)
 
 
 def test_overlapping_robots_raise():
     # a ring that would capture as points, but the discs of radius 0.3 overlap
     A = ex.rectangle(1.0, 1.0)
-    a = 2 * np.pi * np.arange(12) / 12
-    ring = 0.5 + 1.0 * np.c_[np.cos(a), np.sin(a)]
+    ring = make_ring(12, 1.0, center=(0.5, 0.5))
     with pytest.raises(InfeasibleError, match="robots-overlap"):
         capturing_discs(A, ring, 0.3)
 
 
 @pytest.mark.parametrize("name", ["square", "l_shape", "glyph_A"])
 def test_best_cage_beats_plain(name):
-    from corral.discs import best_cage
-
     A = ex.catalogue()[name]
     r = 0.05
-    cage = best_cage(A, r, iterations=20)
+    cage = best_cage(A, r, max_iterations=20)
     f = formation(A, r)
-    plain = capturing_discs(A, f.robots, r, subset=f.subset, maximal=True, iterations=20)
+    plain = capturing_discs(A, f.robots, r, subset=f.subset, maximal=True, max_iterations=20)
     assert cage.maximal and cage.min_radius >= plain.min_radius * (1 - 1e-12) > 0
-    X = _samples(cage, 10_000, seed=5)
+    X = _samples(cage, 10_000, rng=5)
     assert check_capture_batch(A, X, r, subset=cage.subset).all()
     assert _min_pair_distance(X).min() >= 2 * r * (1 - 1e-9)
 
 
 def test_best_cage_uniform_and_fixed_n():
-    from corral.discs import best_cage
-
     A = ex.catalogue()["l_shape"]
     r = 0.05
     f = formation(A, r)
@@ -238,3 +239,104 @@ def test_best_cage_uniform_and_fixed_n():
         best_cage(A, r, candidates=("circle",))
     with pytest.raises(InfeasibleError, match="no candidate strategy gives a formation"):
         best_cage(ex.rectangle(1.0, 1.0), 0.3, n=3, candidates=("enclosing-circle",))
+
+
+# ----------------------------------------------------------------------------- results
+
+
+def test_a_formation_passes_its_strategy_through():
+    A = ex.l_shape()
+    f = formation(A, 0.1, strategy="subset-circle", clearance=0.05)
+    icd = capturing_discs(A, f, 0.1)
+    assert icd.strategy == "subset-circle" and icd.clearance == pytest.approx(0.05)
+    assert np.array_equal(icd.subset, f.subset) and np.array_equal(icd.robots, f.robots)
+    same = capturing_discs(A, f.robots, 0.1, subset=f.subset)
+    assert same.strategy is None and same.clearance is None
+    assert np.array_equal(icd.radii, same.radii) and np.array_equal(icd.centers, same.centers)
+    d = json.loads(json.dumps(icd.to_dict()))
+    assert d["strategy"] == "subset-circle" and d["clearance"] == pytest.approx(0.05)
+    assert json.loads(json.dumps(same.to_dict()))["strategy"] is None
+
+
+def test_discs_are_read_only_and_truthy():
+    A = ex.ellipse()
+    icd = capturing_discs(A, formation(A, 0.05, strategy="enclosing-circle", n=8), 0.05)
+    assert bool(icd) is True
+    for name in ("centers", "radii", "robots", "subset"):
+        assert not getattr(icd, name).flags.writeable, name
+    with pytest.raises(ValueError, match="read-only"):
+        icd.radii[0] = 1.0
+
+
+def test_best_cage_names_the_winner():
+    # the winner is rebuilt from its strategy, robot count and clearance
+    A = ex.catalogue()["l_shape"]
+    r = 0.05
+    cage = best_cage(A, r, maximal=False)
+    assert cage.strategy in STRATEGIES and cage.clearance >= 0
+    again = formation(A, r, strategy=cage.strategy, n=len(cage.robots),
+                      clearance=cage.clearance, subset=cage.subset)
+    assert np.array_equal(again.robots, cage.robots)
+    assert np.array_equal(capturing_discs(A, again, r).radii, cage.radii)
+
+
+def test_best_cage_progress_counts_to_its_total():
+    calls = []
+    best_cage(ex.rectangle(1.0, 1.0), 0.1, max_iterations=3, max_extra_robots=1,
+              candidates=("fewest", "enclosing-circle"), clearances=(0.0,),
+              progress=lambda done, total: calls.append((done, total)))
+    total = calls[-1][1]
+    assert calls[-1] == (total, total) and total == 2 + 1 + 2 * 3
+    done = [c[0] for c in calls]
+    assert done == sorted(done) and all(t == total for _, t in calls)
+
+
+@pytest.mark.parametrize("call,match", [
+    (lambda A, P: capturing_discs(A, P, 0.05, max_iterations=-1),
+     "max_iterations must be an int >= 0, got -1"),
+    (lambda A, P: capturing_discs(A, P, 0.05, rng=-1), "rng must be a numpy Generator"),
+    (lambda A, P: capturing_discs(A, P, 0.05, maximal="yes"), "maximal must be True or False"),
+    (lambda A, P: best_cage(A, 0.05, max_extra_robots=-1),
+     "max_extra_robots must be an int >= 0, got -1"),
+    (lambda A, P: best_cage(A, 0.05, max_iterations=1.5), "max_iterations must be an int"),
+    (lambda A, P: best_cage(A, 0.05, rng="x"), "rng must be a numpy Generator"),
+])
+def test_parameters_are_validated(call, match):
+    A = ex.rectangle(1.0, 1.0)
+    P = make_ring(8, 1.0, center=(0.5, 0.5))
+    with pytest.raises(InvalidParameterError, match=match):
+        call(A, P)
+
+
+# ----------------------------------------------------------------------------- tolerance
+
+
+def test_disc_slack_is_passed_down():
+    # 12 robots around a near-disc: the default discs leave no slack to spare
+    # on their binding rows, so a larger slack rejects them and shrinks new ones
+    A = ex.regular_polygon(64, 1.0)
+    r = 0.05
+    f = formation(A, r, strategy="enclosing-circle", n=12)
+    icd = capturing_discs(A, f.robots, r)
+    wide = Tolerance(disc_slack=1e-3)
+    assert is_capturing(A, icd.centers, icd.radii, r)
+    assert not is_capturing(A, icd.centers, icd.radii, r, tolerance=wide)
+    small = capturing_discs(A, f.robots, r, tolerance=wide)
+    assert 0 < small.min_radius < icd.min_radius
+    assert is_capturing(A, small.centers, small.radii, r, tolerance=wide)
+
+
+def test_disc_contact_keeps_robots_apart():
+    # 10 robots of radius 0.3 around the unit square: the robots-apart rows
+    # bind, so a contact margin of 1e-3 (W + 2r) costs half of it per disc
+    A = ex.rectangle(1.0, 1.0)
+    r = 0.3
+    f = formation(A, r, strategy="enclosing-circle", n=10)
+    a = capturing_discs(A, f.robots, r)
+    b = capturing_discs(A, f.robots, r, tolerance=Tolerance(disc_contact=1e-3))
+    R = float(np.hypot(*(f.robots - 0.5).T).mean())
+    s = np.sin(np.pi / 10)
+    # two neighbours moved out to R + rho: 2 (R + rho) s >= 2 rho + 2r + 1e-3 D
+    cap = (R * s - r - 0.5e-3 * (f.width + 2 * r)) / (1 - s)
+    assert b.min_radius == pytest.approx(cap, rel=1e-5) and b.min_radius <= cap
+    assert b.min_radius < a.min_radius

@@ -7,15 +7,19 @@ import re
 import numpy as np
 import pytest
 import shapely
-from hypothesis import given, settings
+from helpers import SQUARE, make_ring
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from corral import examples as ex
 from corral.capture import check_capture
 from corral.errors import InfeasibleError, InvalidParameterError
 from corral.formation import STRATEGIES, formation, min_enclosing_circle
+from corral.shapes import as_shape
+from corral.subsets import Circle
+from corral.tolerance import Tolerance
 
-SQUARE = [[0, 0], [1, 0], [1, 1], [0, 1]]
+TOL = Tolerance()
 L_SHAPE = ex.l_shape()  # (0,0)-(2,0)-(2,1)-(1,1)-(1,2)-(0,2)
 L_SUBSET = [[0, 0], [2, 0], [2, 1], [0, 1]]  # its big rectangle
 CONVEX = {
@@ -56,7 +60,6 @@ NONCONVEX = [(name, s) for name in ("l_shape", "u_shape", "frame", "glyph_A", "g
 
 @pytest.mark.parametrize("name,strategy", NONCONVEX)
 def test_nonconvex_default_subset(name, strategy):
-    pytest.importorskip("corral.subsets")
     A = ex.catalogue()[name]
     f = formation(A, 0.05, strategy=strategy)
     assert check_capture(A, f.robots, 0.05, subset=f.subset)
@@ -84,7 +87,6 @@ def test_fewest_is_fewest(name):
 
 @pytest.mark.parametrize("name", ["l_shape", "u_shape", "glyph_A"])
 def test_fewest_is_fewest_nonconvex(name):
-    pytest.importorskip("corral.subsets")
     A = ex.catalogue()[name]
     counts = {s: formation(A, 0.05, strategy=s).n for s in STRATEGIES}
     assert counts["fewest"] == min(counts.values())
@@ -92,12 +94,12 @@ def test_fewest_is_fewest_nonconvex(name):
 
 @pytest.mark.parametrize("r", [0.0, 0.1, 0.3])
 def test_enclosing_circle_analytic(r):
-    # the unit square: circle radius sqrt(2)/2 + r (+ 1e-3 (1 + 2r) offset)
+    # the unit square: circle radius sqrt(2)/2 + r (+ the offset margin of D = 1 + 2r)
     f = formation(SQUARE, r, strategy="enclosing-circle")
     D = 1 + 2 * r
-    R = math.sqrt(0.5) + r + 1e-3 * D
+    R = math.sqrt(0.5) + r + TOL.formation_offset * D
     n = 3
-    while 2 * R * math.sin(math.pi / n) >= D * (1 - 1e-7):
+    while 2 * R * math.sin(math.pi / n) >= D * (1 - TOL.formation_slack):
         n += 1
     assert f.n == n == f.n_min_bound
     assert np.hypot(*(f.robots - 0.5).T) == pytest.approx(np.full(n, R))
@@ -157,8 +159,8 @@ def test_rigid_motion_invariance(aspect, r, shift, theta):
 def test_min_enclosing_circle(points):
     P = np.asarray(points)
     i, j = np.triu_indices(len(P), 1)
-    if np.ptp(P, 0).min() < 1e-6 or np.hypot(*(P[i] - P[j]).T).min() < 1e-6:
-        return  # near-duplicates: shapely's reference divides by ~0 there
+    # near-duplicates: shapely's reference divides by ~0 there
+    assume(np.ptp(P, 0).min() >= 1e-6 and np.hypot(*(P[i] - P[j]).T).min() >= 1e-6)
     c, R = min_enclosing_circle(P)
     assert (np.hypot(*(P - c).T) <= R + 1e-9).all()
     ref = shapely.minimum_bounding_radius(shapely.MultiPoint(P))
@@ -189,28 +191,11 @@ def test_to_dict_json():
 @pytest.mark.parametrize("name,strategy", [("square", "fewest"), ("l_shape", "fewest"),
                                            ("glyph_A", "hull"), ("ellipse", "enclosing-circle")])
 def test_verify_caged(name, strategy):
-    verify = pytest.importorskip("corral.verify").verify
-    pytest.importorskip("corral.subsets")
+    from corral.verify import verify
+
     A = ex.catalogue()[name]
     f = formation(A, 0.05, strategy=strategy)
     assert verify(A, f.robots, 0.05).status == "caged"
-
-
-def test_plots_return_artists():
-    pytest.importorskip("matplotlib")
-    import matplotlib.pyplot as plt
-
-    from corral._plot_formation import plot_discs, plot_formation
-    from corral.discs import capturing_discs
-
-    f = formation(SQUARE, 0.1, strategy="enclosing-circle", n=7)
-    fig, ax = plt.subplots()
-    out = plot_formation(SQUARE, f, ax=ax)
-    assert out["ax"] is ax and len(out["robots"]) == 7
-    icd = capturing_discs(SQUARE, f.robots, 0.1)
-    out = plot_discs(SQUARE, icd, ax=ax)
-    assert len(out["discs"]) == 7 and out["discs"][0].get_radius() == pytest.approx(icd.radii[0])
-    plt.close(fig)
 
 
 # ----------------------------------------------------------------------------- separation
@@ -235,7 +220,6 @@ L_REFLEX = np.array([[0, 0], [3, 0], [3, 1], [1, 1], [1, 3], [0, 3]], dtype=floa
 @pytest.mark.parametrize("strategy", STRATEGIES)
 def test_l_reflex_corner_robots_apart(strategy):
     # the reported case: two robots 0.066 apart near the reflex corner (1, 1)
-    pytest.importorskip("corral.subsets")
     f = formation(L_REFLEX, 0.1, strategy=strategy)
     _assert_separated(L_REFLEX, f, 0.1)
     assert f.n >= f.n_min_bound
@@ -243,15 +227,10 @@ def test_l_reflex_corner_robots_apart(strategy):
 
 @pytest.mark.parametrize("name", list(ex.catalogue()))
 @pytest.mark.parametrize("strategy", STRATEGIES)
-def test_catalogue_robots_apart(name, strategy):
-    pytest.importorskip("corral.subsets")
-    A = ex.catalogue()[name]
+def test_catalogue_robots_apart(name, strategy, catalogue):
+    A = catalogue[name]
     r = 0.1
-    try:
-        f = formation(A, r, strategy=strategy)
-    except InfeasibleError as e:  # allowed, with a clear message
-        assert re.search(r"no placement|overlap|too many", str(e)), str(e)
-        return
+    f = formation(A, r, strategy=strategy)  # every strategy places robots here
     _assert_separated(A, f, r)
     assert f.n >= f.n_min_bound
 
@@ -260,13 +239,9 @@ def test_catalogue_robots_apart(name, strategy):
 @pytest.mark.parametrize("name", list(ex.catalogue()))
 @pytest.mark.parametrize("strategy", STRATEGIES)
 @pytest.mark.parametrize("r", [0.02, 0.2, 0.3])
-def test_catalogue_robots_apart_sweep(name, strategy, r):
-    A = ex.catalogue()[name]
-    try:
-        f = formation(A, r, strategy=strategy)
-    except InfeasibleError as e:
-        assert re.search(r"no placement|overlap|too many", str(e)), str(e)
-        return
+def test_catalogue_robots_apart_sweep(name, strategy, r, catalogue):
+    A = catalogue[name]
+    f = formation(A, r, strategy=strategy)  # every strategy places robots here
     _assert_separated(A, f, r)
     try:  # more robots: spread on the same curves (may not exist: _spread is greedy)
         g = formation(A, r, strategy=strategy, n=f.n + 2)
@@ -280,7 +255,6 @@ def test_catalogue_robots_apart_sweep(name, strategy, r):
 def test_tight_window_exact_search(strategy):
     # W + 2r = 0.502 and 2r = 0.4: every gap must lie in [0.4, 0.502); greedy
     # farthest jumps miss the closing window, the exact search finds it
-    pytest.importorskip("corral.subsets")
     A = ex.catalogue()["glyph_O"]
     f = formation(A, 0.2, strategy=strategy)
     _assert_separated(A, f, 0.2)
@@ -294,13 +268,14 @@ def test_enclosing_circle_grows_for_more_robots():
     # circle grows until the gaps are 2% (of 2r, at most of the window
     # [2r, W + 2r)) above 2r
     r = 0.3
-    R0 = math.sqrt(0.5) + r + 1e-3 * (1 + 2 * r)
-    n_max = math.floor(math.pi / math.asin(r * (1 + 1e-7) / R0))
+    slack = TOL.formation_slack
+    R0 = math.sqrt(0.5) + r + TOL.formation_offset * (1 + 2 * r)
+    n_max = math.floor(math.pi / math.asin(r * (1 + slack) / R0))
     f = formation(SQUARE, r, strategy="enclosing-circle", n=n_max)
     assert np.hypot(*(f.robots - 0.5).T) == pytest.approx(np.full(n_max, R0))
     assert _pair_distances(f.robots).min() >= 2 * r
     g = formation(SQUARE, r, strategy="enclosing-circle", n=n_max + 1)
-    sep, Dp = 2 * r * (1 + 1e-7), 1.6 * (1 - 1e-7)
+    sep, Dp = 2 * r * (1 + slack), 1.6 * (1 - slack)
     gap = sep + 0.02 * min(Dp - sep, sep)
     R = gap / (2 * math.sin(math.pi / (n_max + 1)))
     assert R > R0
@@ -391,7 +366,8 @@ def test_thin_bar_counts(strategy):
 
 
 def test_thin_bar_verified_caged():
-    verify = pytest.importorskip("corral.verify").verify
+    from corral.verify import verify
+
     f = formation(BAR, 0.1)
     assert verify(BAR, f.robots, 0.1).status == "caged"
 
@@ -423,12 +399,8 @@ def test_no_room_between_2r_and_w_plus_2r(strategy):
 
 
 def _annulus(outer=1.0, inner=0.9, m=64):
-    a = 2 * np.pi * np.arange(m) / m
-    ring = np.c_[np.cos(a), np.sin(a)]
-    from corral.shapes import as_shape
-
-    return as_shape({"exterior": (outer * ring).tolist(),
-                     "holes": [(inner * ring)[::-1].tolist()]})
+    return as_shape({"exterior": make_ring(m, outer).tolist(),
+                     "holes": [make_ring(m, inner)[::-1].tolist()]})
 
 
 @pytest.mark.parametrize("strategy", STRATEGIES)
@@ -448,7 +420,8 @@ def test_annulus_robots_outside(strategy, r):
 
 
 def test_annulus_verified_caged():
-    verify = pytest.importorskip("corral.verify").verify
+    from corral.verify import verify
+
     A = _annulus()
     f = formation(A, 0.1)
     assert f.n == 3
@@ -483,7 +456,6 @@ def test_deterministic_in_process_and_across_processes():
     import subprocess
     import sys
 
-    pytest.importorskip("corral.subsets")
     first, second = _det_robots(), _det_robots()
     assert first == second
     code = ("import json, numpy as np\n"
@@ -500,3 +472,78 @@ def test_deterministic_in_process_and_across_processes():
     for name, strategy in _DET_CASES:  # and the default check agrees
         A = ex.catalogue()[name]
         assert check_capture(A, first[f"{name}/{strategy}"], 0.05)
+
+
+# ----------------------------------------------------------------------------- results
+
+
+def test_formation_is_read_only_and_truthy(square):
+    f = formation(square, 0.1, strategy="hull")
+    assert bool(f) is True and f.capture
+    for name in ("robots", "subset", "curve"):
+        arr = getattr(f, name)
+        assert not arr.flags.writeable, name
+        with pytest.raises(ValueError, match="read-only"):
+            arr[0, 0] = 5.0
+    assert f.curve.shape[1] == 2 and len(f.curve) > f.n
+
+
+def test_min_enclosing_circle_is_a_circle():
+    P = make_ring(7, 2.0, center=(1.0, -3.0), phase=0.3)
+    circle = min_enclosing_circle(P)
+    assert isinstance(circle, Circle)
+    center, R = circle  # unpacks
+    assert center is circle.center and R == circle.radius
+    assert center == pytest.approx([1.0, -3.0], abs=1e-12) and R == pytest.approx(2.0, rel=1e-12)
+    assert not center.flags.writeable
+    # the order of the construction does not change the circle
+    other = min_enclosing_circle(P, rng=np.random.default_rng(5))
+    assert other.center == pytest.approx(center, abs=1e-12)
+    assert other.radius == pytest.approx(R, rel=1e-12)
+    with pytest.raises(InvalidParameterError, match="rng must be a numpy Generator"):
+        min_enclosing_circle(P, rng=-1)
+    with pytest.raises(InvalidParameterError, match=r"points must have shape \(n, 2\)"):
+        min_enclosing_circle([1.0, 2.0, 3.0])
+
+
+# ----------------------------------------------------------------------------- tolerance
+
+
+@pytest.mark.parametrize("offset", [0.0, 0.01, 0.1])
+def test_tolerance_offset_moves_the_circle(square, offset):
+    # the enclosing circle of the unit square grows by formation_offset (W + 2r)
+    r = 0.1
+    f = formation(square, r, strategy="enclosing-circle",
+                  tolerance=Tolerance(formation_offset=offset))
+    R = math.sqrt(0.5) + r + offset * (1 + 2 * r)
+    assert np.hypot(*(f.robots - 0.5).T) == pytest.approx(np.full(f.n, R), rel=1e-12)
+
+
+def test_tolerance_slack_empties_the_window(square):
+    # 2r = 2 and W + 2r = 3: a slack of 25% on both sides leaves no gap length
+    slack = Tolerance(formation_slack=0.25)
+    with pytest.raises(InfeasibleError, match=r"no room .*tolerance\.formation_slack = 0\.25"):
+        formation(square, 1.0, tolerance=slack)
+    f = formation(square, 1.0, tolerance=Tolerance(formation_slack=0.1))  # 2.2 < 2.7: room
+    g = f.capture.gaps
+    assert (g >= 2.2).all() and (g < 2.7).all()
+
+
+def test_tolerance_turn_needs_more_robots():
+    # gaps whose arcs turn by less than pi - 3 = 0.14 rad around a near-disc
+    disc = ex.regular_polygon(64, 1.0)
+    plain = formation(disc, 0.01, strategy="hull")
+    f = formation(disc, 0.01, strategy="hull", tolerance=Tolerance(formation_turn=3.0))
+    assert plain.n <= 4 and f.n >= 30
+    assert check_capture(disc, f.robots, 0.01)
+
+
+def test_tolerance_margin_of_the_check_is_kept():
+    # a check margin of 1e-3 (W + 2r) narrows the bar's window [0.2, 0.201):
+    # the formation keeps its gaps below it; 1e-2 leaves no room at all
+    tol = Tolerance(rel=1e-3)
+    f = formation(BAR, 0.1, tolerance=tol)
+    assert check_capture(BAR, f.robots, 0.1, tolerance=tol)
+    assert f.capture.gaps.max() < 0.201 * (1 - 1e-3)
+    with pytest.raises(InfeasibleError, match="cannot place any number of robots.*margin 0.00201"):
+        formation(BAR, 0.1, tolerance=Tolerance(rel=1e-2))

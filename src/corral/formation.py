@@ -52,8 +52,9 @@ Both are batched searches over increasing functions (the lap covered by
 ``n`` gaps grows with ``t`` and shrinks, relative to the curve, with
 ``rho``).  A strategy gives up only when no placement is found on any
 curve of its family, or when the window is empty (``W`` below the safety
-slack kept on both of its sides); :class:`~corral.errors.InfeasibleError`
-then says which.
+slack :attr:`Tolerance.formation_slack <corral.tolerance.Tolerance>` kept
+on both of its sides); :class:`~corral.errors.InfeasibleError` then says
+which.
 
 A *gap* from ``p_i`` to
 ``p_{i+1}`` skips an arc of ``K'``; it is *admissible* when its chord is
@@ -73,6 +74,29 @@ every side ``< W + 2r``.  Then every rule of
 
 Each formation is finally checked by :func:`~corral.capture.check_capture`;
 none is returned that fails.
+
+Margins
+-------
+The margins that shape a formation are fields of
+:class:`~corral.tolerance.Tolerance` (``tolerance=``): ``formation_slack``
+(gaps aim below ``(W + 2r)(1 - slack)``, and twice the capture check's
+margin below ``W + 2r``; robot centers keep ``2r (1 + slack)`` apart),
+``formation_offset`` (every curve keeps that fraction of ``W + 2r`` away
+from ``B_r``), ``formation_turn`` (a gap's arc turns by less than ``pi``
+minus it); a robot center keeps ``r + clearance`` plus the tolerance's
+margin from ``A``.  The other constants of this module are floating-point
+guards, sampling densities and search sizes.
+
+Layout
+------
+:func:`formation` validates its input into a scene (the filled object,
+``B`` and the lengths derived from them), asks each curve family of the
+strategy for an option (the fewest robots it places, and how to place
+``n``), places the target count on the best option that works, and checks
+the result (:func:`~corral.capture.check_capture`, robots ``2r`` apart).
+Sampled curves are searched by greedy farthest jumps and an exact
+breadth-first search over the samples; continuous families by equal-gap
+rings (a batched compass walk and a bracketing search).
 
 The lower bound ``n_min_bound``
 -------------------------------
@@ -103,15 +127,18 @@ References
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import cached_property, partial
+from typing import NamedTuple
 
 import numpy as np
 
-from ._checks import as_int
-from .capture import CaptureResult, as_radius, check_capture
+from ._checks import as_choice, as_int, as_radius, as_rng, as_robots, freeze
+from ._geometry import close_pairs, signed_area
+from .capture import CaptureResult, check_capture, resolve_subset
 from .errors import InfeasibleError, InvalidParameterError
 from .shapes import Shape, as_shape
+from .subsets import Circle
 from .tolerance import Tolerance, as_tolerance
 from .width import convex_hull, width
 
@@ -122,18 +149,41 @@ STRATEGIES = ("enclosing-circle", "subset-circle", "hull", "fewest")
 #: The largest number of robots a formation is asked for.
 MAX_ROBOTS = 100_000
 
-_SAFETY = 1e-7  # relative slack kept below W + 2r on every requirement
+# Numeric constants: floating-point guards, sampling densities and search
+# sizes.  The margins that shape a formation are Tolerance fields.
+_TINY = 1e-300  # guards divisions by lengths that underflow
+_WELZL_ROUNDING = 1e-12  # relative rounding Welzl's "point outside the circle" test ignores
 _SAMPLES_PER_GAP = 24  # curve samples per W + 2r of arc length
+_MAX_QUAD_SEGS = 256  # most buffer segments per quarter turn of an offset curve
+_BUFFER_ROUNDING = 1e-9  # relative growth of an offset buffer against its vertices' rounding
+_CIRCLE_ROUNDING = 1e-12  # relative growth of a circle polygon against rounding
+_MIN_CIRCLE_VERTICES = 12  # fewest vertices of a circle polygon
+_PARALLEL = 1e-15  # |sin| between two tangents below which they are parallel (division guard)
+_STRAIGHT = 1e-9  # tangent turning (radians) of a straight piece of a sampled curve
+_LEG_ROUNDING = 1e-12  # relative rounding ignored in the sign of a gap triangle's legs
+_FAR_GROWTH = 1.01  # the Hausdorff distance from B to A, grown into a safe upper bound
+_FAMILY_CURVES = 9  # sampled curves of a family, spaced quadratically from tightest to farthest
+_FALLBACK_OFFSETS = (0.125, 0.25, 0.5, 1.0)  # further offsets of the fallback curves, per W + 2r
+_DP_BUDGET = 3e7  # array cells the exact search may touch
+_MAX_STARTS = 48  # start samples of the greedy and exact searches
+_SPREAD_ROUNDS = 16  # bisection rounds of the spread of extra robots
+_SPREAD_PRECISION = 1e-4  # ... until the largest requirement is known to this fraction of W + 2r
+
+
+# ----------------------------------------------------------------------------- result
 
 
 @dataclass(frozen=True, eq=False)
 class Formation:
     """A capturing formation returned by :func:`formation`.
 
+    ``bool(formation)`` is its capture verdict, always true: a placement
+    that fails the check is never returned (:func:`formation` raises).
+
     Attributes
     ----------
     robots : (n, 2) float array
-        Robot centers, counter-clockwise cycle order.
+        Robot centers, counter-clockwise cycle order (read-only).
     radius : float
         The robot radius ``r``.
     subset : (k, 2) float array
@@ -165,6 +215,12 @@ class Formation:
     clearance: float = 0.0
     curve: np.ndarray = field(repr=False, default=None)
 
+    def __post_init__(self) -> None:
+        freeze(self)
+
+    def __bool__(self) -> bool:
+        return bool(self.capture)
+
     @property
     def n(self) -> int:
         """The number of robots."""
@@ -191,7 +247,7 @@ class Formation:
         }
 
 
-# ----------------------------------------------------------------------------- geometry
+# ----------------------------------------------------------------------------- circles
 
 
 def _circle2(a, b):
@@ -203,7 +259,7 @@ def _circle3(a, b, c):
     bx, by = b - a
     cx, cy = c - a
     d = 2.0 * (bx * cy - by * cx)
-    if abs(d) < 1e-300:  # collinear: the widest pair
+    if abs(d) < _TINY:  # collinear: the widest pair
         pairs = [(a, b), (a, c), (b, c)]
         return max((_circle2(*p) for p in pairs), key=lambda t: t[1])
     b2, c2 = bx * bx + by * by, cx * cx + cy * cy
@@ -211,7 +267,12 @@ def _circle3(a, b, c):
     return a + u, float(np.hypot(*u))
 
 
-def min_enclosing_circle(points, *, rng=0) -> tuple[np.ndarray, float]:
+def _outside(p: np.ndarray, c: np.ndarray, R: float) -> bool:
+    """Whether ``p`` lies outside the circle ``(c, R)``, beyond rounding."""
+    return np.hypot(*(p - c)) > R * (1 + _WELZL_ROUNDING) + _TINY
+
+
+def min_enclosing_circle(points, *, rng=0) -> Circle:
     """The smallest circle enclosing a point set (Welzl's algorithm [2]_).
 
     Parameters
@@ -219,14 +280,16 @@ def min_enclosing_circle(points, *, rng=0) -> tuple[np.ndarray, float]:
     points : (m, 2) array_like
         The points (only their convex hull matters).
     rng : numpy.random.Generator, int or None
-        Order of the randomized incremental construction.
+        Order of the randomized incremental construction (the circle does
+        not depend on it, up to rounding).
 
     Returns
     -------
-    center : (2,) float array
-    radius : float
-        The largest distance from ``center`` to a point (so that every point
-        is inside, whatever the rounding).
+    Circle
+        The named tuple :class:`corral.subsets.Circle` ``(center, radius)``:
+        ``center`` a read-only (2,) float array, ``radius`` the largest
+        distance from ``center`` to a point (so that every point is inside,
+        whatever the rounding).
 
     Examples
     --------
@@ -234,30 +297,25 @@ def min_enclosing_circle(points, *, rng=0) -> tuple[np.ndarray, float]:
     >>> c.round(6).tolist(), round(R, 6)
     ([1.0, 0.0], 1.0)
     """
-    P = convex_hull(np.asarray(points, dtype=np.float64))
-    P = P[np.random.default_rng(rng).permutation(len(P))]
+    P = convex_hull(as_robots(points, name="points"))
+    P = P[as_rng(rng).permutation(len(P))]
     c, R = P[0].copy(), 0.0
-
-    def out(p):
-        return np.hypot(*(p - c)) > R * (1 + 1e-12) + 1e-300
-
     for i in range(1, len(P)):
-        if out(P[i]):
+        if _outside(P[i], c, R):
             c, R = P[i].copy(), 0.0
             for j in range(i):
-                if out(P[j]):
+                if _outside(P[j], c, R):
                     c, R = _circle2(P[i], P[j])
                     for k in range(j):
-                        if out(P[k]):
+                        if _outside(P[k], c, R):
                             c, R = _circle3(P[i], P[j], P[k])
     R = float(np.hypot(*(P - c).T).max())
-    return c, R
+    c = np.array(c, dtype=np.float64)
+    c.setflags(write=False)
+    return Circle(center=c, radius=R)
 
 
-def _ccw(ring: np.ndarray) -> np.ndarray:
-    d = ring - ring[0]
-    area = np.dot(d[:, 0], np.roll(d[:, 1], -1)) - np.dot(np.roll(d[:, 0], -1), d[:, 1])
-    return ring if area > 0 else ring[::-1]
+# ----------------------------------------------------------------------------- curves
 
 
 def _offset_curve(poly: np.ndarray, dist: float, h: float) -> np.ndarray:
@@ -269,18 +327,18 @@ def _offset_curve(poly: np.ndarray, dist: float, h: float) -> np.ndarray:
     """
     import shapely
 
-    qs = int(min(256, max(2, math.ceil(0.5 * math.pi * dist / max(h, 1e-300)))))
-    grow = dist / math.cos(math.pi / (4 * qs)) * (1 + 1e-9)
+    qs = int(min(_MAX_QUAD_SEGS, max(2, math.ceil(0.5 * math.pi * dist / max(h, _TINY)))))
+    grow = dist / math.cos(math.pi / (4 * qs)) * (1 + _BUFFER_ROUNDING)
     g = shapely.Polygon(poly).buffer(grow, quad_segs=qs)
     g = shapely.segmentize(g, h)
     ring = np.asarray(g.exterior.coords)[:-1]
-    return _ccw(ring)
+    return ring if signed_area(ring) > 0 else ring[::-1]
 
 
 def _circle_curve(center: np.ndarray, R: float, h: float) -> np.ndarray:
     """CCW regular polygon whose inscribed circle has radius R."""
-    m = max(12, int(math.ceil(2 * math.pi * R / h)))
-    Rc = R / math.cos(math.pi / m) * (1 + 1e-12)
+    m = max(_MIN_CIRCLE_VERTICES, int(math.ceil(2 * math.pi * R / h)))
+    Rc = R / math.cos(math.pi / m) * (1 + _CIRCLE_ROUNDING)
     a = 2 * math.pi * np.arange(m) / m
     return center + Rc * np.c_[np.cos(a), np.sin(a)]
 
@@ -294,17 +352,8 @@ def _allowed(A: Shape, X: np.ndarray, need: float) -> np.ndarray:
     return ~inside & (dist >= need)
 
 
-# ----------------------------------------------------------------------------- covering
-
-
-@dataclass
-class _Curve:
-    X: np.ndarray  # (M, 2) CCW convex polygon
-    allowed: np.ndarray  # (M,) bool
-    req: np.ndarray  # (M, w) the D a jump k -> k + d + 1 needs (inf: never)
-    length: float
-    kind: str
-    sep: float = 0.0  # smallest distance between robot centers (2r and a hair)
+def _perimeter(P: np.ndarray) -> float:
+    return float(np.hypot(*(np.roll(P, -1, axis=0) - P).T).sum())
 
 
 def _turning(X: np.ndarray):
@@ -321,83 +370,169 @@ def _turning(X: np.ndarray):
     return T, sl, cum
 
 
-def _gap_requirements(e: np.ndarray, Tk: np.ndarray, Tj: np.ndarray,
-                      psi: np.ndarray) -> np.ndarray:
+def _gap_requirements(e: np.ndarray, Tk: np.ndarray, Tj: np.ndarray, psi: np.ndarray,
+                      turn_margin: float) -> np.ndarray:
     """The ``D`` a gap needs to be admissible (inf: never).
 
     ``e`` (..., 2) is the chord, ``Tk`` and ``Tj`` the tangents of the curve
     where the gap leaves and where it arrives, ``psi`` the turning of the
-    tangent in between.  The requirement is the chord on a straight piece,
-    else the longest side of the triangle made by the chord and the two
-    tangent lines (see the module docstring).
+    tangent in between (it must stay below ``pi - turn_margin``).  The
+    requirement is the chord on a straight piece, else the longest side of
+    the triangle made by the chord and the two tangent lines (see the module
+    docstring).
     """
     g = np.hypot(e[..., 0], e[..., 1])
     det = Tk[..., 0] * Tj[..., 1] - Tk[..., 1] * Tj[..., 0]
-    safe = np.where(np.abs(det) > 1e-15, det, 1.0)
+    parallel = np.abs(det) <= _PARALLEL
+    safe = np.where(parallel, 1.0, det)
     a = (e[..., 0] * Tj[..., 1] - e[..., 1] * Tj[..., 0]) / safe
     b = (Tk[..., 0] * e[..., 1] - Tk[..., 1] * e[..., 0]) / safe
-    straight = psi <= 1e-9
+    straight = psi <= _STRAIGHT
     req = np.where(straight, g, np.maximum(g, np.maximum(a, b)))
-    bad = (psi >= np.pi - 1e-6) | (~straight & ((a < -1e-12 * g) | (b < -1e-12 * g)))
-    bad |= (np.abs(det) <= 1e-15) & ~straight
+    legs_back = (a < -_LEG_ROUNDING * g) | (b < -_LEG_ROUNDING * g)
+    bad = (psi >= np.pi - turn_margin) | (~straight & (legs_back | parallel))
     return np.where(bad, np.inf, req)
 
 
-def _requirements(X: np.ndarray, allowed: np.ndarray, D: float, sep: float) -> np.ndarray:
+# ----------------------------------------------------------------------------- scene
+
+
+@dataclass(frozen=True)
+class _Scene:
+    """What every strategy works with: the object with its holes filled, the
+    subset, the tolerance and the lengths derived from them."""
+
+    shape: Shape  # the object as given: the final capture check judges it
+    A: Shape  # the object, holes filled: robots are placed outside it
+    B: np.ndarray  # the convex subset (CCW)
+    r: float
+    c: float  # clearance
+    W: float
+    tol: Tolerance
+
+    @property
+    def D(self) -> float:
+        return self.W + 2 * self.r
+
+    @property
+    def Dp(self) -> float:
+        """The largest gap aimed at: ``W + 2r`` less the safety slack, and at
+        least twice the capture check's margin below ``W + 2r``."""
+        D = self.D
+        return min(D * (1 - self.tol.formation_slack), D - 2 * self.tol.margin(D))
+
+    @property
+    def sep(self) -> float:
+        """The distance kept between robot centers: 2r and the safety slack."""
+        return 2.0 * self.r * (1.0 + self.tol.formation_slack)
+
+    @property
+    def base(self) -> float:
+        """The offset of the tightest curve: ``r + clearance`` and the offset margin."""
+        return self.r + self.c + self.tol.formation_offset * self.D
+
+    @property
+    def need(self) -> float:
+        """The distance a robot center keeps from ``A``."""
+        return self.r + self.c + self.tol.margin(self.D)
+
+    @property
+    def turn(self) -> float:
+        """How far below ``pi`` the turning of a gap's arc stays."""
+        return self.tol.formation_turn
+
+    @property
+    def h(self) -> float:
+        """The sample spacing of the sampled curves."""
+        return self.D / _SAMPLES_PER_GAP
+
+
+def _scene(A0: Shape, r: float, c: float, subset, tol: Tolerance) -> _Scene:
+    """The scene of a formation; ``subset`` resolved as check_capture does,
+    for the object with its holes filled."""
+    A = A0.filled
+    B = resolve_subset(A, subset)
+    W = float(width(B).value)
+    if not W + 2 * r > 0:
+        raise InvalidParameterError("the subset has zero width and radius is 0")
+    return _Scene(shape=A0, A=A, B=B, r=r, c=c, W=W, tol=tol)
+
+
+def _family_bound(B: np.ndarray, r: float, D: float) -> int:
+    L = _perimeter(B) + 2 * math.pi * r
+    return max(3, int(math.floor(L / D - 3.0)) + 1)
+
+
+# ----------------------------------------------------------------------------- sampled curves
+
+
+@dataclass
+class _Curve:
+    X: np.ndarray  # (M, 2) CCW convex polygon
+    allowed: np.ndarray  # (M,) bool
+    req: np.ndarray  # (M, w) the D a jump k -> k + d + 1 needs (inf: never)
+    length: float
+    sep: float = 0.0  # smallest distance between robot centers (2r and a hair)
+
+
+class _Lap(NamedTuple):
+    """Robots on a sampled curve: their number and sample indices, in order."""
+
+    count: int
+    idx: np.ndarray
+
+
+def _requirements(X: np.ndarray, allowed: np.ndarray, S: _Scene) -> np.ndarray:
     M = len(X)
     T, sl, cum = _turning(X)
-    S = np.concatenate([[0.0], np.cumsum(np.concatenate([sl, sl, sl]))])
-    ahead = np.searchsorted(S, S[:M] + 2.0 * D) - np.arange(M)
+    arc = np.concatenate([[0.0], np.cumsum(np.concatenate([sl, sl, sl]))])
+    ahead = np.searchsorted(arc, arc[:M] + 2.0 * S.Dp) - np.arange(M)
     w = int(min(M - 1, max(2, ahead.max() + 1)))
     k = np.arange(M)[:, None]
     d = np.arange(1, w + 1)[None, :]
     j = (k + d) % M
     e = X[j] - X[k]
-    req = _gap_requirements(e, T[k], T[(j - 1) % M], cum[k + d] - cum[k + 1])
+    req = _gap_requirements(e, T[k], T[(j - 1) % M], cum[k + d] - cum[k + 1], S.turn)
     bad = ~allowed[j] | ~allowed[k]
-    bad |= np.hypot(e[..., 0], e[..., 1]) < sep  # consecutive robot discs may not overlap
+    bad |= np.hypot(e[..., 0], e[..., 1]) < S.sep  # consecutive robot discs may not overlap
     return np.where(bad, np.inf, req)
 
 
-def _make_curve(A: Shape, X: np.ndarray, need: float, D: float, sep: float,
-                kind: str) -> _Curve:
-    allowed = _allowed(A, X, need)
-    req = _requirements(X, allowed, D, sep)
-    seg = np.roll(X, -1, axis=0) - X
-    return _Curve(X, allowed, req, float(np.hypot(*seg.T).sum()), kind, sep)
-
-
-_DP_BUDGET = 3e7  # array cells the exact search may touch
+def _make_curve(S: _Scene, X: np.ndarray) -> _Curve:
+    allowed = _allowed(S.A, X, S.need)
+    req = _requirements(X, allowed, S)
+    return _Curve(X, allowed, req, _perimeter(X), S.sep)
 
 
 def _greedy(cv: _Curve, Dp: float, exact: bool = True, at_most: int | None = None):
-    """Fewest robots on the curve with every gap requirement < Dp.
+    """Fewest robots on the curve with every gap requirement < Dp: a
+    :class:`_Lap`, or None.
 
-    Returns (count, indices) or (None, None).  Greedy farthest jumps are
-    optimal when every shorter jump is admissible too; the separation of the
-    robots (no jump shorter than ``2r``) breaks that, so when there is a
-    separation the exact breadth-first search :func:`_fewest_exact` is run
-    too (within a size budget) and the better answer kept; with
-    ``exact=False`` only when the greedy fails.  ``at_most`` caps the
-    count the exact search looks for (a caller that only needs ``<= n``).
+    Greedy farthest jumps are optimal when every shorter jump is admissible
+    too; the separation of the robots (no jump shorter than ``2r``) breaks
+    that, so when there is a separation the exact breadth-first search
+    :func:`_fewest_exact` is run too (within a size budget) and the better
+    answer kept; with ``exact=False`` only when the greedy fails.
+    ``at_most`` caps the count the exact search looks for (a caller that
+    only needs ``<= n``).
     """
-    n, idx = _farthest(cv, Dp)
+    lap = _farthest(cv, Dp)
     # a lap of the curve needs at least length / Dp chords: no better then
-    lap = max(3, math.ceil(cv.length / Dp))
-    if cv.sep > 0 and (n is None or (exact and n > lap)):
-        M, w = cv.req.shape
-        steps = n - 1 if n is not None else M
+    fewest = max(3, math.ceil(cv.length / Dp))
+    if cv.sep > 0 and (lap is None or (exact and lap.count > fewest)):
+        steps = lap.count - 1 if lap is not None else len(cv.req)
         if at_most is not None:
             steps = min(steps, at_most)
-            if n is not None and n <= at_most:
-                return n, idx
-        n2, idx2 = _fewest_exact(cv, Dp, steps)
-        if n2 is not None and (n is None or n2 < n):
-            return n2, idx2
-    return n, idx
+            if lap is not None and lap.count <= at_most:
+                return lap
+        found = _fewest_exact(cv, Dp, steps)
+        if found is not None and (lap is None or found.count < lap.count):
+            return found
+    return lap
 
 
-def _starts(cv: _Curve, adm: np.ndarray, max_starts: int):
+def _starts(cv: _Curve, adm: np.ndarray) -> np.ndarray:
+    """Start samples within one jump of the first allowed one (at most _MAX_STARTS)."""
     ok = np.flatnonzero(cv.allowed & adm.any(1))
     if len(ok) == 0:
         return ok
@@ -405,32 +540,39 @@ def _starts(cv: _Curve, adm: np.ndarray, max_starts: int):
     row = np.flatnonzero(adm[k0])
     span = int(row.max()) + 1 if len(row) else 1
     starts = ok[(ok >= k0) & (ok <= k0 + span)]
-    if len(starts) > max_starts:
-        starts = starts[np.linspace(0, len(starts) - 1, max_starts).astype(int)]
+    if len(starts) > _MAX_STARTS:
+        starts = starts[np.linspace(0, len(starts) - 1, _MAX_STARTS).astype(int)]
     return starts
 
 
-def _fewest_exact(cv: _Curve, Dp: float, max_steps: int, max_starts: int = 48):
+def _budget_starts(starts: np.ndarray, M: int, w: int, max_steps: int):
+    """As many of ``starts`` as the exact search's budget allows, or None."""
+    if float(len(starts)) * (M + 1) * w * max_steps <= _DP_BUDGET:
+        return starts
+    k = max(1, int(_DP_BUDGET / ((M + 1) * w * max_steps)))
+    if float(k) * (M + 1) * w * max_steps > _DP_BUDGET:
+        return None
+    return starts[np.linspace(0, len(starts) - 1, k).astype(int)]
+
+
+def _fewest_exact(cv: _Curve, Dp: float, max_steps: int):
     """Fewest robots by breadth-first search over the curve samples.
 
     From each start, the set of samples reachable with ``k`` admissible
     jumps (none landing within ``sep`` of the start) is grown until the lap
-    closes.  Returns (count, indices) or (None, None), also when the search
-    would exceed ``_DP_BUDGET``.
+    closes.  Returns a :class:`_Lap` or None, also when the search would
+    exceed ``_DP_BUDGET``.
     """
     M, w = cv.req.shape
     adm = cv.req < Dp
-    starts = _starts(cv, adm, max_starts)
+    starts = _starts(cv, adm)
+    if len(starts) == 0:
+        return None
+    starts = _budget_starts(starts, M, w, max_steps)
+    if starts is None:
+        return None
     S = len(starts)
-    if S == 0:
-        return None, None
-    if float(S) * (M + 1) * w * max_steps > _DP_BUDGET:
-        S = max(1, int(_DP_BUDGET / ((M + 1) * w * max_steps)))
-        if float(S) * (M + 1) * w * max_steps > _DP_BUDGET:
-            return None, None
-        starts = starts[np.linspace(0, len(starts) - 1, S).astype(int)]
-    q = np.arange(M + 1)
-    glob = (starts[:, None] + q[None, :]) % M  # (S, M + 1) sample index of offset q
+    glob = (starts[:, None] + np.arange(M + 1)[None, :]) % M  # (S, M + 1) sample of offset q
     rel = cv.X[glob] - cv.X[starts][:, None, :]
     land_ok = np.hypot(rel[..., 0], rel[..., 1]) >= cv.sep
     land_ok[:, M] = True  # closing on the start
@@ -452,30 +594,34 @@ def _fewest_exact(cv: _Curve, Dp: float, max_steps: int, max_starts: int = 48):
         done = np.flatnonzero(reach[:, M])
         if len(done):
             s = int(done[0])
-            path, pos = [], M
-            for kk in range(k - 1, -1, -1):
-                pos -= int(parents[kk][s, pos])
-                path.append(pos)
-            idx = (starts[s] + np.asarray(path[::-1])) % M
-            return max(k, 1), idx
+            return _Lap(max(k, 1), (starts[s] + _trace(parents, s, M)) % M)
         if not reach.any():
             break
-    return None, None
+    return None
 
 
-def _farthest(cv: _Curve, Dp: float, max_starts: int = 48):
+def _trace(parents: list, s: int, M: int) -> np.ndarray:
+    """The sample offsets of the path that closed the lap of start ``s``."""
+    path, pos = [], M
+    for par in reversed(parents):
+        pos -= int(par[s, pos])
+        path.append(pos)
+    return np.asarray(path[::-1])
+
+
+def _farthest(cv: _Curve, Dp: float):
     """Fewest robots on the curve with every gap requirement < Dp (greedy).
 
-    Returns (count, indices) or (None, None).  Greedy farthest jumps from
-    several starts, landing exactly on the start after one lap.  A jump
-    never lands within ``sep`` of the start (but on it): the last robot
-    could not be placed there without overlapping the first.
+    Returns a :class:`_Lap` or None.  Greedy farthest jumps from several
+    starts, landing exactly on the start after one lap.  A jump never lands
+    within ``sep`` of the start (but on it): the last robot could not be
+    placed there without overlapping the first.
     """
     M, w = cv.req.shape
     adm = cv.req < Dp
-    starts = _starts(cv, adm, max_starts)
+    starts = _starts(cv, adm)
     if len(starts) == 0:
-        return None, None
+        return None
     S = len(starts)
     pos = starts.astype(np.int64).copy()
     end = pos + M
@@ -495,8 +641,7 @@ def _farthest(cv: _Curve, Dp: float, max_starts: int = 48):
         if cv.sep > 0:
             land = cv.X[(pos[:, None] + dd[None, :]) % M] - cv.X[starts % M][:, None, :]
             valid &= np.hypot(land[..., 0], land[..., 1]) >= cv.sep
-        anyv = valid.any(1)
-        alive &= anyv
+        alive &= valid.any(1)
         if not alive.any():
             break
         far = w - np.argmax(valid[:, ::-1], axis=1)
@@ -504,49 +649,56 @@ def _farthest(cv: _Curve, Dp: float, max_starts: int = 48):
         count += alive
         hist.append(pos.copy())
     if not closed.any():
-        return None, None
+        return None
     cnt = np.where(closed, count, np.iinfo(np.int64).max)
     best = int(np.argmin(cnt))
     n = int(cnt[best])
-    idx = np.array([h[best] for h in hist[:n]]) % M
-    return n, idx
+    return _Lap(n, np.array([h[best] for h in hist[:n]]) % M)
 
 
 def _spread(cv: _Curve, n: int, D: float):
-    """n robots on the curve with the largest requirement as small as possible."""
-    n0, idx = _greedy(cv, D, at_most=n)
-    if n0 is None or n0 > n:
+    """n robots on the curve with the largest requirement as small as
+    possible: sample indices (n,), or None."""
+    lap = _greedy(cv, D, at_most=n)
+    if lap is None or lap.count > n:
         return None
-    lo, hi = 0.0, D
-    best = idx
+    return _split_gaps(cv, list(_tightest(cv, n, D, lap.idx)), n, D)
+
+
+def _tightest(cv: _Curve, n: int, D: float, idx: np.ndarray) -> np.ndarray:
+    """The robots of the smallest requirement for which at most ``n`` fit
+    (bisection; ``idx`` the robots that fit below ``D``)."""
+    hi, best = D, idx
     finite = cv.req[np.isfinite(cv.req)]
     lo = float(finite.min()) if len(finite) else 0.0
-    for _ in range(16):
+    for _ in range(_SPREAD_ROUNDS):
         mid = 0.5 * (lo + hi)
-        c, ix = _greedy(cv, mid, exact=False, at_most=n)
-        if c is not None and c <= n:
-            hi, best = mid, ix
+        lap = _greedy(cv, mid, exact=False, at_most=n)
+        if lap is not None and lap.count <= n:
+            hi, best = mid, lap.idx
         else:
             lo = mid
-        if hi - lo <= 1e-4 * D:
+        if hi - lo <= _SPREAD_PRECISION * D:
             break
-    idx = list(best)
-    M, w = cv.req.shape
-    while len(idx) < n:  # split the gap that needs most at its best point
+    return best
+
+
+def _split_gaps(cv: _Curve, idx: list, n: int, D: float):
+    """Add robots until there are ``n``, each splitting the gap that needs
+    most at its best sample: indices (n,), or None."""
+    M = len(cv.req)
+    while len(idx) < n:
         need = [_jump(cv, idx[i], idx[(i + 1) % len(idx)]) for i in range(len(idx))]
-        order = np.argsort(need)[::-1]
-        done = False
-        for i in order:
+        for i in np.argsort(need)[::-1]:
             a, b = idx[i], idx[(i + 1) % len(idx)]
             span = (b - a) % M or M
-            cands = [(a + s) % M for s in range(1, span)]
-            scored = [(max(_jump(cv, a, m), _jump(cv, m, b)), m) for m in cands]
+            scored = [(max(_jump(cv, a, m), _jump(cv, m, b)), m)
+                      for m in ((a + s) % M for s in range(1, span))]
             scored = [t for t in scored if np.isfinite(t[0]) and t[0] < D]
             if scored:
                 idx.insert(i + 1, min(scored)[1])
-                done = True
                 break
-        if not done:
+        else:
             return None
     return np.asarray(idx)
 
@@ -562,10 +714,22 @@ def _jump(cv: _Curve, a: int, b: int) -> float:
 # ----------------------------------------------------------------------------- rings
 
 _ARC_STEPS = 256  # polygon vertices per full turn of the offset arcs of a ring family
+_ARC_ROUNDING = 1e-9  # rounding ignored when counting the arc steps of a turn
+_NO_TURN = 1e-12  # a vertex of the offset polygon turning less (radians) gets no arc
 _WAYS = 32  # candidates per round of the batched searches
 _ROUNDS = 12  # rounds at most (each shrinks a bracket 33-fold)
 _PHASES = 4  # start positions of a ring, spread over one gap
 _EXTRA_ROBOTS = 6  # robots beyond the family's fewest tried before giving up
+_LAST_ON_EDGE = 1.0 - 1e-12  # the largest position on an edge (in [0, 1)) a walk starts at
+_NEAR_REACH = 2.0  # the next point at distance t usually lies within arc 2t ...
+_FAR_REACH = 2 * np.pi * 1.01  # ... always within arc 2 pi t (and a little)
+_FIRST_LOOK = 8  # vertices ahead a walk step looks at after its own edge, before the windows
+_LAP_ROUNDING = 1e-12  # relative rounding ignored when a walk closes its lap
+_SHORTEST_GAP = 1e-6  # the shortest gap a ring tries, per W + 2r (for r = 0)
+_TIGHT_AIM = 0.02  # grown curves aim this far into the gap window (see _aim) ...
+_GROWN_AIMS = (_TIGHT_AIM, 0.25, 0.75)  # ... then further, for sharp bends
+_BRACKET_PRECISION = 0.02  # ring searches stop within this fraction of the window per gap
+_MAX_DOUBLINGS = 60  # doublings of the growth that brackets a ring's curve
 
 
 @dataclass(frozen=True)
@@ -597,78 +761,76 @@ def _offset_family(C: np.ndarray, dist: float) -> _Family:
     step = 2 * np.pi / _ARC_STEPS
     for i in range(len(C)):
         turn = (alpha[i] - alpha[i - 1]) % (2 * np.pi)
-        q = int(math.ceil(turn / step - 1e-9)) if turn > 1e-12 else 0
+        q = int(math.ceil(turn / step - _ARC_ROUNDING)) if turn > _NO_TURN else 0
         ang = alpha[i - 1] + turn * np.arange(q + 1) / max(q, 1)
         V.append(np.repeat(C[i][None], q + 1, axis=0))
         U.append(np.c_[np.cos(ang), np.sin(ang)])
     return _Family(np.concatenate(V), np.concatenate(U), dist / math.cos(step / 2))
 
 
-def _walk(fam: _Family, rho: np.ndarray, t: np.ndarray, start: np.ndarray, steps: int):
-    """Compass walks on ``X(rho[k])``: ``steps`` chords of length ``t[k]`` each.
+class _Walk(NamedTuple):
+    """Compass walks of K candidates (see :func:`_walk`)."""
 
-    Candidate ``k`` starts at arc-length fraction ``start[k]`` of its curve;
-    every step goes to the first point ahead on the curve at distance
-    ``t[k]``.  Returns a dict of ``pos`` (steps + 1, K, 2), ``edge``
-    (unwrapped edge index) and ``u`` (position on that edge, in [0, 1)),
-    ``arc`` (unwrapped arc length from the curve's vertex 0), ``lap``
-    (K,) the curve lengths, and ``ok`` (K,) false where a step found no
-    point (it cannot happen for chords below the curve's width).
-    """
-    K = len(rho)
-    X = fam.V[None] + rho[:, None, None] * fam.U[None]
-    M = X.shape[1]
-    E = np.roll(X, -1, axis=1) - X
-    el = np.hypot(E[..., 0], E[..., 1])
-    S = np.concatenate([np.zeros((K, 1)), np.cumsum(el, axis=1)], axis=1)
-    lap = S[:, -1]
-    kk = np.arange(K)
-    S3 = np.concatenate([S[:, :-1], S[:, :-1] + lap[:, None], S[:, :-1] + 2 * lap[:, None]], 1)
+    pos: np.ndarray  # (steps + 1, K, 2) the points
+    edge: np.ndarray  # (steps + 1, K) unwrapped edge index of each point
+    u: np.ndarray  # (steps + 1, K) position on that edge, in [0, 1)
+    arc: np.ndarray  # (steps + 1, K) unwrapped arc length from the curve's vertex 0
+    lap: np.ndarray  # (K,) the curve lengths
+    ok: np.ndarray  # (K,) false where a step found no point
 
-    def window(reach):
+
+class _Polygons:
+    """K polygons of a family (one per candidate) with their arc lengths."""
+
+    def __init__(self, fam: _Family, rho: np.ndarray):
+        self.K = len(rho)
+        self.X = fam.V[None] + rho[:, None, None] * fam.U[None]
+        self.M = self.X.shape[1]
+        self.E = np.roll(self.X, -1, axis=1) - self.X
+        self.el = np.hypot(self.E[..., 0], self.E[..., 1])
+        self.S = np.concatenate([np.zeros((self.K, 1)), np.cumsum(self.el, axis=1)], axis=1)
+        self.lap = self.S[:, -1]
+        S, lap = self.S[:, :-1], self.lap[:, None]
+        self.S3 = np.concatenate([S, S + lap, S + 2 * lap], 1)
+        self.kk = np.arange(self.K)
+
+    def window(self, reach: np.ndarray) -> int:
         """Vertices ahead that cover arc ``reach[k]`` from every vertex."""
         w = 1
-        for k in range(K):
-            ahead = np.searchsorted(S3[k], S[k, :-1] + reach[k], side="right")
-            w = max(w, int((ahead - np.arange(M)).max()) + 1)
-        return min(w, M)
+        for k in range(self.K):
+            ahead = np.searchsorted(self.S3[k], self.S[k, :-1] + reach[k], side="right")
+            w = max(w, int((ahead - np.arange(self.M)).max()) + 1)
+        return min(w, self.M)
 
-    # the first point at distance t usually lies within arc 2t; always within
-    # arc 2 pi t (a convex arc inside a disc of radius t is shorter than its circle)
-    w_near, w_far = window(2.0 * t), window(2 * np.pi * 1.01 * t)
-    s0 = (start % 1.0) * lap
-    e = np.array([int(np.searchsorted(S[k], s0[k], side="right")) - 1 for k in range(K)])
-    e = np.clip(e, 0, M - 1)
-    u = np.clip((s0 - S[kk, e]) / el[kk, e], 0.0, 1.0 - 1e-12)
-    p = X[kk, e] + u[:, None] * E[kk, e]
-    t2 = t * t
-    ok = np.ones(K, dtype=bool)
-    pos, edges, us, arcs = [p], [e.copy()], [u], [S[kk, e] + u * el[kk, e]]
+    def start(self, frac: np.ndarray):
+        """Edge, position on it and point at arc-length fraction ``frac``."""
+        kk, el = self.kk, self.el
+        s0 = (frac % 1.0) * self.lap
+        e = np.array([int(np.searchsorted(self.S[k], s0[k], side="right")) - 1
+                      for k in range(self.K)])
+        e = np.clip(e, 0, self.M - 1)
+        u = np.clip((s0 - self.S[kk, e]) / el[kk, e], 0.0, _LAST_ON_EDGE)
+        return e, u, self.X[kk, e] + u[:, None] * self.E[kk, e]
 
-    def first_far(rows, e, p, w):
+    def arc(self, e: np.ndarray, u: np.ndarray) -> np.ndarray:
+        """Unwrapped arc length of position ``u`` on unwrapped edge ``e``."""
+        ei = e % self.M
+        return self.S[self.kk, ei] + u * self.el[self.kk, ei] + (e // self.M) * self.lap
+
+    def first_far(self, rows, e, p, w: int, t2):
         """For candidates ``rows``: is a vertex among the ``w`` ahead of p at
         distance >= t, and the offset of the first one (minus one)."""
-        jr = np.arange(1, w + 1)
-        idx = (e[rows][:, None] + jr[None, :]) % M
-        Q = X[rows[:, None], idx]
+        idx = (e[rows][:, None] + np.arange(1, w + 1)[None, :]) % self.M
+        Q = self.X[rows[:, None], idx]
         d2 = (Q[..., 0] - p[rows][:, None, 0]) ** 2 + (Q[..., 1] - p[rows][:, None, 1]) ** 2
         hit = d2 >= t2[rows][:, None]
         return hit.any(1), np.argmax(hit, axis=1)
 
-    sizes = sorted({min(1, M), min(8, w_near), w_near, w_far})
-    for _ in range(steps):
-        found = np.zeros(K, dtype=bool)
-        f = np.zeros(K, dtype=np.int64)
-        rows = kk
-        for w in sizes:  # most steps end on the edge they start on: look there first
-            found[rows], f[rows] = first_far(rows, e, p, w)
-            rows = rows[~found[rows]]
-            if len(rows) == 0:
-                break
-        ok &= found
-        e = e + f
-        ei = e % M
-        A0, Ed, a = X[kk, ei], E[kk, ei], el[kk, ei] ** 2
+    def on_edge(self, e, p, t2):
+        """The point at distance t from ``p`` on edge ``e`` (beyond ``p``):
+        ``(u, point)``, ``u`` clipped to [0, 1]."""
+        ei = e % self.M
+        A0, Ed, a = self.X[self.kk, ei], self.E[self.kk, ei], self.el[self.kk, ei] ** 2
         rel = A0 - p
         b = (Ed * rel).sum(-1)
         c = (rel * rel).sum(-1) - t2
@@ -676,17 +838,45 @@ def _walk(fam: _Family, rho: np.ndarray, t: np.ndarray, start: np.ndarray, steps
         with np.errstate(divide="ignore", invalid="ignore"):
             u = np.where(b <= 0, (root - b) / a, -c / (b + root))
         u = np.clip(np.nan_to_num(u, nan=1.0), 0.0, 1.0)
-        p = A0 + u[:, None] * Ed
+        return u, A0 + u[:, None] * Ed
+
+
+def _walk(fam: _Family, rho: np.ndarray, t: np.ndarray, start: np.ndarray,
+          steps: int) -> _Walk:
+    """Compass walks on ``X(rho[k])``: ``steps`` chords of length ``t[k]`` each.
+
+    Candidate ``k`` starts at arc-length fraction ``start[k]`` of its curve;
+    every step goes to the first point ahead on the curve at distance
+    ``t[k]`` (a step finds no point only for chords beyond the curve's width).
+    """
+    P = _Polygons(fam, rho)
+    w_near, w_far = P.window(_NEAR_REACH * t), P.window(_FAR_REACH * t)
+    e, u, p = P.start(start)
+    t2 = t * t
+    ok = np.ones(P.K, dtype=bool)
+    pos, edges, us, arcs = [p], [e.copy()], [u], [P.arc(e, u)]
+    sizes = sorted({min(1, P.M), min(_FIRST_LOOK, w_near), w_near, w_far})
+    for _ in range(steps):
+        found = np.zeros(P.K, dtype=bool)
+        f = np.zeros(P.K, dtype=np.int64)
+        rows = P.kk
+        for w in sizes:  # most steps end on the edge they start on: look there first
+            found[rows], f[rows] = P.first_far(rows, e, p, w, t2)
+            rows = rows[~found[rows]]
+            if len(rows) == 0:
+                break
+        ok &= found
+        e = e + f
+        u, p = P.on_edge(e, p, t2)
         at_end = u >= 1.0
         e = np.where(at_end, e + 1, e)
         u = np.where(at_end, 0.0, u)
-        ei = e % M
         pos.append(p)
         edges.append(e.copy())
         us.append(u)
-        arcs.append(S[kk, ei] + u * el[kk, ei] + (e // M) * lap)
-    return {"pos": np.array(pos), "edge": np.array(edges), "u": np.array(us),
-            "arc": np.array(arcs), "lap": lap, "ok": ok}
+        arcs.append(P.arc(e, u))
+    return _Walk(pos=np.array(pos), edge=np.array(edges), u=np.array(us), arc=np.array(arcs),
+                 lap=P.lap, ok=ok)
 
 
 def _bracket(g, lo: np.ndarray, hi: np.ndarray, tol: np.ndarray):
@@ -711,16 +901,15 @@ def _bracket(g, lo: np.ndarray, hi: np.ndarray, tol: np.ndarray):
     return lo, hi
 
 
-def _ring_check(fam: _Family, rho: float, walk: dict, k: int, n: int, A: Shape,
-                need: float, Dp: float, sep: float):
+def _ring_check(fam: _Family, rho: float, walk: _Walk, k: int, n: int, S: _Scene):
     """Robots ``0 .. n-1`` of candidate ``k`` of a walk as a ring: (n, 2)
     robots when every gap is admissible and every robot clears ``A``."""
     X = fam.curve(rho)
     M = len(X)
     T, _, cum = _turning(X)
-    P = walk["pos"][:n, k]
-    e = walk["edge"][:n, k].astype(np.int64)
-    u = walk["u"][:n, k]
+    P = walk.pos[:n, k]
+    e = walk.edge[:n, k].astype(np.int64)
+    u = walk.u[:n, k]
     e = e - (e[0] // M) * M
     # the lap closes on robot 0, one turn later
     e_to = np.r_[e[1:], e[0] + M]
@@ -728,11 +917,11 @@ def _ring_check(fam: _Family, rho: float, walk: dict, k: int, n: int, A: Shape,
     arrive = np.where(u_to > 0, e_to, e_to - 1)
     chord = np.roll(P, -1, axis=0) - P
     g = np.hypot(chord[:, 0], chord[:, 1])
-    if not ((g >= sep).all() and (g < Dp).all()):
+    if not ((g >= S.sep).all() and (g < S.Dp).all()):
         return None
     psi = cum[np.clip(arrive + 1, 0, 3 * M)] - cum[np.clip(e + 1, 0, 3 * M)]
-    req = _gap_requirements(chord, T[e % M], T[arrive % M], psi)
-    if not (req < Dp).all() or not _allowed(A, P, need).all():
+    req = _gap_requirements(chord, T[e % M], T[arrive % M], psi, S.turn)
+    if not (req < S.Dp).all() or not _allowed(S.A, P, S.need).all():
         return None
     return P
 
@@ -753,192 +942,118 @@ def _ring_count(fam: _Family, Dp: float) -> int:
     start = np.arange(_PHASES) * Dp / (_PHASES * lap)
     steps = int(math.ceil(lap / Dp)) + 2
     wk = _walk(fam, rho, t, start, steps)
-    done = wk["arc"] >= wk["arc"][0] + wk["lap"] - 1e-12 * lap
+    done = wk.arc >= wk.arc[0] + wk.lap - _LAP_ROUNDING * lap
     first = np.where(done.any(0), np.argmax(done, axis=0), steps + 1)
     return max(3, int(first.min()))
 
 
-def _ring_place(fam: _Family, n: int, A: Shape, need: float, Dp: float, sep: float):
+class _Placement(NamedTuple):
+    """Robots of a strategy and the curve they lie on."""
+
+    robots: np.ndarray  # (n, 2)
+    curve: np.ndarray  # (m, 2) CCW polygon
+
+
+class _RingSearch:
     """``n`` robots equally spaced (every gap but the closing one equal) on a
-    curve of the family: ``(robots, curve)`` or None.
+    curve of a family.
 
-    First on the smallest curve (the gap length solved for the lap); then,
-    when those gaps would be shorter than ``sep`` or not admissible (the
-    curve bends too sharply for them), on the curve grown until gaps a
-    quarter, then three quarters of the way from ``max(sep, that length)``
-    to ``Dp`` close the lap.  Each search runs for ``_PHASES`` start points.
+    :meth:`place` tries the smallest curve first (the gap length solved for
+    the lap); then, when those gaps would be shorter than ``sep`` or not
+    admissible (the curve bends too sharply for them), the curve grown until
+    gaps a little, a quarter, then three quarters of the way from
+    ``max(sep, that length)`` to ``Dp`` close the lap.  Each search runs for
+    ``_PHASES`` start points.
     """
-    lap0 = _perimeter(fam.curve(fam.rho_min))
-    # the lap grows linearly with rho: by the arc edges' lengths at rho = 1
-    arc = (np.roll(fam.V, -1, axis=0) == fam.V).all(1)
-    per_rho = float(np.hypot(*(np.roll(fam.U, -1, axis=0) - fam.U)[arc].T).sum())
-    win = Dp - sep
-    start = np.arange(_PHASES) * Dp / (_PHASES * lap0)
-    t_lo = max(sep, 1e-6 * Dp)
 
-    def residual(rho, t, st):
+    def __init__(self, fam: _Family, n: int, S: _Scene):
+        self.fam, self.n, self.S = fam, n, S
+        self.lap0 = _perimeter(fam.curve(fam.rho_min))
+        # the lap grows linearly with rho: by the arc edges' lengths at rho = 1
+        arc = (np.roll(fam.V, -1, axis=0) == fam.V).all(1)
+        self.per_rho = float(np.hypot(*(np.roll(fam.U, -1, axis=0) - fam.U)[arc].T).sum())
+        self.win = S.Dp - S.sep
+        self.start = np.arange(_PHASES) * S.Dp / (_PHASES * self.lap0)
+        self.t_lo = max(S.sep, _SHORTEST_GAP * S.Dp)
+
+    def place(self) -> _Placement | None:
+        got, base, fits_somewhere = self._on_smallest()
+        if got is not None or not fits_somewhere:
+            return got
+        return self._on_grown(base)
+
+    def residual(self, rho: np.ndarray, t: np.ndarray) -> np.ndarray:
         """Arc by which n chords overshoot one lap (P, K)."""
         Pn, K = rho.shape
-        wk = _walk(fam, rho.ravel(), t.ravel(), np.repeat(st, K), n)
-        res = wk["arc"][n] - wk["arc"][0] - wk["lap"]
-        return np.where(wk["ok"], res, np.nan).reshape(Pn, K)
+        wk = _walk(self.fam, rho.ravel(), t.ravel(), np.repeat(self.start, K), self.n)
+        res = wk.arc[self.n] - wk.arc[0] - wk.lap
+        return np.where(wk.ok, res, np.nan).reshape(Pn, K)
 
-    def finish(rho, t):
-        wk = _walk(fam, rho, t, start, n - 1)
+    def finish(self, rho: np.ndarray, t: np.ndarray) -> _Placement | None:
+        """The first phase whose ring on ``X(rho)`` with gaps ``t`` passes."""
+        wk = _walk(self.fam, rho, t, self.start, self.n - 1)
         for k in range(_PHASES):
-            if wk["ok"][k]:
-                P = _ring_check(fam, float(rho[k]), wk, k, n, A, need, Dp, sep)
+            if wk.ok[k]:
+                P = _ring_check(self.fam, float(rho[k]), wk, k, self.n, self.S)
                 if P is not None:
-                    return P, fam.curve(float(rho[k]))
+                    return _Placement(P, self.fam.curve(float(rho[k])))
         return None
 
-    # 1. the smallest curve: solve the gap length t for the lap (n gaps of
-    # t_lo cover an arc of at least n t_lo: more than the lap, no fit)
-    if n * t_lo < lap0:
-        ends = residual(np.full((_PHASES, 2), fam.rho_min),
-                        np.broadcast_to(np.array([t_lo, Dp]), (_PHASES, 2)), start)
-    else:
-        ends = np.broadcast_to(np.array([1.0, 1.0]), (_PHASES, 2))
-    fit = (ends[:, 0] < 0) & (ends[:, 1] >= 0)
-    if fit.any():
-        lo, hi = _bracket(lambda x: residual(np.full_like(x, fam.rho_min), x, start),
-                          np.full(_PHASES, t_lo), np.full(_PHASES, Dp),
-                          np.full(_PHASES, 0.02 * win / n))
-        got = finish(np.full(_PHASES, fam.rho_min), np.where(fit, lo, t_lo))
-        if got is not None:
-            return got
-    else:
-        lo = np.full(_PHASES, t_lo)
-    if not (ends[:, 1] >= 0).any():
-        return None  # too few robots even on the smallest curve
-    # 2. grown curves, the gap fixed above the smallest curve's: the smallest
-    # growth first, then more (a sharp bend wants a larger curve)
-    base = np.where(fit, lo, t_lo)
-    for q in (0.02, 0.25, 0.75):
-        t = _aim(base, Dp, q)
-        # the lap must be longer than n t: rho beyond rho_long
-        rho_long = fam.rho_min + max(0.0, n * float(t.min()) - lap0) / per_rho
-        grow = np.full(_PHASES, max(Dp, n * float(t.max()) / (2 * np.pi)))
-        lo = np.full(_PHASES, rho_long)
-        hi = lo + grow
-        for _ in range(60):  # a bracket: n chords fall short of the lap
-            short = residual(hi[:, None], t[:, None], start)[:, 0] < 0
+    def _on_smallest(self):
+        """The smallest curve: solve the gap length for the lap.  Returns the
+        placement or None, the gap lengths to grow from, and whether ``n``
+        gaps as long as ``Dp`` cover the lap (else ``n`` is too few)."""
+        fam, n, Dp = self.fam, self.n, self.S.Dp
+        smallest = np.full(_PHASES, fam.rho_min)
+        if n * self.t_lo < self.lap0:  # n gaps of t_lo cover an arc of at least n t_lo
+            ends = self.residual(np.full((_PHASES, 2), fam.rho_min),
+                                 np.broadcast_to(np.array([self.t_lo, Dp]), (_PHASES, 2)))
+        else:
+            ends = np.broadcast_to(np.array([1.0, 1.0]), (_PHASES, 2))
+        fit = (ends[:, 0] < 0) & (ends[:, 1] >= 0)
+        lo = np.full(_PHASES, self.t_lo)
+        if fit.any():
+            lo, _ = _bracket(lambda x: self.residual(np.full_like(x, fam.rho_min), x),
+                             np.full(_PHASES, self.t_lo), np.full(_PHASES, Dp),
+                             np.full(_PHASES, _BRACKET_PRECISION * self.win / n))
+            got = self.finish(smallest, np.where(fit, lo, self.t_lo))
+            if got is not None:
+                return got, None, True
+        return None, np.where(fit, lo, self.t_lo), bool((ends[:, 1] >= 0).any())
+
+    def _on_grown(self, base: np.ndarray) -> _Placement | None:
+        """Grown curves, the gap fixed above ``base``: the smallest growth
+        first, then more (a sharp bend wants a larger curve)."""
+        for q in _GROWN_AIMS:
+            t = _aim(base, self.S.Dp, q)
+            hi = self._grown_bracket(t)
+            lo = np.full(_PHASES, self._rho_long(t))
+            lo, hi = _bracket(lambda x: -self.residual(x, np.broadcast_to(t[:, None], x.shape)),
+                              lo, hi,
+                              np.full(_PHASES, _BRACKET_PRECISION * self.win / (2 * np.pi)))
+            got = self.finish(hi, t)
+            if got is not None:
+                return got
+        return None
+
+    def _rho_long(self, t: np.ndarray) -> float:
+        """The lap must be longer than n t: rho beyond this."""
+        return self.fam.rho_min + max(0.0, self.n * float(t.min()) - self.lap0) / self.per_rho
+
+    def _grown_bracket(self, t: np.ndarray) -> np.ndarray:
+        """Curves (per phase) on which n chords ``t`` fall short of the lap."""
+        grow = np.full(_PHASES, max(self.S.Dp, self.n * float(t.max()) / (2 * np.pi)))
+        hi = np.full(_PHASES, self._rho_long(t)) + grow
+        for _ in range(_MAX_DOUBLINGS):
+            short = self.residual(hi[:, None], t[:, None])[:, 0] < 0
             if short.all():
                 break
             hi = np.where(short, hi, hi + grow)
             grow *= 2
-        lo, hi = _bracket(lambda x: -residual(x, np.broadcast_to(t[:, None], x.shape), start),
-                          lo, hi, np.full(_PHASES, 0.02 * win / (2 * np.pi)))
-        got = finish(hi, t)
-        if got is not None:
-            return got
-    return None
+        return hi
 
 
-# ----------------------------------------------------------------------------- strategies
-
-
-def _subset(A: Shape, subset) -> np.ndarray:
-    """The convex subset B, resolved and checked exactly as check_capture does."""
-    from .capture import resolve_subset
-
-    return resolve_subset(A, subset)
-
-
-def _perimeter(P: np.ndarray) -> float:
-    return float(np.hypot(*(np.roll(P, -1, axis=0) - P).T).sum())
-
-
-def _family_bound(B: np.ndarray, r: float, D: float) -> int:
-    L = _perimeter(B) + 2 * math.pi * r
-    return max(3, int(math.floor(L / D - 3.0)) + 1)
-
-
-def _separation(r: float) -> float:
-    """The distance kept between consecutive robot centers: 2r and a hair."""
-    return 2.0 * r * (1.0 + _SAFETY)
-
-
-def _overlapping_pair(P: np.ndarray, r: float, tol: Tolerance, scale: float):
-    """A pair (i, j) of robot centers closer than 2r (beyond tolerance), or None."""
-    if r <= 0 or len(P) < 2:
-        return None
-    lim = 2 * r - tol.margin(scale)
-    if len(P) <= 256:
-        d = np.hypot(P[:, None, 0] - P[None, :, 0], P[:, None, 1] - P[None, :, 1])
-        np.fill_diagonal(d, np.inf)
-        bad = np.argwhere(d < lim)
-        return None if len(bad) == 0 else (int(bad[0, 0]), int(bad[0, 1]))
-    from scipy.spatial import cKDTree
-
-    pairs = cKDTree(P).query_pairs(max(lim, 0.0), output_type="ndarray")
-    if len(pairs):
-        dist = np.hypot(*(P[pairs[:, 0]] - P[pairs[:, 1]]).T)
-        bad = pairs[dist < lim]
-        if len(bad):
-            return int(bad[0, 0]), int(bad[0, 1])
-    return None
-
-
-@dataclass(frozen=True)
-class _Scene:
-    """What every strategy works with: the object with its holes filled, the
-    subset and the lengths derived from them."""
-
-    A: Shape  # the object, holes filled: robots are placed outside it
-    B: np.ndarray  # the convex subset (CCW)
-    r: float
-    c: float  # clearance
-    W: float
-
-    @property
-    def D(self) -> float:
-        return self.W + 2 * self.r
-
-    @property
-    def Dp(self) -> float:
-        """The largest gap aimed at: ``W + 2r`` less the safety slack."""
-        return self.D * (1 - _SAFETY)
-
-    @property
-    def sep(self) -> float:
-        return _separation(self.r)
-
-    @property
-    def delta(self) -> float:
-        """Extra distance of every curve from ``B_r`` (and ``A``)."""
-        return 1e-3 * self.D
-
-    @property
-    def base(self) -> float:
-        """The offset of the tightest curve: ``r + clearance + delta``."""
-        return self.r + self.c + self.delta
-
-    @property
-    def need(self) -> float:
-        """The distance a robot center keeps from ``A``."""
-        return self.r + self.c + 1e-9 * self.D
-
-    @property
-    def h(self) -> float:
-        """The sample spacing of the sampled curves."""
-        return self.D / _SAMPLES_PER_GAP
-
-
-@dataclass
-class _Option:
-    """One way of a strategy to place robots.
-
-    ``count`` is the fewest robots it found; ``place(n)`` returns
-    ``(robots, curve)`` for ``n >= count`` robots, or None; ``grow(n)``
-    likewise on the strategy's continuous family, for ``n`` robots that do
-    not fit where ``place`` puts them (slower; tried last).
-    """
-
-    kind: str
-    count: int
-    place: Callable[[int], tuple[np.ndarray, np.ndarray] | None]
-    grow: Callable[[int], tuple[np.ndarray, np.ndarray] | None] | None = None
+# ----------------------------------------------------------------------------- placers
 
 
 def _circle_n(R: float, D: float) -> int:
@@ -966,21 +1081,83 @@ def _circle_radius(R0: float, n: int, Dp: float, sep: float) -> float | None:
         return None
     if 2 * R0 * s >= sep:
         return R0
-    R = float(_aim(sep, Dp, 0.02)) / (2 * s)
+    R = float(_aim(sep, Dp, _TIGHT_AIM)) / (2 * s)
     return R if sep <= 2 * R * s < Dp else None
 
 
-def _circle_option(S: _Scene, kind: str, center: np.ndarray, R0: float) -> _Option:
+class _Circles:
     """Equally spaced robots on circles about ``center`` of radius ``>= R0``."""
 
-    def place(n):
-        R = _circle_radius(R0, n, S.Dp, S.sep)
+    def __init__(self, S: _Scene, center: np.ndarray, R0: float):
+        self.S, self.center, self.R0 = S, center, R0
+
+    def fewest(self) -> int:
+        return _circle_n(self.R0, self.S.Dp)
+
+    def place(self, n: int) -> _Placement | None:
+        R = _circle_radius(self.R0, n, self.S.Dp, self.S.sep)
         if R is None:
             return None
         a = 2 * math.pi * np.arange(n) / n
-        return center + R * np.c_[np.cos(a), np.sin(a)], _circle_curve(center, R, S.h)
+        return _Placement(self.center + R * np.c_[np.cos(a), np.sin(a)],
+                          _circle_curve(self.center, R, self.S.h))
 
-    return _Option(kind, _circle_n(R0, S.Dp), place)
+
+class _Samples:
+    """Robots on the samples of one curve: ``count`` at fewest, more spread
+    so that the largest gap requirement is small."""
+
+    def __init__(self, S: _Scene, count: int, cv: _Curve):
+        self.S, self.count, self.cv = S, count, cv
+
+    def place(self, n: int) -> _Placement | None:
+        idx = _spread(self.cv, n, self.S.Dp) if n >= self.count else None
+        return None if idx is None else _Placement(self.cv.X[np.sort(idx)], self.cv.X)
+
+
+class _Rings:
+    """Equal-gap rings on the offsets of ``B`` (``"hull"``) or of the hull
+    of ``A`` (``"ahull"``) far enough out that every robot clears ``A``;
+    placements are kept per ``n``."""
+
+    def __init__(self, S: _Scene, kind: str):
+        self.S, self.kind = S, kind
+        self._placed: dict[int, _Placement | None] = {}
+
+    @cached_property
+    def family(self) -> _Family:
+        S = self.S
+        if self.kind == "hull":
+            return _offset_family(S.B, S.base + _far(S))
+        return _offset_family(convex_hull(S.A.exterior), S.base)
+
+    def place(self, n: int) -> _Placement | None:
+        if n not in self._placed:
+            self._placed[n] = _RingSearch(self.family, n, self.S).place()
+        return self._placed[n]
+
+    def fewest(self) -> int | None:
+        """The fewest robots placed, None if none within ``_EXTRA_ROBOTS`` of
+        the family's fewest equal-gap ring on its smallest curve."""
+        n0 = _ring_count(self.family, self.S.Dp)
+        return next((n for n in range(n0, n0 + _EXTRA_ROBOTS + 1) if self.place(n) is not None),
+                    None)
+
+
+def _family_placer(S: _Scene, kind: str) -> _Circles | _Rings:
+    """The continuous family of a strategy: circles for ``"subset-circle"``
+    (about the circle of ``B``, large enough to clear all of ``A``), rings on
+    offsets otherwise."""
+    if kind != "subset-circle":
+        return _Rings(S, kind)
+    center, RB = min_enclosing_circle(S.B)
+    R0 = RB + S.base
+    if not S.A.is_convex:  # a circle that clears all of A
+        R0 = max(R0, float(np.hypot(*(S.A.exterior - center).T).max()) + S.base)
+    return _Circles(S, center, R0)
+
+
+# ----------------------------------------------------------------------------- strategies
 
 
 def _far(S: _Scene) -> float:
@@ -989,7 +1166,12 @@ def _far(S: _Scene) -> float:
         return 0.0
     import shapely
 
-    return float(shapely.hausdorff_distance(shapely.Polygon(S.B), S.A.geometry)) * 1.01
+    return float(shapely.hausdorff_distance(shapely.Polygon(S.B), S.A.geometry)) * _FAR_GROWTH
+
+
+def _spacing() -> np.ndarray:
+    """Fractions of the way from the tightest curve to the farthest, ``[0, 1]``."""
+    return np.linspace(0, 1, _FAMILY_CURVES) ** 2
 
 
 def _curve_family(S: _Scene, kind: str, fallback: bool = False):
@@ -1006,35 +1188,39 @@ def _curve_family(S: _Scene, kind: str, fallback: bool = False):
             return
         center, RB = min_enclosing_circle(S.B)
         far = float(np.hypot(*(ext - center).T).max()) + base
-        radii = [RB + base] if S.A.is_convex else list(
-            RB + base + (far - RB - base) * np.linspace(0, 1, 9) ** 2)
+        radii = [RB + base] if S.A.is_convex else list(RB + base + (far - RB - base) * _spacing())
         for R in radii:
             yield _circle_curve(center, R, h)
         return
     poly = S.B if kind == "hull" else convex_hull(ext)
     far = _far(S) if kind == "hull" else 0.0
     if fallback:
-        for f in (0.125, 0.25, 0.5, 1.0):
+        for f in _FALLBACK_OFFSETS:
             yield _offset_curve(poly, base + far + f * S.D, h)
     elif far == 0.0:
         yield _offset_curve(poly, base, h)
     else:
-        for t in np.linspace(0, 1, 9) ** 2:
+        for t in _spacing():
             yield _offset_curve(poly, base + t * far, h)
 
 
-def _on_curves(S: _Scene, kind: str, first_only: bool = True):
-    """(count, curve) of the best sampled curve of a strategy family, or None."""
+def _on_curves(S: _Scene, kind: str, first_only: bool = True) -> _Samples | None:
+    """Robots on the best sampled curve of a strategy family, or None.
+
+    The primary curves first, the fallback ones only when none holds a
+    placement; ``first_only``: the first curve that holds one (else the one
+    with the fewest robots among the primary curves).
+    """
     best = None
     for fallback in (False, True):
         for X in _curve_family(S, kind, fallback):
-            cv = _make_curve(S.A, X, S.need, S.Dp, S.sep, kind)
-            cnt, _ = _greedy(cv, S.Dp)
-            if cnt is None:
+            cv = _make_curve(S, X)
+            lap = _greedy(cv, S.Dp)
+            if lap is None:
                 continue
-            cnt = max(cnt, 3)
-            if best is None or cnt < best[0]:
-                best = (cnt, cv)
+            count = max(lap.count, 3)
+            if best is None or count < best.count:
+                best = _Samples(S, count, cv)
             if first_only or fallback:
                 break
         if best is not None:
@@ -1042,75 +1228,99 @@ def _on_curves(S: _Scene, kind: str, first_only: bool = True):
     return best
 
 
-def _ring_family(S: _Scene, kind: str) -> _Family:
-    """The continuous family behind a strategy's offset curves: offsets of
-    ``B`` (``"hull"``) or of the hull of ``A`` (``"ahull"``) far enough out
-    that every robot on them clears ``A``."""
-    if kind == "hull":
-        return _offset_family(S.B, S.base + _far(S))
-    return _offset_family(convex_hull(S.A.exterior), S.base)
+@dataclass(frozen=True)
+class _Option:
+    """One way of a strategy to place robots.
 
+    ``count`` is the fewest robots it found; ``placer.place(n)`` returns a
+    :class:`_Placement` for ``n >= count`` robots, or None.  When
+    ``growable``, ``n`` robots that do not fit where ``placer`` puts them
+    may go on the strategy's continuous family (:meth:`grow`; slower,
+    tried last).
+    """
 
-def _fallback(S: _Scene, kind: str):
-    """``(place, fewest)`` of a strategy's continuous family: ``place(n)``
-    gives ``(robots, curve)`` or None, ``fewest()`` the fewest robots it
-    places (None if none within a few of the family's fewest equal-gap
-    ring on its smallest curve).  Circles for ``"subset-circle"`` (one that
-    clears all of ``A``), equal-gap rings on offsets otherwise."""
-    if kind == "subset-circle":
-        center, RB = min_enclosing_circle(S.B)
-        R0 = RB + S.base
-        if not S.A.is_convex:  # a circle that clears all of A
-            R0 = max(R0, float(np.hypot(*(S.A.exterior - center).T).max()) + S.base)
-        opt = _circle_option(S, kind, center, R0)
-        return opt.place, lambda: opt.count
-    fam = _ring_family(S, kind)
-    cache = {}
+    kind: str
+    count: int
+    placer: _Circles | _Samples | _Rings
+    growable: bool = False
 
-    def place(n):
-        if n not in cache:
-            cache[n] = _ring_place(fam, n, S.A, S.need, S.Dp, S.sep)
-        return cache[n]
-
-    def fewest():
-        n0 = _ring_count(fam, S.Dp)
-        return next((n for n in range(n0, n0 + _EXTRA_ROBOTS + 1) if place(n) is not None),
-                    None)
-
-    return place, fewest
+    def grow(self, S: _Scene, n: int) -> _Placement | None:
+        return _family_placer(S, self.kind).place(n)
 
 
 def _option(S: _Scene, kind: str, first_only: bool) -> _Option | None:
-    """How strategy kind ``kind`` places robots: on its sampled curves (robots
+    """How curve family ``kind`` places robots: on its sampled curves (robots
     that avoid the parts of ``A`` outside ``B``), else on its continuous
     family (gaps solved exactly: windows ``[2r, W + 2r)`` too narrow for
     samples).  None when neither finds a placement."""
     if kind == "enclosing-circle":
         center, RA = min_enclosing_circle(np.concatenate([S.A.exterior, S.B]))
-        return _circle_option(S, kind, center, RA + S.base)
-    got = _on_curves(S, kind, first_only)
-    if got is None:
-        place, fewest = _fallback(S, kind)
-        n = fewest()
-        return None if n is None else _Option(kind, n, place)
-    cnt, cv = got
-
-    def place(n):
-        idx = _spread(cv, n, S.Dp) if n >= cnt else None
-        return None if idx is None else (cv.X[np.sort(idx)], cv.X)
-
-    def grow(n):  # more robots than fit on the sampled curve: a grown one
-        return _fallback(S, kind)[0](n)
-
-    return _Option(kind, cnt, place, grow)
+        circles = _Circles(S, center, RA + S.base)
+        return _Option(kind, circles.fewest(), circles)
+    samples = _on_curves(S, kind, first_only)
+    if samples is not None:
+        return _Option(kind, samples.count, samples, growable=True)
+    family = _family_placer(S, kind)
+    count = family.fewest()
+    return None if count is None else _Option(kind, count, family)
 
 
-def _finish(shape: Shape, S: _Scene, tol, robots, strategy, bound, curve) -> Formation:
+#: The curve families each strategy tries ("ahull": offsets of the hull of A).
+_KINDS = {"enclosing-circle": ("enclosing-circle",), "subset-circle": ("subset-circle",),
+          "hull": ("hull",), "fewest": ("hull", "ahull", "subset-circle", "enclosing-circle")}
+
+
+def _options(S: _Scene, strategy: str, what: str) -> list[_Option]:
+    """The options of every curve family of ``strategy`` (at least one)."""
+    options, failed = [], []
+    for kind in _KINDS[strategy]:
+        if kind == "ahull" and S.A.is_convex:
+            continue  # the hull of A is B: the same curves as "hull"
+        opt = _option(S, kind, first_only=(strategy != "fewest"))
+        if opt is None:
+            failed.append(kind)
+        else:
+            options.append(opt)
+    if not options:
+        raise InfeasibleError(
+            f"strategy {strategy!r} found no placement of {what} robots of radius {S.r:g}: on "
+            f"none of its curves ({', '.join(failed)}) do robots at least 2r apart, with "
+            f"every gap < W + 2r = {S.D:.6g} and admissible, clear the object"
+        )
+    return options
+
+
+def _check_window(S: _Scene, strategy: str, what: str) -> None:
+    """Raise when no gap can be both ``>= 2r`` and ``< W + 2r`` (with the slack
+    and the capture check's margin)."""
+    if not S.sep < S.Dp:
+        raise InfeasibleError(
+            f"strategy {strategy!r} cannot place {what} robots of radius {S.r:g}: neighbouring "
+            f"robots must be at least 2r = {2 * S.r:.6g} apart (they are discs) and less than "
+            f"W + 2r = {S.D:.6g} apart (the gap rule), and the width W = {S.W:.3g} leaves no "
+            f"room between them with the safety slack kept on both sides (relative "
+            f"tolerance.formation_slack = {S.tol.formation_slack:g}; the capture check's margin "
+            f"{S.tol.margin(S.D):.3g} twice below W + 2r)"
+        )
+
+
+def _overlapping_pair(P: np.ndarray, S: _Scene):
+    """A pair (i, j) of robot centers closer than 2r (beyond tolerance), or None."""
+    if S.r <= 0:
+        return None
+    i, j, _ = close_pairs(P, 2 * S.r - S.tol.margin(S.D))
+    return None if len(i) == 0 else (int(i[0]), int(j[0]))
+
+
+def _finish(S: _Scene, robots: np.ndarray, strategy: str, bound: int,
+            curve: np.ndarray) -> Formation:
+    """The formation of these robots, checked: outside the object, ``2r``
+    apart, captured (else InfeasibleError)."""
     import shapely
 
     if shapely.contains_xy(S.A.geometry, robots[:, 0], robots[:, 1]).any():
         raise InfeasibleError(f"strategy {strategy!r} put a robot inside the object")
-    pair = _overlapping_pair(robots, S.r, tol, S.D)
+    pair = _overlapping_pair(robots, S)
     if pair is not None:
         i, j = pair
         raise InfeasibleError(
@@ -1118,7 +1328,7 @@ def _finish(shape: Shape, S: _Scene, tol, robots, strategy, bound, curve) -> For
             f"(centers {np.hypot(*(robots[i] - robots[j])):.6g} apart, below 2r = {2 * S.r:.6g})"
         )
     # every robot is outside the exterior ring: judged with the holes filled
-    res = check_capture(shape, robots, S.r, subset=S.B, tolerance=tol, order="given")
+    res = check_capture(S.shape, robots, S.r, subset=S.B, tolerance=S.tol, order="given")
     if not res:
         raise InfeasibleError(
             f"strategy {strategy!r} built a formation that fails the capture "
@@ -1130,8 +1340,37 @@ def _finish(shape: Shape, S: _Scene, tol, robots, strategy, bound, curve) -> For
     )
 
 
-_KINDS = {"enclosing-circle": ("enclosing-circle",), "subset-circle": ("subset-circle",),
-          "hull": ("hull",), "fewest": ("hull", "ahull", "subset-circle", "enclosing-circle")}
+def _place(S: _Scene, options: list[_Option], strategy: str, n: int | None,
+           bound: int) -> Formation:
+    """The first option (fewest robots first, grown curves last) whose
+    placement of the target count passes :func:`_finish`."""
+    n_best = min(o.count for o in options)
+    if n is not None and n < n_best:
+        raise InfeasibleError(
+            f"n={n} robots are too few for strategy {strategy!r}: "
+            f"the smallest feasible n is {n_best}"
+        )
+    target = n_best if n is None else n
+    tries = [(o.kind, o.placer.place) for o in sorted(options, key=lambda o: o.count)
+             if o.count <= target]
+    tries += [(o.kind + " grown", partial(o.grow, S)) for o in options if o.growable]
+    errors = []
+    for kind, place in tries:
+        got = place(target)
+        if got is None:
+            errors.append(f"{kind}: {target} robots do not fit")
+            continue
+        try:
+            return _finish(S, np.asarray(got.robots, dtype=np.float64), strategy, bound,
+                           got.curve)
+        except InfeasibleError as e:
+            errors.append(f"{kind}: {e}")
+    raise InfeasibleError(
+        f"strategy {strategy!r} found no placement of n={target} robots of radius {S.r:g} "
+        f"that capture the object with every two robots at least 2r apart"
+        + (f" ({'; '.join(errors)})" if errors else "")
+        + ("; try fewer robots" if n is not None and n > n_best else "")
+    )
 
 
 def formation(shape, radius, *, strategy: str = "fewest", n: int | None = None,
@@ -1166,7 +1405,9 @@ def formation(shape, radius, *, strategy: str = "fewest", n: int | None = None,
         when convex, else :func:`corral.subsets.default_subset` of the
         filled ``A`` (the one :func:`~corral.capture.check_capture` uses).
     tolerance : Tolerance or float, optional
-        Passed to :func:`~corral.capture.check_capture`.
+        The margins of the construction (``formation_slack``,
+        ``formation_offset``, ``formation_turn``; the module docstring) and
+        of the final :func:`~corral.capture.check_capture`.
 
     Returns
     -------
@@ -1189,7 +1430,7 @@ def formation(shape, radius, *, strategy: str = "fewest", n: int | None = None,
     --------
     >>> f = formation([[0, 0], [1, 0], [1, 1], [0, 1]], 0.1,
     ...               strategy="enclosing-circle")
-    >>> f.n, bool(f.capture)
+    >>> f.n, bool(f)
     (4, True)
     >>> formation([[0, 0], [1, 0], [1, 1], [0, 1]], 0.1, n=3,
     ...           strategy="enclosing-circle")
@@ -1208,66 +1449,14 @@ def formation(shape, radius, *, strategy: str = "fewest", n: int | None = None,
     r = as_radius(radius)
     c = as_radius(clearance, name="clearance")
     tol: Tolerance = as_tolerance(tolerance)
-    if strategy not in STRATEGIES:
-        raise InvalidParameterError(
-            f"strategy must be one of {', '.join(map(repr, STRATEGIES))}; got {strategy!r}"
-        )
+    strategy = as_choice(strategy, "strategy", STRATEGIES)
     if n is not None:
         n = as_int(n, "n", low=3, high=MAX_ROBOTS)
-    A = A0.filled
-    B = _subset(A, subset)
-    W = float(width(B).value)
-    if not W + 2 * r > 0:
-        raise InvalidParameterError("the subset has zero width and radius is 0")
-    S = _Scene(A, B, r, c, W)
+    S = _scene(A0, r, c, subset, tol)
     what = "any number of" if n is None else f"n={n}"
-    if not S.sep < S.Dp:
-        raise InfeasibleError(
-            f"strategy {strategy!r} cannot place {what} robots of radius {r:g}: neighbouring "
-            f"robots must be at least 2r = {2 * r:.6g} apart (they are discs) and less than "
-            f"W + 2r = {S.D:.6g} apart (the gap rule), and the width W = {W:.3g} leaves no "
-            f"room within the relative safety slack {_SAFETY:g} kept on both sides"
-        )
-    bound = _family_bound(B, r, S.D)
-    options, failed = [], []
-    for kind in _KINDS[strategy]:
-        if kind == "ahull" and A.is_convex:
-            continue  # the hull of A is B: the same curves as "hull"
-        opt = _option(S, kind, first_only=(strategy != "fewest"))
-        (failed if opt is None else options).append(kind if opt is None else opt)
+    _check_window(S, strategy, what)
+    options = _options(S, strategy, what)
+    bound = _family_bound(S.B, r, S.D)
     if strategy == "enclosing-circle":
         bound = max(bound, options[0].count)
-    if not options:
-        raise InfeasibleError(
-            f"strategy {strategy!r} found no placement of {what} robots of radius {r:g}: on "
-            f"none of its curves ({', '.join(failed)}) do robots at least 2r apart, with "
-            f"every gap < W + 2r = {S.D:.6g} and admissible, clear the object"
-        )
-    n_best = min(o.count for o in options)
-    if n is not None and n < n_best:
-        raise InfeasibleError(
-            f"n={n} robots are too few for strategy {strategy!r}: "
-            f"the smallest feasible n is {n_best}"
-        )
-    target = n_best if n is None else n
-    errors = []
-    tries = [(o.kind, o.place) for o in sorted(options, key=lambda o: o.count)
-             if o.count <= target]
-    tries += [(o.kind + " grown", o.grow) for o in options if o.grow is not None]
-    for kind, place in tries:
-        got = place(target)
-        if got is None:
-            errors.append(f"{kind}: {target} robots do not fit")
-            continue
-        robots, curve = got
-        try:
-            return _finish(A0, S, tol, np.asarray(robots, dtype=np.float64), strategy, bound,
-                           curve)
-        except InfeasibleError as e:
-            errors.append(f"{kind}: {e}")
-    raise InfeasibleError(
-        f"strategy {strategy!r} found no placement of n={target} robots of radius {r:g} "
-        f"that capture the object with every two robots at least 2r apart"
-        + (f" ({'; '.join(errors)})" if errors else "")
-        + ("; try fewer robots" if n is not None and n > n_best else "")
-    )
+    return _place(S, options, strategy, n, bound)

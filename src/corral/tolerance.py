@@ -60,6 +60,23 @@ class Tolerance:
         the scene's length scale: every piece of its outer approximation is
         shrunk by it, so no rounding can close a passage (``verify`` rejects
         values below ``1e-11``).  Default ``1e-8``.
+    formation_slack : float
+        :func:`corral.formation` aims every gap below
+        ``(W + 2r)(1 - formation_slack)`` and keeps robot centers
+        ``2r (1 + formation_slack)`` apart.  Default ``1e-7``.
+    formation_offset : float
+        Every curve of :func:`corral.formation` keeps
+        ``formation_offset * (W + 2r)`` away from ``B_r`` and the
+        clearance.  Default ``1e-3``.
+    formation_turn : float
+        A gap of :func:`corral.formation` skips an arc that turns by less
+        than ``pi - formation_turn`` radians.  Default ``1e-6``.
+    disc_slack : float
+        The strict rules of :func:`corral.capturing_discs` keep
+        ``disc_slack * (W + 2r)`` of slack.  Default ``1e-7``.
+    disc_contact : float
+        Capturing discs keep robots ``disc_contact * (W + 2r)`` farther
+        apart than ``2r`` (a contact: only a rounding hair).  Default ``1e-12``.
     """
 
     rel: float = 1e-9
@@ -68,11 +85,18 @@ class Tolerance:
     collinear: float = 1e-12
     normal_resolution: float = 1e-6
     proof_margin: float = 1e-8
+    formation_slack: float = 1e-7
+    formation_offset: float = 1e-3
+    formation_turn: float = 1e-6
+    disc_slack: float = 1e-7
+    disc_contact: float = 1e-12
 
     def __post_init__(self) -> None:
         from ._checks import as_nonnegative
 
-        for name in ("rel", "abs", "angle", "collinear", "normal_resolution", "proof_margin"):
+        for name in ("rel", "abs", "angle", "collinear", "normal_resolution", "proof_margin",
+                     "formation_slack", "formation_offset", "formation_turn", "disc_slack",
+                     "disc_contact"):
             object.__setattr__(self, name, as_nonnegative(getattr(self, name), f"tolerance.{name}"))
 
     def margin(self, scale: float) -> float:
