@@ -47,7 +47,7 @@ for name, A in (("E", E), ("L", L)):
         corral.check_capture(A, f.robots[np.random.default_rng(1).permutation(f.n)], 0.05).to_dict())
     out[name + "/batch"] = corral.check_capture_batch(
         A, np.stack([f.robots, 1.5 * f.robots]), 0.05).tolist()
-    d = corral.capturing_discs(A, f.robots, 0.05, maximal=True, iterations=20)
+    d = corral.capturing_discs(A, f.robots, 0.05, maximal=True, max_iterations=20)
     out[name + "/discs"] = clean(d.to_dict())
     out[name + "/sample"] = d.sample(3).round(12).tolist()
     v = corral.verify(A, f.robots, 0.05)

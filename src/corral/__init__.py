@@ -7,9 +7,9 @@ independent capturing discs (:func:`capturing_discs`) and the moving cage
 (:func:`plan_transport`); :func:`verify` judges any placement independently.
 """
 
-from . import examples
+from . import examples, plot
 from .capture import REASONS, CaptureResult, check_capture, check_capture_batch
-from .discs import CapturingDiscs, best_cage, capturing_discs
+from .discs import CapturingDiscs, best_cage, capturing_discs, is_capturing
 from .errors import (
     CorralError,
     InfeasibleError,
@@ -22,7 +22,9 @@ from .readers import from_curve, from_implicit, read_image, read_shape, read_svg
 from .shapes import Shape, as_points, as_pose, as_shape, transform_points
 from .subsets import (
     METHODS,
+    Circle,
     ConvexSubset,
+    Inradius,
     convex_pieces,
     convex_subset,
     default_subset,
@@ -30,8 +32,16 @@ from .subsets import (
     minimum_convex_partition,
 )
 from .tolerance import DEFAULT_TOLERANCE, Tolerance
-from .transport import PlanCheck, TransportPlan, plan_transport
-from .verify import STATUSES, PathCheck, Verdict, check_path, verify
+from .transport import CageDiscs, PlanCheck, TransportPlan, plan_transport
+from .verify import (
+    PATH_REASONS,
+    STATUSES,
+    VERDICT_REASONS,
+    PathCheck,
+    Verdict,
+    check_path,
+    verify,
+)
 from .width import Width, convex_hull, diameter_function, width
 
 __version__ = "0.1.0"
@@ -39,15 +49,20 @@ __version__ = "0.1.0"
 __all__ = [
     "DEFAULT_TOLERANCE",
     "METHODS",
+    "PATH_REASONS",
     "REASONS",
     "STATUSES",
     "STRATEGIES",
+    "VERDICT_REASONS",
+    "CageDiscs",
     "CaptureResult",
     "CapturingDiscs",
+    "Circle",
     "ConvexSubset",
     "CorralError",
     "Formation",
     "InfeasibleError",
+    "Inradius",
     "InvalidParameterError",
     "InvalidShapeError",
     "MissingDependencyError",
@@ -76,9 +91,11 @@ __all__ = [
     "from_curve",
     "from_implicit",
     "inradius_bounds",
+    "is_capturing",
     "min_enclosing_circle",
     "minimum_convex_partition",
     "plan_transport",
+    "plot",
     "read_image",
     "read_shape",
     "read_svg",
