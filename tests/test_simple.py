@@ -410,6 +410,65 @@ def test_spiky_star(method):
     assert not shapely.LinearRing(bad).is_simple
 
 
+@pytest.mark.parametrize("seed", range(4))
+def test_sweep_status_split_into_many_blocks(monkeypatch, seed):
+    """Blocks of at most 4 records: locating, replacing, inserting and removing
+    records cross block boundaries all the time; the answers stay GEOS's."""
+    import corral._simple as simple
+
+    monkeypatch.setattr(simple, "_SWEEP_BLOCK", 2)
+    rng = np.random.default_rng(seed)
+    good = spiky_star(600, rng) if seed % 2 else clean(star_shaped(rng, 400))
+    bad = good.copy()
+    k = 2 * int(rng.integers(0, len(good) // 2 - 3))
+    bad[k] = 0.5 * (good[k + 3] + good[k + 4])
+    hole = 0.1 * square(-1, 1, ccw=False)  # well inside the inner radius 0.2
+    for rings in ([good], [bad], [good, hole], [bad, hole]):
+        expected = shapely.Polygon(rings[0], rings[1:]).is_valid
+        assert (find_self_intersection(rings, method="sweep") is None) == expected
+        assert (find_self_intersection(rings, method="grid") is None) == expected
+    assert not shapely.Polygon(bad).is_valid  # the moved vertex made a crossing
+
+
+def toothed_bars(k, t, tooth):
+    """``k`` bars ``[0, 10] x [2j, 2j + 1]``; bar ``t`` has a triangular tooth of
+    height ``|tooth|`` on its top (``tooth > 0``) or bottom side, which reaches
+    into the next bar when it is longer than 1 (then it crosses that bar's edge,
+    the only crossing)."""
+    rings = []
+    for j in range(k):
+        y0, y1 = 2.0 * j, 2.0 * j + 1
+        a, b, c = 4 + 0.3 * j, 4.1 + 0.3 * j, 4.2 + 0.3 * j
+        bottom, top = [[0, y0], [10, y0]], [[10, y1], [0, y1]]
+        if j == t and tooth < 0:
+            bottom = [[0, y0], [a, y0], [b, y0 + tooth], [c, y0], [10, y0]]
+        elif j == t:
+            top = [[10, y1], [c, y1], [b, y1 + tooth], [a, y1], [0, y1]]
+        rings.append(np.array(bottom + top, float))
+    return rings
+
+
+@pytest.mark.parametrize("transpose", [False, True])
+@pytest.mark.parametrize("tooth", [1.5, -1.5, 0.5, -0.5])
+def test_sweep_finds_a_crossing_next_to_a_block_boundary(monkeypatch, tooth, transpose):
+    """With blocks of at most 4 records, the one crossing pair becomes adjacent
+    across a block boundary for some position of the tooth: a neighbour looked
+    up in the wrong block would miss it."""
+    import corral._simple as simple
+
+    monkeypatch.setattr(simple, "_SWEEP_BLOCK", 2)
+    for t in range(1, 11):
+        rings = toothed_bars(12, t, tooth)
+        if transpose:  # x and y swapped (and the rings reversed to stay CCW)
+            rings = [r[::-1, ::-1].copy() for r in rings]
+        got = find_self_intersection(rings, method="sweep")
+        if abs(tooth) > 1:
+            assert got is not None and "crosses" in got.what, (t, got)
+        else:
+            assert got is None, (t, got)
+        assert (find_self_intersection(rings, method="grid") is None) == (got is None)
+
+
 def pixel_rings(img) -> list[np.ndarray]:
     """Boundary of a pixel set as rings of unit steps (every corner kept)."""
     edges = {}
@@ -468,7 +527,8 @@ def test_bad_input(rings, match):
 
 
 def test_bad_method():
-    with pytest.raises(InvalidParameterError, match="method must be one of"):
+    with pytest.raises(InvalidParameterError,
+                       match="^method must be one of 'auto', 'grid', 'sweep'; got 'fast'$"):
         find_self_intersection([square(0, 1)], method="fast")
 
 

@@ -52,7 +52,8 @@ from typing import Literal, NamedTuple
 
 import numpy as np
 
-from .errors import InvalidParameterError, InvalidShapeError
+from ._checks import as_choice
+from .errors import InvalidShapeError
 
 __all__ = ["SelfIntersection", "find_self_intersection"]
 
@@ -99,6 +100,9 @@ _GRID_MAX_CELLS_AXIS = 2**30
 
 #: Sweep status: blocks of segments are split when longer than this.
 _SWEEP_BLOCK = 512
+#: The sweep's static bound is widened by this relative amount against the
+#: rounding of its own computation (a few operations).
+_BOUND_ROUNDING = 1e-12
 
 
 class SelfIntersection(NamedTuple):
@@ -301,7 +305,14 @@ def _report_duplicate(rg: _Rings, u: int, v: int) -> SelfIntersection:
 
 
 def _in_box(px, py, ax, ay, bx, by) -> bool:
+    """Whether point ``p`` lies in the bounding box of ``a`` and ``b``."""
     return min(ax, bx) <= px <= max(ax, bx) and min(ay, by) <= py <= max(ay, by)
+
+
+def _in_boxes(px, py, ux, uy, wx, wy) -> np.ndarray:
+    """:func:`_in_box` for arrays."""
+    return ((np.minimum(ux, wx) <= px) & (px <= np.maximum(ux, wx))
+            & (np.minimum(uy, wy) <= py) & (py <= np.maximum(uy, wy)))
 
 
 def _crossing_point(ax, ay, bx, by, cx, cy, dx, dy) -> tuple[float, float]:
@@ -367,20 +378,11 @@ def _first_hit(rg: _Rings, si: np.ndarray, ti: np.ndarray) -> int:
     ax, ay, bx, by, cx, cy, dx, dy = (v[keep] for v in (ax, ay, bx, by, cx, cy, dx, dy))
     o3 = _orient_signs(cx, cy, dx, dy, ax, ay)
     o4 = _orient_signs(cx, cy, dx, dy, bx, by)
-
-    def inside(px, py, ux, uy, wx, wy):
-        return (
-            (np.minimum(ux, wx) <= px)
-            & (px <= np.maximum(ux, wx))
-            & (np.minimum(uy, wy) <= py)
-            & (py <= np.maximum(uy, wy))
-        )
-
     hit = (o1 * o2 < 0) & (o3 * o4 < 0)
-    hit |= (o1 == 0) & inside(cx, cy, ax, ay, bx, by)
-    hit |= (o2 == 0) & inside(dx, dy, ax, ay, bx, by)
-    hit |= (o3 == 0) & inside(ax, ay, cx, cy, dx, dy)
-    hit |= (o4 == 0) & inside(bx, by, cx, cy, dx, dy)
+    hit |= (o1 == 0) & _in_boxes(cx, cy, ax, ay, bx, by)
+    hit |= (o2 == 0) & _in_boxes(dx, dy, ax, ay, bx, by)
+    hit |= (o3 == 0) & _in_boxes(ax, ay, cx, cy, dx, dy)
+    hit |= (o4 == 0) & _in_boxes(bx, by, cx, cy, dx, dy)
     found = np.flatnonzero(hit)
     return int(k[found[0]]) if found.size else -1
 
@@ -432,15 +434,31 @@ class _TooCostly(Exception):
     """The grid would cost more than the sweep."""
 
 
-def _grid(rg: _Rings, budget: bool):
-    """Test every pair of segments whose boxes share a grid cell.
+class _Cells(NamedTuple):
+    """The segments' bounding boxes and the ranges of grid cells they cover."""
 
-    Cells are squares of about the segments' own size; a segment covering
-    more than ``_GRID_LONG_CELLS`` cells is tested against all segments whose
-    box meets its own instead.  With ``budget``, raise :class:`_TooCostly`
-    as soon as the work is seen to exceed the budget.  A report or None.
-    """
-    x, y, nxt, prv = rg.x, rg.y, rg.nxt, rg.prv
+    x0: np.ndarray
+    x1: np.ndarray
+    y0: np.ndarray
+    y1: np.ndarray
+    cx0: np.ndarray
+    """First cell column of each segment."""
+    cy0: np.ndarray
+    """First cell row of each segment."""
+    ncx: np.ndarray
+    """Cell columns each segment covers."""
+    ncy: np.ndarray
+    """Cell rows each segment covers."""
+    ny: int
+    """Rows of the grid (cell keys are ``column * ny + row``)."""
+    columns: int
+    """Columns of the grid."""
+
+
+def _grid_cells(rg: _Rings) -> _Cells:
+    """Square cells of about the segments' own size (a quantile of their
+    bounding-box sides) and the cell range of every segment."""
+    x, y, nxt = rg.x, rg.y, rg.nxt
     n = rg.n
     bx_, by_ = x[nxt], y[nxt]
     x0, x1 = np.minimum(x, bx_), np.maximum(x, bx_)
@@ -457,33 +475,24 @@ def _grid(rg: _Rings, budget: bool):
     cx1 = np.floor((x1 - ox) / h).astype(np.int64)
     cy0 = np.floor((y0 - oy) / h).astype(np.int64)
     cy1 = np.floor((y1 - oy) / h).astype(np.int64)
-    ncx = cx1 - cx0 + 1
-    ncy = cy1 - cy0 + 1
-    ncell = ncx * ncy
-    is_long = ncell > _GRID_LONG_CELLS
-    long_ids = np.flatnonzero(is_long)
-    if budget and long_ids.size > max(_GRID_MAX_LONG, n // 100_000 * _GRID_MAX_LONG):
-        raise _TooCostly
-    short = np.flatnonzero(~is_long)
-    ny = int(cy1.max()) + 1
-    limit = _GRID_PAIRS_PER_SEGMENT * n + _GRID_PAIRS_CONSTANT
-    if budget and (int(cx1.max()) + 1) * ny <= 4 * n:
-        # a coarse grid (long segments): pairs sharing a home cell are a
-        # cheap lower bound of the work
-        home = np.bincount(cx0[short] * ny + cy0[short])
-        if int((home * (home - 1) // 2).sum()) > limit:
-            raise _TooCostly
+    return _Cells(x0, x1, y0, y1, cx0, cy0, cx1 - cx0 + 1, cy1 - cy0 + 1,
+                  int(cy1.max()) + 1, int(cx1.max()) + 1)
 
-    # Incidences (segment, cell) of the short segments: most cover at most
-    # 2 x 2 cells and are listed corner by corner, the others cell by cell.
-    wx, wy = ncx[short], ncy[short]
-    small = (wx <= 2) & (wy <= 2)
+
+def _incidences(c: _Cells, short: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``(segment, cell key)`` of every cell a short segment covers, sorted by key.
+
+    Most segments cover at most 2 x 2 cells and are listed corner by
+    corner, the others cell by cell.
+    """
+    cx0, cy0, ncx, ncy = c.cx0, c.cy0, c.ncx, c.ncy
+    small = (ncx[short] <= 2) & (ncy[short] <= 2)
     sm = short[small]
     right = sm[ncx[sm] == 2]
     up = sm[ncy[sm] == 2]
     both = right[ncy[right] == 2]
     mid = short[~small]
-    reps = ncell[mid]
+    reps = ncx[mid] * ncy[mid]
     mseg = np.repeat(mid, reps)
     off = np.arange(mseg.size, dtype=np.int64) - np.repeat(np.cumsum(reps) - reps, reps)
     seg = np.concatenate((sm, right, up, both, mseg))
@@ -493,7 +502,7 @@ def _grid(rg: _Rings, budget: bool):
     ccy = np.concatenate(
         (cy0[sm], cy0[right], cy0[up] + 1, cy0[both] + 1, cy0[mseg] + off // ncx[mseg])
     )
-    key = ccx * ny + ccy
+    key = ccx * c.ny + ccy
     if not key.size:
         key = np.zeros(1, np.int64)  # no short segment (cannot happen)
         seg = np.zeros(1, np.intp)
@@ -506,18 +515,20 @@ def _grid(rg: _Rings, budget: bool):
     else:
         order = np.argsort(key)
         key = key[order]
-    seg = seg[order]
-    starts = np.flatnonzero(np.concatenate(([True], key[1:] != key[:-1])))
-    sizes = np.diff(np.append(starts, key.size))
-    if budget:
-        if int((sizes * (sizes - 1) // 2).sum()) > limit:
-            raise _TooCostly
+    return seg[order], key
+
+
+def _cell_pairs(rg: _Rings, c: _Cells, seg: np.ndarray, key: np.ndarray,
+                starts: np.ndarray, sizes: np.ndarray):
+    """The pairs of segments that share a cell, once each (in the lowest
+    common cell), with overlapping boxes and not consecutive in a ring."""
+    nxt, ny = rg.nxt, c.ny
+    x0, x1, y0, y1, cx0, cy0 = c.x0, c.x1, c.y0, c.y1, c.cx0, c.cy0
     end = np.repeat(starts + sizes, sizes)
     pos = np.flatnonzero(np.repeat(sizes, sizes) > 1)
     # Labels with a gap between rings: two segments with labels one apart
     # are consecutive in their ring (most pairs in a cell are).
     label = (seg + rg.ring_of[seg]).astype(np.int64)
-    si_parts, ti_parts = [], []
     d = 1
     while pos.size:
         q = pos + d
@@ -538,21 +549,24 @@ def _grid(rg: _Rings, budget: bool):
         # drop the first and last segments of a ring (consecutive too).
         keep = (kc // ny == np.maximum(cx0[s], cx0[t])) & (kc % ny == np.maximum(cy0[s], cy0[t]))
         keep &= (nxt[s] != t) & (nxt[t] != s)
-        si_parts.append(s[keep])
-        ti_parts.append(t[keep])
+        yield s[keep], t[keep]
         d += 1
-    # Long segments against everything whose box meets theirs.
+
+
+def _long_pairs(rg: _Rings, c: _Cells, long_ids: np.ndarray):
+    """Each long segment against every other whose box meets its own."""
+    x0, x1, y0, y1 = c.x0, c.x1, c.y0, c.y1
     for s in long_ids.tolist():
         near = (x0 <= x1[s]) & (x0[s] <= x1) & (y0 <= y1[s]) & (y0[s] <= y1)
-        near[[s, nxt[s], prv[s]]] = False
+        near[[s, rg.nxt[s], rg.prv[s]]] = False
         t = np.flatnonzero(near)
-        si_parts.append(np.full(t.size, s, np.intp))
-        ti_parts.append(t)
-    if not si_parts:
-        return None
-    si = np.concatenate(si_parts).astype(np.intp)
-    ti = np.concatenate(ti_parts).astype(np.intp)
-    for lo in range(0, si.size, _GRID_CHUNK):  # bounded memory
+        yield np.full(t.size, s, np.intp), t
+
+
+def _first_reported(rg: _Rings, si: np.ndarray, ti: np.ndarray):
+    """The report of the first pair ``(si[k], ti[k])`` that meets, or None;
+    tested in chunks (bounded memory)."""
+    for lo in range(0, si.size, _GRID_CHUNK):
         k = _first_hit(rg, si[lo : lo + _GRID_CHUNK], ti[lo : lo + _GRID_CHUNK])
         if k >= 0:
             found = _test_pair(rg, rg.x, rg.y, rg.nxt, int(si[lo + k]), int(ti[lo + k]))
@@ -562,10 +576,45 @@ def _grid(rg: _Rings, budget: bool):
     return None
 
 
+def _grid(rg: _Rings, budget: bool):
+    """Test every pair of segments whose boxes share a grid cell.
+
+    Cells are squares of about the segments' own size; a segment covering
+    more than ``_GRID_LONG_CELLS`` cells is tested against all segments whose
+    box meets its own instead.  With ``budget``, raise :class:`_TooCostly`
+    as soon as the work is seen to exceed the budget.  A report or None.
+    """
+    n = rg.n
+    c = _grid_cells(rg)
+    is_long = c.ncx * c.ncy > _GRID_LONG_CELLS
+    long_ids = np.flatnonzero(is_long)
+    if budget and long_ids.size > max(_GRID_MAX_LONG, n // 100_000 * _GRID_MAX_LONG):
+        raise _TooCostly
+    short = np.flatnonzero(~is_long)
+    limit = _GRID_PAIRS_PER_SEGMENT * n + _GRID_PAIRS_CONSTANT
+    if budget and c.columns * c.ny <= 4 * n:
+        # a coarse grid (long segments): pairs sharing a home cell are a
+        # cheap lower bound of the work
+        home = np.bincount(c.cx0[short] * c.ny + c.cy0[short])
+        if int((home * (home - 1) // 2).sum()) > limit:
+            raise _TooCostly
+    seg, key = _incidences(c, short)
+    starts = np.flatnonzero(np.concatenate(([True], key[1:] != key[:-1])))
+    sizes = np.diff(np.append(starts, key.size))
+    if budget and int((sizes * (sizes - 1) // 2).sum()) > limit:
+        raise _TooCostly
+    pairs = [*_cell_pairs(rg, c, seg, key, starts, sizes), *_long_pairs(rg, c, long_ids)]
+    if not pairs:
+        return None
+    si = np.concatenate([s for s, _ in pairs]).astype(np.intp)
+    ti = np.concatenate([t for _, t in pairs]).astype(np.intp)
+    return _first_reported(rg, si, ti)
+
+
 # ---------------------------------------------------------------------------
 # Plane sweep (Shamos-Hoey)
 # ---------------------------------------------------------------------------
-def _sweep(rg: _Rings, order: np.ndarray):
+class _Sweep:
     """Shamos-Hoey sweep over the vertices in lexicographic order.
 
     Requires distinct vertices and no fold-backs (checked before).  Sweeping
@@ -574,168 +623,154 @@ def _sweep(rg: _Rings, order: np.ndarray):
     coincide; every predicate is an orientation or a coordinate comparison.
 
     The status (segments cut by the sweep line, bottom to top) is a list of
-    blocks of records ``(lx, ly, rx, ry, right_vertex, segment)``.
+    blocks of records ``(lx, ly, rx, ry, right_vertex, segment)``.  At each
+    vertex :meth:`run` finds where it falls in the status
+    (:meth:`_locate`), which records pass through it and which are next to
+    them (:meth:`_around`: exactly the segments that end there, else a
+    vertex lies on a segment), and then replaces, inserts or removes records
+    (:meth:`_pass`, :meth:`_start`, :meth:`_end`), testing each pair of
+    records that becomes adjacent (:meth:`_pair`).  The work is plain Python on lists,
+    the state in attributes bound to locals where it is hot.
     """
-    n = rg.n
-    x, y, nxt, prv = rg.x, rg.y, rg.nxt, rg.prv
-    rank = np.empty(n, np.intp)
-    rank[order] = np.arange(n)
-    fwd = rank[nxt] > rank  # segment s starts at vertex s
-    ids = np.arange(n)
-    left = np.where(fwd, ids, nxt)
-    right = np.where(fwd, nxt, ids)
-    recs = list(
-        zip(
-            x[left].tolist(),
-            y[left].tolist(),
-            x[right].tolist(),
-            y[right].tolist(),
-            right.tolist(),
-            range(n),
-        )
-    )
-    xs, ys = x.tolist(), y.tolist()
-    nl, pl, fl = nxt.tolist(), prv.tolist(), fwd.tolist()
-    # A static bound on |l| + |r| over all orientations of input points lets
-    # most comparisons skip the per-call bound (see _orient).
-    wide = max(float(x.max() - x.min()), float(y.max() - y.min()))
-    static = _ERRBOUND * 2.0 * wide * wide * (1.0 + 1e-12) + _UNDERFLOW_SLACK
-    orient = _orient
 
-    def pair(r1, r2):
-        """Test two records that became neighbours."""
+    def __init__(self, rg: _Rings, order: np.ndarray):
+        n = rg.n
+        x, y, nxt = rg.x, rg.y, rg.nxt
+        rank = np.empty(n, np.intp)
+        rank[order] = np.arange(n)
+        fwd = rank[nxt] > rank  # segment s starts at vertex s
+        ids = np.arange(n)
+        left = np.where(fwd, ids, nxt)
+        right = np.where(fwd, nxt, ids)
+        self.rg = rg
+        self.recs = list(zip(x[left].tolist(), y[left].tolist(), x[right].tolist(),
+                             y[right].tolist(), right.tolist(), range(n)))
+        self.xs, self.ys = x.tolist(), y.tolist()
+        self.nl, self.pl, self.fl = nxt.tolist(), rg.prv.tolist(), fwd.tolist()
+        # A static bound on |l| + |r| over all orientations of input points
+        # lets most comparisons skip the per-call bound (see _orient).
+        wide = max(float(x.max() - x.min()), float(y.max() - y.min()))
+        self.static = _ERRBOUND * 2.0 * wide * wide * (1.0 + _BOUND_ROUNDING) + _UNDERFLOW_SLACK
+        self.blocks: list[list] = [[]]
+
+    def run(self, order: np.ndarray) -> SelfIntersection | None:
+        """The first intersection met, or None."""
+        xs, ys, fl, pl = self.xs, self.ys, self.fl, self.pl
+        locate, around = self._locate, self._around
+        event = (self._start, self._pass, self._end)  # by the number of segments ending
+        for v in order.tolist():
+            vx, vy = xs[v], ys[v]
+            b, i = locate(v, vx, vy)
+            found = around(v, vx, vy, b, i)
+            if found.__class__ is SelfIntersection:
+                return found
+            ending, below, above = found
+            n_end = len(ending)
+            if n_end != (1 if fl[pl[v]] else 0) + (0 if fl[v] else 1):  # pragma: no cover
+                raise RuntimeError("sweep status out of order (internal error)")
+            hit = event[n_end](v, b, i, ending, below, above)
+            if hit is not None:
+                return hit
+        return None
+
+    def _locate(self, v: int, vx: float, vy: float) -> tuple[int, int]:
+        """Position ``(block, index)`` of the first record not strictly below ``v``.
+
+        Two bisections: over the blocks, by their last records, then in the
+        block found (whose last record is known not below).  A record that
+        ends at ``v`` counts as not below.
+        """
+        blocks, static = self.blocks, self.static
+        if not blocks[0]:
+            return 0, 0  # the status is empty (an empty block is the only one)
+        seq, b, lo, hi = blocks, -1, 0, len(blocks)
+        while True:
+            while lo < hi:
+                mid = (lo + hi) >> 1
+                lx, ly, rx, ry, rv, _ = seq[mid] if b >= 0 else seq[mid][-1]
+                if rv != v:
+                    d = (lx - vx) * (ry - vy) - (ly - vy) * (rx - vx)
+                    if d > static or (d >= -static and _orient(lx, ly, rx, ry, vx, vy) > 0):
+                        lo = mid + 1
+                        continue
+                hi = mid
+            if b >= 0:
+                return b, lo
+            if lo == len(blocks):
+                return lo - 1, len(blocks[lo - 1])
+            seq, b, lo, hi = blocks[lo], lo, 0, len(blocks[lo]) - 1
+
+    def _around(self, v: int, vx: float, vy: float, b: int, i: int):
+        """The records at ``v``, from position ``(b, i)`` on: the positions of
+        those that end at ``v``, the record just below them and the one just
+        above (None beyond the ends); or the report of a segment that passes
+        through ``v`` without ending there."""
+        blocks = self.blocks
+        below = blocks[b][i - 1] if i > 0 else (blocks[b - 1][-1] if b > 0 else None)
+        nb = len(blocks)
+        ending = []
+        while True:
+            if i >= len(blocks[b]):
+                if b + 1 >= nb:
+                    return ending, below, None
+                b, i = b + 1, 0
+            rec = blocks[b][i]
+            if rec[4] != v:
+                break
+            ending.append((b, i))
+            i += 1
+        lx, ly, rx, ry, _, t = rec
+        d = (lx - vx) * (ry - vy) - (ly - vy) * (rx - vx)
+        if d >= -self.static and _orient(lx, ly, rx, ry, vx, vy) == 0:
+            return _report_vertex_on_segment(self.rg, v, t)
+        return ending, below, rec
+
+    def _pass(self, v: int, b: int, i: int, ending, below, above):
+        """A pass vertex: the segment that ends is replaced by the one that starts."""
+        bb, ii = ending[0]
+        new = self.recs[v] if self.fl[v] else self.recs[self.pl[v]]
+        self.blocks[bb][ii] = new
+        return self._pair(below, new) or self._pair(new, above)
+
+    def _start(self, v: int, b: int, i: int, ending, below, above):
+        """A start vertex: both segments start at ``v``; inserted in order."""
+        ra, rb = self.recs[self.pl[v]], self.recs[v]  # p-v (reversed) and v-q
+        if _orient(self.xs[v], self.ys[v], ra[2], ra[3], rb[2], rb[3]) < 0:
+            ra, rb = rb, ra
+        blocks = self.blocks
+        blk = blocks[b]
+        blk[i:i] = (ra, rb)
+        if len(blk) > 2 * _SWEEP_BLOCK:
+            blocks[b : b + 1] = [blk[:_SWEEP_BLOCK], blk[_SWEEP_BLOCK:]]
+        return self._pair(below, ra) or self._pair(rb, above)
+
+    def _end(self, v: int, b: int, i: int, ending, below, above):
+        """An end vertex: both segments end at ``v``; removed."""
+        (b0, i0), (b1, i1) = ending
+        blocks = self.blocks
+        del blocks[b1][i1]
+        del blocks[b0][i0]
+        for bb in sorted({b0, b1}, reverse=True):
+            if not blocks[bb] and len(blocks) > 1:
+                del blocks[bb]
+        return self._pair(below, above)
+
+    def _pair(self, r1, r2):
+        """Test two records that became neighbours (None stands for no record)."""
+        if r1 is None or r2 is None:
+            return None
         ax, ay, bx, by, _, s = r1
         cx, cy, dx, dy, _, t = r2
+        nl = self.nl
         if nl[s] == t or nl[t] == s:
             return None  # consecutive: only fold-backs, checked before
         # quick exit when r2 lies clearly on one side of r1's line
+        static = self.static
         d1 = (ax - cx) * (by - cy) - (ay - cy) * (bx - cx)
         d2 = (ax - dx) * (by - dy) - (ay - dy) * (bx - dx)
         if (d1 > static and d2 > static) or (d1 < -static and d2 < -static):
             return None
-        return _test_pair(rg, xs, ys, nl, s, t)
-
-    blocks: list[list] = [[]]
-    for v in order.tolist():
-        vx, vy = xs[v], ys[v]
-
-        # -- lower bound: first record not strictly below v ---------------
-        lo, hi = 0, len(blocks)
-        while lo < hi:
-            mid = (lo + hi) >> 1
-            blk = blocks[mid]
-            if not blk:
-                hi = mid
-                continue
-            lx, ly, rx, ry, rv, _ = blk[-1]
-            if rv == v:
-                hi = mid
-                continue
-            d = (lx - vx) * (ry - vy) - (ly - vy) * (rx - vx)
-            if d > static or (d >= -static and orient(lx, ly, rx, ry, vx, vy) > 0):
-                lo = mid + 1
-            else:
-                hi = mid
-        if lo == len(blocks):
-            b = lo - 1
-            blk = blocks[b]
-            i = len(blk)
-        else:
-            b = lo
-            blk = blocks[b]
-            lo, hi = 0, len(blk) - 1  # the last record is known not below
-            while lo < hi:
-                mid = (lo + hi) >> 1
-                lx, ly, rx, ry, rv, _ = blk[mid]
-                if rv == v:
-                    hi = mid
-                    continue
-                d = (lx - vx) * (ry - vy) - (ly - vy) * (rx - vx)
-                if d > static or (d >= -static and orient(lx, ly, rx, ry, vx, vy) > 0):
-                    lo = mid + 1
-                else:
-                    hi = mid
-            i = lo
-
-        # -- records through v: must be exactly the segments ending at v -----
-        nb = len(blocks)
-        ending = []  # positions (block, index)
-        bb, ii = b, i
-        while True:
-            if ii >= len(blocks[bb]):
-                if bb + 1 >= nb:
-                    break
-                bb, ii = bb + 1, 0
-            lx, ly, rx, ry, rv, t = blocks[bb][ii]
-            if rv == v:
-                ending.append((bb, ii))
-                ii += 1
-                continue
-            d = (lx - vx) * (ry - vy) - (ly - vy) * (rx - vx)
-            if d >= -static and orient(lx, ly, rx, ry, vx, vy) == 0:
-                return _report_vertex_on_segment(rg, v, t)
-            break
-        p = pl[v]
-        ends_prev, starts_own = fl[p], fl[v]
-        n_end = (1 if ends_prev else 0) + (0 if starts_own else 1)
-        if len(ending) != n_end:  # pragma: no cover - would be a bug
-            raise RuntimeError("sweep status out of order (internal error)")
-
-        # neighbours of the run [b, i) .. end of `ending`
-        below = blk[i - 1] if i > 0 else (blocks[b - 1][-1] if b > 0 else None)
-
-        if n_end == 1:
-            # pass vertex: replace the segment that ends by the one that starts
-            bb, ii = ending[0]
-            new = recs[v] if starts_own else recs[p]
-            blocks[bb][ii] = new
-            ii += 1
-            if ii < len(blocks[bb]):
-                above = blocks[bb][ii]
-            else:
-                above = blocks[bb + 1][0] if bb + 1 < nb else None
-            if below is not None:
-                hit = pair(below, new)
-                if hit:
-                    return hit
-            if above is not None:
-                hit = pair(new, above)
-                if hit:
-                    return hit
-        elif n_end == 0:
-            # start vertex: both segments start at v; order them
-            ra, rb = recs[p], recs[v]  # p-v (reversed) and v-q
-            if orient(vx, vy, ra[2], ra[3], rb[2], rb[3]) < 0:
-                ra, rb = rb, ra
-            above = blk[i] if i < len(blk) else (blocks[b + 1][0] if b + 1 < nb else None)
-            blk[i:i] = (ra, rb)
-            if len(blk) > 2 * _SWEEP_BLOCK:
-                blocks[b : b + 1] = [blk[:_SWEEP_BLOCK], blk[_SWEEP_BLOCK:]]
-            if below is not None:
-                hit = pair(below, ra)
-                if hit:
-                    return hit
-            if above is not None:
-                hit = pair(rb, above)
-                if hit:
-                    return hit
-        else:
-            # end vertex: both segments end at v; remove them
-            (b0, i0), (b1, i1) = ending
-            if i1 + 1 < len(blocks[b1]):
-                above = blocks[b1][i1 + 1]
-            else:
-                above = blocks[b1 + 1][0] if b1 + 1 < nb else None
-            del blocks[b1][i1]
-            del blocks[b0][i0]
-            for bb in sorted({b0, b1}, reverse=True):
-                if not blocks[bb] and len(blocks) > 1:
-                    del blocks[bb]
-            if below is not None and above is not None:
-                hit = pair(below, above)
-                if hit:
-                    return hit
-    return None
+        return _test_pair(self.rg, self.xs, self.ys, nl, s, t)
 
 
 # ---------------------------------------------------------------------------
@@ -820,10 +855,7 @@ def find_self_intersection(
     >>> find_self_intersection([square, hole]).what
     'ring 0 touches ring 1 (vertex 0 of ring 0 coincides with vertex 0 of ring 1)'
     """
-    if method not in _METHODS:
-        raise InvalidParameterError(
-            f"method must be one of {', '.join(map(repr, _METHODS))}, got {method!r}"
-        )
+    as_choice(method, "method", _METHODS)
     rg = _Rings(_as_rings(rings))
     with np.errstate(all="ignore"):
         found = _check_folds(rg)
@@ -837,4 +869,4 @@ def find_self_intersection(
         order, found = _check_duplicates(rg)
         if found is not None:
             return found
-        return _sweep(rg, order)
+        return _Sweep(rg, order).run(order)
