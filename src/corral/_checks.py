@@ -31,6 +31,7 @@ __all__ = [
     "as_robots",
     "freeze",
     "is_number",
+    "plain_fields",
 ]
 
 
@@ -231,3 +232,29 @@ def freeze(result) -> None:
 
     for f in fields(result):
         lock(getattr(result, f.name))
+
+
+def plain_fields(result) -> dict:
+    """The fields of a dataclass result as plain JSON values (numpy scalars and
+    arrays become Python numbers and lists), for a ``to_dict()``.
+
+    >>> from dataclasses import dataclass
+    >>> @dataclass
+    ... class R:
+    ...     ok: np.bool_
+    ...     d: np.ndarray
+    >>> plain_fields(R(np.True_, np.array([1.5, 2.0])))
+    {'ok': True, 'd': [1.5, 2.0]}
+    """
+    from dataclasses import fields
+
+    def plain(v):
+        if isinstance(v, np.ndarray):
+            return v.tolist()
+        if isinstance(v, np.generic):
+            return v.item()
+        if isinstance(v, tuple):
+            return [plain(x) for x in v]
+        return v
+
+    return {f.name: plain(getattr(result, f.name)) for f in fields(result)}

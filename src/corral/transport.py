@@ -66,7 +66,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ._checks import as_int, as_nonnegative, as_positive, as_radius, as_rng, freeze
+from ._checks import as_int, as_nonnegative, as_positive, as_radius, as_rng, freeze, plain_fields
 from ._geometry import close_pairs
 from .capture import check_capture, check_capture_batch
 from .discs import best_cage, is_capturing
@@ -187,14 +187,7 @@ class PlanCheck:
 
     def to_dict(self) -> dict:
         """Plain-JSON form (infinite clearances stay ``inf`` floats)."""
-        return {
-            "ok": bool(self.ok),
-            "reason": self.reason,
-            "detail": self.detail,
-            "min_disc_overlap": float(self.min_disc_overlap),
-            "min_robot_separation": float(self.min_robot_separation),
-            "min_obstacle_clearance": float(self.min_obstacle_clearance),
-        }
+        return plain_fields(self)
 
 
 class _SetScan(NamedTuple):

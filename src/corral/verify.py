@@ -76,7 +76,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ._checks import as_bool, as_int, as_radius, as_rng, as_robots, freeze
+from ._checks import as_bool, as_int, as_radius, as_rng, as_robots, freeze, plain_fields
 from ._geometry import erode_verified, point_segment_distance
 from .errors import InvalidParameterError
 from .shapes import Shape, as_shape
@@ -222,16 +222,7 @@ class PathCheck:
 
     def to_dict(self) -> dict:
         """Plain-JSON form."""
-        return {
-            "ok": bool(self.ok),
-            "reason": self.reason,
-            "detail": self.detail,
-            "clearance": float(self.clearance),
-            "bound": float(self.bound),
-            "index": int(self.index),
-            "samples": int(self.samples),
-            "exits": bool(self.exits),
-        }
+        return plain_fields(self)
 
 
 @dataclass(frozen=True, eq=False)
