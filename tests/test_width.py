@@ -472,6 +472,9 @@ def test_width_is_a_small_immutable_value():
     assert d == {
         "value": 1.0, "angle": w.angle, "edge": w.edge.tolist(), "vertex": w.vertex.tolist()
     }
+    for arr in (w.edge, w.vertex):
+        with pytest.raises(ValueError, match="read-only"):
+            arr[0] = 5.0
     lines = w.lines
     assert lines.shape == (2, 2, 2)
     assert np.array_equal(lines[0, 0], w.edge[0]) and np.array_equal(lines[1, 0], w.vertex)

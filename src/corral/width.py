@@ -67,6 +67,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._checks import freeze
 from .errors import InvalidParameterError, InvalidShapeError
 from .shapes import Shape, as_points
 
@@ -142,12 +143,17 @@ class Width:
         Endpoints of the hull edge lying on one supporting line.
     vertex : (2,) float array
         The hull vertex on the other supporting line.
+
+    The arrays are read-only.
     """
 
     value: float
     angle: float
     edge: np.ndarray
     vertex: np.ndarray
+
+    def __post_init__(self) -> None:
+        freeze(self)
 
     def __float__(self) -> float:
         return float(self.value)
@@ -256,6 +262,29 @@ def _ring_edges(x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return ex, ey
 
 
+def _orientation(ax, ay, bx, by, cx, cy):
+    """The orientation ``(b - a) x (c - a)`` of points given as columns (arrays
+    of one shape, or scalars for ``a`` and ``b``), with two temporaries.
+
+    Every vectorized turn test of this module goes through it (the scalar
+    loop of :func:`_scan` spells it out: a call per point would double its
+    time).  Positive when ``a -> b -> c`` turns left.
+
+    >>> float(_orientation(0.0, 0.0, 1.0, 0.0, np.array(0.0), np.array(1.0)))
+    1.0
+    """
+    d = cy - ay
+    t = bx - ax
+    d *= t
+    if type(t) is np.ndarray and t.shape == d.shape:
+        np.subtract(cx, ax, out=t)  # reused: fresh memory costs page faults
+    else:
+        t = cx - ax
+    t *= by - ay
+    d -= t
+    return d
+
+
 def _scan(x: np.ndarray, y: np.ndarray, sign: float) -> tuple[np.ndarray, np.ndarray]:
     """Andrew's sequential chain of x-sorted points, in plain Python: O(n)."""
     hx: list[float] = []
@@ -290,16 +319,10 @@ def _peel(x: np.ndarray, y: np.ndarray, sign: float) -> tuple[np.ndarray, np.nda
     while len(x) > 2:
         m = len(x)
         if dirty is None:
-            ax, ay = x[:-2], y[:-2]
-            cross = np.subtract(x[1:-1], ax)
-            tmp = np.subtract(y[2:], ay)
-            cross *= tmp
-            np.subtract(y[1:-1], ay, out=tmp)
-            tmp *= x[2:] - ax
-            cross -= tmp
-            bad = np.flatnonzero(cross <= 0 if sign > 0 else cross >= 0)
+            turn = _orientation(x[:-2], y[:-2], x[1:-1], y[1:-1], x[2:], y[2:])
+            bad = np.flatnonzero(turn <= 0 if sign > 0 else turn >= 0)
             bad += 1
-            del cross, tmp
+            del turn
         else:
             bad = dirty[_turns_wrong(x, y, dirty - 1, dirty, dirty + 1, sign)]
         if not len(bad):
@@ -324,10 +347,9 @@ def _peel(x: np.ndarray, y: np.ndarray, sign: float) -> tuple[np.ndarray, np.nda
 
 
 def _turns_wrong(x, y, a, b, c, sign: float) -> np.ndarray:
-    """Whether the chain fails to turn the right way at ``b`` (index arrays)."""
-    xa, ya = x[a], y[a]
-    cross = (x[b] - xa) * (y[c] - ya) - (y[b] - ya) * (x[c] - xa)
-    return cross <= 0 if sign > 0 else cross >= 0
+    """Whether the chain fails to turn the right way at ``b`` (indices or index arrays)."""
+    turn = _orientation(x[a], y[a], x[b], y[b], x[c], y[c])
+    return turn <= 0 if sign > 0 else turn >= 0
 
 
 def _gallop(x, y, bad: np.ndarray, sign: float, keep: np.ndarray) -> np.ndarray:
@@ -341,11 +363,6 @@ def _gallop(x, y, bad: np.ndarray, sign: float, keep: np.ndarray) -> np.ndarray:
     for its left neighbour.  Each vertex dropped is checked once more,
     vectorized, so the result holds whatever the rounding.
     """
-
-    def wrong(a, b, c) -> bool:
-        cross = (x[b] - x[a]) * (y[c] - y[a]) - (y[b] - y[a]) * (x[c] - x[a])
-        return cross <= 0 if sign > 0 else cross >= 0
-
     m = len(x)
     bounds = [0, *bad.tolist(), m - 1]
     for t in range(1, len(bounds) - 1):
@@ -354,7 +371,7 @@ def _gallop(x, y, bad: np.ndarray, sign: float, keep: np.ndarray) -> np.ndarray:
         lo, hi = bounds[t - 1] + 1, b
         while lo < hi:
             mid = (lo + hi) // 2
-            if wrong(mid - 1, mid, b + 1):
+            if _turns_wrong(x, y, mid - 1, mid, b + 1, sign):
                 hi = mid
             else:
                 lo = mid + 1
@@ -364,7 +381,7 @@ def _gallop(x, y, bad: np.ndarray, sign: float, keep: np.ndarray) -> np.ndarray:
         lo, hi = b, bounds[t + 1] - 1
         while lo < hi:
             mid = (lo + hi + 1) // 2
-            if wrong(b - 1, mid, mid + 1):
+            if _turns_wrong(x, y, b - 1, mid, mid + 1, sign):
                 lo = mid
             else:
                 hi = mid - 1
@@ -439,12 +456,7 @@ def _chains(x: np.ndarray, y: np.ndarray):
     """
     first, last = _lexmin(x, y), _lexmax(x, y)
     xl, yl, xr, yr = x[first], y[first], x[last], y[last]
-    side = np.subtract(y, yl)
-    side *= xr - xl
-    tmp = np.subtract(x, xl)
-    tmp *= yr - yl
-    side -= tmp
-    del tmp
+    side = _orientation(xl, yl, xr, yr, x, y)
     below = np.flatnonzero(side < 0)
     above = np.flatnonzero(side > 0)
     lower = _peel(*_side_chain(x, y, below, first, last), 1.0)
@@ -741,14 +753,14 @@ def width(shape) -> Width:
     if h < 3:
         edge = _scale(np.array([[hx[0], hy[0]], [hx[-1], hy[-1]]]), -shift)
         ang = _line_angle(hx[-1] - hx[0], hy[-1] - hy[0]) if h == 2 else 0.0
-        return Width(0.0, ang, edge, edge[0].copy())
+        return Width(value=0.0, angle=ang, edge=edge, vertex=edge[0].copy())
     value, i, j = _calipers(hx, hy)
     k = (i + 1) % h
     return Width(
-        math.ldexp(value, -shift),
-        _line_angle(hx[k] - hx[i], hy[k] - hy[i]),
-        _scale(np.array([[hx[i], hy[i]], [hx[k], hy[k]]]), -shift),
-        _scale(np.array([hx[j], hy[j]]), -shift),
+        value=math.ldexp(value, -shift),
+        angle=_line_angle(hx[k] - hx[i], hy[k] - hy[i]),
+        edge=_scale(np.array([[hx[i], hy[i]], [hx[k], hy[k]]]), -shift),
+        vertex=_scale(np.array([hx[j], hy[j]]), -shift),
     )
 
 
