@@ -8,7 +8,20 @@ import numpy as np
 import pytest
 
 from corral import check_capture
-from corral._checks import as_bool, as_int, as_nonnegative, as_positive, is_number
+from corral._checks import (
+    MAX_RADIUS,
+    as_bool,
+    as_choice,
+    as_int,
+    as_nonnegative,
+    as_positive,
+    as_radius,
+    as_rng,
+    as_robots,
+    freeze,
+    is_number,
+    plain_fields,
+)
 from corral.errors import InvalidParameterError
 
 VALIDATORS = [(as_positive, "> 0"), (as_nonnegative, ">= 0")]
@@ -118,8 +131,91 @@ def test_as_bool_rejects_everything_else(value, shown):
 
 @pytest.mark.parametrize("radius, shown", [(True, "True"), (np.True_, "np.True_"), (None, "None"),
                                            ("0.1", "'0.1'")])
-def test_check_capture_rejects_a_boolean_radius(radius, shown):
-    square = [[0, 0], [1, 0], [1, 1], [0, 1]]
+def test_check_capture_rejects_a_boolean_radius(radius, shown, square):
     robots = [[0.5, -0.2], [1.2, 0.5], [0.5, 1.2], [-0.2, 0.5]]
     with pytest.raises(InvalidParameterError, match=f"^radius must be a number >= 0, got {shown}$"):
         check_capture(square, robots, radius)
+
+
+# ----------------------------------------------------------------------------- radius, robots
+
+
+def test_as_radius_bounds():
+    assert as_radius(0) == 0.0 and as_radius(MAX_RADIUS) == MAX_RADIUS
+    with pytest.raises(InvalidParameterError, match=r"^radius must be <= 1e\+150 .* got 1e\+151$"):
+        as_radius(1e151)
+    with pytest.raises(InvalidParameterError, match="^r_robot must be a finite number >= 0, got -1$"):
+        as_radius(-1, name="r_robot")
+
+
+@pytest.mark.parametrize("robots, kw, match", [
+    ([[0, 0], [1]], {}, r"^robots must be numbers of shape \(n, 2\)$"),
+    ([[0, 0, 0]], {}, r"^robots must have shape \(n, 2\), got \(1, 3\)$"),
+    ([[0, 0], [1, 1]], {"batch": True}, r"^robots must have shape \(k, n, 2\), got \(2, 2\)$"),
+    ([[0, 0], [np.nan, 1]], {}, r"^robots: entry \(1,\) is not finite$"),
+    ([[[0, 0]], [[1, np.inf]]], {"batch": True, "name": "cages"},
+     r"^cages: entry \(1, 0\) is not finite$"),
+])
+def test_as_robots_rejects(robots, kw, match):
+    with pytest.raises(InvalidParameterError, match=match):
+        as_robots(robots, **kw)
+
+
+def test_as_robots_accepts_and_converts():
+    out = as_robots([[0, 1], [2, 3]])
+    assert out.dtype == np.float64 and out.tolist() == [[0.0, 1.0], [2.0, 3.0]]
+    assert as_robots(np.zeros((3, 4, 2)), batch=True).shape == (3, 4, 2)
+
+
+# ----------------------------------------------------------------------------- options, rng
+
+
+def test_as_choice():
+    assert as_choice("grid", "method", ("auto", "grid")) == "grid"
+    for bad, shown in (("fast", "'fast'"), (None, "None"), (1, "1"), ("Grid", "'Grid'")):
+        with pytest.raises(InvalidParameterError,
+                           match=f"^method must be one of 'auto', 'grid'; got {shown}$"):
+            as_choice(bad, "method", ("auto", "grid"))
+
+
+def test_as_rng_seeds_generators_and_fresh_entropy():
+    g = np.random.default_rng(5)
+    assert as_rng(g) is g  # a Generator is used as it is (its stream goes on)
+    assert as_rng(7).random(3).tolist() == np.random.default_rng(7).random(3).tolist()
+    assert as_rng(np.int64(7)).random() == np.random.default_rng(7).random()
+    a, b = as_rng(None), as_rng(None)
+    assert isinstance(a, np.random.Generator) and a is not b
+
+
+@pytest.mark.parametrize("bad, shown", [(-1, "-1"), (True, "True"), (1.0, "1.0"), ("0", "'0'"),
+                                        (np.random.RandomState(0), "RandomState.*")])
+def test_as_rng_rejects(bad, shown):
+    with pytest.raises(InvalidParameterError,
+                       match=f"^seed must be a numpy Generator, an int >= 0 or None, got {shown}"):
+        as_rng(bad, "seed")
+
+
+# ----------------------------------------------------------------------------- results
+
+
+def test_freeze_locks_arrays_also_inside_tuples_and_plain_fields_serialize():
+    from dataclasses import dataclass
+
+    @dataclass(frozen=True)
+    class Result:
+        points: np.ndarray
+        pair: tuple
+        count: np.int64
+        label: str
+
+        def __post_init__(self):
+            freeze(self)
+
+    inner = np.array([1.0, 2.0])
+    r = Result(np.zeros((2, 2)), (inner, 3.0), np.int64(4), "ok")
+    for arr in (r.points, inner):
+        with pytest.raises(ValueError, match="read-only"):
+            arr[0] = 1.0
+    assert plain_fields(r) == {"points": [[0.0, 0.0], [0.0, 0.0]], "pair": [[1.0, 2.0], 3.0],
+                               "count": 4, "label": "ok"}
+    assert type(plain_fields(r)["count"]) is int
