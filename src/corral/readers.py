@@ -32,10 +32,9 @@ the true object, and says how:
   circle: the eroded polygon can be a hair too large there.  corral offsets
   by ``d / cos(pi / 64)`` (so that the chords of 16 segments a quarter
   circle stay outside the circle of radius ``d``) and a little more, and
-  then *verifies*: the eroded
-  polygon must be covered by the original and its boundary must be at
-  distance ``>= d`` from the original boundary (an exact segment-segment
-  distance).  If the check fails it erodes further.
+  then *verifies*: the eroded polygon must be covered by the original and
+  its boundary must be at distance ``>= d`` from the original boundary (an
+  exact segment-segment distance).  If the check fails it erodes further.
 * **Images** (:func:`read_image`): the polygon is the pixel-boundary outline
   of the chosen 4-connected component of foreground pixels, i.e. exactly
   the union of those closed pixel squares, holes included.  Pixels that
