@@ -675,7 +675,7 @@ class _Grower:
         self.box = np.array([[x0 - pad, y0 - pad], [x1 + pad, y0 - pad],
                              [x1 + pad, y1 + pad], [x0 - pad, y1 + pad]])
         self.tolerance = tolerance
-        #: within this distance a reflex vertex reaches a region, a line touches it
+        # within this distance a reflex vertex reaches a region, a line touches it
         self.reach = tolerance.margin(self.scale)
         self.evals = 0
 
