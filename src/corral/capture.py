@@ -30,6 +30,26 @@ e. **Surrounding** (Definition 3, Lemma 1): disc robots of radius ``r`` block
    gap bound rules out).  For a convex cycle the inner sides intersect in
    the robot polygon, non-empty and bounded.
 
+Two more rules decide *which* cycle and *which* object are judged:
+
+* **Order** (``order="auto"``).  Capture is a property of the robot set once
+  a cycle through it passes the rules: the cycle only names the gaps.  When
+  the robots as given do not form a simple polygon but are in convex
+  position, their order by angle about the centroid is the one simple cycle
+  through them (for points in convex position the convex polygon is the only
+  simple polygon), and it is judged instead; failing that, the robots on
+  the convex hull are judged alone (the others are extra obstacles, as in
+  rule d).  ``CaptureResult.cycle`` records the order used.
+* **Holes.**  When every robot center lies outside the object's exterior
+  ring, the object is judged with its holes filled.  Proof: during any
+  motion of the object the robots stay out of its material (a closed set),
+  so each robot's position relative to the object moves continuously in the
+  complement of the material, whose components are the outside and the
+  holes; it starts in the outside component, so it never enters a hole, and
+  the free motions of the object are exactly those of the filled object.
+  A robot inside a hole is judged against the object with its holes (and
+  :func:`corral.verify` can prove cages with robots in holes).
+
 Every comparison goes through one :class:`~corral.tolerance.Tolerance`:
 strict inequalities (rules c, e's turning) are conservative, contacts
 (rules b, e's chord ends) are tolerant; see :mod:`corral.tolerance`.
