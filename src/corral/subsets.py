@@ -333,10 +333,10 @@ def _merged(P: list[int], Q: list[int], u: int, v: int) -> tuple[list[int], int]
 def _stays_convex(verts: np.ndarray, ring: list[int], corners: tuple[int, int]) -> bool:
     """Whether the ring turns left (or goes straight) at both ``corners``."""
     m = len(ring)
-    prv = [ring[i - 1] for i in corners]
-    nxt = [ring[(i + 1) % m] for i in corners]
-    here = [ring[i] for i in corners]
-    return bool((cross(verts[prv], verts[here], verts[nxt]) >= 0).all())
+    for i in corners:
+        if cross(verts[ring[i - 1]], verts[ring[i]], verts[ring[(i + 1) % m]]) < 0:
+            return False
+    return True
 
 
 def convex_pieces(shape) -> list[np.ndarray]:
@@ -368,13 +368,13 @@ def convex_pieces(shape) -> list[np.ndarray]:
         return [convex_hull(A.exterior)]
     verts, tri = _triangles(A)
     pieces: dict[int, list[int]] = {i: list(map(int, t)) for i, t in enumerate(tri)}
-    owner: dict[tuple[int, int], int] = {}
+    owner: dict[tuple[int, int], int] = {}  # directed edge -> its piece
     for i, t in pieces.items():
-        for k in range(3):
-            owner[(t[k], t[(k + 1) % 3])] = i
+        owner.update(dict.fromkeys(zip(t, t[1:] + t[:1]), i))
     diagonals = [(u, v) for (u, v) in owner if (v, u) in owner and u < v]
     # longest diagonals first: merging across them tends to give wider pieces
-    lengths = [float(np.hypot(*(verts[u] - verts[v]))) for u, v in diagonals]
+    ends = np.array(diagonals, dtype=np.intp).reshape(-1, 2)
+    lengths = np.hypot(*(verts[ends[:, 0]] - verts[ends[:, 1]]).T)
     for idx in np.argsort(lengths)[::-1]:
         u, v = diagonals[idx]
         p, q = owner.get((u, v)), owner.get((v, u))
@@ -386,9 +386,7 @@ def convex_pieces(shape) -> list[np.ndarray]:
         del pieces[q]
         pieces[p] = merged
         del owner[(u, v)], owner[(v, u)]
-        m = len(merged)
-        for k in range(m):
-            owner[(merged[k], merged[(k + 1) % m])] = p
+        owner.update(dict.fromkeys(zip(merged, merged[1:] + merged[:1]), p))
     return [verts[np.array(P)] for P in pieces.values()]
 
 
