@@ -268,40 +268,33 @@ class _Rings:
 _THIRD_PERSON = {"cross": "crosses", "touch": "touches", "overlap": "overlaps"}
 
 
+def _report(x, y, same_ring: bool, within: str, between: str) -> SelfIntersection:
+    """The report at ``(x, y)``: ``within`` one ring, else ``between`` two."""
+    return SelfIntersection(float(x), float(y), within if same_ring else between)
+
+
 def _report_pair(rg: _Rings, s: int, t: int, verb: str, x, y) -> SelfIntersection:
+    """Segments ``s`` and ``t`` cross, touch or overlap (``verb``) near ``(x, y)``."""
     (r1, k1), (r2, k2) = sorted((rg.local(s), rg.local(t)))
-    if r1 == r2:
-        what = f"ring {r1} segments {k1} and {k2} {verb}"
-    else:
-        what = (
-            f"ring {r1} {_THIRD_PERSON[verb]} ring {r2} "
-            f"(segment {k1} of ring {r1} and segment {k2} of ring {r2})"
-        )
-    return SelfIntersection(float(x), float(y), what)
+    return _report(x, y, r1 == r2, f"ring {r1} segments {k1} and {k2} {verb}",
+                   f"ring {r1} {_THIRD_PERSON[verb]} ring {r2} "
+                   f"(segment {k1} of ring {r1} and segment {k2} of ring {r2})")
 
 
 def _report_vertex_on_segment(rg: _Rings, v: int, t: int) -> SelfIntersection:
+    """Vertex ``v`` lies on segment ``t``."""
     (rv, kv), (rs, ks) = rg.local(v), rg.local(t)
-    if rv == rs:
-        what = f"ring {rv} vertex {kv} touches segment {ks}"
-    else:
-        what = (
-            f"ring {min(rv, rs)} touches ring {max(rv, rs)} "
-            f"(vertex {kv} of ring {rv} lies on segment {ks} of ring {rs})"
-        )
-    return SelfIntersection(*rg.xy(v), what)
+    return _report(*rg.xy(v), rv == rs, f"ring {rv} vertex {kv} touches segment {ks}",
+                   f"ring {min(rv, rs)} touches ring {max(rv, rs)} "
+                   f"(vertex {kv} of ring {rv} lies on segment {ks} of ring {rs})")
 
 
 def _report_duplicate(rg: _Rings, u: int, v: int) -> SelfIntersection:
+    """Vertices ``u`` and ``v`` coincide."""
     (ru, ku), (rv, kv) = sorted((rg.local(u), rg.local(v)))
-    if ru == rv:
-        what = f"ring {ru} vertices {ku} and {kv} coincide"
-    else:
-        what = (
-            f"ring {ru} touches ring {rv} "
-            f"(vertex {ku} of ring {ru} coincides with vertex {kv} of ring {rv})"
-        )
-    return SelfIntersection(*rg.xy(u), what)
+    return _report(*rg.xy(u), ru == rv, f"ring {ru} vertices {ku} and {kv} coincide",
+                   f"ring {ru} touches ring {rv} "
+                   f"(vertex {ku} of ring {ru} coincides with vertex {kv} of ring {rv})")
 
 
 def _in_box(px, py, ax, ay, bx, by) -> bool:
