@@ -119,6 +119,14 @@ def test_svg_path_data_is_mirrored_below_its_bounding_box_top():
 def test_svg_open_path_is_an_error():
     with pytest.raises(InvalidShapeError, match="sub-path 0 is open"):
         read_svg("M 0 0 L 10 0 L 10 10")
+    with pytest.raises(InvalidShapeError, match=r"sub-path 0 is open \(ends 1e-07 from its start\)"):
+        read_svg("M 0 0 L 10 0 L 10 10 L 0 0.0000001")
+
+
+def test_svg_path_back_at_its_start_needs_no_z():
+    """Ending on its start (to rounding, 1e-9 of the extent) is a closed ring."""
+    assert read_svg("M 0 0 L 10 0 L 10 10 L 0 0", flip_y=False).area == 50.0
+    assert read_svg("M 0 0 L 10 0 L 10 10 L 0 0.000000001", flip_y=False).area == pytest.approx(50)
 
 
 def test_svg_self_intersecting_path_is_an_error():
