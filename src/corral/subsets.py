@@ -170,7 +170,8 @@ class Inradius(NamedTuple):
 
 
 class Circle(NamedTuple):
-    """A disc inside an object."""
+    """A circle by its centre and radius (a subset's inscribed circle, the
+    smallest circle enclosing points, ...)."""
 
     center: np.ndarray
     """(2,) float array: its centre."""
