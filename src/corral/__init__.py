@@ -20,6 +20,8 @@ from .errors import (
 from .formation import STRATEGIES, Formation, formation, min_enclosing_circle
 from .readers import from_curve, from_implicit, read_image, read_shape, read_svg
 from .shapes import Shape, as_points, as_pose, as_shape, transform_points
+from .squeeze import REASONS as SQUEEZE_REASONS
+from .squeeze import Squeeze, squeeze
 from .subsets import (
     METHODS,
     Circle,
@@ -51,6 +53,7 @@ __all__ = [
     "METHODS",
     "PATH_REASONS",
     "REASONS",
+    "SQUEEZE_REASONS",
     "STATUSES",
     "STRATEGIES",
     "VERDICT_REASONS",
@@ -69,6 +72,7 @@ __all__ = [
     "PathCheck",
     "PlanCheck",
     "Shape",
+    "Squeeze",
     "Tolerance",
     "TransportPlan",
     "Verdict",
@@ -99,6 +103,7 @@ __all__ = [
     "read_image",
     "read_shape",
     "read_svg",
+    "squeeze",
     "transform_points",
     "verify",
     "width",
