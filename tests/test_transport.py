@@ -18,6 +18,7 @@ from corral import (
     check_capture,
     check_capture_batch,
 )
+from corral.shapes import transform_points
 from corral.transport import CHECK_REASONS, MAX_STEPS, REASONS, CageDiscs, plan_transport
 
 SQUARE = np.array([[-1.0, -1], [1, -1], [1, 1], [-1, 1]])
@@ -168,7 +169,7 @@ def test_start_and_goal_touching_the_planning_margin(gap):
     near_start = box(REACH + gap, -6, REACH + gap + 1, 6)
     near_goal = box(-8 - REACH - gap - 1, -6, -8 - REACH - gap, 6)
     plan = plan_transport(SQUARE, (-8.0, 0.0, 0.0), radius=R, discs=CAGE,
-                          obstacles=[near_start, near_goal])
+                          obstacles=[near_start, near_goal], jam_free=False)
     assert plan, plan.detail
     check = plan.validate(samples=200)
     assert check and check.min_obstacle_clearance == pytest.approx(gap, abs=1e-9)
@@ -361,7 +362,7 @@ def test_validate_finds_robots_that_can_touch(free_plan):
 
 def test_validate_finds_a_cage_too_close_to_an_obstacle():
     plan = plan_transport(SQUARE, (4.0, 0.0, 0.0), R, discs=CAGE, obstacles=[box(0, 5, 4, 6)],
-                          clearance=0.5)
+                          clearance=0.5, jam_free=False)
     check = plan.validate()
     assert check and check.min_obstacle_clearance == pytest.approx(5 - REACH)
     stricter = dataclasses.replace(plan, clearance=5 - REACH + 0.1).validate()
@@ -577,3 +578,83 @@ def test_progress_while_choosing_the_cage(monkeypatch):
                           progress=lambda done, total, stage: seen.append((done, total, stage)))
     assert plan
     assert seen[:2] == [(0, 1, "choosing the cage"), (1, 1, "choosing the cage")]
+
+
+# ----------------------------------------------------------------------------- jam-free plans
+
+
+@pytest.fixture(scope="module")
+def slalom_pair():
+    """The same slalom planned with and without the rattle region."""
+    old = plan_transport(SQUARE, (26.0, 0.0, 0.5), R, discs=CAGE, obstacles=SLALOM, rng=3,
+                         jam_free=False)
+    new = plan_transport(SQUARE, (26.0, 0.0, 0.5), R, discs=CAGE, obstacles=SLALOM, rng=3)
+    return old, new
+
+
+def test_jam_free_is_the_default_among_obstacles(slalom_pair, free_plan):
+    old, new = slalom_pair
+    assert new.jam_free and not old.jam_free and not free_plan.jam_free
+    assert math.isnan(old.min_rattle_clearance) and len(old.rattle) == 0
+    # discs shrunk to half the robot radius, the core what is left of r
+    assert new.disc_radii.max() == pytest.approx(transport._JAM_DISC * R)
+    assert new.rattle_radius == pytest.approx(R - 0.05 - 0.5 * transport._STEP * 0.05)
+
+
+def test_jam_free_plan_keeps_its_rattle_region_clear(slalom_pair):
+    _, plan = slalom_pair
+    assert plan, plan.detail
+    assert plan.min_rattle_clearance >= plan.clearance
+    check = plan.validate(samples=200)
+    assert check, check.detail
+    assert check.min_rattle_clearance == pytest.approx(plan.min_rattle_clearance)
+    stricter = dataclasses.replace(plan, clearance=plan.min_rattle_clearance + 0.01).validate()
+    assert stricter.reason == "rattle-hits-obstacle"
+
+
+def test_rattle_region_holds_sampled_rattles(slalom_pair):
+    """Random robots inside the (shrunk) discs, the object moved from its
+    nominal pose along random straight motions that check_path accepts: every
+    accepted placement lies inside the rattle ring."""
+    import shapely
+
+    from corral.verify import check_path
+
+    _, plan = slalom_pair
+    ring = shapely.Polygon(plan.rattle)
+    gen = np.random.default_rng(1)
+    c, rho = plan.disc_centers, plan.disc_radii
+    accepted = 0
+    for _ in range(60):
+        ang = gen.uniform(0, 2 * np.pi, len(rho))
+        robots = c + (rho * np.sqrt(gen.uniform(0, 1, len(rho))))[:, None] * np.c_[
+            np.cos(ang), np.sin(ang)]
+        goal = np.r_[gen.normal(0, 0.3, 2), gen.normal(0, 0.6)]
+        res = check_path(SQUARE, robots, R, [[0, 0, 0], goal], require_exit=False)
+        if res:
+            accepted += 1
+            body = shapely.Polygon(transform_points(SQUARE, goal))
+            assert ring.covers(body)
+    assert accepted >= 10
+
+
+def test_old_plan_rattle_hits_an_obstacle_the_jam_free_plan_refuses():
+    # a post in the gap between two robots: clear of every robot's disc, but
+    # a corner of the square, turned and pushed between the robots, reaches it
+    x, y = 2.35 * np.cos(np.pi / 8), 2.35 * np.sin(np.pi / 8)
+    post = box(x - 0.05, y - 0.05, x + 0.05, y + 0.05)
+    old = plan_transport(SQUARE, (0.0, 0.0, 0.0), R, discs=CAGE, obstacles=[post],
+                         jam_free=False)
+    assert old and old.validate()
+    far = plan_transport(SQUARE, (0.0, 0.0, 0.0), R, discs=CAGE, obstacles=[box(9, 9, 10, 10)])
+    obs = transport._obstacle_union(old.obstacles)
+    assert transport._rattle_clearance(far.rattle, obs, old.path, old.segment_steps) <= 0
+    new = plan_transport(SQUARE, (0.0, 0.0, 0.0), R, discs=CAGE, obstacles=[post])
+    assert not new and new.reason == "start-in-collision" and "rattle" in new.detail
+
+
+def test_rattle_unbounded_for_point_robots():
+    plan = plan_transport(SQUARE, (4.0, 0.0, 0.0), 0.0, discs=CAGE, obstacles=[box(9, 9, 10, 10)])
+    assert not plan and plan.reason == "rattle-unbounded" and "core" in plan.detail
+    assert plan_transport(SQUARE, (4.0, 0.0, 0.0), 0.0, discs=CAGE,
+                          obstacles=[box(9, 9, 10, 10)], jam_free=False)

@@ -525,3 +525,61 @@ def test_plot_verdict_and_gif(tmp_path):
     caged = verify(RECT, ring(12, 1.6), 0.0)
     with pytest.raises(InvalidParameterError, match="must be an escape"):
         animate_escape(RECT, ring(12, 1.6), 0.0, caged, tmp_path / "no.gif")
+
+
+# ----------------------------------------------------------------------------- caged_region
+
+from corral.verify import REGION_REASONS, CagedRegion, caged_region  # noqa: E402
+
+SQ2 = np.array([[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]])
+#: Robots of radius 0.1 at the square's edge midpoints, 0.05 away, and at its
+#: corners: at theta = 0 the square translates within [-0.05, 0.05]^2.
+PLAY = 0.05
+BOXED = np.vstack([(1.1 + PLAY) * np.array([[1, 0], [0, 1], [-1, 0], [0, -1]]),
+                   1.25 * np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]])])
+
+
+@pytest.fixture(scope="module")
+def boxed_region():
+    return caged_region(SQ2, BOXED, 0.1, resolution=128)
+
+
+def test_caged_region_of_a_boxed_square(boxed_region):
+    reg = boxed_region
+    assert isinstance(reg, CagedRegion) and reg and reg.reason == "caged-proof"
+    assert reg.reason in REGION_REASONS
+    np.testing.assert_allclose(reg.center, [0.0, 0.0])
+    # the analytic free play at theta = 0 is the corner of [-PLAY, PLAY]^2;
+    # the outer bound holds it and is not much larger (rotation adds a little)
+    assert PLAY * np.sqrt(2) <= reg.max_translation < 3 * PLAY * np.sqrt(2)
+    assert 0 < reg.max_rotation < 0.45
+    assert reg.intervals.shape[1] == 2 and len(reg.translations) == len(reg.intervals)
+    assert not reg.intervals.flags.writeable
+    assert json.loads(json.dumps(reg.to_dict()))["reason"] == "caged-proof"
+
+
+def test_caged_region_footprint_covers_accepted_rattles(boxed_region):
+    fp = boxed_region.footprint()
+    assert fp is boxed_region.footprint()     # computed once
+    assert fp.covers(shapely.Polygon(SQ2))
+    gen = np.random.default_rng(0)
+    accepted = 0
+    for q in np.c_[gen.uniform(-0.1, 0.1, (300, 2)), gen.uniform(-0.2, 0.2, 300)]:
+        if check_path(SQ2, BOXED, 0.1, [[0, 0, 0], q], require_exit=False):
+            accepted += 1
+            assert fp.covers(shapely.Polygon(transform_points(SQ2, q)))
+            assert np.hypot(*q[:2]) <= boxed_region.max_translation
+    assert accepted >= 20
+
+
+def test_caged_region_of_a_spinning_square():
+    reg = caged_region(SQ2, ring(8, 1.6), 0.1)
+    assert reg and reg.max_rotation == pytest.approx(np.pi)
+    assert reg.footprint().covers(shapely.Polygon(transform_points(SQ2, [0.0, 0.0, 0.7])))
+
+
+def test_caged_region_of_an_escape_is_empty():
+    reg = caged_region(RECT, ring(8, 1.8), 0.0)
+    assert not reg and reg.reason in ("straight-escape", "translation-escape", "path-escape")
+    assert reg.translations == () and reg.footprint().is_empty
+    assert reg.max_translation == np.inf

@@ -66,13 +66,14 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ._checks import as_int, as_nonnegative, as_positive, as_radius, as_rng, freeze, plain_fields
-from ._geometry import close_pairs
+from ._checks import as_bool, as_int, as_nonnegative, as_positive, as_radius, as_rng, freeze, plain_fields
+from ._geometry import close_pairs, signed_area
 from .capture import check_capture, check_capture_batch
 from .discs import best_cage, is_capturing
 from .errors import InfeasibleError, InvalidParameterError, MissingDependencyError
 from .shapes import Shape, as_pose, as_shape, transform_points
 from .tolerance import Tolerance, as_tolerance
+from .verify import caged_region
 from .width import width
 
 __all__ = [
@@ -96,9 +97,12 @@ MAX_STEPS = 1_000_000
 #: ``"discs-do-not-capture"`` (given discs fail the capture check or the
 #: independent-discs condition), ``"path-too-long"`` (more than
 #: :data:`MAX_STEPS` ICD sets) and ``"no-path"`` (no collision-free path
-#: found, or discs of radius 0 that cannot move).
+#: found, or discs of radius 0 that cannot move) and ``"rattle-unbounded"``
+#: (a jam-free plan was asked for, but the rattle region could not be
+#: certified: robots too small for their discs, or the robots' cores do not
+#: cage the object).
 REASONS = ("ok", "start-in-collision", "goal-in-collision", "discs-do-not-capture",
-           "path-too-long", "no-path")
+           "path-too-long", "no-path", "rattle-unbounded")
 
 #: Every value of :attr:`PlanCheck.reason`, in the order the checks run:
 #: ``"ok"``, ``"discs-not-capturing"`` (a sampled robot choice inside the
@@ -107,10 +111,12 @@ REASONS = ("ok", "start-in-collision", "goal-in-collision", "discs-do-not-captur
 #: exceed the speed), ``"robots-can-touch"``, ``"meets-obstacle"``,
 #: ``"sample-outside-disc"`` (a robot sampled in time lies outside its
 #: disc), ``"start-missed"`` and ``"goal-missed"`` (the first or last set's
-#: pose is not the start or the goal within the tolerance).
+#: pose is not the start or the goal within the tolerance) and, for jam-free
+#: plans, ``"rattle-hits-obstacle"`` (the rattle region, moved with the cage,
+#: comes closer to an obstacle than the clearance).
 CHECK_REASONS = ("ok", "discs-not-capturing", "sets-not-overlapping", "waypoint-outside-disc",
                  "too-fast", "robots-can-touch", "meets-obstacle", "sample-outside-disc",
-                 "start-missed", "goal-missed")
+                 "start-missed", "goal-missed", "rattle-hits-obstacle")
 
 #: Planner attempts among obstacles; attempt ``a`` plans with the extra
 #: margin halved ``a`` times.
@@ -133,6 +139,16 @@ _SHRINK_FLOOR = 4 * np.finfo(float).eps
 #: Planner seeds are drawn in ``[0, _SEED_RANGE)``; OMPL takes seeds in
 #: ``[1, _SEED_RANGE - 1]``.
 _SEED_RANGE = 2**31
+
+#: Jam-free plans keep every disc radius at most this fraction of the robot radius,
+#: so that each robot's body always covers a core about its disc's center.
+_JAM_DISC = 0.5
+
+#: Orientation intervals of the first pass of the rattle region's proof.
+_RATTLE_RESOLUTION = 64
+
+#: The rattle ring is simplified within this fraction of its reach (and grown back).
+_RATTLE_SIMPLIFY = 0.005
 
 #: Progress stages of :func:`plan_transport`, in order.
 _CHOOSING, _PLANNING, _BUILDING = "choosing the cage", "planning", "building the cage sequence"
@@ -173,6 +189,10 @@ class PlanCheck:
     min_obstacle_clearance : float
         Smallest distance of the cage footprint from an obstacle (inf
         without obstacles).
+    min_rattle_clearance : float
+        Smallest distance of the rattle region from an obstacle over the
+        whole motion (see :attr:`TransportPlan.rattle`; inf without
+        obstacles, nan for a plan that is not jam-free).
     """
 
     ok: bool
@@ -181,6 +201,7 @@ class PlanCheck:
     min_disc_overlap: float
     min_robot_separation: float
     min_obstacle_clearance: float
+    min_rattle_clearance: float = float("nan")
 
     def __bool__(self) -> bool:
         return bool(self.ok)
@@ -268,6 +289,18 @@ class TransportPlan:
         the plan.
     ompl_time : float
         Seconds spent inside OMPL (0 in free space); a measurement.
+    jam_free : bool
+        Whether the plan keeps the rattle region clear of the obstacles.
+    rattle : (m, 2) float array
+        The rattle region in object coordinates (a closed ring, no repeated
+        vertex): every placement the object can reach inside the cage, moved
+        with the cage (see :func:`plan_transport`); empty when not jam-free.
+    rattle_radius : float
+        The core radius the rattle region was proven with (0 when not
+        jam-free).
+    min_rattle_clearance : float
+        Smallest distance of the rattle region from the obstacles over the
+        whole motion (inf without obstacles, nan when not jam-free).
     """
 
     success: bool
@@ -292,6 +325,10 @@ class TransportPlan:
     planner_iterations: int
     planning_time: float
     ompl_time: float
+    jam_free: bool = False
+    rattle: np.ndarray = field(default_factory=lambda: np.empty((0, 2)), repr=False)
+    rattle_radius: float = 0.0
+    min_rattle_clearance: float = float("nan")
 
     def __post_init__(self) -> None:
         freeze(self)
@@ -515,12 +552,29 @@ class TransportPlan:
         tol = self.tolerance if tolerance is None else as_tolerance(tolerance)
         scan = self._scan()
         separation = _robot_separation(self.disc_centers, self.disc_radii, self.radius)
-        failure = self._first_failure(scan, separation, tol, samples, icd_samples, gen)
+        rattle = self._rattle_clearance()
+        failure = (self._first_failure(scan, separation, tol, samples, icd_samples, gen)
+                   or self._rattle_failure(rattle, tol))
         reason, detail = failure or ("ok", f"all {self.steps} ICD sets of the plan pass "
                                            "every check")
         return PlanCheck(ok=failure is None, reason=reason, detail=detail,
                          min_disc_overlap=scan.overlap, min_robot_separation=separation,
-                         min_obstacle_clearance=scan.clearance)
+                         min_obstacle_clearance=scan.clearance, min_rattle_clearance=rattle)
+
+    def _rattle_clearance(self) -> float:
+        """The rattle region's smallest clearance over the motion (nan when
+        not jam-free, inf without obstacles)."""
+        if not self.jam_free:
+            return float("nan")
+        return _rattle_clearance(self.rattle, _obstacle_union(self.obstacles), self.path,
+                                 self.segment_steps)
+
+    def _rattle_failure(self, rattle: float, tol: Tolerance):
+        """The rattle check as (code, detail), or None."""
+        if not self.jam_free or not rattle < self.clearance - tol.margin(self._scale()):
+            return None
+        return ("rattle-hits-obstacle", f"the rattle region comes {rattle:.6g} from the "
+                                        f"obstacles; clearance {self.clearance:.6g} required")
 
     def _scale(self) -> float:
         """The length scale of the plan's comparisons."""
@@ -639,6 +693,10 @@ class TransportPlan:
             "planner_iterations": int(self.planner_iterations),
             "planning_time": float(self.planning_time),
             "ompl_time": float(self.ompl_time),
+            "jam_free": bool(self.jam_free),
+            "rattle": self.rattle.tolist(),
+            "rattle_radius": float(self.rattle_radius),
+            "min_rattle_clearance": float(self.min_rattle_clearance),
         }
 
 
@@ -687,10 +745,12 @@ class _Request(NamedTuple):
     bounds: np.ndarray | None
     seed: int
     tolerance: Tolerance
+    jam_free: bool
 
 
 def _request(shape, goal, radius, *, n, start, obstacles, speed, subset, discs, clearance,
-             max_iterations, planner_time, bounds, rng, tolerance, progress) -> _Request:
+             max_iterations, planner_time, bounds, rng, tolerance, progress,
+             jam_free) -> _Request:
     """Every parameter checked, before any work; arrays are private copies."""
     A, r = as_shape(shape), as_radius(radius)
     q_s = np.array(as_pose(start, name="start"))
@@ -705,8 +765,10 @@ def _request(shape, goal, radius, *, n, start, obstacles, speed, subset, discs, 
     seed = int(as_rng(rng).integers(_SEED_RANGE))
     if progress is not None and not callable(progress):
         raise InvalidParameterError(f"progress must be callable, got {progress!r}")
+    obstacles = _as_obstacles(obstacles)
+    jam_free = bool(obstacles) if jam_free is None else as_bool(jam_free, "jam_free")
     return _Request(
-        shape=A, radius=r, start=q_s, goal=q_g, n=n, obstacles=_as_obstacles(obstacles),
+        shape=A, radius=r, start=q_s, goal=q_g, n=n, obstacles=obstacles, jam_free=jam_free,
         speed=speed, subset=subset, given=None if discs is None else _as_discs(discs, n),
         clearance=clearance, max_iterations=max_iterations, planner_time=planner_time,
         bounds=None if bounds is None else _as_bounds(bounds, q_s, q_g), seed=seed,
@@ -834,6 +896,47 @@ def _footprint_clearance(exterior, centers, radii, r: float, obs, poses) -> np.n
     rings = transform_points(exterior, poses)  # (k, m, 2)
     do = shapely.distance(obs, shapely.polygons(rings))
     return np.minimum(dc, do)
+
+
+def _rattle_clearance(ring: np.ndarray, obs, path: np.ndarray, steps: np.ndarray) -> float:
+    """Smallest distance of the rattle ring, carried by the cage, from the
+    obstacles over the whole motion: at each set pose, minus half the
+    largest move of a ring point to a neighbouring set (the cage frame
+    sweeps from one half-way pose to the next during a step)."""
+    import shapely
+
+    if obs is None:
+        return float("inf")
+    K = int(steps.sum())
+    arm = float(np.hypot(*ring.T).max())
+    out = np.inf
+    for a in range(0, K + 1, _CHUNK):
+        ks = np.arange(max(0, a - 1), min(K + 1, a + _CHUNK + 1))
+        Q = _path_poses(path, steps, ks)
+        move = np.hypot(*np.diff(Q[:, :2], axis=0).T) + arm * np.abs(np.diff(Q[:, 2]))
+        sweep = 0.5 * np.maximum(np.r_[0.0, move], np.r_[move, 0.0])
+        inner = (ks >= a) & (ks < a + _CHUNK)
+        d = shapely.distance(obs, shapely.polygons(transform_points(ring, Q[inner])))
+        out = min(out, float((d - sweep[inner]).min()))
+    return out
+
+
+def _rattle_ring(geom, reach: float) -> np.ndarray:
+    """A simple ring (m, 2) whose polygon contains ``geom``: its outer
+    boundary (holes filled; the convex hull when it has several parts),
+    simplified within ``_RATTLE_SIMPLIFY * reach`` and grown back by that
+    much with mitred corners (which contain the rounded offset)."""
+    import shapely
+
+    if geom.geom_type != "Polygon":
+        geom = geom.convex_hull
+    tol = _RATTLE_SIMPLIFY * reach
+    body = shapely.Polygon(geom.exterior).simplify(tol, preserve_topology=True)
+    grown = body.buffer(tol * (1 + 1e-6), join_style="mitre", mitre_limit=10.0)
+    if grown.geom_type != "Polygon":  # pragma: no cover - a buffered polygon is one piece
+        grown = grown.convex_hull
+    ring = shapely.get_coordinates(shapely.Polygon(grown.exterior).normalize().exterior)[:-1]
+    return np.ascontiguousarray(ring[::-1] if signed_area(ring) < 0 else ring)
 
 
 class _Footprint:
@@ -1133,7 +1236,8 @@ class _Attempt(NamedTuple):
     seconds: float  # time spent inside OMPL
 
 
-def _attempt(fp: _Footprint, req: _Request, bounds, pad: float, seed: int) -> _Attempt:
+def _attempt(fp: _Footprint, req: _Request, bounds, pad: float, seed: int,
+             clearance: float) -> _Attempt:
     """One planner attempt with extra margin ``pad`` (see :class:`_RampedValidity`).
 
     Motions are checked at states where the footprint moves by at most
@@ -1142,7 +1246,7 @@ def _attempt(fp: _Footprint, req: _Request, bounds, pad: float, seed: int) -> _A
     a path of more than :data:`MAX_STEPS` sets is refused before they are
     built.
     """
-    valid = _RampedValidity(fp, req.start, req.goal, req.clearance, pad)
+    valid = _RampedValidity(fp, req.start, req.goal, clearance, pad)
     deadline = None if req.planner_time is None else time.perf_counter() + req.planner_time
     t0 = time.perf_counter()
     found = _ompl_path(valid, fp.lever, 0.5 * pad, req.start, req.goal, bounds,
@@ -1154,7 +1258,7 @@ def _attempt(fp: _Footprint, req: _Request, bounds, pad: float, seed: int) -> _A
     path[0], path[-1] = req.start, np.r_[req.goal[:2], path[-1, 2]]
     steps = _segment_steps(path, fp.centers, fp.radii)
     sets = float(steps.sum()) + 1
-    if not sets <= MAX_STEPS or not _path_clear(fp, path, steps.astype(np.int64), req.clearance):
+    if not sets <= MAX_STEPS or not _path_clear(fp, path, steps.astype(np.int64), clearance):
         return _Attempt(None, sets, found.iterations, spent)
     return _Attempt(path, sets, found.iterations, spent)
 
@@ -1195,6 +1299,9 @@ class _Transport:
     def __init__(self, req: _Request, progress, clock: float):
         self.req, self.progress, self.clock = req, progress, clock
         self.cage = _Cage.none()
+        self.body = req.shape.exterior     # the object, or its rattle ring when jam-free
+        self.need = req.clearance          # the footprint's clearance, plus the sweep
+        self.core = 0.0
         self.iterations, self.ompl_time = 0, 0.0
         with np.errstate(over="ignore"):
             self.shift = float(np.hypot(*(req.goal[:2] - req.start[:2])))
@@ -1209,6 +1316,8 @@ class _Transport:
             self._refuse_far_goal(self._disc_radius_bound())
             self._check_object_at_ends()
             self._take_cage()
+            if self.req.jam_free:
+                self._bound_rattle()
             path = self._path()
             steps = self._cut(path)
         except _Refused as stop:
@@ -1256,6 +1365,28 @@ class _Transport:
                                       "cannot move (consecutive ICD sets would not overlap)")
         self._refuse_far_goal(float(radii.min()))
 
+    def _bound_rattle(self) -> None:
+        """Shrink the discs to ``_JAM_DISC r`` and prove the rattle region
+        with the robots' cores (see :func:`plan_transport`)."""
+        req, cage = self.req, self.cage
+        radii = np.minimum(cage.radii, _JAM_DISC * req.radius)
+        self.cage = cage._replace(radii=radii)
+        self.core = req.radius - float(radii.max()) - 0.5 * _STEP * float(radii.min())
+        if not self.core > 0:
+            raise _Refused("rattle-unbounded", f"robots of radius {req.radius:.6g} have no "
+                                               "core: the rattle region cannot be bounded")
+        region = caged_region(req.shape, cage.centers, self.core,
+                              resolution=_RATTLE_RESOLUTION, tolerance=req.tolerance)
+        if not region:
+            raise _Refused("rattle-unbounded", f"the robots' cores (radius {self.core:.6g} at "
+                                               f"the disc centers) do not cage the object: "
+                                               f"{region.detail}")
+        reach = float(np.hypot(*req.shape.exterior.T).max())
+        self.body = _rattle_ring(region.footprint(), reach)
+        arm = float(np.hypot(*self.body.T).max())
+        lever = max(float(np.hypot(*cage.centers.T).max()), reach)
+        self.need = req.clearance + 0.5 * _STEP * float(radii.min()) * max(1.0, arm / lever)
+
     def _choose_cage(self) -> None:
         req = self.req
         self.report(0, 1, _CHOOSING)
@@ -1283,7 +1414,7 @@ class _Transport:
     def _path(self) -> np.ndarray:
         """The object's path: planned among obstacles, else a straight segment."""
         if self.req.obstacles:
-            fp = _Footprint(self.req.shape.exterior, self.cage.centers, self.cage.radii,
+            fp = _Footprint(self.body, self.cage.centers, self.cage.radii,
                             self.req.radius, self.req.obstacles)
             self._check_footprint_at_ends(fp)
             if self.moves:
@@ -1294,12 +1425,13 @@ class _Transport:
         req = self.req
         for q, name in ((req.start, "start"), (req.goal, "goal")):
             c = float(fp.clearance(q)[0])
-            if not c > req.clearance:
+            if not c > self.need:
+                what = "rattle region" if req.jam_free else "object"
                 raise _Refused(
                     f"{name}-in-collision",
-                    f"the cage footprint (object and discs grown by r) at the {name} pose is "
+                    f"the cage footprint ({what} and discs grown by r) at the {name} pose is "
                     f"{c:.6g} from the obstacles"
-                    + (f"; clearance {req.clearance:.6g} required" if req.clearance else
+                    + (f"; clearance {self.need:.6g} required" if self.need else
                        "; it must not touch them"))
 
     def _default_bounds(self, reach: float) -> np.ndarray:
@@ -1314,7 +1446,8 @@ class _Transport:
         bounds = self._default_bounds(fp.reach) if req.bounds is None else req.bounds
         self.report(0, _ATTEMPTS, _PLANNING)
         for attempt in range(_ATTEMPTS):
-            found = _attempt(fp, req, bounds, _PAD * fp.reach * 0.5**attempt, req.seed + attempt)
+            found = _attempt(fp, req, bounds, _PAD * fp.reach * 0.5**attempt, req.seed + attempt,
+                             self.need)
             self.iterations += found.iterations
             self.ompl_time += found.seconds
             self.report(attempt + 1, _ATTEMPTS, _PLANNING)
@@ -1353,11 +1486,15 @@ class _Transport:
         length = float(np.hypot(*np.diff(path[:, :2], axis=0).T).sum())
         detail = (f"{int(steps.sum()) + 1} ICD sets of {len(cage.radii)} discs carry the object "
                   f"along a path of length {length:.6g} in time {float(times[-1]):.6g}")
+        rattle = float("nan")
+        if req.jam_free:
+            rattle = _rattle_clearance(self.body, _obstacle_union(req.obstacles), path, steps)
+            detail += f", rattle region at least {rattle:.6g} from the obstacles"
         return self._result(success=True, reason="ok", detail=detail, path=path, steps=steps,
-                            times=times, goal_error=error)
+                            times=times, goal_error=error, rattle=rattle)
 
     def _result(self, *, success: bool, reason: str, detail: str, path=None, steps=None,
-                times=None, goal_error=None) -> TransportPlan:
+                times=None, goal_error=None, rattle=float("nan")) -> TransportPlan:
         req, cage = self.req, self.cage
         return TransportPlan(
             success=success, reason=reason, detail=detail, shape=req.shape, radius=req.radius,
@@ -1370,7 +1507,9 @@ class _Transport:
             goal_error=np.array([np.inf, np.inf]) if goal_error is None else goal_error,
             obstacles=req.obstacles, clearance=req.clearance, speed=req.speed,
             tolerance=req.tolerance, planner_seed=req.seed, planner_iterations=self.iterations,
-            planning_time=time.perf_counter() - self.clock, ompl_time=self.ompl_time)
+            planning_time=time.perf_counter() - self.clock, ompl_time=self.ompl_time,
+            jam_free=req.jam_free, rattle=self.body if req.jam_free else np.empty((0, 2)),
+            rattle_radius=self.core, min_rattle_clearance=rattle)
 
 
 def plan_transport(
@@ -1391,6 +1530,7 @@ def plan_transport(
     rng=0,
     tolerance=None,
     progress=None,
+    jam_free: bool | None = None,
 ) -> TransportPlan:
     """Plan a moving-cage transport of ``shape`` from ``start`` to ``goal``.
 
@@ -1490,5 +1630,5 @@ def plan_transport(
     req = _request(shape, goal, radius, n=n, start=start, obstacles=obstacles, speed=speed,
                    subset=subset, discs=discs, clearance=clearance,
                    max_iterations=max_iterations, planner_time=planner_time, bounds=bounds,
-                   rng=rng, tolerance=tolerance, progress=progress)
+                   rng=rng, tolerance=tolerance, progress=progress, jam_free=jam_free)
     return _Transport(req, progress, clock).run()

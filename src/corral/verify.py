@@ -84,10 +84,13 @@ from .tolerance import Tolerance, as_tolerance
 
 __all__ = [
     "PATH_REASONS",
+    "REGION_REASONS",
     "STATUSES",
     "VERDICT_REASONS",
+    "CagedRegion",
     "PathCheck",
     "Verdict",
+    "caged_region",
     "check_path",
     "verify",
 ]
@@ -778,6 +781,7 @@ class _Decision(NamedTuple):
     reached: tuple[int, ...] = ()   #: intervals holding a linked outer component
     primary: tuple[int, ...] = ()   #: intervals where an escape is won or lost
     ambiguous: tuple[int, ...] = ()  #: intervals where the approximations disagree
+    reach: _Reach | None = None     #: the outer graph (``"caged"``: the proof's linked set)
 
 
 def _outer_reach(sc: _Scene, slices) -> _Reach | None:
@@ -889,6 +893,7 @@ class _Slicer:
         self.computed = 0
         self.tried_paths = 0
         self.decided = 0.0    # shown as progress: never falls back
+        self.proof: tuple | None = None   # (slices, reach) of a caged verdict
 
     def run(self) -> _Outcome:
         """Refine until a verdict; each round adds slices, at most ``max_slices``."""
@@ -922,7 +927,7 @@ class _Slicer:
         if reach is None:
             return _Decision("lost")
         if not reach.escapes:
-            return _Decision("caged")
+            return _Decision("caged", reach=reach)
         owner = np.repeat(np.arange(len(slices)), np.diff(reach.offs))
         reached = sorted(set(owner[reach.linked].tolist()))
         for s in slices:                     # the inner approximation, only when needed
@@ -946,6 +951,7 @@ class _Slicer:
             return self._outcome("unknown", "lost", "the start pose was lost in the outer "
                                  "approximation (numerical trouble); no claim", slices)
         if dec.status == "caged":
+            self.proof = (slices, dec.reach)
             return self._outcome("caged", "caged-proof", (
                 f"no component reachable from the start reaches beyond the robots in any of "
                 f"{len(self.active)} orientation intervals (finest "
@@ -1330,26 +1336,12 @@ def verify(shape, robots, radius, *, resolution: int = 32, max_slices: int = 600
     ('escapes', [0.0, 0.0, 0.0], True)
     """
     t_start = time.perf_counter()
-    A = as_shape(shape)
-    P = as_robots(robots)
-    r = as_radius(radius)
-    tol = as_tolerance(tolerance)
-    resolution = as_int(resolution, "resolution", low=4)
-    max_slices = as_int(max_slices, "max_slices", low=resolution)
+    A, P, r, tol, resolution, max_slices = _inputs(shape, robots, radius, tolerance, resolution,
+                                                   max_slices)
     rng = as_rng(rng)
     if progress is not None and not callable(progress):
         raise InvalidParameterError(f"progress must be callable or None, got {progress!r}")
-    if tol.proof_margin < _MIN_PROOF_MARGIN:
-        raise InvalidParameterError(
-            f"tolerance.proof_margin must be >= {_MIN_PROOF_MARGIN:g} (rounding could close a "
-            f"passage), got {tol.proof_margin!r}")
-    judge = _Judge(A, P, r, tol)
-    _check_start(A, P, r, judge.margin)
-    outcome = _direct_escape(A, P, r, judge)
-    if outcome is None:
-        sc = _Scene(A, P, r, resolution, tol)
-        outcome = _routed_translation(sc, judge) or _Slicer(
-            sc, judge, max_slices=max_slices, rng=rng, progress=progress).run()
+    outcome, _ = _judge_scene(A, P, r, tol, resolution, max_slices, rng, progress)
     if progress is not None:
         progress(1.0, 1.0)
     path = np.zeros((0, 3)) if outcome.path is None else np.array(outcome.path, dtype=np.float64)
@@ -1357,3 +1349,288 @@ def verify(shape, robots, radius, *, resolution: int = 32, max_slices: int = 600
                    detail=outcome.detail, slices=outcome.slices, intervals=outcome.intervals,
                    finest=outcome.finest, elapsed=time.perf_counter() - t_start,
                    check=outcome.check)
+
+
+def _inputs(shape, robots, radius, tolerance, resolution, max_slices):
+    """The validated scene of :func:`verify` and :func:`caged_region`."""
+    A = as_shape(shape)
+    P = as_robots(robots)
+    r = as_radius(radius)
+    tol = as_tolerance(tolerance)
+    resolution = as_int(resolution, "resolution", low=4)
+    max_slices = as_int(max_slices, "max_slices", low=resolution)
+    if tol.proof_margin < _MIN_PROOF_MARGIN:
+        raise InvalidParameterError(
+            f"tolerance.proof_margin must be >= {_MIN_PROOF_MARGIN:g} (rounding could close a "
+            f"passage), got {tol.proof_margin!r}")
+    return A, P, r, tol, resolution, max_slices
+
+
+def _judge_scene(A: Shape, P: np.ndarray, r: float, tol: Tolerance, resolution: int,
+                 max_slices: int, rng, progress):
+    """The verdict's outcome, and the slicer when one ran (None: a cheap escape)."""
+    judge = _Judge(A, P, r, tol)
+    _check_start(A, P, r, judge.margin)
+    outcome = _direct_escape(A, P, r, judge)
+    if outcome is not None:
+        return outcome, None
+    sc = _Scene(A, P, r, resolution, tol)
+    outcome = _routed_translation(sc, judge)
+    if outcome is not None:
+        return outcome, None
+    slicer = _Slicer(sc, judge, max_slices=max_slices, rng=rng, progress=progress)
+    return slicer.run(), slicer
+
+
+# ============================================================================ the caged region
+
+
+#: Reason codes of :class:`CagedRegion`: ``"caged-proof"`` (the region is the
+#: proof's linked set) and, when there is no region, the verdict's own code
+#: (one of :data:`VERDICT_REASONS`: the object escapes or is undecided).
+REGION_REASONS = VERDICT_REASONS
+
+
+class _RegionParts(NamedTuple):
+    """What :meth:`CagedRegion.footprint` is built from (given coordinates)."""
+
+    body: np.ndarray      #: (m, 2) the object's exterior about its reference point
+    mids: np.ndarray      #: (k,) middle orientation of each interval
+    eps: np.ndarray       #: (k,) the most an object point moves within the interval
+    hulls: tuple          #: k (h, 2) arrays, the convex hulls of the translations
+    margin: float         #: rounding allowance added to every buffer
+
+
+@dataclass(frozen=True, eq=False)
+class CagedRegion:
+    """The result of :func:`caged_region`; truthy iff the object is proven caged.
+
+    Attributes
+    ----------
+    caged : bool
+        True when the robots are proven to cage the object; every other
+        field describes the caged component only then (empty otherwise).
+    reason : str
+        A code from :data:`REGION_REASONS`: ``"caged-proof"``, or the
+        verdict's code when the object is not proven caged.
+    detail : str
+        A sentence on the region (intervals, reach) or on the verdict.
+    center : (2,) float array, read-only
+        The object's reference point (the centre of its bounding box) in the
+        given coordinates: translations are where this point goes.
+    intervals : (k, 2) float array, read-only
+        Orientation intervals ``[a, b]`` (radians, midpoints in
+        ``(-pi, pi]``) that hold a placement of the caged component.
+    translations : tuple of shapely geometries
+        For each interval, the positions of :attr:`center` that the caged
+        component may take at orientations of the interval (an outer bound).
+    max_translation : float
+        Largest distance of a position in :attr:`translations` from
+        :attr:`center` (an upper bound of the object's free play).
+    max_rotation : float
+        Largest ``|theta|`` (radians, the short way) of an interval, ``pi``
+        when the component may turn half-way round or more.
+    slices : int
+        Orientation slices the verifier computed.
+    """
+
+    caged: bool
+    reason: str
+    detail: str
+    center: np.ndarray
+    intervals: np.ndarray
+    translations: tuple = field(repr=False)
+    max_translation: float
+    max_rotation: float
+    slices: int
+    _parts: _RegionParts | None = field(default=None, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        freeze(self)
+
+    def __bool__(self) -> bool:
+        return bool(self.caged)
+
+    def footprint(self):
+        """A region holding the object at every placement of the caged component.
+
+        For the interval ``[theta_m - delta, theta_m + delta]`` with
+        translations ``T``, a placement ``(t, theta)`` puts the object point
+        ``p`` at ``t + R(theta)(p - c)`` (``c`` the reference point).  Since
+        ``|R(theta) v - R(theta_m) v| = 2 |v| sin(|theta - theta_m| / 2) <=
+        eps = 2 rho sin(delta / 2)`` (``rho`` the object's largest distance
+        from ``c``), that point lies within ``eps`` of ``t + R(theta_m)(p -
+        c)``, a point of ``T (+) A_m`` with ``A_m = R(theta_m)(A - c)``.  And
+        ``T (+) A_m`` lies inside ``K (+) A_m`` for the convex hull ``K`` of
+        ``T``, which is exactly ``(boundary(A_m) (+) K) U (A_m + k)`` for any
+        ``k`` of ``K`` (if ``x - K``, a connected set, meets ``A_m`` it meets
+        its boundary or lies inside it), with holes filled (a superset): the
+        union of the convex hulls of every edge swept over ``K``'s vertices,
+        and the object at one vertex.  That set is buffered by ``eps`` plus a
+        rounding allowance, with polygonal arcs that circumscribe the true
+        ones.  The union over the intervals holds every placement of the
+        caged component, since :attr:`translations` do.
+
+        Returns
+        -------
+        shapely geometry
+            In the given coordinates; empty when not caged.  Computed on
+            first call and kept.
+        """
+        import shapely
+
+        if self._parts is None:
+            return shapely.Polygon()
+        cached = self.__dict__.get("_footprint")
+        if cached is None:
+            cached = _footprint_union(self._parts, self.center)
+            object.__setattr__(self, "_footprint", cached)
+        return cached
+
+    def to_dict(self) -> dict:
+        """Plain-JSON form (the translations as WKT)."""
+        return {
+            "caged": bool(self.caged),
+            "reason": self.reason,
+            "detail": self.detail,
+            "center": self.center.tolist(),
+            "intervals": self.intervals.tolist(),
+            "translations": [g.wkt for g in self.translations],
+            "max_translation": float(self.max_translation),
+            "max_rotation": float(self.max_rotation),
+            "slices": int(self.slices),
+        }
+
+
+def _swept(body: np.ndarray, theta: float, hull: np.ndarray):
+    """``K (+) R(theta) body`` for the convex polygon ``K`` with vertices
+    ``hull``: the hulls of every edge swept over ``K`` and the body at one
+    vertex."""
+    import shapely
+
+    c, s = np.cos(theta), np.sin(theta)
+    X = body @ np.array([[c, s], [-s, c]])
+    a, b = X, np.roll(X, -1, axis=0)
+    ends = np.concatenate([a[:, None, :] + hull[None], b[:, None, :] + hull[None]], axis=1)
+    sweeps = shapely.convex_hull(shapely.multipoints(ends))
+    at_vertex = shapely.Polygon(X + hull[0])
+    return shapely.union_all(np.concatenate([sweeps, [at_vertex]]))
+
+
+def _footprint_union(parts: _RegionParts, center: np.ndarray):
+    """The footprint of :meth:`CagedRegion.footprint`, in given coordinates."""
+    import shapely
+
+    pieces = []
+    for theta, eps, hull in zip(parts.mids, parts.eps, parts.hulls):
+        grow = _circumscribing(float(eps) + parts.margin, _QUAD_SEGS)
+        pieces.append(_swept(parts.body, float(theta), hull).buffer(grow, quad_segs=_QUAD_SEGS))
+    return shapely.union_all(np.array(pieces, dtype=object))
+
+
+def _wrapped_extent(a: float, b: float) -> float:
+    """Largest ``|theta|`` (wrapped to ``[-pi, pi]``) over ``[a, b]``."""
+    if b - a >= np.pi or a <= -np.pi or b >= np.pi:
+        return float(np.pi)
+    return float(max(abs(a), abs(b)))
+
+
+def _region(A: Shape, sc: _Scene, slices, reach: _Reach, computed: int) -> CagedRegion:
+    """The caged region from the proof's linked set."""
+    import shapely
+
+    rows, trans, hulls, eps = [], [], [], []
+    for i, s in enumerate(slices):
+        linked = reach.linked[reach.offs[i]:reach.offs[i + 1]]
+        if not linked.any():
+            continue
+        a, b = s.a, s.b
+        if 0.5 * (a + b) > np.pi:
+            a, b = a - 2 * np.pi, b - 2 * np.pi
+        T = shapely.transform(shapely.union_all(s.outer[linked]), lambda xy: xy + sc.shift)
+        rows.append((a, b))
+        trans.append(T)
+        hulls.append(shapely.get_coordinates(shapely.convex_hull(T))[:-1])
+        eps.append(sc.eps(s.level))
+    order = np.argsort([a for a, _ in rows])
+    rows = np.array(rows, dtype=np.float64)[order]
+    trans = tuple(trans[k] for k in order)
+    hulls = tuple(hulls[k] for k in order)
+    pts = np.concatenate(hulls)
+    reach_t = float(np.hypot(*(pts - sc.ref).T).max())
+    turn = max(_wrapped_extent(a, b) for a, b in rows)
+    parts = _RegionParts(A.exterior - sc.ref, 0.5 * rows.sum(1), np.array(eps)[order], hulls,
+                         2 * sc.mu_out)
+    return CagedRegion(
+        caged=True, reason="caged-proof",
+        detail=(f"caged: the component of the start spans {len(rows)} of {len(slices)} "
+                f"orientation intervals, translations within {reach_t:.6g} and rotations "
+                f"within {turn:.6g} rad of the start (outer bounds)"),
+        center=sc.ref.copy(), intervals=rows, translations=trans, max_translation=reach_t,
+        max_rotation=turn, slices=computed, _parts=parts)
+
+
+def caged_region(shape, robots, radius, *, resolution: int = 32, max_slices: int = 6000,
+                 tolerance=None) -> CagedRegion:
+    """The certified outer bound of the object's caged component.
+
+    When :func:`verify` proves the robots cage the object, the proof's
+    outer approximation (the free translations of every orientation interval
+    that the start's linked set holds) contains every placement the object
+    can reach from the start: each slice's outer free region contains the
+    true free translations at every orientation of its interval, and a
+    motion from the start that crosses the angle shared by two intervals
+    lies in linked components of both.  Those regions, per interval, are
+    :attr:`CagedRegion.translations`; :meth:`CagedRegion.footprint` turns
+    them into a region of the plane that holds the object at every such
+    placement.
+
+    Parameters
+    ----------
+    shape : (m, 2) array_like, shapely.Polygon or Shape
+        The object ``A`` (holes allowed), at the identity pose (the start).
+    robots : (n, 2) array_like
+        Robot centers.
+    radius : float
+        Common robot radius ``r >= 0``.
+    resolution : int
+        Orientation intervals of the first pass (``>= 4``); a finer start
+        gives a tighter region (the region widens by the largest move of an
+        object point within an interval).
+    max_slices : int
+        Slice budget, as in :func:`verify`.
+    tolerance : Tolerance or float, optional
+        As in :func:`verify`.
+
+    Returns
+    -------
+    CagedRegion
+        Truthy iff caged; falsy with the verdict's reason otherwise.
+
+    Raises
+    ------
+    InvalidParameterError
+        As :func:`verify`.
+
+    Examples
+    --------
+    >>> square = [[-1, -1], [1, -1], [1, 1], [-1, 1]]
+    >>> a = np.linspace(0, 2 * np.pi, 8, endpoint=False)
+    >>> region = caged_region(square, 1.6 * np.c_[np.cos(a), np.sin(a)], 0.1)
+    >>> bool(region), region.reason, 0.5 <= region.max_translation < 1.0
+    (True, 'caged-proof', True)
+    >>> import shapely
+    >>> bool(region.footprint().covers(shapely.Polygon(square)))
+    True
+    """
+    A, P, r, tol, resolution, max_slices = _inputs(shape, robots, radius, tolerance, resolution,
+                                                   max_slices)
+    outcome, slicer = _judge_scene(A, P, r, tol, resolution, max_slices, as_rng(0), None)
+    if slicer is None or slicer.proof is None:
+        return CagedRegion(caged=False, reason=outcome.reason,
+                           detail=f"no caged region: {outcome.detail}",
+                           center=0.5 * (A.exterior.min(0) + A.exterior.max(0)),
+                           intervals=np.zeros((0, 2)), translations=(), max_translation=np.inf,
+                           max_rotation=np.inf, slices=outcome.slices)
+    slices, reach = slicer.proof
+    return _region(A, slicer.sc, slices, reach, slicer.computed)
