@@ -66,7 +66,8 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ._checks import as_bool, as_int, as_nonnegative, as_positive, as_radius, as_rng, freeze, plain_fields
+from ._checks import (as_bool, as_int, as_nonnegative, as_positive, as_radius, as_rng, freeze,
+                      plain_fields)
 from ._geometry import close_pairs, signed_area
 from .capture import check_capture, check_capture_batch
 from .discs import best_cage, is_capturing
@@ -1587,6 +1588,9 @@ def plan_transport(
         capture checks and the cage choice and kept by the plan for
         :meth:`TransportPlan.validate`; its relative margin also keeps the
         robots of two discs strictly apart when the discs are shrunk.
+    jam_free : bool, optional
+        Keep the rattle region clear of the obstacles (default: True when
+        obstacles are given).  See Notes.
     progress : callable, optional
         ``progress(done, total, stage)``, for a progress bar; nothing is
         printed.  Stages, in order: ``"choosing the cage"`` (the steps of
@@ -1610,6 +1614,36 @@ def plan_transport(
         A parameter is malformed (the message names it).
     MissingDependencyError
         Obstacles are given and OMPL is not installed.
+
+    Notes
+    -----
+    **Jam-free plans.**  The rattle region is a ring ``plan.rattle`` in
+    object coordinates such that, carried by the cage, it holds the object
+    at every moment, whatever the robots do inside their discs.  The discs
+    are shrunk to radii ``rho_i <= r / 2``; the per-set move of any disc
+    center is at most ``delta = 0.9 min rho`` (how the path is cut).  Take
+    the moving frame ``f(t)`` that runs, during step ``k``, along the
+    straight SE(2) segment from the pose half-way between sets ``k - 1`` and
+    ``k`` to the one half-way between ``k`` and ``k + 1`` (the start and
+    goal at the ends): it is continuous, and the disc centers it carries
+    stay within ``delta / 2`` of those of set ``k``.  A robot anywhere in
+    its disc of set ``k`` is within ``rho_max + delta / 2`` of the carried
+    center, so its body covers the *core* disc of radius ``r_c = r -
+    rho_max - delta / 2`` about it.  Seen from ``f(t)``, the object's pose
+    ``g(t) = f(t)^-1 q(t)`` is continuous and never overlaps a core (it
+    never overlaps a robot), and the cores are fixed in that frame; so
+    ``g(t)`` never leaves the component of the identity (the start) in the
+    free space of the cores.  :func:`corral.verify.caged_region` proves
+    that component bounded and gives a footprint holding every placement of
+    it; ``plan.rattle`` contains that footprint (outer boundary, simplified
+    and grown back).  At every moment of step ``k`` the object thus lies in
+    the ring carried to ``f(t)``, within half the largest move of a ring
+    point to a neighbouring set of the ring at set ``k``: the planner keeps
+    ``clearance`` plus that sweep, ``plan.min_rattle_clearance`` and
+    :meth:`TransportPlan.validate` measure it exactly at every set.  The
+    plan fails with ``"rattle-unbounded"`` when ``r_c <= 0`` (point robots)
+    or the cores do not cage the object.  The guarantee assumes the object
+    starts at the start pose and the robots stay inside their discs.
 
     Examples
     --------
