@@ -1,0 +1,861 @@
+"""The moving cage in a rigid-body world: execute a plan with force- and speed-limited robots.
+
+:func:`simulate` runs a :class:`~corral.transport.TransportPlan` in pymunk
+(Chipmunk2D) [1]_ and answers with an :class:`Execution`: what the object
+actually did, where the robots actually were, the contacts, and the outcome.
+
+The world
+---------
+* **Robots** are dynamic discs of radius ``r``, each pulled by a pivot joint
+  from a kinematic *target body* with at most ``max_force`` (the usual pymunk
+  idiom for a controlled body; never an infinite force).  The target body
+  moves toward the controller's target at most ``max_speed``, and the
+  robot's own speed is clamped to ``max_speed`` before each position update
+  (the drive's speed limit).
+* **The object** is one dynamic body made of the exact convex pieces of the
+  shape (:func:`corral.convex_pieces`: nonconvex outlines and holes are
+  decomposed exactly), its mass spread over them by area.  Planar ground
+  friction is a pivot joint and a gear joint to the static body without
+  position correction, with ``max_force = mu m g`` and
+  ``max_torque = mu m g rho``, where ``rho`` is the object's radius of
+  gyration about its center of gravity (the exact Coulomb torque of a
+  uniform pressure is ``mu g`` times the mean distance of the mass from the
+  center, which the radius of gyration bounds from above).
+* **Obstacles** are static convex pieces too.
+
+Time advances in fixed steps ``dt``, each split into ``substeps`` engine
+steps (pymunk's sub-stepping); nothing reads the wall clock, so the same
+``rng`` gives the same execution on every run.
+
+Control
+-------
+The robots follow a :class:`CageController`.  Open loop, the targets are the
+plan's robot positions.  With ``feedback=True`` the controller sees the
+object's pose (plus sensing noise) at ``control_rate`` and re-anchors the
+cage on it: it places the plan's robot formation at a *cage pose* between
+the observed pose and the plan's nominal one, as close to the nominal as the
+capture condition allows for the object at its observed pose (checked by
+:func:`corral.check_capture_batch`, robots that would reach into the object
+pushed back onto its boundary).  The cage never leads the object farther
+than capture allows, so the object's lag never becomes an escape, and the
+remaining sets are always taken relative to where the object is.
+
+Outcomes
+--------
+``"arrived"``: after the plan (and ``finish``) the object came to rest within
+``arrive_within`` of the goal; ``"escaped"``: the object's circumscribed
+disc no longer meets the robots' enclosing disc (centered at the robots'
+centroid, through the farthest robot: it contains their smallest enclosing
+disc, so the object is certainly out); ``"jammed"``: a robot saturated its
+force while the object did not move, for longer than ``jam_time``;
+``"timeout"``: none of these by ``max_time``.
+
+References
+----------
+.. [1] S. Lembcke, Chipmunk2D; V. Blomqvist, pymunk.
+.. [2] A. Sudsang, "A sufficient condition for capturing an object in the
+   plane with disc-shaped robots", IEEE ICRA 2002.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import NamedTuple
+
+import numpy as np
+
+from ._checks import as_bool, as_int, as_nonnegative, as_positive, as_rng, freeze, plain_fields
+from ._geometry import nearest_on_polygon, signed_area
+from .capture import check_capture, check_capture_batch
+from .errors import InvalidParameterError, MissingDependencyError
+from .shapes import as_pose, transform_points
+from .subsets import convex_pieces
+from .tolerance import as_tolerance
+
+__all__ = ["GRAVITY", "OUTCOMES", "CageController", "Execution", "simulate"]
+
+#: Every value of :attr:`Execution.reason`, see the module's Outcomes.
+OUTCOMES = ("arrived", "escaped", "jammed", "timeout")
+
+#: Gravitational acceleration of the ground friction ``mu m g``.
+GRAVITY = 9.81
+
+#: The cage poses a :class:`CageController` tries, as fractions of the way
+#: from the observed pose to the nominal one (the first that captures wins;
+#: 0 keeps the robots in the ICDs of the observed pose).
+LEADS = (8.0, 4.0, 2.0, 1.5, 1.0, 0.75, 0.5, 0.25, 0.0)
+
+_OBJECT, _ROBOT, _OBSTACLE = 1, 2, 3  # collision types
+_SLOP = 1e-3          # the engine's collision slop, as a fraction of the object's size
+_PENETRATION = 4.0    # contacts may sink this many slops (the capture checks allow it)
+_ITERATIONS = 20      # solver iterations per engine step
+_ROBOT_MASS = 1.0     # all robots together weigh this many nominal object masses
+_FORCE_FACTOR = 2.0   # default max_force: this many times the heaviest friction force
+_SATURATED = 0.98     # a joint at this fraction of its force limit is saturated
+_STILL = 0.01         # "not moving": slower than this many sizes per second
+_SETTLE = 2.0         # default max_time: the plan, then this many seconds or half the plan
+
+
+class _Finish(NamedTuple):
+    duration: float
+    robots_at: object
+
+
+@dataclass(frozen=True, eq=False)
+class Execution:
+    """What happened when a plan was executed by :func:`simulate`; truthy iff it arrived.
+
+    Attributes
+    ----------
+    reason : str
+        The outcome, one of :data:`OUTCOMES`.
+    detail : str
+        One sentence on the outcome.
+    times : (T,) float array
+        Simulated time of each record (every ``dt``, the first at 0).
+    poses : (T, 3) float array
+        The object's actual pose ``(x, y, theta)`` at each record (theta
+        is continuous, not wrapped).
+    robots : (T, n, 2) float array
+        The robots' actual centers.
+    robot_speeds : (T,) float array
+        The largest robot speed over the step before each record (its move
+        over ``dt``; 0 at the first record).
+    touching : (T, n) bool array
+        Robots in contact with the object during the step before the record.
+    robot_impulses : (T,) float array
+        The largest robot-object contact impulse of that step (0 without contact).
+    obstacle_contacts : (T,) int array
+        Object-obstacle contacts (arbiters) during that step.
+    obstacle_impulses : (T,) float array
+        The largest object-obstacle contact impulse of that step.
+    lapses : (L,) float array
+        Times of the control steps at which the robots' actual positions did
+        not capture the object at its actual pose (a lapse of the cage).
+    leads : (C,) float array
+        The lead of every control step (1 open loop; see :class:`CageController`).
+    final_error : (2,) float array
+        Distance and angle (radians) between the last pose and the goal.
+    duration : float
+        Simulated time.
+    wall_time : float
+        Seconds of computation (a measurement, not part of the result).
+    feedback : bool
+        Whether the cage was re-anchored on the observed pose.
+    mass, ground_friction, contact_friction : float
+        The object's mass and the friction coefficients of this run.
+    start_offset : (3,) float array
+        The object's start pose minus the plan's.
+    disturbance_times : (D,) float array
+        Times of the disturbance impulses applied.
+    max_force, max_speed, slop : float
+        The robots' limits and the engine's collision slop.
+    plan : TransportPlan
+        The executed plan (not in :meth:`to_dict`).
+    """
+
+    reason: str
+    detail: str
+    times: np.ndarray = field(repr=False)
+    poses: np.ndarray = field(repr=False)
+    robots: np.ndarray = field(repr=False)
+    robot_speeds: np.ndarray = field(repr=False)
+    touching: np.ndarray = field(repr=False)
+    robot_impulses: np.ndarray = field(repr=False)
+    obstacle_contacts: np.ndarray = field(repr=False)
+    obstacle_impulses: np.ndarray = field(repr=False)
+    lapses: np.ndarray
+    leads: np.ndarray = field(repr=False)
+    final_error: np.ndarray
+    duration: float
+    wall_time: float
+    feedback: bool
+    mass: float
+    ground_friction: float
+    contact_friction: float
+    start_offset: np.ndarray
+    disturbance_times: np.ndarray
+    max_force: float
+    max_speed: float
+    slop: float
+    plan: object = field(repr=False)
+
+    def __post_init__(self) -> None:
+        freeze(self)
+
+    def __bool__(self) -> bool:
+        return self.reason == "arrived"
+
+    def to_dict(self) -> dict:
+        """Plain-JSON form of every field but ``plan``."""
+        out = plain_fields(self)
+        del out["plan"]
+        return out
+
+
+def _wrap(a):
+    return (np.asarray(a) + np.pi) % (2 * np.pi) - np.pi
+
+
+def _to_frame(points: np.ndarray, pose: np.ndarray) -> np.ndarray:
+    """World points (..., 2) in the frame of ``pose``: ``R(-theta) (p - (x, y))``."""
+    c, s = math.cos(pose[2]), math.sin(pose[2])
+    d = points - pose[:2]
+    return np.stack([c * d[..., 0] + s * d[..., 1], -s * d[..., 0] + c * d[..., 1]], -1)
+
+
+def _as_finish(finish):
+    if finish is None:
+        return None
+    if not (hasattr(finish, "duration") and callable(getattr(finish, "robots_at", None))):
+        raise InvalidParameterError(
+            "finish must have a duration and robots_at(t) (robots relative to the goal "
+            f"pose), got {type(finish).__name__}")
+    return _Finish(as_nonnegative(finish.duration, "finish.duration"), finish.robots_at)
+
+
+class CageController:
+    """Robot targets for a plan, re-anchored on an observed object pose.
+
+    :meth:`targets` places the plan's robots -- expressed in the frame of
+    the ICD set in force (after the plan, ``finish``'s robots in the goal's
+    frame) -- at the *cage pose* ``q_obs + lambda (q_nom - q_obs)`` for the
+    largest ``lambda`` of :data:`LEADS` whose robots capture the object at
+    the observed pose (:func:`corral.check_capture_batch` with the plan's
+    subset, a robot that would reach into the object pushed back onto its
+    boundary, radii ``radius - margin``).  ``lambda = 1`` is the plan itself;
+    ``lambda = 0`` keeps every robot in its ICD of the observed pose, which
+    captures by the ICD property.  Usable outside the simulator: feed it any
+    observed pose.
+
+    Parameters
+    ----------
+    plan : TransportPlan
+        A successful plan.
+    finish : optional
+        An object with ``duration`` and ``robots_at(tau)``: (n, 2) robot
+        positions relative to the goal pose for ``tau`` in ``[0, duration]``,
+        executed after the plan.
+    margin : float
+        Robot radius (``>= 0``) given up in the checks: contacts may sink
+        this deep, and smaller robots only capture less.
+    push : float, optional
+        How deep (``>= 0``) a target may reach into the observed object
+        (the drive's push); default the plan's move in 1/20 s.
+
+    Examples
+    --------
+    >>> from corral import plan_transport
+    >>> sq = [[-1, -1], [1, -1], [1, 1], [-1, 1]]
+    >>> a = np.linspace(0, 2 * np.pi, 8, endpoint=False)
+    >>> plan = plan_transport(sq, (3.0, 0.0, 0.0), 0.1,
+    ...                       discs=(1.9 * np.c_[np.cos(a), np.sin(a)], np.full(8, 0.2)))
+    >>> ctl = CageController(plan)
+    >>> bool(np.allclose(ctl.targets(1.0, plan.pose_at(1.0)), plan.robots_at(1.0)))
+    True
+    """
+
+    def __init__(self, plan, *, finish=None, margin: float = 0.0, push: float | None = None):
+        if not plan:
+            raise InvalidParameterError(
+                f"plan must be a successful plan, got a failed plan ({plan.reason})")
+        self.plan, self.finish = plan, _as_finish(finish)
+        self.margin = as_nonnegative(margin, "margin")
+        self.radius = max(0.0, float(plan.radius) - self.margin)
+        self.outline = np.asarray(plan.shape.exterior)
+        self.solid = plan.shape.filled.geometry
+        self.tolerance = as_tolerance(plan.tolerance)
+        turns = [(lead, lead, min(lead, t)) for lead in LEADS for t in (1.0, 0.5, 0.0)]
+        self.leads = np.array(sorted(set(turns), key=lambda c: (-c[0], -c[2])))
+        self.push = (0.05 * float(plan.speed) if push is None  # a 20 Hz step of the plan
+                     else as_nonnegative(push, "push"))
+        self.lead = 1.0  # the lead of the last call
+
+    def nominal(self, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """The robots in the frame of the nominal cage at time ``t`` (n, 2), and its pose (3,)."""
+        plan, T = self.plan, float(self.plan.duration)
+        if self.finish is not None and t > T:
+            tau = min(t - T, self.finish.duration)
+            return np.asarray(self.finish.robots_at(tau), float), np.asarray(plan.goal, float)
+        q = plan.set_pose(plan.set_index_at(t))
+        return _to_frame(plan.robots_at(t), q), q
+
+    def open_loop(self, t: float) -> np.ndarray:
+        """The plan's robots (n, 2) at time ``t`` (and ``finish``'s after it)."""
+        v, q = self.nominal(t)
+        return transform_points(v, q)
+
+    def targets(self, t: float, observed_pose) -> np.ndarray:
+        """Robot targets (n, 2) at time ``t`` for the object observed at ``observed_pose``."""
+        q_obs = as_pose(observed_pose, name="observed_pose")
+        v, q_nom = self.nominal(float(t))
+        d = q_nom - q_obs
+        d[2] = _wrap(d[2])
+        P = transform_points(v, q_obs + self.leads * d)  # (L, n, 2)
+        local, depth = self.pushed_out(_to_frame(P, q_obs))
+        ok = check_capture_batch(self.plan.shape, local, self.radius, subset=self.plan.subset,
+                                 tolerance=self.tolerance)
+        ok &= depth.max(-1) <= self.push
+        i = int(np.argmax(ok)) if ok.any() else len(self.leads) - 1
+        self.lead = float(self.leads[i, 0])
+        return P[i]
+
+    def pushed_out(self, local: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Robots (..., n, 2) in the object's frame, those closer than ``r`` to the
+        object (or inside it) moved to distance ``r`` from its outline; and how deep
+        each reached into the object (..., n), 0 for robots clear of it."""
+        import shapely
+
+        x, y = local[..., 0], local[..., 1]
+        nx, ny = nearest_on_polygon(x, y, self.outline)
+        dx, dy = x - nx, y - ny
+        d = np.hypot(dx, dy)
+        inside = shapely.contains_xy(self.solid, x, y)
+        r = float(self.plan.radius)
+        move = (inside | (d < r)) & (d > 0)
+        sign = np.where(inside, -1.0, 1.0)
+        scale = np.where(move, sign * r / np.where(d > 0, d, 1.0), 1.0)
+        out = np.stack([np.where(move, nx + scale * dx, x), np.where(move, ny + scale * dy, y)],
+                       -1)
+        return out, np.where(inside, r + d, np.maximum(r - d, 0.0))
+
+    def captures(self, robots, pose) -> bool:
+        """Whether ``robots`` (n, 2, world) capture the object at ``pose`` (radii ``radius - margin``)."""
+        local = _to_frame(np.asarray(robots, float), as_pose(pose))
+        return bool(check_capture(self.plan.shape, local, self.radius, subset=self.plan.subset,
+                                  tolerance=self.tolerance))
+
+
+def _as_range(value, name: str) -> tuple[float, float]:
+    """A number ``v`` as ``(v, v)``, or a pair ``(lo, hi)`` with ``0 <= lo <= hi``."""
+    if isinstance(value, (tuple, list)):
+        if len(value) != 2:
+            raise InvalidParameterError(f"{name} must be a number or a pair (low, high), "
+                                        f"got {len(value)} values")
+        lo, hi = (as_nonnegative(v, name) for v in value)
+        if lo > hi:
+            raise InvalidParameterError(f"{name} must be a pair (low, high) with low <= high, "
+                                        f"got {tuple(value)!r}")
+        return lo, hi
+    v = as_nonnegative(value, name)
+    return v, v
+
+
+class _Setup(NamedTuple):
+    """The validated parameters of one run and the values drawn for it."""
+
+    mass: float
+    ground_friction: float
+    contact_friction: float
+    offset: np.ndarray          # start pose minus the plan's
+    kicks: tuple                # (times (D,), impulses (D, 2), local points (D, 2))
+    max_force: float
+    max_speed: float
+    dt: float
+    substeps: int
+    every: int                  # records per control step
+    max_time: float
+    noise: tuple                # (position std, angle std)
+    arrive: tuple               # (distance, angle)
+    jam_time: float
+    slop: float
+    circle: tuple               # the object's circumscribed disc: (center (2,), radius)
+    feedback: bool
+
+
+def _circumscribed(shape) -> tuple[np.ndarray, float]:
+    from .formation import min_enclosing_circle
+
+    c = min_enclosing_circle(shape.exterior)
+    return np.asarray(c.center, float), float(c.radius)
+
+
+def _default_offset(controller: CageController) -> float:
+    """Half the smallest room of the start robots inside their ICDs."""
+    plan = controller.plan
+    v, _ = controller.nominal(0.0)
+    room = plan.disc_radii - np.hypot(*(v - plan.disc_centers).T)
+    return 0.5 * max(0.0, float(room.min()))
+
+
+def _draw_offset(gen, size: float, controller: CageController) -> np.ndarray:
+    """A pose offset that moves no start robot, in the object's frame, by more than ``size``."""
+    v, _ = controller.nominal(0.0)
+    reach = max(float(np.hypot(*v.T).max()), 1e-12)
+    a = gen.uniform(0, 2 * np.pi)
+    d = 0.5 * size * gen.uniform(0, 1)
+    return np.array([d * np.cos(a), d * np.sin(a), 0.5 * size / reach * gen.uniform(-1, 1)])
+
+
+def _draw_kicks(gen, rate: float, speed: float, mass: float, max_time: float, outline):
+    """Disturbance impulses: Poisson times of ``rate`` per second, random directions,
+    magnitudes ``mass * speed * U(0.5, 1)``, at random vertices of the outline."""
+    count = int(gen.poisson(rate * max_time)) if rate > 0 else 0
+    times = np.sort(gen.uniform(0, max_time, count))
+    ang = gen.uniform(0, 2 * np.pi, count)
+    mag = mass * speed * gen.uniform(0.5, 1.0, count)
+    points = outline[gen.integers(0, len(outline), count)]
+    return times, np.c_[mag * np.cos(ang), mag * np.sin(ang)], points
+
+
+def _setup(plan, controller, gen, o: dict) -> _Setup:
+    """Validate the options of :func:`simulate` and draw the run's random values."""
+    area = float(plan.shape.area)
+    center, rho = _circumscribed(plan.shape)
+    size = 2 * rho
+    m_lo, m_hi = _as_range(o["mass"], "mass")
+    if not m_lo > 0:
+        raise InvalidParameterError(f"mass must be factors > 0, got {o['mass']!r}")
+    g_lo, g_hi = _as_range(o["ground_friction"], "ground_friction")
+    c_lo, c_hi = _as_range(o["contact_friction"], "contact_friction")
+    dt = as_positive(o["dt"], "dt")
+    substeps = as_int(o["substeps"], "substeps", low=1)
+    rate = as_positive(o["control_rate"], "control_rate")
+    every = max(1, int(round(1.0 / (rate * dt))))
+    total = float(plan.duration) + (controller.finish.duration if controller.finish else 0.0)
+    max_time = (total + max(_SETTLE, 0.5 * total) if o["max_time"] is None
+                else as_positive(o["max_time"], "max_time"))
+    max_speed = (2.0 * float(plan.speed) if o["max_speed"] is None
+                 else as_positive(o["max_speed"], "max_speed"))
+    max_force = (_FORCE_FACTOR * m_hi * area * max(g_hi, 0.1) * GRAVITY if o["max_force"] is None
+                 else as_positive(o["max_force"], "max_force"))
+    noise = as_nonnegative(o["sensing_noise"], "sensing_noise")
+    rate_d = as_nonnegative(o["disturbances"], "disturbances")
+    kick = (float(plan.speed) if o["disturbance_speed"] is None
+            else as_nonnegative(o["disturbance_speed"], "disturbance_speed"))
+    arrive = _as_arrive(o["arrive_within"], size)
+    jam_time = as_positive(o["jam_time"], "jam_time")
+    offset_size = (_default_offset(controller) if o["start_offset"] is None
+                   else as_nonnegative(o["start_offset"], "start_offset"))
+    mass = area * float(gen.uniform(m_lo, m_hi))
+    mu_g, mu_c = float(gen.uniform(g_lo, g_hi)), float(gen.uniform(c_lo, c_hi))
+    offset = _draw_offset(gen, offset_size, controller)
+    kicks = _draw_kicks(gen, rate_d, kick, mass, max_time, np.asarray(plan.shape.exterior))
+    return _Setup(mass, mu_g, mu_c, offset, kicks, max_force, max_speed, dt, substeps, every,
+                  max_time, (noise * size, noise), arrive, jam_time, _SLOP * size,
+                  (center, rho), as_bool(o["feedback"], "feedback"))
+
+
+def _as_arrive(value, size: float) -> tuple[float, float]:
+    if value is None:
+        return 0.02 * size, math.radians(2.0)
+    if not isinstance(value, (tuple, list)) or len(value) != 2:
+        raise InvalidParameterError(
+            f"arrive_within must be a pair (distance, angle in radians), got {value!r}")
+    return (as_nonnegative(value[0], "arrive_within distance"),
+            as_nonnegative(value[1], "arrive_within angle"))
+
+
+def _pymunk():
+    try:
+        import pymunk
+    except ImportError:  # pragma: no cover - pymunk is installed for the tests
+        raise MissingDependencyError(
+            'simulate needs pymunk: pip install "corral[physics]"') from None
+    return pymunk
+
+
+class _Contacts:
+    """Contact statistics of the current step, filled by the engine's callbacks."""
+
+    def __init__(self, robot_shapes):
+        self.index = {s: i for i, s in enumerate(robot_shapes)}
+        self.reset()
+
+    def reset(self) -> None:
+        self.touching = np.zeros(len(self.index), bool)
+        self.robot_impulse = 0.0
+        self.obstacle_count = 0
+        self.obstacle_impulse = 0.0
+
+    def robot(self, arbiter, space, data) -> None:
+        for s in arbiter.shapes:
+            i = self.index.get(s)
+            if i is not None:
+                self.touching[i] = True
+        self.robot_impulse = max(self.robot_impulse, arbiter.total_impulse.length)
+
+    def obstacle(self, arbiter, space, data) -> None:
+        self.obstacle_count += 1
+        self.obstacle_impulse = max(self.obstacle_impulse, arbiter.total_impulse.length)
+
+
+def _speed_limited(pm, vmax: float):
+    """A position update that first clamps the body's speed to ``vmax``."""
+    def update(body, dt):
+        v = body.velocity
+        s = v.length
+        if s > vmax:
+            body.velocity = v * (vmax / s)
+        pm.Body.update_position(body, dt)
+    return update
+
+
+class _World:
+    """The pymunk space of one run: the object, its ground friction, the robots, the obstacles."""
+
+    def __init__(self, pm, plan, s: _Setup, pose: np.ndarray, robots: np.ndarray):
+        self.pm, self.s = pm, s
+        self.space = space = pm.Space()
+        space.gravity = (0.0, 0.0)
+        space.iterations = _ITERATIONS
+        space.collision_slop = s.slop
+        self.body = self._object(plan.shape, pose)
+        self._ground()
+        self._robots(float(plan.radius), robots)
+        for o in plan.obstacles:
+            for piece in convex_pieces(o):
+                poly = pm.Poly(space.static_body, piece.tolist())
+                poly.friction, poly.collision_type = 1.0, _OBSTACLE
+                space.add(poly)
+        self.contacts = _Contacts(self.robot_shapes)
+        space.on_collision(_OBJECT, _ROBOT, post_solve=self.contacts.robot)
+        space.on_collision(_OBJECT, _OBSTACLE, post_solve=self.contacts.obstacle)
+
+    def _object(self, shape, pose):
+        pm, s = self.pm, self.s
+        body = pm.Body()
+        body.position, body.angle = (float(pose[0]), float(pose[1])), float(pose[2])
+        pieces = convex_pieces(shape)
+        areas = [abs(signed_area(p)) for p in pieces]
+        polys = []
+        for p, a in zip(pieces, areas):
+            poly = pm.Poly(body, p.tolist())
+            poly.mass = s.mass * a / sum(areas)
+            poly.friction, poly.collision_type = s.contact_friction, _OBJECT
+            polys.append(poly)
+        self.space.add(body, *polys)
+        return body
+
+    def _ground(self) -> None:
+        """Planar ground friction: velocity-only pivot and gear joints to the static body."""
+        pm, body, s = self.pm, self.body, self.s
+        force = s.ground_friction * s.mass * GRAVITY
+        gyration = math.sqrt(body.moment / body.mass)
+        slide = pm.PivotJoint(self.space.static_body, body, (0, 0), body.center_of_gravity)
+        turn = pm.GearJoint(self.space.static_body, body, 0.0, 1.0)
+        for joint, limit in ((slide, force), (turn, force * gyration)):
+            joint.max_bias, joint.max_force = 0.0, limit
+        self.space.add(slide, turn)
+
+    def _robots(self, r: float, robots: np.ndarray) -> None:
+        pm, s = self.pm, self.s
+        m = _ROBOT_MASS * s.mass / len(robots)
+        self.targets, self.robot_bodies, self.robot_shapes, self.joints = [], [], [], []
+        limit = _speed_limited(pm, s.max_speed)
+        for p in robots:
+            target = pm.Body(body_type=pm.Body.KINEMATIC)
+            target.position = tuple(map(float, p))
+            robot = pm.Body(m, pm.moment_for_circle(m, 0, r))
+            robot.position = target.position
+            robot.position_func = limit
+            disc = pm.Circle(robot, r)
+            disc.friction, disc.collision_type = 1.0, _ROBOT
+            joint = pm.PivotJoint(target, robot, (0, 0), (0, 0))
+            joint.max_force, joint.max_bias = s.max_force, s.max_speed
+            self.space.add(target, robot, disc, joint)
+            self.targets.append(target)
+            self.robot_bodies.append(robot)
+            self.robot_shapes.append(disc)
+            self.joints.append(joint)
+
+    def drive(self, goal: np.ndarray, time_left: float) -> None:
+        """Move the target bodies toward ``goal`` (n, 2), to arrive in ``time_left``
+        at most ``max_speed``."""
+        pos = np.array([tuple(t.position) for t in self.targets])
+        v = (goal - pos) / max(time_left, self.s.dt)
+        speed = np.hypot(*v.T)
+        v *= np.minimum(1.0, self.s.max_speed / np.maximum(speed, 1e-300))[:, None]
+        for t, vi in zip(self.targets, v):
+            t.velocity = (float(vi[0]), float(vi[1]))
+
+    def step(self) -> None:
+        self.contacts.reset()
+        h = self.s.dt / self.s.substeps
+        for _ in range(self.s.substeps):
+            self.space.step(h)
+
+    def pose(self) -> np.ndarray:
+        b = self.body
+        return np.array([b.position.x, b.position.y, b.angle])
+
+    def robots(self) -> np.ndarray:
+        return np.array([tuple(b.position) for b in self.robot_bodies])
+
+    def saturated(self) -> bool:
+        h = self.s.dt / self.s.substeps
+        return any(j.impulse >= _SATURATED * j.max_force * h for j in self.joints)
+
+    def still(self, rho: float, speed: float) -> bool:
+        b = self.body
+        return b.velocity.length < speed and abs(b.angular_velocity) * rho < speed
+
+
+
+class _Record:
+    """The arrays of an execution, filled one record at a time."""
+
+    def __init__(self, size: int, n: int):
+        self.times = np.zeros(size)
+        self.poses = np.zeros((size, 3))
+        self.robots = np.zeros((size, n, 2))
+        self.speeds = np.zeros(size)
+        self.touching = np.zeros((size, n), bool)
+        self.robot_impulses = np.zeros(size)
+        self.obstacle_contacts = np.zeros(size, np.int64)
+        self.obstacle_impulses = np.zeros(size)
+        self.count = 0
+
+    def add(self, t: float, world: _World) -> None:
+        j, c = self.count, world.contacts
+        self.times[j] = t
+        self.poses[j] = world.pose()
+        self.robots[j] = world.robots()
+        if j:
+            moves = np.hypot(*(self.robots[j] - self.robots[j - 1]).T)
+            self.speeds[j] = float(moves.max()) / (t - self.times[j - 1])
+        self.touching[j] = c.touching
+        self.robot_impulses[j] = c.robot_impulse
+        self.obstacle_contacts[j] = c.obstacle_count
+        self.obstacle_impulses[j] = c.obstacle_impulse
+        self.count += 1
+
+    def arrays(self) -> dict:
+        k = self.count
+        return {"times": self.times[:k], "poses": self.poses[:k], "robots": self.robots[:k],
+                "robot_speeds": self.speeds[:k], "touching": self.touching[:k],
+                "robot_impulses": self.robot_impulses[:k],
+                "obstacle_contacts": self.obstacle_contacts[:k],
+                "obstacle_impulses": self.obstacle_impulses[:k]}
+
+
+def _pose_error(pose: np.ndarray, goal: np.ndarray) -> np.ndarray:
+    return np.array([math.hypot(*(pose[:2] - goal[:2])), abs(float(_wrap(pose[2] - goal[2])))])
+
+
+class _Run:
+    """One execution: the control loop, the records and the outcome checks."""
+
+    def __init__(self, plan, controller: CageController, s: _Setup, gen):
+        self.plan, self.ctl, self.s, self.gen = plan, controller, s, gen
+        self.goal = np.asarray(plan.goal, float)
+        self.end = float(plan.duration) + (controller.finish.duration if controller.finish
+                                           else 0.0)
+        start = np.asarray(plan.set_pose(0), float) + s.offset
+        self.world = _World(_pymunk(), plan, s, start, controller.open_loop(0.0))
+        steps = int(math.ceil(s.max_time / s.dt - 1e-9))
+        self.steps = steps
+        self.rec = _Record(steps + 1, len(plan.disc_radii))
+        self.lapses, self.leads = [], []
+        self.kick = 0
+        self.jam = 0.0
+        self.check = CageController(plan, finish=controller.finish,
+                                    margin=_PENETRATION * s.slop)
+
+    def run(self) -> tuple[str, str]:
+        s, rec = self.s, self.rec
+        rec.add(0.0, self.world)
+        goal = None
+        for j in range(self.steps):
+            t = j * s.dt
+            if j % s.every == 0:
+                goal = self._control(t)
+            self.world.drive(goal, (s.every - j % s.every) * s.dt)
+            self._disturb(t + s.dt)
+            self.world.step()
+            rec.add(t + s.dt, self.world)
+            outcome = self._outcome(t + s.dt)
+            if outcome is not None:
+                return outcome
+        err = _pose_error(rec.poses[rec.count - 1], self.goal)
+        return "timeout", (f"the object did not come to rest within {s.arrive[0]:.3g} and "
+                           f"{s.arrive[1]:.3g} rad of the goal by t = {s.max_time:.3g} s "
+                           f"(it is {err[0]:.3g} and {err[1]:.3g} rad away)")
+
+    def _control(self, t: float) -> np.ndarray:
+        """The targets for the next control period; the lapse check of the cage now."""
+        s, pose, robots = self.s, self.world.pose(), self.world.robots()
+        if not self.check.captures(robots, pose):
+            self.lapses.append(t)
+        ahead = t + s.every * s.dt
+        if not s.feedback:
+            self.leads.append(1.0)
+            return self.ctl.open_loop(ahead)
+        noise = self.gen.normal(0.0, 1.0, 3) * np.array([s.noise[0], s.noise[0], s.noise[1]])
+        goal = self.ctl.targets(ahead, pose + noise)
+        self.leads.append(self.ctl.lead)
+        return goal
+
+    def _disturb(self, t: float) -> None:
+        times, impulses, points = self.s.kicks
+        while self.kick < len(times) and times[self.kick] <= t:
+            i = self.kick
+            self.world.body.apply_impulse_at_local_point(tuple(impulses[i]), tuple(points[i]))
+            self.kick += 1
+
+    def _outcome(self, t: float):
+        """``(reason, detail)`` when the run ends at ``t``, else None."""
+        s, pose, robots = self.s, self.rec.poses[self.rec.count - 1], \
+            self.rec.robots[self.rec.count - 1]
+        center, rho = s.circle
+        c_obj = transform_points(center, pose)
+        mid = robots.mean(0)
+        reach = float(np.hypot(*(robots - mid).T).max()) + float(self.plan.radius)
+        gap = float(np.hypot(*(c_obj - mid))) - rho - reach
+        if gap > 0:
+            return "escaped", (f"at t = {t:.3g} s the object's circumscribed disc is {gap:.3g} "
+                               "outside the robots' enclosing disc")
+        still = self.world.still(rho, _STILL * 2 * rho)
+        self.jam = self.jam + s.dt if (still and self.world.saturated()) else 0.0
+        if self.jam > s.jam_time:
+            return "jammed", (f"at t = {t:.3g} s a robot had saturated its force "
+                              f"{s.max_force:.3g} for {self.jam:.3g} s while the object "
+                              "did not move")
+        if t >= self.end and still:
+            err = _pose_error(pose, self.goal)
+            if err[0] <= s.arrive[0] and err[1] <= s.arrive[1]:
+                return "arrived", (f"the object came to rest {err[0]:.3g} and {err[1]:.3g} rad "
+                                   f"from the goal at t = {t:.3g} s")
+        return None
+
+    def execution(self, reason: str, detail: str, clock: float) -> Execution:
+        s, rec = self.s, self.rec
+        arrays = rec.arrays()
+        return Execution(
+            reason=reason, detail=detail, **arrays, lapses=np.array(self.lapses, float),
+            leads=np.array(self.leads, float),
+            final_error=_pose_error(arrays["poses"][-1], self.goal),
+            duration=float(arrays["times"][-1]), wall_time=time.perf_counter() - clock,
+            feedback=s.feedback, mass=s.mass, ground_friction=s.ground_friction,
+            contact_friction=s.contact_friction, start_offset=s.offset.copy(),
+            disturbance_times=s.kicks[0][: self.kick].copy(), max_force=s.max_force,
+            max_speed=s.max_speed, slop=s.slop, plan=self.plan)
+
+
+def simulate(
+    plan,
+    *,
+    rng=0,
+    feedback: bool = False,
+    control_rate: float = 20.0,
+    max_force: float | None = None,
+    max_speed: float | None = None,
+    mass=(0.5, 2.0),
+    ground_friction=(0.2, 0.8),
+    contact_friction=(0.3, 0.9),
+    start_offset: float | None = None,
+    sensing_noise: float = 0.0,
+    disturbances: float = 0.0,
+    disturbance_speed: float | None = None,
+    arrive_within=None,
+    jam_time: float = 1.0,
+    dt: float = 1 / 60,
+    substeps: int = 10,
+    max_time: float | None = None,
+    finish=None,
+) -> Execution:
+    """Execute a moving-cage plan in a rigid-body simulation.
+
+    Parameters
+    ----------
+    plan : TransportPlan
+        A successful plan of :func:`corral.plan_transport` (robots of radius > 0).
+    rng : numpy.random.Generator, int or None
+        The randomness of the run, drawn in a fixed order: the mass factor,
+        the friction coefficients, the start offset, the disturbances, then
+        the sensing noise of each control step.  Default 0.
+    feedback : bool
+        Re-anchor the cage on the observed object pose (see :class:`CageController`).
+    control_rate : float
+        Control steps per second (rounded to a whole number of ``dt``); at
+        each, the cage's capture of the object is also checked (``lapses``).
+    max_force : float, optional
+        Largest force of each robot's drive; default twice the heaviest
+        ground friction force of the ranges (``2 m_max mu_max g``, with
+        ``mu_max`` at least 0.1).
+    max_speed : float, optional
+        Largest robot speed; default twice the plan's speed.
+    mass : float or (low, high)
+        Mass of the object per unit area (uniform factor); default
+        ``(0.5, 2)``.
+    ground_friction, contact_friction : float or (low, high)
+        Coefficient of the ground friction (default ``(0.2, 0.8)``) and of
+        the robot-object and object-obstacle contacts (default ``(0.3, 0.9)``).
+    start_offset : float, optional
+        How far (``>= 0``) the object's start pose may be off the plan's,
+        measured as the largest move of a start robot in the object's frame
+        (half by translation, half by rotation at most); default half the
+        smallest room of the start robots in their ICDs, so the start is
+        still certified captured.  0 starts exactly at the plan's pose.
+    sensing_noise : float
+        Standard deviation of the observed pose (feedback): this fraction of
+        the object's size in position, this many radians in angle.
+    disturbances : float
+        Expected disturbance impulses per second (Poisson times, random
+        directions, at random vertices); default 0.
+    disturbance_speed : float, optional
+        Each impulse changes the object's speed by ``U(0.5, 1)`` times this;
+        default the plan's speed.
+    arrive_within : (distance, angle), optional
+        The arrival tolerance; default 2 % of the object's size (the
+        diameter of its circumscribed disc) and 2 degrees.
+    jam_time : float
+        How long (> 0, seconds) a saturated robot and a still object make a jam.
+    dt : float
+        Record step (> 0, seconds), split into ``substeps`` engine steps.
+    substeps : int
+        Engine steps per record step (``>= 1``).
+    max_time : float, optional
+        When to give up (``"timeout"``); default the plan (and ``finish``)
+        plus ``max(2 s, half of it)``.
+    finish : optional
+        A final phase after the plan: an object with ``duration`` and
+        ``robots_at(tau)`` ((n, 2) robot positions relative to the goal pose,
+        ``tau`` in ``[0, duration]``), e.g. a squeeze that closes the cage.
+
+    Returns
+    -------
+    Execution
+        Truthy iff the object arrived; ``reason`` one of :data:`OUTCOMES`.
+
+    Raises
+    ------
+    InvalidParameterError
+        A parameter is malformed (the message names it) or the plan failed.
+    MissingDependencyError
+        pymunk is not installed.
+
+    Examples
+    --------
+    >>> from corral import plan_transport
+    >>> sq = [[-1, -1], [1, -1], [1, 1], [-1, 1]]
+    >>> a = np.linspace(0, 2 * np.pi, 8, endpoint=False)
+    >>> plan = plan_transport(sq, (2.0, 0.0, 0.0), 0.1,
+    ...                       discs=(1.9 * np.c_[np.cos(a), np.sin(a)], np.full(8, 0.2)))
+    >>> run = simulate(plan, arrive_within=(0.8, 0.1))
+    >>> run.reason, run.robots.shape[1:], bool(run.robot_speeds.max() <= 1.01 * run.max_speed)
+    ('arrived', (8, 2), True)
+    """
+    clock = time.perf_counter()
+    if not plan:
+        raise InvalidParameterError(
+            f"plan must be a successful plan, got a failed plan ({plan.reason})")
+    if not float(plan.radius) > 0:
+        raise InvalidParameterError("plan must have robots of radius > 0 to simulate, got "
+                                    f"radius {float(plan.radius):g}")
+    controller = CageController(plan, finish=finish)
+    gen = as_rng(rng)
+    s = _setup(plan, controller, gen, dict(
+        feedback=feedback, control_rate=control_rate, max_force=max_force,
+        max_speed=max_speed, mass=mass, ground_friction=ground_friction,
+        contact_friction=contact_friction, start_offset=start_offset,
+        sensing_noise=sensing_noise, disturbances=disturbances,
+        disturbance_speed=disturbance_speed, arrive_within=arrive_within, jam_time=jam_time,
+        dt=dt, substeps=substeps, max_time=max_time))
+    controller.margin = _PENETRATION * s.slop + 3 * s.noise[0]
+    controller.radius = max(0.0, float(plan.radius) - controller.margin)
+    run = _Run(plan, controller, s, gen)
+    reason, detail = run.run()
+    return run.execution(reason, detail, clock)

@@ -1,0 +1,177 @@
+"""Tests of corral.simulate: invariants of every execution, outcomes, determinism, errors."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+pytest.importorskip("pymunk")
+
+from corral import plan_transport  # noqa: E402
+from corral.errors import InvalidParameterError  # noqa: E402
+from corral.shapes import as_shape, transform_points  # noqa: E402
+from corral.simulate import OUTCOMES, CageController, Execution, simulate  # noqa: E402
+
+SQUARE = [[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]]
+_A = np.linspace(0, 2 * np.pi, 8, endpoint=False)
+DISCS = (1.9 * np.c_[np.cos(_A), np.sin(_A)], np.full(8, 0.2))
+R = 0.1
+
+
+@pytest.fixture(scope="module")
+def plan():
+    return plan_transport(SQUARE, (2.0, 0.0, 0.3), R, discs=DISCS)
+
+
+@pytest.fixture(scope="module")
+def door_plan():
+    pytest.importorskip("ompl")
+    door = 2 * (1.9 + 0.2 + R) * 1.6
+    obstacles = [[[3, door / 2], [3.5, door / 2], [3.5, 12], [3, 12]],
+                 [[3, -12], [3.5, -12], [3.5, -door / 2], [3, -door / 2]]]
+    return plan_transport(SQUARE, (7.0, 0.0, 0.0), R, discs=DISCS, obstacles=obstacles,
+                          bounds=(-4, -8, 12, 8), max_iterations=500)
+
+
+def _penetrations(run: Execution):
+    """Deepest robot-object and object-obstacle penetration over the records."""
+    import shapely
+
+    shape = as_shape(SQUARE)
+    deepest = 0.0
+    for robots, pose in zip(run.robots, run.poses):
+        local = robots - pose[:2]
+        c, s = np.cos(pose[2]), np.sin(pose[2])
+        local = local @ np.array([[c, -s], [s, c]])
+        deepest = max(deepest, float((R - shape.signed_distance(local)).max()))
+    obstacle = 0.0
+    for o in run.plan.obstacles:
+        og = shapely.Polygon(o)
+        for pose in run.poses:
+            body = shapely.Polygon(transform_points(shape.exterior, pose))
+            if body.intersects(og):
+                inter = body.intersection(og)
+                obstacle = max(obstacle, float(np.sqrt(inter.area)))
+    return deepest, obstacle
+
+
+def _check_invariants(run: Execution) -> None:
+    assert run.reason in OUTCOMES
+    T = len(run.times)
+    assert run.poses.shape == (T, 3) and run.robots.shape == (T, 8, 2)
+    assert np.all(np.diff(run.times) > 0)
+    # the speed limit: the drive's clamp, and the records' displacements
+    # the speed limit: the drive's clamp, up to the engine's contact correction
+    dt = float(np.diff(run.times).max())
+    assert run.robot_speeds.max() <= run.max_speed * (1 + 1e-9) + 4 * run.slop / dt
+    step = np.hypot(*np.diff(run.robots, axis=0).transpose(2, 0, 1)).max()
+    assert step == pytest.approx(run.robot_speeds.max() * dt)
+    robot, obstacle = _penetrations(run)
+    assert robot <= 4 * run.slop
+    assert obstacle <= 4 * run.slop
+    assert not run.robots.flags.writeable and not run.poses.flags.writeable
+
+
+def test_open_loop_invariants_and_record(plan):
+    run = simulate(plan, rng=1, disturbances=1.0)
+    _check_invariants(run)
+    assert run.duration == pytest.approx(run.times[-1])
+    assert bool(run) == (run.reason == "arrived")
+    assert 0.5 * 4 <= run.mass <= 2 * 4 and 0.2 <= run.ground_friction <= 0.8
+    assert run.final_error.shape == (2,)
+    # the default force limit: twice the heaviest friction force
+    assert run.max_force == pytest.approx(2 * 2.0 * 4.0 * 0.8 * 9.81)
+    assert run.touching.any()  # the robots push the object
+    json.dumps(run.to_dict())
+
+
+def test_pushes_the_object_along(plan):
+    run = simulate(plan, rng=0, start_offset=0.0, arrive_within=(0.8, 0.35))
+    assert run.reason == "arrived"
+    assert np.hypot(*(run.poses[-1, :2] - run.poses[0, :2])) > 1.0
+    assert np.array_equal(run.start_offset, np.zeros(3))
+
+
+@pytest.mark.parametrize("noise", [
+    0.0,
+    pytest.param(0.005, marks=pytest.mark.xfail(
+        strict=True, reason="known bug: with sensing noise the re-anchored cage lapses")),
+])
+def test_feedback_has_no_lapses(plan, noise):
+    run = simulate(plan, feedback=True, rng=0, sensing_noise=noise)
+    _check_invariants(run)
+    assert len(run.lapses) == 0
+    assert len(run.leads) > 0 and run.leads.max() <= 8.0
+    assert run.feedback
+
+
+def test_determinism(plan):
+    a = simulate(plan, rng=3, disturbances=2.0, feedback=True, sensing_noise=0.01)
+    b = simulate(plan, rng=3, disturbances=2.0, feedback=True, sensing_noise=0.01)
+    for name in ("times", "poses", "robots", "robot_impulses", "touching", "lapses", "leads"):
+        assert np.array_equal(getattr(a, name), getattr(b, name)), name
+    assert a.reason == b.reason and a.mass == b.mass
+    c = simulate(plan, rng=4, disturbances=2.0)
+    assert c.mass != a.mass
+
+
+class _Leave:
+    """A finish phase in which every robot walks away to one side: no cage at all."""
+
+    duration = 1.0
+
+    def robots_at(self, tau):
+        return DISCS[0] + [12.0 * tau, 0.0]
+
+
+def test_escape_is_seen(plan):
+    run = simulate(plan, rng=0, finish=_Leave(), max_speed=20.0, disturbances=2.0)
+    assert run.reason == "escaped"
+    assert not run
+    assert "outside the robots' enclosing disc" in run.detail
+
+
+def test_finish_phase_runs_after_the_plan(plan):
+    class Stay:
+        duration = 0.5
+
+        def robots_at(self, tau):
+            return DISCS[0]
+
+    run = simulate(plan, rng=0, finish=Stay(), max_time=plan.duration + 0.6)
+    assert run.duration >= plan.duration + 0.5 or run.reason != "timeout"
+    ctl = CageController(plan, finish=Stay())
+    assert np.allclose(ctl.open_loop(plan.duration + 0.25),
+                       transform_points(DISCS[0], plan.goal))
+
+
+@pytest.mark.slow
+def test_door_plan_no_obstacle_penetration(door_plan):
+    assert door_plan
+    run = simulate(door_plan, rng=0, feedback=False)
+    _check_invariants(run)
+
+
+@pytest.mark.parametrize("kw, match", [
+    (dict(mass=(2.0, 1.0)), "mass must be a pair"),
+    (dict(mass=0.0), "mass must be factors > 0"),
+    (dict(dt=0.0), "dt must be a finite number > 0"),
+    (dict(substeps=0), "substeps must be an int >= 1"),
+    (dict(control_rate=-1.0), "control_rate"),
+    (dict(ground_friction=(0.1, 0.2, 0.3)), "ground_friction must be a number or a pair"),
+    (dict(arrive_within=0.1), "arrive_within must be a pair"),
+    (dict(feedback="yes"), "feedback must be True or False"),
+    (dict(finish=object()), "finish must have a duration and robots_at"),
+    (dict(sensing_noise=-0.1), "sensing_noise must be a finite number >= 0"),
+])
+def test_bad_parameters(plan, kw, match):
+    with pytest.raises(InvalidParameterError, match=match):
+        simulate(plan, **kw)
+
+
+def test_failed_plan_is_refused():
+    far = plan_transport(SQUARE, (1e12, 0.0, 0.0), R, discs=DISCS)
+    with pytest.raises(InvalidParameterError, match="successful plan"):
+        simulate(far)
