@@ -16,7 +16,7 @@ from helpers import SQUARE as _SQUARE
 
 SQUARE = _SQUARE.tolist()  # written to JSON files
 L_SHAPE = [[0, 0], [2, 0], [2, 1], [1, 1], [1, 2], [0, 2]]
-COMMANDS = ["width", "check", "subset", "formation", "discs", "verify", "transport", "demo"]
+COMMANDS = ["width", "check", "subset", "formation", "discs", "verify", "transport", "simulate", "demo"]
 ROBOTS_SCHEMA = 'JSON [[x, y], ...] or {"robots": [[x, y], ...]}'
 
 
@@ -612,3 +612,20 @@ def test_closed_stdout_exits_2_with_a_message(files):
         err = p.stderr.read()
         assert p.wait(timeout=60) == 2
     assert err == "error: stdout was closed before the output was written\n"
+
+
+def test_simulate_runs_and_reports(tmp_path):
+    shape = tmp_path / "sq.json"
+    shape.write_text(json.dumps([[-1, -1], [1, -1], [1, 1], [-1, 1]]))
+    out = run("simulate", shape, "--goal", "1,0,0", "--radius", "0.1", "--runs", "2", "--json")
+    assert out.returncode in (0, 1), out.stderr
+    assert "Traceback" not in out.stdout + out.stderr
+    data = json.loads(out.stdout)
+    assert len(data["executions"]) == 2
+    reasons = {e["reason"] for e in data["executions"]}
+    assert reasons <= {"arrived", "escaped", "jammed", "timeout"}
+    assert out.returncode == (0 if reasons == {"arrived"} else 1)
+    # escapes would be a soundness failure of the cage: the simulator never sees one here
+    assert "escaped" not in reasons
+    bad = run("simulate", shape, "--goal", "1,0,0", "--radius", "0.1", "--runs", "0")
+    assert bad.returncode == 2 and "--runs" in bad.stderr

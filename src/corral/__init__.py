@@ -20,6 +20,7 @@ from .errors import (
 from .formation import STRATEGIES, Formation, formation, min_enclosing_circle
 from .readers import from_curve, from_implicit, read_image, read_shape, read_svg
 from .shapes import Shape, as_points, as_pose, as_shape, transform_points
+from .simulate import OUTCOMES, CageController, Execution, simulate
 from .squeeze import REASONS as SQUEEZE_REASONS
 from .squeeze import Squeeze, squeeze
 from .subsets import (
@@ -51,18 +52,21 @@ __version__ = "0.1.0"
 __all__ = [
     "DEFAULT_TOLERANCE",
     "METHODS",
+    "OUTCOMES",
     "PATH_REASONS",
     "REASONS",
     "SQUEEZE_REASONS",
     "STATUSES",
     "STRATEGIES",
     "VERDICT_REASONS",
+    "CageController",
     "CageDiscs",
     "CaptureResult",
     "CapturingDiscs",
     "Circle",
     "ConvexSubset",
     "CorralError",
+    "Execution",
     "Formation",
     "InfeasibleError",
     "Inradius",
@@ -103,6 +107,7 @@ __all__ = [
     "read_image",
     "read_shape",
     "read_svg",
+    "simulate",
     "squeeze",
     "transform_points",
     "verify",

@@ -831,6 +831,83 @@ def transport_cmd(shape, goal, start, radius, n, obstacles, speed, planner_time,
     _exit(EXIT_YES if plan and check else EXIT_NO)
 
 
+@cli.command("simulate", short_help="run a transport plan in a rigid-body simulation")
+@click.argument("shape", type=_INPUT)
+@click.option("--goal", required=True, type=_Pose(), metavar="X,Y,THETA",
+              help="goal pose of the object (theta in radians)")
+@click.option("--start", type=_Pose(), default="0,0,0", show_default=True, metavar="X,Y,THETA",
+              help="start pose of the object (theta in radians)")
+@_RADIUS
+@click.option("--n", type=click.IntRange(min=1), metavar="N",
+              help="number of robots (default: the fewest the formation needs)")
+@click.option("--obstacles", type=_INPUT, metavar="FILE",
+              help=f"static obstacles, {_OBSTACLES_SCHEMA}")
+@click.option("--runs", type=click.IntRange(min=1, max=10_000), default=1, show_default=True,
+              metavar="N", help="randomized executions (mass, friction, offsets, disturbances)")
+@click.option("--feedback/--open-loop", default=False, show_default=True,
+              help="re-anchor the cage on the observed object pose at every control step")
+@click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True,
+              help="seed of the plan and of run k (run k uses seed + k)")
+@_JSON
+@_gif_option("write an animation of the first execution")
+@_reader_options
+def simulate_cmd(shape, goal, start, radius, n, obstacles, runs, feedback, seed, json_out, gif,
+                 reader):
+    """Plan a moving cage for SHAPE, then execute it RUNS times in a physics engine.
+
+    Robots are force- and speed-limited discs, the object slides with ground
+    friction.  Prints the success table.  Exit 0 when every run arrives, 1
+    otherwise, 2 bad input.
+    """
+    from .simulate import simulate
+    from .transport import plan_transport
+
+    obs = _read_obstacles(obstacles)
+    obj = _read_shape(shape, reader)
+    plan = _call("moving cage", plan_transport, obj, goal, radius, n=n, start=start,
+                 obstacles=obs, rng=seed)
+    if not plan:
+        _table("simulate", _plan_rows(plan, seed))
+        _exit(EXIT_NO)
+    execs = []
+    with _bar("executions") as update:
+        for k in range(runs):
+            execs.append(simulate(plan, rng=seed + k, feedback=feedback))
+            update(k + 1, runs)
+    if json_out:
+        _print_json({"plan": plan.to_dict(), "executions": [e.to_dict() for e in execs]})
+    else:
+        _table("simulate", _execution_rows(execs, feedback))
+    if gif is not None:
+        from .plot import animate_execution
+
+        _animation(gif, animate_execution, execs[0])
+    _exit(EXIT_YES if all(execs) else EXIT_NO)
+
+
+def _execution_rows(execs, feedback: bool) -> list[tuple[str, str]]:
+    """The success table of randomized executions."""
+    from .simulate import OUTCOMES
+
+    k = len(execs)
+    err = np.array([e.final_error for e in execs], dtype=float).reshape(k, 2)
+    counts = {o: sum(e.reason == o for e in execs) for o in OUTCOMES}
+    sim = sum(float(e.duration) for e in execs)
+    wall = sum(float(e.wall_time) for e in execs)
+    return [
+        ("runs", f"{k} ({'feedback' if feedback else 'open loop'})"),
+        *[(o, f"{c} ({100 * c / k:.0f} %)") for o, c in counts.items()],
+        ("final error (median / 95th)",
+         f"{np.median(err[:, 0]):.3g} / {np.percentile(err[:, 0], 95):.3g} (distance), "
+         f"{np.degrees(np.median(err[:, 1])):.3g} / "
+         f"{np.degrees(np.percentile(err[:, 1], 95)):.3g} deg"),
+        ("capture lapses", str(sum(len(e.lapses) for e in execs))),
+        ("obstacle contacts (steps)", str(sum(int((e.obstacle_contacts > 0).sum())
+                                              for e in execs))),
+        ("simulated / real time", f"{sim / wall:.1f}x" if wall > 0 else "-"),
+    ]
+
+
 def _plan_rows(plan, seed) -> list[tuple[str, str]]:
     """The transport summary table."""
     rows = [("success", f"{bool(plan)} ({plan.reason})"), ("detail", plan.detail)]
