@@ -94,17 +94,32 @@ def test_pushes_the_object_along(plan):
     assert np.array_equal(run.start_offset, np.zeros(3))
 
 
-@pytest.mark.parametrize("noise", [
-    0.0,
-    pytest.param(0.005, marks=pytest.mark.xfail(
-        strict=True, reason="known bug: with sensing noise the re-anchored cage lapses")),
-])
-def test_feedback_has_no_lapses(plan, noise):
-    run = simulate(plan, feedback=True, rng=0, sensing_noise=noise)
+@pytest.mark.parametrize("noise", [0.0, 0.005, 0.01])
+def test_feedback_has_no_lapses_and_arrives(plan, noise):
+    run = simulate(plan, feedback=True, rng=0, sensing_noise=noise, arrive_within=(0.15, np.pi))
     _check_invariants(run)
     assert len(run.lapses) == 0
-    assert len(run.leads) > 0 and run.leads.max() <= 8.0
+    assert len(run.leads) > 0 and run.leads.max() <= 16.0
     assert run.feedback
+    # free space, a short plan: the object is pushed to the goal (the circular
+    # cage of the fixture cannot turn the square, so only the position is asked)
+    assert run.reason == "arrived"
+    assert run.final_error[0] <= 0.15
+
+
+def test_a_pushing_cage_is_proved(plan):
+    # the rear robot touches the square's left face, its neighbors lie beyond
+    # the tangent: the capture condition cannot judge it, the verifier proves it
+    from corral import check_capture
+
+    ctl = CageController(plan)
+    robots = DISCS[0].copy()
+    robots[4] = (-1.0 - R, 0.0)
+    assert not check_capture(SQUARE, robots, R, subset=plan.subset)  # not convex
+    assert ctl.captures(robots, (0.0, 0.0, 0.0))
+    robots[4] = (-1.0 - R + 0.01, 0.0)
+    assert not ctl.captures(robots, (0.0, 0.0, 0.0))  # overlaps the object
+    assert not ctl.captures(DISCS[0] * [1.0, 2.0], (0.0, 0.0, 0.0))  # gaps too wide
 
 
 def test_determinism(plan):

@@ -32,13 +32,22 @@ Control
 The robots follow a :class:`CageController`.  Open loop, the targets are the
 plan's robot positions.  With ``feedback=True`` the controller sees the
 object's pose (plus sensing noise) at ``control_rate`` and re-anchors the
-cage on it: it places the plan's robot formation at a *cage pose* between
-the observed pose and the plan's nominal one, as close to the nominal as the
-capture condition allows for the object at its observed pose (checked by
-:func:`corral.check_capture_batch`, robots that would reach into the object
-pushed back onto its boundary).  The cage never leads the object farther
-than capture allows, so the object's lag never becomes an escape, and the
-remaining sets are always taken relative to where the object is.
+cage on it: it places the plan's robot formation at a *cage pose* on the
+line from the observed pose toward the plan's nominal one (and beyond it, up
+to 16 times the way), as far as the robots still capture the object at its
+observed pose -- by the capture condition (:func:`corral.check_capture_batch`)
+or, for the pushing formations the condition cannot judge (a robot touching
+the convex subset with a neighbor beyond the tangent of the contact), by a
+proof of :func:`corral.verify` -- and no robot reaches deeper than one
+control step's reach into the object.  Robots that would reach into the
+object are pushed back onto its boundary for the check, so the certified
+formation is the one the robots take when they push.  The remaining sets are
+always taken relative to where the object is, so errors do not accumulate.
+
+Every control step the robots' *actual* positions are checked against the
+object's *actual* pose in the same way (radii shrunk by the contact slop);
+a failure is recorded in :attr:`Execution.lapses`.  Sensing noise shrinks
+the controller's radii by three standard deviations.
 
 Outcomes
 --------
@@ -73,6 +82,7 @@ from .errors import InvalidParameterError, MissingDependencyError
 from .shapes import as_pose, transform_points
 from .subsets import convex_pieces
 from .tolerance import as_tolerance
+from .verify import verify
 
 __all__ = ["GRAVITY", "OUTCOMES", "CageController", "Execution", "simulate"]
 
@@ -83,9 +93,9 @@ OUTCOMES = ("arrived", "escaped", "jammed", "timeout")
 GRAVITY = 9.81
 
 #: The cage poses a :class:`CageController` tries, as fractions of the way
-#: from the observed pose to the nominal one (the first that captures wins;
-#: 0 keeps the robots in the ICDs of the observed pose).
-LEADS = (8.0, 4.0, 2.0, 1.5, 1.0, 0.75, 0.5, 0.25, 0.0)
+#: from the observed pose to the nominal one, finer near 0 (the largest that
+#: captures wins; 0 keeps the robots in the ICDs of the observed pose).
+LEADS = tuple(float(v) for v in 16.0 * (np.arange(64, -1, -1) / 64.0) ** 2)
 
 _OBJECT, _ROBOT, _OBSTACLE = 1, 2, 3  # collision types
 _SLOP = 1e-3          # the engine's collision slop, as a fraction of the object's size
@@ -222,10 +232,13 @@ class CageController:
     :meth:`targets` places the plan's robots -- expressed in the frame of
     the ICD set in force (after the plan, ``finish``'s robots in the goal's
     frame) -- at the *cage pose* ``q_obs + lambda (q_nom - q_obs)`` for the
-    largest ``lambda`` of :data:`LEADS` whose robots capture the object at
-    the observed pose (:func:`corral.check_capture_batch` with the plan's
-    subset, a robot that would reach into the object pushed back onto its
-    boundary, radii ``radius - margin``).  ``lambda = 1`` is the plan itself;
+    largest ``lambda`` of :data:`LEADS` (the turn led by at most 2, 1 or 0
+    times) whose robots capture the object at the observed pose
+    (:func:`corral.check_capture_batch` with the plan's subset, or a proof of
+    :func:`corral.verify`; a robot that would reach into the object pushed
+    back onto its boundary, radii ``radius - margin``), and on whose way from
+    ``lambda = 0`` no target reaches deeper than ``push`` into the object.
+    The robots thus reach at most ``push`` into the object and push it.  ``lambda = 1`` is the plan itself;
     ``lambda = 0`` keeps every robot in its ICD of the observed pose, which
     captures by the ICD property.  Usable outside the simulator: feed it any
     observed pose.
@@ -243,7 +256,13 @@ class CageController:
         this deep, and smaller robots only capture less.
     push : float, optional
         How deep (``>= 0``) a target may reach into the observed object
-        (the drive's push); default the plan's move in 1/20 s.
+        (the drive's push); default a 20 Hz step at twice the plan's speed.
+    proofs : int
+        Candidates beyond the capture condition's best that :func:`corral.verify`
+        may prove per call (``>= 0``; default 2).  Robots pushing the object
+        touch its convex subset, which the condition rejects whenever a
+        neighbor lies beyond the contact's tangent; the verifier proves such
+        pushing cages (about 15 ms each).
 
     Examples
     --------
@@ -257,7 +276,8 @@ class CageController:
     True
     """
 
-    def __init__(self, plan, *, finish=None, margin: float = 0.0, push: float | None = None):
+    def __init__(self, plan, *, finish=None, margin: float = 0.0, push: float | None = None,
+                 proofs: int = 2):
         if not plan:
             raise InvalidParameterError(
                 f"plan must be a successful plan, got a failed plan ({plan.reason})")
@@ -267,11 +287,16 @@ class CageController:
         self.outline = np.asarray(plan.shape.exterior)
         self.solid = plan.shape.filled.geometry
         self.tolerance = as_tolerance(plan.tolerance)
-        turns = [(lead, lead, min(lead, t)) for lead in LEADS for t in (1.0, 0.5, 0.0)]
+        turns = [(lead, lead, min(lead, t)) for lead in LEADS for t in (2.0, 1.0, 0.0)]
         self.leads = np.array(sorted(set(turns), key=lambda c: (-c[0], -c[2])))
-        self.push = (0.05 * float(plan.speed) if push is None  # a 20 Hz step of the plan
+        lam, turn = self.leads[:, 0], self.leads[:, 2]
+        same = (turn[:, None] == turn[None, :]) | (turn[None, :] == lam[None, :])
+        self._below = same & (lam[None, :] <= lam[:, None])  # the way to each candidate
+        self.push = (0.1 * float(plan.speed) if push is None  # a 20 Hz step at twice its speed
                      else as_nonnegative(push, "push"))
+        self.proofs = as_int(proofs, "proofs", low=0)
         self.lead = 1.0  # the lead of the last call
+        self.proved = 0  # the verify calls of the last call
 
     def nominal(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         """The robots in the frame of the nominal cage at time ``t`` (n, 2), and its pose (3,)."""
@@ -295,12 +320,32 @@ class CageController:
         d[2] = _wrap(d[2])
         P = transform_points(v, q_obs + self.leads * d)  # (L, n, 2)
         local, depth = self.pushed_out(_to_frame(P, q_obs))
-        ok = check_capture_batch(self.plan.shape, local, self.radius, subset=self.plan.subset,
-                                 tolerance=self.tolerance)
-        ok &= depth.max(-1) <= self.push
+        near = ~(self._below & (depth.max(-1) > self.push)[None, :]).any(1)
+        ok = near & check_capture_batch(self.plan.shape, local, self.radius,
+                                        subset=self.plan.subset, tolerance=self.tolerance)
         i = int(np.argmax(ok)) if ok.any() else len(self.leads) - 1
+        self.proved = 0
+        for j in self._worth_proving(near, i):  # leads beyond the condition's, best first
+            self.proved += 1
+            if self._proves(local[j]):
+                i = j
+                break
         self.lead = float(self.leads[i, 0])
         return P[i]
+
+    def _worth_proving(self, near: np.ndarray, i: int) -> list[int]:
+        """At most ``proofs`` candidates ahead of candidate ``i``: the first, then halfway."""
+        ahead = np.flatnonzero(near[:i])
+        picks = sorted({int(ahead[k]) for k in
+                        np.linspace(0, len(ahead) - 1, self.proofs).round().astype(int)}
+                       ) if len(ahead) and self.proofs else []
+        return picks
+
+    def _proves(self, local: np.ndarray) -> bool:
+        """Whether :func:`corral.verify` proves robots ``local`` (object frame) cage it."""
+        with np.errstate(divide="ignore", invalid="ignore"):  # degenerate unions inside
+            return bool(verify(self.plan.shape, local, self.radius,
+                               tolerance=self.tolerance))
 
     def pushed_out(self, local: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Robots (..., n, 2) in the object's frame, those closer than ``r`` to the
@@ -322,10 +367,16 @@ class CageController:
         return out, np.where(inside, r + d, np.maximum(r - d, 0.0))
 
     def captures(self, robots, pose) -> bool:
-        """Whether ``robots`` (n, 2, world) capture the object at ``pose`` (radii ``radius - margin``)."""
+        """Whether ``robots`` (n, 2, world) capture the object at ``pose`` (radii
+        ``radius - margin``): by the capture condition or else by a proof of
+        :func:`corral.verify` (robots that overlap the object do not capture)."""
         local = _to_frame(np.asarray(robots, float), as_pose(pose))
-        return bool(check_capture(self.plan.shape, local, self.radius, subset=self.plan.subset,
-                                  tolerance=self.tolerance))
+        if check_capture(self.plan.shape, local, self.radius, subset=self.plan.subset,
+                         tolerance=self.tolerance):
+            return True
+        _, depth = self.pushed_out(local)
+        return bool(depth.max() <= float(self.plan.radius) - self.radius) \
+            and self._proves(local)
 
 
 def _as_range(value, name: str) -> tuple[float, float]:
