@@ -190,3 +190,46 @@ def test_failed_plan_is_refused():
     far = plan_transport(SQUARE, (1e12, 0.0, 0.0), R, discs=DISCS)
     with pytest.raises(InvalidParameterError, match="successful plan"):
         simulate(far)
+
+
+@pytest.fixture(scope="module")
+def short_run(plan):
+    return simulate(plan, rng=0, feedback=True, max_time=0.6)
+
+
+def test_plot_execution_legend_and_title(short_run):
+    pytest.importorskip("matplotlib")
+    from matplotlib.figure import Figure
+
+    from corral.plot import artists
+    from corral.plot.simulate import plot_execution
+
+    ax = plot_execution(short_run, ax=Figure().add_subplot())
+    keys = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert keys == ["object (actual pose)", "current ICDs (anchored at the object)",
+                    "robots (r = 0.1)", "robot touching the object",
+                    "object touching an obstacle", "goal", "object at the goal",
+                    "object's track"]
+    K = len(short_run.times)
+    assert ax.get_title() == f"t = {short_run.times[-1]:.2f} s, step {K}/{K}  (timeout)"
+    assert len(artists(ax, "robot")) == 8 and len(artists(ax, "icd")) == 8
+    icd = artists(ax, "icd")[0]
+    expected = transform_points(short_run.plan.disc_centers, short_run.poses[-1])[0]
+    assert np.allclose(icd.center, expected)
+
+
+def test_animate_execution_frames(short_run, tmp_path):
+    pytest.importorskip("matplotlib")
+    PIL = pytest.importorskip("PIL.Image")
+    from corral.plot.simulate import animate_execution
+
+    calls = []
+    out = animate_execution(short_run, tmp_path / "run.gif", frames=7, fps=10,
+                            progress=lambda d, t: calls.append((d, t)))
+    with PIL.open(out) as im:
+        assert im.n_frames == 7
+    assert calls[-1] == (7, 7)
+    with pytest.raises(InvalidParameterError, match="frames"):
+        animate_execution(short_run, tmp_path / "x.gif", frames=1)
+    with pytest.raises(InvalidParameterError, match="execution must be"):
+        animate_execution(object(), tmp_path / "x.gif")
