@@ -18,12 +18,14 @@ from .shapes import Shape
 
 __all__ = ["DEMO_OBSTACLES", "DemoResult", "demo_object", "run"]
 
-#: The obstacles of the demo's transport: a wall with a door, and two posts.
+#: The obstacles of the demo's transport: a wall with a door, and two posts.  The door
+#: leaves room for the jam-free cage (the region the object can rattle in keeps clear of
+#: the obstacles), which needs more room than the cage's discs alone.
 DEMO_OBSTACLES = (
-    [[6.0, 2.4], [6.6, 2.4], [6.6, 12.0], [6.0, 12.0]],
-    [[6.0, -12.0], [6.6, -12.0], [6.6, -2.4], [6.0, -2.4]],
-    [[10.5, -1.2], [11.5, -1.2], [11.5, -0.2], [10.5, -0.2]],
-    [[13.5, 1.0], [14.5, 1.0], [14.5, 2.0], [13.5, 2.0]],
+    [[6.0, 3.6], [6.6, 3.6], [6.6, 12.0], [6.0, 12.0]],
+    [[6.0, -12.0], [6.6, -12.0], [6.6, -3.6], [6.0, -3.6]],
+    [[10.5, -5.0], [11.5, -5.0], [11.5, -4.0], [10.5, -4.0]],
+    [[13.5, 4.0], [14.5, 4.0], [14.5, 5.0], [13.5, 5.0]],
 )
 
 

@@ -695,8 +695,13 @@ class _Scene:
         c, s = np.cos(theta), np.sin(theta)
         Rt = np.array([[c, s], [-s, c]])       # row vectors: xy @ Rt = (R xy^T)^T
         copies = np.array([geom] * len(self.P), dtype=object)
-        forb = shapely.union_all(shapely.transform(copies, partial(_forbidden, P=self.P, Rt=Rt)))
-        parts = shapely.get_parts(shapely.difference(self.box, forb))
+        # GEOS may divide by zero inside the overlay of near-degenerate pieces (at
+        # fine resolutions) and handles the IEEE infinities itself; numpy would
+        # report its floating-point flags as a warning on the next ufunc
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            forb = shapely.union_all(shapely.transform(copies,
+                                                       partial(_forbidden, P=self.P, Rt=Rt)))
+            parts = shapely.get_parts(shapely.difference(self.box, forb))
         parts = parts[shapely.area(parts) > 0]
         return _Free(parts, shapely.intersects(parts, self.corner_pt))
 
