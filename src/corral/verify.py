@@ -696,9 +696,10 @@ class _Scene:
         Rt = np.array([[c, s], [-s, c]])       # row vectors: xy @ Rt = (R xy^T)^T
         copies = np.array([geom] * len(self.P), dtype=object)
         # GEOS may divide by zero inside the overlay of near-degenerate pieces (at
-        # fine resolutions) and handles the IEEE infinities itself; numpy would
-        # report its floating-point flags as a warning on the next ufunc
-        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        # fine resolutions) and handles the IEEE infinities itself.  "call" mode makes
+        # numpy read (and so clear) the flags after each call and pass them to a
+        # no-op; "ignore" would leave them set for the next, unrelated ufunc.
+        with np.errstate(all="call", call=_geos_flags):
             forb = shapely.union_all(shapely.transform(copies,
                                                        partial(_forbidden, P=self.P, Rt=Rt)))
             parts = shapely.get_parts(shapely.difference(self.box, forb))
@@ -711,6 +712,10 @@ class _Scene:
         rx = c * self.ref[0] - s * self.ref[1]
         ry = s * self.ref[0] + c * self.ref[1]
         return np.c_[t[:, 0] + self.shift[0] - rx, t[:, 1] + self.shift[1] - ry, theta]
+
+
+def _geos_flags(kind: str, flag: int) -> None:
+    """Receives the floating-point flags GEOS leaves after an overlay (ignored)."""
 
 
 class _Slice:
