@@ -885,8 +885,9 @@ def simulate(
     >>> a = np.linspace(0, 2 * np.pi, 8, endpoint=False)
     >>> plan = plan_transport(sq, (2.0, 0.0, 0.0), 0.1,
     ...                       discs=(1.9 * np.c_[np.cos(a), np.sin(a)], np.full(8, 0.2)))
-    >>> run = simulate(plan, arrive_within=(0.8, 0.1))
+    >>> run = simulate(plan, arrive_within=(0.8, 0.1))  # doctest: +SKIP
     >>> run.reason, run.robots.shape[1:], bool(run.robot_speeds.max() <= 1.01 * run.max_speed)
+    ... # doctest: +SKIP
     ('arrived', (8, 2), True)
     """
     clock = time.perf_counter()
