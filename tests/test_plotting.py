@@ -165,8 +165,9 @@ def _drawings(plan, escape):
 
 def test_every_plot_function_returns_the_axes_it_drew_on(plan, escape):
     calls = _drawings(plan, escape)
+    # plot_execution is checked in tests/test_simulate.py, beside the simulations it draws
     assert sorted(name for name, _ in calls) == sorted(
-        n for n in corral.plot.__all__ if n.startswith("plot_"))
+        n for n in corral.plot.__all__ if n.startswith("plot_") and n != "plot_execution")
     for name, call in calls:
         ax = new_ax()
         assert call(ax) is ax, name

@@ -12,6 +12,8 @@ One module per kind of result, every public name re-exported here:
   (:func:`plot_verdict`, :func:`animate_escape`);
 * :mod:`corral.plot.transport`: a moving-cage plan (:func:`plot_plan`,
   :func:`animate_plan`);
+* :mod:`corral.plot.simulate`: a simulated execution (:func:`plot_execution`,
+  :func:`animate_execution`);
 * :mod:`corral.plot.demo`: the demonstration's figure (:func:`draw_demo`);
 * :mod:`corral.plot.figures`: the role of every drawn artist
   (:data:`ROLES`, :func:`artists`) and :func:`save`.
@@ -42,6 +44,7 @@ from .demo import draw_demo
 from .figures import ROLES, artists, save
 from .formation import plot_discs, plot_formation
 from .shapes import GAP_COLORS, TIGHT, plot_robots, plot_shape, plot_width
+from .simulate import animate_execution, plot_execution
 from .subsets import plot_subset
 from .transport import animate_plan, plot_plan
 from .verify import animate_escape, plot_verdict
@@ -51,11 +54,13 @@ __all__ = [
     "ROLES",
     "TIGHT",
     "animate_escape",
+    "animate_execution",
     "animate_plan",
     "artists",
     "draw_demo",
     "plot_capture",
     "plot_discs",
+    "plot_execution",
     "plot_formation",
     "plot_plan",
     "plot_robots",
