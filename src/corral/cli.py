@@ -761,17 +761,28 @@ def verify_cmd(shape, robots, radius, resolution, max_slices, json_out, plot, gi
     _exit({"caged": EXIT_YES, "escapes": EXIT_NO}.get(v.status, EXIT_UNDECIDED))
 
 
+def _cage_request(fn):
+    """The arguments of a moving-cage request: SHAPE, --goal, --start, --radius, --n,
+    --obstacles (transport and simulate)."""
+    options = [
+        click.argument("shape", type=_INPUT),
+        click.option("--goal", required=True, type=_Pose(), metavar="X,Y,THETA",
+                     help="goal pose of the object (theta in radians)"),
+        click.option("--start", type=_Pose(), default="0,0,0", show_default=True,
+                     metavar="X,Y,THETA", help="start pose of the object (theta in radians)"),
+        _RADIUS,
+        click.option("--n", type=click.IntRange(min=1), metavar="N",
+                     help="number of robots (default: the fewest the formation needs)"),
+        click.option("--obstacles", type=_INPUT, metavar="FILE",
+                     help=f"static obstacles, {_OBSTACLES_SCHEMA}"),
+    ]
+    for option in reversed(options):
+        fn = option(fn)
+    return fn
+
+
 @cli.command("transport", short_help="carry a shape to a goal in a moving cage")
-@click.argument("shape", type=_INPUT)
-@click.option("--goal", required=True, type=_Pose(), metavar="X,Y,THETA",
-              help="goal pose of the object (theta in radians)")
-@click.option("--start", type=_Pose(), default="0,0,0", show_default=True, metavar="X,Y,THETA",
-              help="start pose of the object (theta in radians)")
-@_RADIUS
-@click.option("--n", type=click.IntRange(min=1), metavar="N",
-              help="number of robots (default: the fewest the formation needs)")
-@click.option("--obstacles", type=_INPUT, metavar="FILE",
-              help=f"static obstacles, {_OBSTACLES_SCHEMA}")
+@_cage_request
 @click.option("--speed", type=_Number(0.0, strict=True), default=1.0, show_default=True,
               metavar="V", help="largest robot speed (shape units per time unit)")
 @click.option("--planner-time", type=_Number(0.0, strict=True), metavar="SECONDS",
@@ -832,16 +843,7 @@ def transport_cmd(shape, goal, start, radius, n, obstacles, speed, planner_time,
 
 
 @cli.command("simulate", short_help="run a transport plan in a rigid-body simulation")
-@click.argument("shape", type=_INPUT)
-@click.option("--goal", required=True, type=_Pose(), metavar="X,Y,THETA",
-              help="goal pose of the object (theta in radians)")
-@click.option("--start", type=_Pose(), default="0,0,0", show_default=True, metavar="X,Y,THETA",
-              help="start pose of the object (theta in radians)")
-@_RADIUS
-@click.option("--n", type=click.IntRange(min=1), metavar="N",
-              help="number of robots (default: the fewest the formation needs)")
-@click.option("--obstacles", type=_INPUT, metavar="FILE",
-              help=f"static obstacles, {_OBSTACLES_SCHEMA}")
+@_cage_request
 @click.option("--runs", type=click.IntRange(min=1, max=10_000), default=1, show_default=True,
               metavar="N", help="randomized executions (mass, friction, offsets, disturbances)")
 @click.option("--feedback/--open-loop", default=False, show_default=True,
