@@ -175,6 +175,28 @@ def draw_width(ax, points, *, color="#b5442b", extent=None, label=None, **kw):
     return line_key(color=color, **kw), label or f"support lines of the width W = {w.value:.4g}"
 
 
+#: Colours of obstacles and of the goal, in every picture of a plan or an execution.
+OBSTACLE, GOAL = "#555555", "#1a9641"
+
+
+def draw_obstacles(ax, obstacles) -> list:
+    """Static obstacles (polygons), and their legend entry (none without obstacles)."""
+    for o in obstacles:
+        ax.fill(*np.asarray(o, float).T, color=OBSTACLE, alpha=0.8, lw=0, gid="obstacle")
+    return [(patch_key(color=OBSTACLE, alpha=0.8), "obstacles")] if len(obstacles) else []
+
+
+def draw_goal(ax, shape, goal, *, star_label: str, outline_label: str) -> list:
+    """The goal: a star at its position and the object's faint outline at the goal
+    pose; their legend entries under the given labels."""
+    g = np.asarray(goal, float)
+    ax.add_patch(shape_patch(shape, g, fc="none", ec=GOAL, lw=1.0, ls="--", alpha=0.7,
+                             zorder=1, gid="goal-outline"))
+    ax.plot([g[0]], [g[1]], marker="*", ms=12, color=GOAL, ls="none", zorder=5, gid="goal")
+    return [(line_key(marker="*", ms=12, color=GOAL, ls="none"), star_label),
+            (patch_key(fc="none", ec=GOAL, ls="--", alpha=0.7), outline_label)]
+
+
 def marker_size(points, radius) -> float:
     """A visible disc radius for robots of radius ``radius`` at ``points``
     ((n, 2) array): ``radius``, or a dot for ``radius = 0``.

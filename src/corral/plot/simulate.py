@@ -13,28 +13,18 @@ import numpy as np
 
 from ..errors import InvalidParameterError
 from ..shapes import transform_points
-from ._draw import OBJECT, ROBOT, add_key, axes, check_animation, disc_key, line_key, \
-    patch_key, require_pillow, shape_patch, shape_path, write_gif
+from ._draw import OBJECT, ROBOT, add_key, axes, check_animation, disc_key, draw_goal, \
+    draw_obstacles, line_key, patch_key, require_pillow, shape_patch, shape_path, write_gif
 
 __all__ = ["animate_execution", "plot_execution"]
 
 _ICD, _CONTACT, _TRACK = "#2b7bb5", "#d7191c", "#b5442b"
-_GOAL, _OBSTACLE = "#1a9641", "#555555"   # as in the plan's pictures
 
 
 def _scene(ax, plan) -> list:
     """The obstacles and the goal (a star, the object's dashed outline); legend entries."""
-    keys = []
-    for o in plan.obstacles:
-        ax.fill(*np.asarray(o, float).T, color=_OBSTACLE, alpha=0.8, lw=0, gid="obstacle")
-    if len(plan.obstacles):
-        keys.append((patch_key(color=_OBSTACLE, alpha=0.8), "obstacles"))
-    g = np.asarray(plan.goal, float)
-    ax.add_patch(shape_patch(plan.shape, g, fc="none", ec=_GOAL, lw=1.0, ls="--", alpha=0.7,
-                             zorder=1, gid="goal-outline"))
-    ax.plot(g[:1], g[1:2], marker="*", ms=12, color=_GOAL, ls="none", zorder=5, gid="goal")
-    return keys + [(line_key(marker="*", ms=12, color=_GOAL, ls="none"), "goal"),
-                   (patch_key(fc="none", ec=_GOAL, ls="--", alpha=0.7), "object at the goal")]
+    return draw_obstacles(ax, plan.obstacles) + draw_goal(
+        ax, plan.shape, plan.goal, star_label="goal", outline_label="object at the goal")
 
 
 def _as_execution(execution):

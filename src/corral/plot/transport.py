@@ -14,12 +14,12 @@ import numpy as np
 from .._checks import as_int
 from ..errors import InvalidParameterError
 from ..shapes import transform_points
-from ._draw import OBJECT, ROBOT, add_key, axes, check_animation, disc_key, line_key, \
-    patch_key, require_pillow, shape_patch, shape_path, write_gif
+from ._draw import GOAL, OBJECT, ROBOT, add_key, axes, check_animation, disc_key, draw_goal, \
+    draw_obstacles, line_key, patch_key, require_pillow, shape_patch, shape_path, write_gif
 
 __all__ = ["animate_plan", "plot_plan"]
 
-_START, _GOAL, _TRACK, _OBSTACLE = "#2b7bb5", "#1a9641", "#b5442b", "#555555"
+_START, _GOAL, _TRACK = "#2b7bb5", GOAL, "#b5442b"
 _TRACK_SAMPLES = 400   # times sampled for the robot tracks of the overview
 _FRAME_SAMPLES = 50    # times sampled (at least) for the fixed limits of a GIF
 _TITLE_WIDTH = 80      # characters per line of a failed plan's title
@@ -27,24 +27,14 @@ _GIF_DOT = 0.005       # smallest robot drawn in a GIF, as a fraction of the sce
 
 
 def _draw_obstacles(ax, plan) -> list:
-    """The obstacles, and their legend entry (none without obstacles)."""
-    for o in plan.obstacles:
-        o = np.asarray(o, float)
-        ax.fill(o[:, 0], o[:, 1], color=_OBSTACLE, alpha=0.8, lw=0, gid="obstacle")
-    if len(plan.obstacles):
-        return [(patch_key(color=_OBSTACLE, alpha=0.8), "obstacles")]
-    return []
+    return draw_obstacles(ax, plan.obstacles)
 
 
 def _draw_goal(ax, plan) -> list:
-    """The goal: a star at its position and the object's faint outline at the goal pose."""
     g = np.asarray(plan.goal, float)
-    ax.add_patch(shape_patch(plan.shape, g, fc="none", ec=_GOAL, lw=1.0, ls="--", alpha=0.7,
-                             zorder=1, gid="goal-outline"))
-    ax.plot([g[0]], [g[1]], marker="*", ms=12, color=_GOAL, ls="none", zorder=5, gid="goal")
-    return [(line_key(marker="*", ms=12, color=_GOAL, ls="none"),
-             f"goal ({g[0]:.3g}, {g[1]:.3g}, {g[2]:.3g} rad)"),
-            (patch_key(fc="none", ec=_GOAL, ls="--", alpha=0.7), "object at the goal pose")]
+    return draw_goal(ax, plan.shape, g,
+                     star_label=f"goal ({g[0]:.3g}, {g[1]:.3g}, {g[2]:.3g} rad)",
+                     outline_label="object at the goal pose")
 
 
 def _failure_title(plan) -> str:
