@@ -84,7 +84,8 @@ from .subsets import convex_pieces
 from .tolerance import as_tolerance
 from .verify import verify
 
-__all__ = ["GRAVITY", "OUTCOMES", "CageController", "Execution", "simulate"]
+__all__ = ["EROSIONS", "GRAVITY", "OUTCOMES", "CageController", "Execution", "ProofCache",
+           "simulate"]
 
 #: Every value of :attr:`Execution.reason`, see the module's Outcomes.
 OUTCOMES = ("arrived", "escaped", "jammed", "timeout")
@@ -96,6 +97,27 @@ GRAVITY = 9.81
 #: from the observed pose to the nominal one, finer near 0 (the largest that
 #: captures wins; 0 keeps the robots in the ICDs of the observed pose).
 LEADS = tuple(float(v) for v in 16.0 * (np.arange(64, -1, -1) / 64.0) ** 2)
+
+#: Erosions of the plan's convex subset ``B`` (as fractions of its width) that
+#: a :class:`CageController` also judges with.  A robot pressing on ``B``
+#: fails the surrounding rule for ``B`` itself (the smooth boundary of
+#: ``B + D(r)`` cannot sit in a corner of a convex cycle), but it passes for
+#: ``B`` shrunk by ``delta`` when the gaps leave room for a width
+#: ``W - 2 delta``: any convex subset of the object will do (Lemma 3).
+EROSIONS = (0.01, 0.03, 0.1)
+
+#: The smoothing gain :func:`simulate` gives a feedback controller under
+#: sensing noise (the finish's estimate has 0.4 times the noise).
+SMOOTHING = 0.3
+
+#: Steps of the grid on which a :class:`CageController` looks for the latest
+#: finish formation it can take.
+CLOSING = 32
+#: Control steps without progress after which the finish re-anchors its cage on
+#: the observed pose (a cage pressing on an object that does not move would jam).
+STALL = 8
+REANCHOR_CLOSE = 4
+REANCHOR_CARRY = 4
 
 _OBJECT, _ROBOT, _OBSTACLE = 1, 2, 3  # collision types
 _SLOP = 1e-3          # the engine's collision slop, as a fraction of the object's size
@@ -111,6 +133,8 @@ _SETTLE = 2.0         # default max_time: the plan, then this many seconds or ha
 class _Finish(NamedTuple):
     duration: float
     robots_at: object
+    free_play: object = None   # (S, 2) certified bounds per formation, if stated
+    times: object = None       # (S,) when each formation is reached
 
 
 @dataclass(frozen=True, eq=False)
@@ -223,7 +247,64 @@ def _as_finish(finish):
         raise InvalidParameterError(
             "finish must have a duration and robots_at(t) (robots relative to the goal "
             f"pose), got {type(finish).__name__}")
-    return _Finish(as_nonnegative(finish.duration, "finish.duration"), finish.robots_at)
+    play, times = getattr(finish, "free_play", None), getattr(finish, "times", None)
+    if play is not None and times is not None:
+        play, times = np.asarray(play, float), np.asarray(times, float)
+        if play.ndim != 2 or play.shape[1] != 2 or times.shape != (len(play),):
+            raise InvalidParameterError(
+                "finish.free_play must be (S, 2) and finish.times (S,), got shapes "
+                f"{play.shape} and {times.shape}")
+    else:
+        play = times = None
+    return _Finish(as_nonnegative(finish.duration, "finish.duration"), finish.robots_at,
+                   play, times)
+
+
+class ProofCache:
+    """Cages proven by :func:`corral.verify`, each covering the robot sets near it.
+
+    A proof that robots of radius ``rho`` at centers ``X`` (object frame) cage
+    the object also holds for robots of any radius ``rho' > rho`` at centers
+    ``Y`` with ``|Y_i - X_i| <= rho' - rho`` for every ``i`` that do not
+    overlap the object: each new disc contains the old one, so the free
+    placements of the object only shrink, and the component of its present
+    placement stays inside the old, bounded one.  :meth:`covers` applies
+    this rule; :class:`CageController` proves at a radius ``COVER * r``
+    below its own so that a proof serves the next control steps too.
+
+    Examples
+    --------
+    >>> cache = ProofCache()
+    >>> cache.add(np.zeros((3, 2)), 0.5)
+    >>> cache.covers(np.array([np.full((3, 2), 0.05), np.full((3, 2), 0.2)]), 0.6).tolist()
+    [True, False]
+    """
+
+    #: The radius given up by a cached proof, as a fraction of the robot radius.
+    COVER = 0.25
+
+    def __init__(self):
+        self.centers: list[np.ndarray] = []
+        self.radii: list[float] = []
+
+    def __len__(self) -> int:
+        return len(self.radii)
+
+    def add(self, centers, radius: float) -> None:
+        """Record a proof for robots of ``radius`` at ``centers`` (n, 2)."""
+        self.centers.append(np.array(centers, float))
+        self.radii.append(float(radius))
+
+    def covers(self, robots, radius: float) -> np.ndarray:
+        """Which robot sets (k, n, 2), of ``radius`` and not overlapping the
+        object, a recorded proof covers (k,) bool."""
+        Y = np.asarray(robots, float)
+        out = np.zeros(len(Y), bool)
+        for X, rho in zip(self.centers, self.radii):
+            room = (radius - rho) * (1.0 - 1e-9)
+            if room > 0 and X.shape == Y.shape[1:]:
+                out |= np.hypot(*(Y - X).transpose(2, 0, 1)).max(-1) <= room
+        return out
 
 
 class CageController:
@@ -233,14 +314,23 @@ class CageController:
     the ICD set in force (after the plan, ``finish``'s robots in the goal's
     frame) -- at the *cage pose* ``q_obs + lambda (q_nom - q_obs)`` for the
     largest ``lambda`` of :data:`LEADS` (the turn led by at most 2, 1 or 0
-    times) whose robots capture the object at the observed pose
-    (:func:`corral.check_capture_batch` with the plan's subset, or a proof of
-    :func:`corral.verify`; a robot that would reach into the object pushed
-    back onto its boundary, radii ``radius - margin``), and on whose way from
-    ``lambda = 0`` no target reaches deeper than ``push`` into the object.
-    The robots thus reach at most ``push`` into the object and push it.  ``lambda = 1`` is the plan itself;
-    ``lambda = 0`` keeps every robot in its ICD of the observed pose, which
-    captures by the ICD property.  Usable outside the simulator: feed it any
+    times) whose robots capture the object at the observed pose, and on
+    whose way from ``lambda = 0`` no target reaches deeper than ``push``
+    into the object.  The robots thus reach at most ``push`` into the
+    object and push it.  Capture is judged by the capture condition
+    (:func:`corral.check_capture_batch`, radii ``radius - margin``) with the
+    plan's subset ``B`` or one of its erosions (:data:`EROSIONS`), a robot
+    that would reach into the object pushed back onto its boundary for the
+    check, so the certified formation is the one the robots take when they
+    push.  ``lambda = 1`` is the plan itself; ``lambda = 0`` keeps every
+    robot in its ICD of the observed pose, which captures by the ICD
+    property.
+
+    :meth:`step` does the same on the controller's own clock, which advances
+    by the control period times the lead achieved (at most 1): when the
+    object lags behind, the plan waits for it, and the finish (e.g. a
+    :func:`corral.squeeze`) closes around the goal pose, not around wherever
+    the object happens to be.  Usable outside the simulator: feed it any
     observed pose.
 
     Parameters
@@ -258,11 +348,42 @@ class CageController:
         How deep (``>= 0``) a target may reach into the observed object
         (the drive's push); default a 20 Hz step at twice the plan's speed.
     proofs : int
-        Candidates beyond the capture condition's best that :func:`corral.verify`
-        may prove per call (``>= 0``; default 2).  Robots pushing the object
-        touch its convex subset, which the condition rejects whenever a
-        neighbor lies beyond the contact's tangent; the verifier proves such
-        pushing cages (about 15 ms each).
+        Candidates beyond the best certified one that :func:`corral.verify` may
+        prove per call (``>= 0``; default 2).  The capture condition rejects
+        a robot pressing on a flat side of ``B`` whose neighbors are farther
+        from that side (the lines of its gaps cut ``B + D(r)`` beyond it); the
+        verifier proves such pushing cages (10-50 ms each), at radii
+        ``ProofCache.COVER * r`` smaller than the check's, and the proof then
+        covers the robot sets near it (:class:`ProofCache`), so that the next
+        control steps need no new proof.
+
+    smoothing : float, optional
+        The gain ``alpha`` in ``(0, 1]`` of the exponential smoothing that
+        :meth:`step` applies to the observed poses during the finish, where
+        the object is held and slow (``estimate += alpha (observed -
+        estimate)``; with noise of standard deviation ``s`` the estimate's is
+        ``s sqrt(alpha / (2 - alpha))``, 0.4 s for 0.3); default none.  No
+        smoothing while the plan runs: a lagging estimate would let the cage
+        fall behind a moving object, and an extrapolating one would let it
+        drive the object on.
+
+    Attributes
+    ----------
+    estimate : (3,) float array or None
+        The pose estimate of the last :meth:`step`.
+    clock : float
+        The plan time reached by :meth:`step` (starts at 0).
+    lead : float
+        The lead of the last call.
+    behind : float
+        How far the cage of the last call was behind the nominal one: the
+        distance of their poses, ``(1 - lead) (|dx, dy| + reach |dtheta|)``
+        (``reach``: the farthest robot from the object's origin), 0 for a
+        lead of 1 or more.
+    proved : int
+        The :func:`corral.verify` calls of the last call.
+    cache : ProofCache
+        The proofs found so far.
 
     Examples
     --------
@@ -274,29 +395,57 @@ class CageController:
     >>> ctl = CageController(plan)
     >>> bool(np.allclose(ctl.targets(1.0, plan.pose_at(1.0)), plan.robots_at(1.0)))
     True
+    >>> _ = ctl.step(plan.pose_at(0.0), 0.05)  # the object where the plan wants it
+    >>> ctl.clock, ctl.lead >= 1
+    (0.05, True)
     """
 
     def __init__(self, plan, *, finish=None, margin: float = 0.0, push: float | None = None,
-                 proofs: int = 2):
+                 proofs: int = 2, smoothing=None):
         if not plan:
             raise InvalidParameterError(
                 f"plan must be a successful plan, got a failed plan ({plan.reason})")
         self.plan, self.finish = plan, _as_finish(finish)
         self.margin = as_nonnegative(margin, "margin")
-        self.radius = max(0.0, float(plan.radius) - self.margin)
         self.outline = np.asarray(plan.shape.exterior)
         self.solid = plan.shape.filled.geometry
         self.tolerance = as_tolerance(plan.tolerance)
-        turns = [(lead, lead, min(lead, t)) for lead in LEADS for t in (2.0, 1.0, 0.0)]
-        self.leads = np.array(sorted(set(turns), key=lambda c: (-c[0], -c[2])))
-        lam, turn = self.leads[:, 0], self.leads[:, 2]
-        same = (turn[:, None] == turn[None, :]) | (turn[None, :] == lam[None, :])
-        self._below = same & (lam[None, :] <= lam[:, None])  # the way to each candidate
+        self.subsets = _eroded(plan.shape, plan.subset)
+        c = plan.shape.geometry.centroid
+        self.center = np.array([c.x, c.y])  # the object turns about its centroid
         self.push = (0.1 * float(plan.speed) if push is None  # a 20 Hz step at twice its speed
                      else as_nonnegative(push, "push"))
         self.proofs = as_int(proofs, "proofs", low=0)
-        self.lead = 1.0  # the lead of the last call
-        self.proved = 0  # the verify calls of the last call
+        self.smoothing = None if smoothing is None else _as_smoothing(smoothing)
+        self.pose_margin = (0.0, 0.0)
+        self.estimate = None
+        self.cache = ProofCache()
+        self._level = 0
+        self.clock = 0.0
+        self.lead = 1.0
+        self.behind = 0.0
+        self.phase = "plan"
+        self._waiting = 0
+        self.anchor = None
+        self.carry_time = 0.0
+        self.proved = 0
+
+    @property
+    def radius(self) -> float:
+        """The robots' radius in the checks: the plan's less ``margin`` (at least 0)."""
+        return max(0.0, float(self.plan.radius) - self.margin)
+
+    @property
+    def end(self) -> float:
+        """The plan's duration plus the finish's (and, once :meth:`step` started
+        the finish, the time to carry the closed cage to the goal)."""
+        return float(self.plan.duration) + (self.finish.duration + self.carry_time
+                                             if self.finish else 0.0)
+
+    @property
+    def done(self) -> bool:
+        """Whether :meth:`step` went through the whole plan (and finish)."""
+        return self.clock >= self.end - 1e-9 and (self.finish is None or self.phase == "done")
 
     def nominal(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         """The robots in the frame of the nominal cage at time ``t`` (n, 2), and its pose (3,)."""
@@ -316,36 +465,230 @@ class CageController:
         """Robot targets (n, 2) at time ``t`` for the object observed at ``observed_pose``."""
         q_obs = as_pose(observed_pose, name="observed_pose")
         v, q_nom = self.nominal(float(t))
-        d = q_nom - q_obs
-        d[2] = _wrap(d[2])
-        P = transform_points(v, q_obs + self.leads * d)  # (L, n, 2)
+        d = self._diff(q_obs, q_nom)
+        reach = float(np.hypot(*(v - self.center).T).max())
+        leads, below = _lead_table(math.hypot(d[0], d[1]) + reach * abs(d[2]), self.push,
+                                   min(self.lead, LEADS[0]))
+        P = transform_points(v, self._move(q_obs, d, leads[:, 0], leads[:, 2]))  # (L, n, 2)
         local, depth = self.pushed_out(_to_frame(P, q_obs))
-        near = ~(self._below & (depth.max(-1) > self.push)[None, :]).any(1)
-        ok = near & check_capture_batch(self.plan.shape, local, self.radius,
-                                        subset=self.plan.subset, tolerance=self.tolerance)
-        i = int(np.argmax(ok)) if ok.any() else len(self.leads) - 1
-        self.proved = 0
-        for j in self._worth_proving(near, i):  # leads beyond the condition's, best first
-            self.proved += 1
-            if self._proves(local[j]):
-                i = j
-                break
-        self.lead = float(self.leads[i, 0])
+        near = ~(below & (depth.max(-1) > self.push)[None, :]).any(1)
+        i = self._choose(local, near)
+        i = i if i >= 0 else len(leads) - 1
+        self.lead = float(leads[i, 0])
+        self.behind = (1.0 - min(1.0, self.lead)) * float(math.hypot(d[0], d[1])
+                                                           + reach * abs(d[2]))
         return P[i]
 
+    def _first_of(self, q_obs: np.ndarray, options) -> int:
+        """The first of ``options`` (robots (n, 2) in the object frame, the pose they
+        are placed at) that captures the object at ``q_obs`` and reaches at most
+        ``push`` into it, and its targets (n, 2); ``(-1, last targets)`` when none
+        does."""
+        P = np.stack([transform_points(v, pose) for v, pose in options])
+        local, depth = self.pushed_out(_to_frame(P, q_obs))
+        i = self._choose(local, depth.max(-1) <= self.push)
+        self.lead, self.behind = (1.0, 0.0) if i == 0 else (0.0, np.inf)
+        if i >= 0:
+            self._last = P[i]
+        return i, self._last
+
+    def within(self, pose, anchor, tau: float):
+        """Whether ``pose`` lies within the finish's certified free play about
+        ``anchor`` at its time ``tau`` (the bound of the formation being
+        approached), grown by :attr:`pose_margin`; None when the finish states
+        no free play."""
+        fin = self.finish
+        if fin is None or fin.free_play is None:
+            return None
+        k = min(int(np.searchsorted(fin.times, tau - 1e-12)), len(fin.free_play) - 1)
+        err = _pose_error(np.asarray(pose, float), np.asarray(anchor, float))
+        play = fin.free_play[k]
+        return bool(err[0] <= play[0] + self.pose_margin[0]
+                    and err[1] <= play[1] + self.pose_margin[1])
+
+    def _start_carry(self, anchor: np.ndarray) -> None:
+        """The cage is closed around ``anchor``: carry it from there to the goal."""
+        self.anchor = np.array(anchor, float)
+        self._carry, self._mu = self._diff(self.anchor, self.plan.goal), 0.0
+        d = self._carry
+        step = self._step(d, 1.0)  # the fraction per second
+        self.carry_time = 1.0 / step if step < 1.0 else 0.0
+        self.phase = "carry" if np.any(d != 0) else "done"
+
+    def _finish_step(self, q: np.ndarray, period: float) -> np.ndarray:
+        """One control step of the finish: close the cage around the pose where the
+        object was when the plan ended (the anchor), then carry the closed cage
+        from the anchor to the goal; each step goes ahead only when the cage
+        ahead captures the object at the observed pose and the object lies within
+        the free play of the formation approached."""
+        fin, g = self.finish, np.asarray(self.plan.goal, float)
+        if self.phase == "plan":
+            self.phase, self.anchor, self._tau, self._mu = "close", q.copy(), 0.0, 0.0
+            self._last = self.open_loop(float(self.plan.duration))
+        T, D = float(self.plan.duration), fin.duration
+        if self.phase == "close":
+            tau = min(self._tau + period, D)
+            now, ahead = (np.asarray(fin.robots_at(x), float) for x in (self._tau, tau))
+            i, goal = self._first_of(q, [(ahead, self.anchor), (ahead, q), (now, self.anchor),
+                                         (now, q)][:REANCHOR_CLOSE])
+            if i in (1, 3) or self._stalled(False):  # the object moved in the closing
+                self.anchor = q.copy()                # cage: close around where it is
+            if i in (0, 1) and self.within(q, self.anchor, tau) is not False:
+                self._tau = tau
+                self._stalled(True)
+                if tau >= D:
+                    self._start_carry(self.anchor)
+            self.clock = T + self._tau
+            return goal
+        last = np.asarray(fin.robots_at(D), float)
+        mu = min(self._mu + self._step(self._carry, period), 1.0)
+        d = self._diff(q, g)
+        fresh = self._step(d, period)
+        i, goal = self._first_of(q, [(last, self._move(self.anchor, self._carry, mu, mu)),
+                                     (last, self._move(q, d, fresh, fresh)),
+                                     (last, self._move(self.anchor, self._carry, self._mu,
+                                                       self._mu)),
+                                     (last, q)][:REANCHOR_CARRY])
+        if i in (1, 3) or self._stalled(False):  # the object slipped in the cage: carry
+            self._start_carry(q)                  # it on from where it is
+            mu = fresh
+        if i in (0, 1) and self.within(q, self._move(self.anchor, self._carry, mu, mu),
+                                       D) is not False:
+            self._mu = mu
+            self._stalled(True)
+            if mu >= 1.0:
+                self.phase = "done"
+        self.clock = T + D + self._mu * self.carry_time
+        return goal
+
+    def _stalled(self, went: bool) -> bool:
+        """Count the finish's steps without progress; True (and restart the count)
+        after :data:`STALL` of them."""
+        self._waiting = 0 if went else self._waiting + 1
+        if self._waiting >= STALL:
+            self._waiting = 0
+            return True
+        return False
+
+    def _diff(self, q_from, q_to) -> np.ndarray:
+        """The way from pose ``q_from`` to ``q_to``: the move of the object's centroid
+        and the turn (wrapped to ``[-pi, pi)``), (3,)."""
+        a, b = np.asarray(q_from, float), np.asarray(q_to, float)
+        d = np.r_[transform_points(self.center, b) - transform_points(self.center, a),
+                  _wrap(b[2] - a[2])]
+        return d
+
+    def _move(self, q, d: np.ndarray, lam, turn) -> np.ndarray:
+        """Pose ``q`` moved ``lam`` of the way ``d`` (:meth:`_diff`) and turned ``turn``
+        of its turn about the object's centroid; (3,) or (k, 3) for arrays."""
+        q = np.asarray(q, float)
+        lam, turn = np.asarray(lam, float), np.asarray(turn, float)
+        c = transform_points(self.center, q) + lam[..., None] * d[:2]
+        th = q[2] + turn * d[2]
+        cos, sin = np.cos(th), np.sin(th)
+        x = c[..., 0] - (cos * self.center[0] - sin * self.center[1])
+        y = c[..., 1] - (sin * self.center[0] + cos * self.center[1])
+        return np.stack([x, y, th], -1)
+
+    def _step(self, d: np.ndarray, period: float) -> float:
+        """The fraction of the way ``d`` (a pose difference) the closed cage moves
+        in ``period`` at the plan's speed (1 when there is no way to go)."""
+        last = np.asarray(self.finish.robots_at(self.finish.duration), float)
+        length = math.hypot(d[0], d[1]) + float(np.hypot(*(last - self.center).T).max()) \
+            * abs(d[2])
+        return min(1.0, float(self.plan.speed) * period / length) if length > 0 else 1.0
+
+    def _choose(self, local: np.ndarray, near: np.ndarray) -> int:
+        """The first candidate (k, n, 2; object frame) where ``near`` that is certified:
+        by the capture condition, a cached proof, or a new proof (at most
+        ``proofs``); -1 when none is."""
+        i = self.first_certified(local, near)
+        self.proved = 0
+        ahead = np.flatnonzero(near[: i if i >= 0 else None])
+        covered = ahead[self.cache.covers(local[ahead], self.radius)] if len(self.cache) else ()
+        i = int(covered[0]) if len(covered) else i
+        for j in self._worth_proving(near, i):  # candidates beyond the certified, best first
+            self.proved += 1
+            if self._proves(local[j]):
+                return j
+        return i
+
+    def step(self, observed_pose, period: float) -> np.ndarray:
+        """Robot targets (n, 2) for the control period ahead, on the controller's clock.
+
+        With ``smoothing``, the observed pose is first smoothed during the
+        finish (:attr:`estimate`).  The targets are
+        those of :meth:`targets` at ``clock + period``; the
+        clock then advances by ``period * max(0, 1 - behind / push)``: at full
+        rate while the cage follows the nominal one, not at all once the cage
+        is ``push`` or more behind it (:attr:`behind`).
+        """
+        period = as_positive(period, "period")
+        q = as_pose(observed_pose, name="observed_pose")
+        if self.smoothing is not None:
+            q = self._filter(q)
+        if self.finish is None or (self.phase == "plan"
+                                   and self.clock + period <= float(self.plan.duration)):
+            goal = self.targets(self.clock + period, q)
+            self.clock += period * max(0.0, 1.0 - float(self.behind) / max(self.push, 1e-12))
+            return goal
+        return self._finish_step(q, period)
+
+    def _filter(self, q: np.ndarray) -> np.ndarray:
+        """The pose estimate after observing ``q``: ``q`` itself while the plan
+        runs, exponentially smoothed during the finish."""
+        if self.estimate is None or self.phase == "plan":
+            self.estimate = q.copy()
+            return q
+        miss = q - self.estimate
+        miss[2] = _wrap(miss[2])
+        self.estimate = self.estimate + self.smoothing * miss
+        return self.estimate.copy()
+
+    def first_certified(self, local: np.ndarray, among=None) -> int:
+        """The first of the robot sets (k, n, 2; object frame, outside the object)
+        that the capture condition certifies with ``B`` or one of its erosions
+        (radii ``radius``), among those where ``among`` (k,) bool is true (default
+        all); -1 when none is."""
+        todo = np.ones(len(local), bool) if among is None else np.asarray(among, bool)
+        best = len(local)
+        for sub in self.subsets:  # B for all, each erosion for the sets ahead of the best
+            rows = np.flatnonzero(todo[:best])
+            if not len(rows):
+                break
+            ok = check_capture_batch(self.plan.shape, local[rows], self.radius, subset=sub,
+                                     tolerance=self.tolerance)
+            if ok.any():
+                best = int(rows[int(np.argmax(ok))])
+        return best if best < len(local) else -1
+
     def _worth_proving(self, near: np.ndarray, i: int) -> list[int]:
-        """At most ``proofs`` candidates ahead of candidate ``i``: the first, then halfway."""
-        ahead = np.flatnonzero(near[:i])
+        """At most ``proofs`` candidates ahead of candidate ``i`` (all when ``i < 0``):
+        the first, then halfway."""
+        ahead = np.flatnonzero(near[: i if i >= 0 else None])
         picks = sorted({int(ahead[k]) for k in
                         np.linspace(0, len(ahead) - 1, self.proofs).round().astype(int)}
                        ) if len(ahead) and self.proofs else []
         return picks
 
-    def _proves(self, local: np.ndarray) -> bool:
-        """Whether :func:`corral.verify` proves robots ``local`` (object frame) cage it."""
-        with np.errstate(divide="ignore", invalid="ignore"):  # degenerate unions inside
-            return bool(verify(self.plan.shape, local, self.radius,
-                               tolerance=self.tolerance))
+    def _proves(self, local: np.ndarray, exact: bool = False) -> bool:
+        """Whether :func:`corral.verify` proves that robots ``local`` (object frame)
+        cage the object: first as points (a proof that covers the most, see
+        :class:`ProofCache`), then with radii ``radius - COVER * r`` (both
+        recorded in :attr:`cache`), and, ``exact``, with radii ``radius``; each
+        call starts at the level that last succeeded."""
+        r = float(self.plan.radius)
+        levels = [0.0, max(0.0, self.radius - ProofCache.COVER * r)] + \
+            ([self.radius] if exact else [])
+        for k in range(min(self._level, len(levels) - 1), len(levels)):
+            with np.errstate(divide="ignore", invalid="ignore"):  # degenerate unions inside
+                if verify(self.plan.shape, local, levels[k], tolerance=self.tolerance):
+                    if levels[k] < self.radius:
+                        self.cache.add(local, levels[k])
+                    self._level = k
+                    return True
+        self._level = 0
+        return False
 
     def pushed_out(self, local: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Robots (..., n, 2) in the object's frame, those closer than ``r`` to the
@@ -368,15 +711,65 @@ class CageController:
 
     def captures(self, robots, pose) -> bool:
         """Whether ``robots`` (n, 2, world) capture the object at ``pose`` (radii
-        ``radius - margin``): by the capture condition or else by a proof of
-        :func:`corral.verify` (robots that overlap the object do not capture)."""
+        ``radius``): by the capture condition with ``B`` or an erosion of it, or else
+        by a proof of :func:`corral.verify` (robots reaching deeper than ``margin``
+        into the object do not capture)."""
         local = _to_frame(np.asarray(robots, float), as_pose(pose))
-        if check_capture(self.plan.shape, local, self.radius, subset=self.plan.subset,
-                         tolerance=self.tolerance):
+        if self.first_certified(local[None]) == 0:
             return True
         _, depth = self.pushed_out(local)
-        return bool(depth.max() <= float(self.plan.radius) - self.radius) \
-            and self._proves(local)
+        if not depth.max() <= self.margin:
+            return False
+        return bool(self.cache.covers(local[None], self.radius)[0]) \
+            or self._proves(local, exact=True)
+
+
+def _lead_table(distance: float, push: float, around: float = 0.0
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """The candidate cage poses of :meth:`CageController.targets`, best first: rows
+    ``(lambda, lambda, turn)`` multiplying the pose difference (the turn led by at
+    most 2, 1 or 0 times), for the ``lambda`` of :data:`LEADS`, those that move
+    the cage ``j push / 4`` (``j = 1 ... 32``) along a difference of length
+    ``distance``, and those ``j push / 4`` (``j = -16 ... 32``) from the lead
+    ``around`` (the last one: the cage moves on from where it was); and which
+    candidates lie on the way to each (same turn rule, smaller ``lambda``)."""
+    values = set(LEADS)
+    if distance > 0:
+        fine = 0.25 * push * np.arange(-16, 33) / distance
+        values |= {float(v) for v in np.r_[fine[fine > 0], around + fine] if 0 <= v <= LEADS[0]}
+    turns = {(lam, lam, min(lam, t)) for lam in values for t in (2.0, 1.0, 0.0)}
+    leads = np.array(sorted(turns, key=lambda c: (-c[0], -c[2])))
+    lam, turn = leads[:, 0], leads[:, 2]
+    # on the straight way to (l, l, min(l, t)) lie (l', l', l') for l' <= min(l, t)
+    # and (l', l', t) beyond
+    same = (turn[None, :] == turn[:, None]) | ((turn[None, :] == lam[None, :])
+                                               & (lam[None, :] <= turn[:, None]))
+    return leads, same & (lam[None, :] <= lam[:, None])
+
+
+def _as_smoothing(value) -> float:
+    a = as_positive(value, "smoothing")
+    if a > 1:
+        raise InvalidParameterError(f"smoothing must be in (0, 1], got {value!r}")
+    return float(a)
+
+
+def _eroded(shape, subset) -> tuple[np.ndarray, ...]:
+    """The plan's convex subset ``B`` and its erosions by :data:`EROSIONS` of its width."""
+    import shapely
+
+    from .capture import resolve_subset
+    from .width import width
+
+    B = resolve_subset(shape, subset)
+    W = float(width(B).value)
+    out = [B]
+    for f in EROSIONS:
+        g = shapely.Polygon(B).buffer(-f * W, join_style="mitre")
+        if not g.is_empty and g.geom_type == "Polygon":
+            out.append(np.asarray(g.exterior.coords)[:-1][::-1] if g.exterior.is_ccw is False
+                       else np.asarray(g.exterior.coords)[:-1])
+    return tuple(out)
 
 
 def _as_range(value, name: str) -> tuple[float, float]:
@@ -466,7 +859,8 @@ def _setup(plan, controller, gen, o: dict) -> _Setup:
     rate = as_positive(o["control_rate"], "control_rate")
     every = max(1, int(round(1.0 / (rate * dt))))
     total = float(plan.duration) + (controller.finish.duration if controller.finish else 0.0)
-    max_time = (total + max(_SETTLE, 0.5 * total) if o["max_time"] is None
+    settle = max(_SETTLE, total if o["feedback"] else 0.5 * total)
+    max_time = (total + settle if o["max_time"] is None
                 else as_positive(o["max_time"], "max_time"))
     max_speed = (2.0 * float(plan.speed) if o["max_speed"] is None
                  else as_positive(o["max_speed"], "max_speed"))
@@ -692,8 +1086,8 @@ class _Run:
     def __init__(self, plan, controller: CageController, s: _Setup, gen):
         self.plan, self.ctl, self.s, self.gen = plan, controller, s, gen
         self.goal = np.asarray(plan.goal, float)
-        self.end = float(plan.duration) + (controller.finish.duration if controller.finish
-                                           else 0.0)
+        self.end = controller.end
+        self.clock = 0.0  # the plan time reached: t open loop, the controller's with feedback
         start = np.asarray(plan.set_pose(0), float) + s.offset
         self.world = _World(_pymunk(), plan, s, start, controller.open_loop(0.0))
         steps = int(math.ceil(s.max_time / s.dt - 1e-9))
@@ -704,6 +1098,7 @@ class _Run:
         self.jam = 0.0
         self.check = CageController(plan, finish=controller.finish,
                                     margin=_PENETRATION * s.slop)
+        self.check.cache = controller.cache  # the controller's proofs serve the check too
 
     def run(self) -> tuple[str, str]:
         s, rec = self.s, self.rec
@@ -730,12 +1125,14 @@ class _Run:
         s, pose, robots = self.s, self.world.pose(), self.world.robots()
         if not self.check.captures(robots, pose):
             self.lapses.append(t)
-        ahead = t + s.every * s.dt
+        period = s.every * s.dt
         if not s.feedback:
             self.leads.append(1.0)
-            return self.ctl.open_loop(ahead)
+            self.clock = t + period
+            return self.ctl.open_loop(t + period)
         noise = self.gen.normal(0.0, 1.0, 3) * np.array([s.noise[0], s.noise[0], s.noise[1]])
-        goal = self.ctl.targets(ahead, pose + noise)
+        goal = self.ctl.step(pose + noise, period)
+        self.clock = self.ctl.clock
         self.leads.append(self.ctl.lead)
         return goal
 
@@ -764,7 +1161,8 @@ class _Run:
             return "jammed", (f"at t = {t:.3g} s a robot had saturated its force "
                               f"{s.max_force:.3g} for {self.jam:.3g} s while the object "
                               "did not move")
-        if t >= self.end and still:
+        done = self.ctl.done if s.feedback else self.clock >= self.end - 1e-9
+        if done and still:
             err = _pose_error(pose, self.goal)
             if err[0] <= s.arrive[0] and err[1] <= s.arrive[1]:
                 return "arrived", (f"the object came to rest {err[0]:.3g} and {err[1]:.3g} rad "
@@ -906,8 +1304,10 @@ def simulate(
         sensing_noise=sensing_noise, disturbances=disturbances,
         disturbance_speed=disturbance_speed, arrive_within=arrive_within, jam_time=jam_time,
         dt=dt, substeps=substeps, max_time=max_time))
-    controller.margin = _PENETRATION * s.slop + 3 * s.noise[0]
-    controller.radius = max(0.0, float(plan.radius) - controller.margin)
+    controller.margin = _PENETRATION * s.slop + s.noise[0]
+    controller.pose_margin = (_PENETRATION * s.slop + s.noise[0], s.noise[1])
+    if s.noise[0] > 0 or s.noise[1] > 0:
+        controller.smoothing = SMOOTHING
     run = _Run(plan, controller, s, gen)
     reason, detail = run.run()
     return run.execution(reason, detail, clock)
