@@ -420,7 +420,7 @@ class CageController:
         self.pose_margin = (0.0, 0.0)
         self.estimate = None
         self.cache = ProofCache()
-        self._level = 0
+        self._level = self._calls = 0
         self.clock = 0.0
         self.lead = 1.0
         self.behind = 0.0
@@ -472,7 +472,7 @@ class CageController:
         P = transform_points(v, self._move(q_obs, d, leads[:, 0], leads[:, 2]))  # (L, n, 2)
         local, depth = self.pushed_out(_to_frame(P, q_obs))
         near = ~(below & (depth.max(-1) > self.push)[None, :]).any(1)
-        i = self._choose(local, near)
+        i = self._choose(local, near, enough=int(np.sum(leads[:, 0] >= 1.0)) - 1)
         i = i if i >= 0 else len(leads) - 1
         self.lead = float(leads[i, 0])
         self.behind = (1.0 - min(1.0, self.lead)) * float(math.hypot(d[0], d[1])
@@ -598,15 +598,18 @@ class CageController:
             * abs(d[2])
         return min(1.0, float(self.plan.speed) * period / length) if length > 0 else 1.0
 
-    def _choose(self, local: np.ndarray, near: np.ndarray) -> int:
+    def _choose(self, local: np.ndarray, near: np.ndarray, enough: int = 0) -> int:
         """The first candidate (k, n, 2; object frame) where ``near`` that is certified:
         by the capture condition, a cached proof, or a new proof (at most
-        ``proofs``); -1 when none is."""
+        ``proofs``, none when a candidate up to index ``enough`` is certified
+        without one); -1 when none is."""
         i = self.first_certified(local, near)
         self.proved = 0
         ahead = np.flatnonzero(near[: i if i >= 0 else None])
         covered = ahead[self.cache.covers(local[ahead], self.radius)] if len(self.cache) else ()
         i = int(covered[0]) if len(covered) else i
+        if 0 <= i <= enough:
+            return i
         for j in self._worth_proving(near, i):  # candidates beyond the certified, best first
             self.proved += 1
             if self._proves(local[j]):
@@ -673,14 +676,16 @@ class CageController:
 
     def _proves(self, local: np.ndarray, exact: bool = False) -> bool:
         """Whether :func:`corral.verify` proves that robots ``local`` (object frame)
-        cage the object: first as points (a proof that covers the most, see
-        :class:`ProofCache`), then with radii ``radius - COVER * r`` (both
-        recorded in :attr:`cache`), and, ``exact``, with radii ``radius``; each
-        call starts at the level that last succeeded."""
+        cage the object, trying radii that cover more first (see
+        :class:`ProofCache`): points, half of ``radius``, ``radius - COVER * r``
+        (each proof recorded in :attr:`cache`), and, ``exact``, ``radius``.  A call
+        starts at the level that last succeeded, every eighth one level below."""
         r = float(self.plan.radius)
-        levels = [0.0, max(0.0, self.radius - ProofCache.COVER * r)] + \
+        levels = [0.0, 0.5 * self.radius, max(0.0, self.radius - ProofCache.COVER * r)] + \
             ([self.radius] if exact else [])
-        for k in range(min(self._level, len(levels) - 1), len(levels)):
+        self._calls += 1
+        probe = 1 if self._calls % 8 == 0 else 0
+        for k in range(min(max(self._level - probe, 0), len(levels) - 1), len(levels)):
             with np.errstate(divide="ignore", invalid="ignore"):  # degenerate unions inside
                 if verify(self.plan.shape, local, levels[k], tolerance=self.tolerance):
                     if levels[k] < self.radius:
