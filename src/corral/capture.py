@@ -238,12 +238,30 @@ def resolve_subset(shape: Shape, subset) -> np.ndarray:
             return convex_hull(shape.exterior)
         return convex_hull(default_subset(shape).polygon)
     poly = getattr(subset, "polygon", subset)  # accept a ConvexSubset result
+    key = None
+    if isinstance(poly, np.ndarray) and poly.dtype == np.float64:
+        key = (shape.digest, poly.shape, poly.tobytes())
+        hit = _RESOLVED.get(key)
+        if hit is not None:
+            return hit
     b = as_shape(poly, name="subset")
     if not b.is_convex:
         raise InvalidParameterError("subset must be convex (Lemma 2 needs a convex B)")
     if not shape.geometry.covers(b.geometry):
         raise InvalidParameterError("subset must lie inside the object (Lemma 3)")
-    return convex_hull(b.exterior)
+    hull = convex_hull(b.exterior)
+    if key is not None:
+        if len(_RESOLVED) >= _RESOLVED_SIZE:
+            _RESOLVED.pop(next(iter(_RESOLVED)))
+        hull.flags.writeable = False
+        _RESOLVED[key] = hull
+    return hull
+
+
+#: Subsets given as float arrays, checked once per (shape, subset): the same
+#: arrays come back in every call of a controller loop.
+_RESOLVED: dict = {}
+_RESOLVED_SIZE = 256
 
 
 # ----------------------------------------------------------------------------- geometry

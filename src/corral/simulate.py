@@ -772,8 +772,7 @@ def _eroded(shape, subset) -> tuple[np.ndarray, ...]:
     for f in EROSIONS:
         g = shapely.Polygon(B).buffer(-f * W, join_style="mitre")
         if not g.is_empty and g.geom_type == "Polygon":
-            out.append(np.asarray(g.exterior.coords)[:-1][::-1] if g.exterior.is_ccw is False
-                       else np.asarray(g.exterior.coords)[:-1])
+            out.append(resolve_subset(shape, np.asarray(g.exterior.coords, float)[:-1]))
     return tuple(out)
 
 
