@@ -39,13 +39,14 @@ def _penetrations(run: Execution):
     """Deepest robot-object and object-obstacle penetration over the records."""
     import shapely
 
-    shape = as_shape(SQUARE)
+    shape = as_shape(run.plan.shape)
+    r = float(run.plan.radius)
     deepest = 0.0
     for robots, pose in zip(run.robots, run.poses):
         local = robots - pose[:2]
         c, s = np.cos(pose[2]), np.sin(pose[2])
         local = local @ np.array([[c, -s], [s, c]])
-        deepest = max(deepest, float((R - shape.signed_distance(local)).max()))
+        deepest = max(deepest, float((r - shape.signed_distance(local)).max()))
     obstacle = 0.0
     for o in run.plan.obstacles:
         og = shapely.Polygon(o)
@@ -60,7 +61,8 @@ def _penetrations(run: Execution):
 def _check_invariants(run: Execution) -> None:
     assert run.reason in OUTCOMES
     T = len(run.times)
-    assert run.poses.shape == (T, 3) and run.robots.shape == (T, 8, 2)
+    n = len(run.plan.disc_radii)
+    assert run.poses.shape == (T, 3) and run.robots.shape == (T, n, 2)
     assert np.all(np.diff(run.times) > 0)
     # the speed limit: the drive's clamp, and the records' displacements
     # the speed limit: the drive's clamp, up to the engine's contact correction
@@ -233,3 +235,86 @@ def test_animate_execution_frames(short_run, tmp_path):
         animate_execution(short_run, tmp_path / "x.gif", frames=1)
     with pytest.raises(InvalidParameterError, match="execution must be"):
         animate_execution(object(), tmp_path / "x.gif")
+
+
+# ---------------------------------------------------------------- precise arrival
+
+
+@pytest.fixture(scope="module")
+def l_plans():
+    """The L bracket carried 6 to the right and turned, in free space and through a
+    door 1.6 times its cage, with the squeeze that closes each cage at the goal."""
+    from corral import examples
+    from corral.simulate import goal_squeeze
+
+    shape = examples.l_shape()
+    free = plan_transport(shape, (6.0, 1.0, 0.5), R, rng=0)
+    door = 2 * 3.3 * 1.6
+    obstacles = [[[4, 1 + door / 2], [4.5, 1 + door / 2], [4.5, 20], [4, 20]],
+                 [[4, -20], [4.5, -20], [4.5, 1 - door / 2], [4, 1 - door / 2]]]
+    through = plan_transport(shape, (9.0, 1.0, 0.0), R, rng=0, obstacles=obstacles,
+                             bounds=(-6, -10, 16, 12))
+    assert free and through
+    return [(plan, goal_squeeze(plan)) for plan in (free, through)]
+
+
+@pytest.mark.parametrize("which", [0, 1], ids=["free space", "through a door"])
+def test_feedback_and_squeeze_arrive_precisely(l_plans, which):
+    plan, closing = l_plans[which]
+    assert closing.reason == "held"
+    run = simulate(plan, rng=1, feedback=True, finish=closing, sensing_noise=0.01,
+                   disturbances=0.5)
+    _check_invariants(run)
+    assert len(run.lapses) == 0
+    # the issue's target: within 2 % of the object's size and 2 degrees
+    size = 2 * 2 ** 0.5  # the L bracket's circumscribed disc
+    assert run.reason == "arrived", run.detail
+    assert run.final_error[0] <= 0.02 * size and run.final_error[1] <= np.radians(2.0)
+    # closer than the plan alone gets it: the closed cage holds the object
+    assert run.final_error[0] <= closing.free_play[-1, 0] + 4 * run.slop + 0.03 * size
+    assert run.obstacle_contacts.sum() == 0
+
+
+def test_without_squeeze_the_angle_is_not_controlled(l_plans):
+    plan, _ = l_plans[0]
+    run = simulate(plan, rng=1, feedback=True, sensing_noise=0.01, disturbances=0.5)
+    assert len(run.lapses) == 0
+    assert run.reason != "arrived"  # the loose cage cannot turn the L to 2 degrees
+
+
+def test_finish_squeeze_by_name(plan):
+    with pytest.raises(InvalidParameterError, match='finish must be "squeeze"'):
+        simulate(plan, finish="grasp")
+    run = simulate(plan, rng=0, feedback=True, finish="squeeze", max_time=0.3)
+    assert run.duration == pytest.approx(0.3, abs=0.02)
+
+
+def test_controller_waits_for_the_object(plan):
+    ctl = CageController(plan)
+    start = np.asarray(plan.pose_at(0.0), float)
+    for _ in range(60):  # the object never moves: the cage leaves it what room the
+        ctl.step(start, 0.05)  # cage has, then the plan clock stops
+    clock = ctl.clock
+    assert 0.5 < clock < 1.5 and ctl.behind >= ctl.push
+    ctl.step(start, 0.05)
+    assert ctl.clock == clock
+    ctl2 = CageController(plan)
+    for k in range(10):  # the object follows the plan: the clock runs with time
+        ctl2.step(plan.pose_at(0.05 * k), 0.05)
+    assert ctl2.clock == pytest.approx(0.5)
+
+
+def test_proof_cache_covers_by_containment():
+    from corral.simulate import ProofCache
+
+    cache = ProofCache()
+    X = DISCS[0]
+    cache.add(X, 0.05)
+    moved = X + [0.03, 0.0]
+    assert cache.covers(moved[None], 0.1).tolist() == [True]    # 0.03 <= 0.1 - 0.05
+    assert cache.covers(moved[None], 0.07).tolist() == [False]  # 0.03 > 0.07 - 0.05
+    assert cache.covers((X[:4])[None], 0.1).tolist() == [False]  # another team
+    # a covered set is a cage indeed: verify agrees
+    from corral import verify
+
+    assert verify(SQUARE, X, 0.05) and verify(SQUARE, moved, 0.1)

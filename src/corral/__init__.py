@@ -20,7 +20,7 @@ from .errors import (
 from .formation import STRATEGIES, Formation, formation, min_enclosing_circle
 from .readers import from_curve, from_implicit, read_image, read_shape, read_svg
 from .shapes import Shape, as_points, as_pose, as_shape, transform_points
-from .simulate import OUTCOMES, CageController, Execution, simulate
+from .simulate import OUTCOMES, CageController, Execution, goal_squeeze, simulate
 from .squeeze import REASONS as SQUEEZE_REASONS
 from .squeeze import Squeeze, squeeze
 from .subsets import (
@@ -104,6 +104,7 @@ __all__ = [
     "formation",
     "from_curve",
     "from_implicit",
+    "goal_squeeze",
     "inradius_bounds",
     "is_capturing",
     "min_enclosing_circle",

@@ -848,20 +848,27 @@ def transport_cmd(shape, goal, start, radius, n, obstacles, speed, planner_time,
               metavar="N", help="randomized executions (mass, friction, offsets, disturbances)")
 @click.option("--feedback/--open-loop", default=False, show_default=True,
               help="re-anchor the cage on the observed object pose at every control step")
+@click.option("--squeeze/--no-squeeze", default=None,
+              help="close the cage at the goal (precise arrival); default with --feedback")
+@click.option("--noise", type=click.FloatRange(min=0), default=0.0, show_default=True,
+              help="sensing noise of the observed pose: this fraction of the size, in radians")
+@click.option("--disturbances", type=click.FloatRange(min=0), default=0.0, show_default=True,
+              help="random impulses on the object per second")
 @click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True,
               help="seed of the plan and of run k (run k uses seed + k)")
 @_JSON
 @_gif_option("write an animation of the first execution")
 @_reader_options
-def simulate_cmd(shape, goal, start, radius, n, obstacles, runs, feedback, seed, json_out, gif,
-                 reader):
+def simulate_cmd(shape, goal, start, radius, n, obstacles, runs, feedback, squeeze, noise,
+                 disturbances, seed, json_out, gif, reader):
     """Plan a moving cage for SHAPE, then execute it RUNS times in a physics engine.
 
     Robots are force- and speed-limited discs, the object slides with ground
-    friction.  Prints the success table.  Exit 0 when every run arrives, 1
-    otherwise, 2 bad input.
+    friction.  With --feedback the cage follows the observed object and, with
+    the squeeze, closes around it and carries it to the goal.  Prints the
+    success table.  Exit 0 when every run arrives, 1 otherwise, 2 bad input.
     """
-    from .simulate import simulate
+    from .simulate import goal_squeeze, simulate
     from .transport import plan_transport
 
     obs = _read_obstacles(obstacles)
@@ -871,15 +878,18 @@ def simulate_cmd(shape, goal, start, radius, n, obstacles, runs, feedback, seed,
     if not plan:
         _table("simulate", _plan_rows(plan, seed))
         _exit(EXIT_NO)
+    finish = _call("squeeze", goal_squeeze, plan) if (feedback if squeeze is None
+                                                         else squeeze) else None
     execs = []
     with _bar("executions") as update:
         for k in range(runs):
-            execs.append(simulate(plan, rng=seed + k, feedback=feedback))
+            execs.append(simulate(plan, rng=seed + k, feedback=feedback, finish=finish,
+                                  sensing_noise=noise, disturbances=disturbances))
             update(k + 1, runs)
     if json_out:
         _print_json({"plan": plan.to_dict(), "executions": [e.to_dict() for e in execs]})
     else:
-        _table("simulate", _execution_rows(execs, feedback))
+        _table("simulate", _execution_rows(execs, feedback, finish))
     if gif is not None:
         from .plot import animate_execution
 
@@ -887,7 +897,7 @@ def simulate_cmd(shape, goal, start, radius, n, obstacles, runs, feedback, seed,
     _exit(EXIT_YES if all(execs) else EXIT_NO)
 
 
-def _execution_rows(execs, feedback: bool) -> list[tuple[str, str]]:
+def _execution_rows(execs, feedback: bool, finish=None) -> list[tuple[str, str]]:
     """The success table of randomized executions."""
     from .simulate import OUTCOMES
 
@@ -897,7 +907,8 @@ def _execution_rows(execs, feedback: bool) -> list[tuple[str, str]]:
     sim = sum(float(e.duration) for e in execs)
     wall = sum(float(e.wall_time) for e in execs)
     return [
-        ("runs", f"{k} ({'feedback' if feedback else 'open loop'})"),
+        ("runs", f"{k} ({'feedback' if feedback else 'open loop'}"
+                 f"{', squeeze ' + finish.reason if finish is not None else ''})"),
         *[(o, f"{c} ({100 * c / k:.0f} %)") for o, c in counts.items()],
         ("final error (median / 95th)",
          f"{np.median(err[:, 0]):.3g} / {np.percentile(err[:, 0], 95):.3g} (distance), "

@@ -85,7 +85,7 @@ from .tolerance import as_tolerance
 from .verify import verify
 
 __all__ = ["EROSIONS", "GRAVITY", "OUTCOMES", "CageController", "Execution", "ProofCache",
-           "simulate"]
+           "goal_squeeze", "simulate"]
 
 #: Every value of :attr:`Execution.reason`, see the module's Outcomes.
 OUTCOMES = ("arrived", "escaped", "jammed", "timeout")
@@ -1187,6 +1187,33 @@ class _Run:
             max_speed=s.max_speed, slop=s.slop, plan=self.plan)
 
 
+def goal_squeeze(plan, **options):
+    """The closing cage at the goal of ``plan``: :func:`corral.squeeze` of its last
+    robots in the goal's frame (robot radius and speed of the plan; ``options``
+    go to :func:`corral.squeeze`).
+
+    Examples
+    --------
+    >>> from corral import plan_transport
+    >>> sq = [[-1, -1], [1, -1], [1, 1], [-1, 1]]
+    >>> a = np.linspace(0, 2 * np.pi, 8, endpoint=False)
+    >>> plan = plan_transport(sq, (3.0, 0.0, 0.0), 0.1,
+    ...                       discs=(1.9 * np.c_[np.cos(a), np.sin(a)], np.full(8, 0.2)))
+    >>> closing = goal_squeeze(plan)
+    >>> closing.reason, closing.robots.shape[1:]
+    ('caged', (8, 2))
+    """
+    from .squeeze import squeeze
+
+    if not plan:
+        raise InvalidParameterError(
+            f"plan must be a successful plan, got a failed plan ({plan.reason})")
+    goal = as_pose(plan.goal)
+    local = _to_frame(np.asarray(plan.robots_at(plan.duration), float), goal)
+    options.setdefault("speed", float(plan.speed))
+    return squeeze(plan.shape, local, float(plan.radius), **options)
+
+
 def simulate(
     plan,
     *,
@@ -1263,10 +1290,16 @@ def simulate(
     max_time : float, optional
         When to give up (``"timeout"``); default the plan (and ``finish``)
         plus ``max(2 s, half of it)``.
-    finish : optional
-        A final phase after the plan: an object with ``duration`` and
-        ``robots_at(tau)`` ((n, 2) robot positions relative to the goal pose,
-        ``tau`` in ``[0, duration]``), e.g. a squeeze that closes the cage.
+    finish : "squeeze" or optional
+        A final phase after the plan: ``"squeeze"`` for :func:`goal_squeeze`
+        of the plan, or an object with ``duration`` and ``robots_at(tau)``
+        ((n, 2) robot positions relative to the goal pose, ``tau`` in
+        ``[0, duration]``; with ``free_play`` and ``times`` as a
+        :class:`corral.Squeeze` has, the feedback controller closes it only
+        as far as the object follows).  With ``feedback`` the finish closes
+        the cage around the object where the plan left it, then carries the
+        closed cage to the goal (:class:`CageController`): the precise
+        arrival.
 
     Returns
     -------
@@ -1299,6 +1332,12 @@ def simulate(
     if not float(plan.radius) > 0:
         raise InvalidParameterError("plan must have robots of radius > 0 to simulate, got "
                                     f"radius {float(plan.radius):g}")
+    if isinstance(finish, str):
+        if finish != "squeeze":
+            raise InvalidParameterError(
+                f'finish must be "squeeze", None or an object with duration and robots_at, '
+                f"got {finish!r}")
+        finish = goal_squeeze(plan)
     controller = CageController(plan, finish=finish)
     gen = as_rng(rng)
     s = _setup(plan, controller, gen, dict(
