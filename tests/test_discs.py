@@ -192,7 +192,7 @@ def test_robots_apart_analytic():
     cap = (R * s - r) / (1 - s)
     icd = capturing_discs(A, f.robots, r)
     assert icd.min_radius == pytest.approx(cap, rel=1e-5)
-    assert icd.min_radius <= cap
+    assert icd.min_radius <= cap * (1 + 1e-12)
     X = _samples(icd, 10_000, rng=11)
     assert _min_pair_distance(X).min() >= 2 * r * (1 - 1e-9)
     mx = capturing_discs(A, f.robots, r, maximal=True, max_iterations=30)
@@ -338,5 +338,5 @@ def test_disc_contact_keeps_robots_apart():
     s = np.sin(np.pi / 10)
     # two neighbours moved out to R + rho: 2 (R + rho) s >= 2 rho + 2r + 1e-3 D
     cap = (R * s - r - 0.5e-3 * (f.width + 2 * r)) / (1 - s)
-    assert b.min_radius == pytest.approx(cap, rel=1e-5) and b.min_radius <= cap
+    assert b.min_radius == pytest.approx(cap, rel=1e-5) and b.min_radius <= cap * (1 + 1e-12)
     assert b.min_radius < a.min_radius

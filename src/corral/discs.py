@@ -82,7 +82,6 @@ References
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from functools import lru_cache
 from typing import NamedTuple
 
 import numpy as np
@@ -101,26 +100,28 @@ __all__ = ["CapturingDiscs", "best_cage", "capturing_discs", "is_capturing"]
 # Numeric constants: floating-point guards and search sizes.  The margins of
 # the guarantee are Tolerance fields (disc_slack, disc_contact, collinear).
 _TINY = 1e-300  # guards divisions by lengths that underflow
-_ON_B = 1e-12  # a point of K closer than this to B lies on B (r = 0): use an edge normal
-_GROWN_QUAD_SEGS = 8  # buffer segments per quarter turn of the polygon of K = B + D(r)
+_IMPLIED = 1e-9  # a row is dropped as implied by the radius bounds only with this to spare
 _REACH_GROWTH = 1e-9  # relative growth of the robots-apart search reach (rounding) ...
 _REACH_ROUNDING = 1e-12  # ... and this fraction of W + 2r on top
-_OPTION_TWO_BLOCKS = 8  # row blocks of option II, each with one row per gap
-_UNIFORM_PRECISION = 1e-6  # relative precision of the uniform radius (bisection) ...
+_OPTION_TWO_BLOCKS = 8  # rows of option II per gap
+_UNIFORM_PRECISION = 1e-6  # relative precision of the uniform radius ...
 _UNIFORM_FLOOR = 1e-6  # ... at least this fraction of W + 2r
-_UNIFORM_ROUNDS = 40  # bisection rounds of the uniform radius
+_UNIFORM_ROUNDS = 60  # regula falsi rounds of the uniform radius
 _UNIFORM_CAP = 1e6  # the uniform radius is sought below this many W + 2r
 _LP_SHRINK = 1e-9  # relative shrink of the max-min radius before the max-sum program
 _ROUNDING_TRIES = 8  # shrinks of solver radii until every row holds ...
 _ROUNDING_SHRINK = 1e-6  # ... each by this fraction ...
 _ROUNDING_STEP = 1e-12  # ... and this fraction of W + 2r
-_MOVE_SHARE = 0.3  # share of the centers a local-search step moves (at least 2)
-_FIRST_STEP = 0.25  # first local-search step, per smallest radius ...
+_SCAN_POINTS = 12  # offsets along the bisectors tried by the radial scan ...
+_SCAN_REFINE = 8  # ... and golden-section steps around the best of them
+_FIRST_STEP = 0.25  # first trust region of the center search, per smallest radius ...
 _SMALLEST_FIRST_STEP = 1e-3  # ... at least this fraction of W + 2r
-_STEP_GROWTH, _STEP_DECAY = 1.3, 0.93  # the step after a success, after a failure
-_SMALLEST_STEP = 1e-7  # the local search stops below this step, per W + 2r
-_BETTER = 1e-9  # relative gain a local-search step must bring ...
-_SAME = 1e-12  # ... in the smallest radius, or in the sum with the smallest radius kept
+_STEP_GROWTH, _STEP_DECAY = 2.0, 0.3  # the trust region after a good step, after a failed one
+_GOOD_GAIN = 0.5  # a step is good when it brings this share of the predicted gain
+_SMALLEST_STEP = 1e-7  # the center search stops below this trust region, per W + 2r ...
+_CONVERGED = 1e-9  # ... or when the predicted relative gain is below this
+_BETTER = 1e-9  # relative gain a step must bring to be kept
+_FD_STEP = 1e-7  # finite-difference step of the center search, per W + 2r
 _COARSE_PRECISION = 1e-2  # relative precision of best_cage's screening of uniform radii
 _SCREENED = 3  # formations best_cage re-solves exactly after the screening
 
@@ -228,7 +229,7 @@ class CapturingDiscs:
         }
 
 
-# ----------------------------------------------------------------------------- rows
+# ----------------------------------------------------------------------------- frame
 
 
 def _unit(v):
@@ -247,30 +248,41 @@ def _bisectors(C):
     return _unit(_right(e1) + _right(e2))
 
 
-def _line_terms(ca, cb, y, side):
-    """h, t of points y (..., 2) to the directed lines ca -> cb (n, 2).
+class _Frame:
+    """The scene the rows are built in: ``A``, ``B`` (CCW), ``r``, ``D`` and the
+    tolerance, moved so that ``B``'s first vertex is the origin (products of
+    coordinates far from the origin lose no precision then)."""
 
-    side=+1 measures to the left, -1 to the right.  Returns h, t, g with
-    broadcasting y (n, m, 2) or (n, 2).
-    """
+    def __init__(self, A: Shape, B: np.ndarray, r: float, D: float, tol: Tolerance):
+        self.origin = B[0].copy()
+        self.A = A.moved((-self.origin[0], -self.origin[1], 0.0))
+        self.B = B - self.origin
+        self.r, self.D, self.tol = r, D, tol
+        self.m = tol.disc_slack * D  # the slack of the strict rules
+        self.O = _unit(_right(np.roll(self.B, -1, axis=0) - self.B))  # outward edge normals
+        self.ctr = self.B.mean(0)
+        self.rad = float(np.hypot(*(self.B - self.ctr).T).max())
+
+
+def _line_terms(ca, cb, y, side):
+    """h, t, g of points y (n, 2) to the directed lines ca -> cb (n, 2): the
+    distance ``h`` to the left (``side=+1``) or right (``-1``), the foot at
+    ``ca + t (cb - ca)`` and the length ``g = |cb - ca|``."""
     e = cb - ca
     g = np.hypot(e[:, 0], e[:, 1])
     d = e / g[:, None]
-    lam = side * np.stack([-d[:, 1], d[:, 0]], -1)
-    if y.ndim == 3:
-        rel = y - ca[:, None, :]
-        h = (rel * lam[:, None, :]).sum(-1)
-        t = (rel * d[:, None, :]).sum(-1) / g[:, None]
-    else:
-        rel = y - ca
-        h = (rel * lam).sum(-1)
-        t = (rel * d).sum(-1) / g
-    return h, t, g
+    rel = y - ca
+    h = side * (rel[:, 1] * d[:, 0] - rel[:, 0] * d[:, 1])
+    return h, (rel * d).sum(-1) / g, g
+
+
+# ----------------------------------------------------------------------------- rows
 
 
 @dataclass
 class _Rows:
-    """Constraint rows ``sum_k a_k rho_{j_k} <= b`` (at most 3 terms each)."""
+    """Constraint rows ``sum_k a_k rho_{j_k} <= b`` (at most 3 terms, every
+    ``a_k >= 0``)."""
 
     idx: np.ndarray  # (R, 3) int, -1 unused
     coef: np.ndarray  # (R, 3)
@@ -301,23 +313,210 @@ class _Rows:
 
 
 def _rows(idx, coef, b) -> _Rows:
-    idx = np.asarray(idx, dtype=np.int64).reshape(len(b), -1)
-    coef = np.asarray(coef, dtype=np.float64).reshape(len(b), -1)
+    b = np.asarray(b, dtype=np.float64).ravel()
+    idx = np.asarray(idx, dtype=np.int64)
+    coef = np.asarray(coef, dtype=np.float64)
+    if idx.ndim == 1:
+        idx, coef = idx[:, None], coef[:, None]
     pad = 3 - idx.shape[1]
     if pad:
         idx = np.concatenate([idx, -np.ones((len(b), pad), np.int64)], 1)
         coef = np.concatenate([coef, np.zeros((len(b), pad))], 1)
-    return _Rows(idx, coef, np.asarray(b, dtype=np.float64))
+    return _Rows(idx, coef, b)
 
 
-def _per_gap_common(rows: _Rows, owner, n):
-    """The largest common radius the rows of each gap allow (n,)."""
-    out = np.full(n, np.inf)
-    np.minimum.at(out, owner, rows.common())
-    return out
+class _Constraints(NamedTuple):
+    """The rows for fixed centers.  ``common`` must all hold: one row of rule
+    b per robot, one of rule c per gap, one of rule d per robot, then the
+    robots-apart rows; for every gap ``i`` the rows of option I owned by
+    ``i`` or the eight rows of option II owned by ``i`` must.  A gap without
+    option I rows needs nothing more (the common rows imply them); a gap
+    whose option I cannot hold has one row ``b = -inf``."""
+
+    common: _Rows
+    one: _Rows
+    one_owner: np.ndarray  # (rows of one,) gap index, sorted
+    two: _Rows  # eight consecutive rows per gap of two_gaps
+    two_gaps: np.ndarray  # (k,) the gaps with option II rows, sorted
 
 
-# ----------------------------------------------------------------------------- normals
+def _common_rows(F: _Frame, C, g, nxt, prv):
+    """Rules b, c, d and o (module docstring), and the upper bound ``U`` (n,)
+    they put on each radius (for ``rho >= 0``)."""
+    n, r, m, D = len(C), F.r, F.m, F.D
+    i = np.arange(n)
+    j, p = np.roll(i, -1), np.roll(i, 1)
+    dA = F.A.signed_distance(C)
+    gap_b = D - g - m
+    h, t, L = _line_terms(prv, nxt, C, -1)  # d. C[i] right of prv -> nxt
+    conv_b = np.where(h > 0, h - m, -np.inf)
+    U = np.maximum(np.minimum.reduce([dA - r, gap_b, np.roll(gap_b, 1), conv_b]), 0.0)
+    rows = [_rows(i, np.ones(n), dA - r),  # b. no overlap
+            _rows(np.c_[i, j], np.ones((n, 2)), gap_b),  # c. gaps
+            _rows(np.c_[p, i, j], np.c_[h / L + np.abs(1 - t), np.ones(n), h / L + np.abs(t)],
+                  conv_b)]
+    if r > 0:
+        apart = _apart_rows(C, U, F)
+        if apart is not None:
+            rows.append(apart)
+    return _Rows.join(rows), U
+
+
+def _apart_rows(C, U, F: _Frame) -> _Rows | None:
+    """Rule o: ``rho_i + rho_j <= |c_i - c_j| - 2r`` (and the contact hair)
+    for every pair the bounds ``U`` leave room to bind, or None."""
+    contact = F.tol.disc_contact * F.D
+    u = min(float(U.max(initial=0.0)), F.D)
+    reach = 2 * F.r + contact + 2 * u * (1 + _REACH_GROWTH) + _REACH_ROUNDING * F.D
+    pi_, pj_, dij = close_pairs(C, reach)
+    b = dij - 2 * F.r - contact
+    keep = _binds(U[pi_] + U[pj_], b)
+    if not keep.any():
+        return None
+    return _rows(np.c_[pi_[keep], pj_[keep]], np.ones((int(keep.sum()), 2)), b[keep])
+
+
+def _binds(most, b):
+    """Whether a row ``... <= b`` can bind when the bounds let its left side
+    reach ``most``: rows that cannot are implied by the bounds and dropped."""
+    return ~(most * (1 + _IMPLIED) <= b)
+
+
+def _option_one(F: _Frame, C, d, lam, g, U, S):
+    """Rule e, option I: every vertex of ``B`` left of every gap line by more
+    than ``r``, only the rows the bounds do not imply.  Returns the rows,
+    their gaps, the gaps that need option II (option I cannot hold or has
+    rows) and the (n, k) distances ``H`` of ``B``'s vertices left of the
+    gap lines."""
+    B, r, m = F.B, F.r, F.m
+    n = len(C)
+    j = np.roll(np.arange(n), -1)
+    H = lam @ B.T - (lam * C).sum(1)[:, None]
+    never = H.min(1) <= r
+    # the largest rho_i, rho_j the bounds allow, and their largest sum
+    Ui, Uj = U, U[j]
+    x1 = np.minimum(Ui, S)
+    y1 = np.minimum(Uj, np.maximum(S - x1, 0.0))
+    y2 = np.minimum(Uj, S)
+    x2 = np.minimum(Ui, np.maximum(S - y2, 0.0))
+    most = np.minimum(Ui + Uj, S)
+    # a vertex this far from the line has an implied row: h (1 - most / g) >=
+    # r + m + (1/2 + tau) most, with |t - 1/2| <= tau for every vertex
+    tau = (np.hypot(*(0.5 * (C + C[j]) - F.ctr).T) + F.rad) / g
+    with np.errstate(divide="ignore", invalid="ignore"):
+        far = np.where(most < g, (r + m + (0.5 + tau) * most) / (1 - most / g), np.inf)
+    gi, vi = np.nonzero((H < far[:, None] * (1 + _IMPLIED)) & ~never[:, None])
+    h = H[gi, vi]
+    gg = g[gi]
+    t = ((B[vi] - C[gi]) * d[gi]).sum(1) / gg
+    ci, cj, b = h / gg + np.abs(1 - t), h / gg + np.abs(t), h - r - m
+    keep = _binds(np.maximum(ci * x1[gi] + cj * y1[gi], ci * x2[gi] + cj * y2[gi]), b)
+    gi = gi[keep]
+    bad = np.flatnonzero(never)
+    owner = np.concatenate([gi, bad])
+    rows = _rows(np.c_[owner, j[owner]], np.r_[np.c_[ci[keep], cj[keep]], np.ones((len(bad), 2))],
+                 np.r_[b[keep], np.full(len(bad), -np.inf)])
+    order = np.argsort(owner, kind="stable")
+    needs_two = never.copy()
+    needs_two[gi] = True
+    return rows.take(order), owner[order], needs_two, H
+
+
+def _chord_normals(F: _Frame, H, S, d, lam):
+    """Normals of ``K = B + D(r)`` where the lines ``c + s d`` (inner normal
+    ``lam``) enter and leave it, and whether they meet it.  ``H``, ``S``
+    (L, k): the vertices of ``B`` as ``c + S d + H lam``.  The chord of
+    ``K`` runs between the extreme crossings of the vertex discs and the
+    edges offset by ``r``."""
+    r, O = F.r, F.O
+    oh = r * (lam @ O.T)
+    os_ = r * (d @ O.T)
+    hu, hw = H + oh, np.roll(H, -1, axis=1) + oh
+    su, sw = S + os_, np.roll(S, -1, axis=1) + os_
+    hit = ((hu <= 0) != (hw <= 0)) | (hu == 0) | (hw == 0)
+    diff = hu - hw
+    frac = np.clip(np.divide(hu, diff, out=np.zeros_like(hu), where=diff != 0), 0.0, 1.0)
+    s_edge = su + frac * (sw - su)
+    rows = np.arange(len(H))
+    ends = []
+    for sign in (1.0, -1.0):  # entry: the smallest s; exit: the largest
+        key = np.where(hit, sign * s_edge, np.inf)
+        ke = np.argmin(key, 1)
+        best, normal = key[rows, ke], O[ke]
+        if r > 0:
+            w2 = r * r - H * H
+            ok = w2 >= 0
+            s_disc = S - sign * np.sqrt(np.where(ok, w2, 0.0))
+            keyv = np.where(ok, sign * s_disc, np.inf)
+            kv = np.argmin(keyv, 1)
+            disc = keyv[rows, kv] < best
+            at = (s_disc[rows, kv] - S[rows, kv])[:, None] * d - H[rows, kv][:, None] * lam
+            normal = np.where(disc[:, None], _unit(at), normal)
+            best = np.minimum(best, keyv[rows, kv])
+        ends.append(normal)
+    met = np.isfinite(best)
+    return met, ends[0], ends[1]
+
+
+def _option_two(F: _Frame, C, nxt, d, lam, g, H, gaps, bis):
+    """Rule e, option II for the given gaps, with the pair of candidate
+    normals whose rows allow the largest common radius: eight rows per gap
+    (gap-major)."""
+    B, r, m, D = F.B, F.r, F.m, F.D
+    j = np.roll(np.arange(len(C)), -1)
+    Cs, Ns, ds, gs, Hs = C[gaps], nxt[gaps], d[gaps], g[gaps], H[gaps]
+    S = ds @ B.T - (ds * Cs).sum(1)[:, None]
+    k = np.arange(len(gaps))
+    far = np.argmax(Hs, 1)  # the innermost point of K
+    z_h = Hs[k, far] + r
+    z_t = S[k, far] / gs
+    # candidates (3, k, 2): toward the nearest point of B, the bisector, where
+    # the gap line enters (at disc i) or leaves (at disc i + 1) K
+    near_a, near_b = _unit(Cs - _nearest(Cs, B)), _unit(Ns - _nearest(Ns, B))
+    met, n_in, n_out = _chord_normals(F, Hs, S, ds, lam[gaps])
+    nu = np.stack([near_a, bis[gaps], np.where(met[:, None], n_in, near_a)])
+    nuj = np.stack([near_b, bis[j[gaps]], np.where(met[:, None], n_out, near_b)])
+    beta, betaj = _support(B, r, nu), _support(B, r, nuj)  # (3, k)
+    # single-radius bounds of one normal: disc i strictly outside H_i and disc
+    # i + 1 inside it; disc i + 1 strictly outside H_{i+1} and disc i inside it
+    sep_i, w_j = (nu * Cs).sum(-1) - beta - m, beta - (nu * Ns).sum(-1)
+    sep_j, w_i = (nuj * Ns).sum(-1) - betaj - m, betaj - (nuj * Cs).sum(-1)
+    # the apex o of the wedge, per pair (3, 3, k): a-major
+    a, b = nu[:, None], nuj[None]
+    det = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+    bad = np.where(np.abs(det) > F.tol.collinear, 0.0, -np.inf)  # parallel: no apex
+    sdet = np.where(bad == 0, det, 1.0)
+    ba, bb_ = beta[:, None], betaj[None]
+    ox = (ba * b[..., 1] - bb_ * a[..., 1]) / sdet
+    oy = (a[..., 0] * bb_ - b[..., 0] * ba) / sdet
+    rx, ry = ox - Cs[:, 0], oy - Cs[:, 1]
+    ho = rx * ds[:, 1] - ry * ds[:, 0]  # the apex right of the gap line ...
+    to = (rx * ds[:, 0] + ry * ds[:, 1]) / gs  # ... with its foot here
+    d_i = D - np.hypot(rx, ry) - m
+    d_j = D - np.hypot(ox - Ns[:, 0], oy - Ns[:, 1]) - m
+    ho_i, ho_j = ho / gs + np.abs(1 - to), ho / gs + np.abs(to)
+    ho_b = np.where(ho > 0, ho - m, -np.inf)
+    z_i, z_j = z_h / gs + np.abs(1 - z_t), z_h / gs + np.abs(z_t)
+    z_b = np.where(z_h > 0, z_h - m, -np.inf)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        allow = np.minimum(np.minimum(np.minimum(sep_i, w_j)[:, None],
+                                      np.minimum(sep_j, w_i)[None]),
+                           np.minimum(np.minimum(d_i, d_j), z_b / (z_i + z_j)))
+        allow = np.minimum(allow, np.where(ho_i + ho_j > 0, ho_b / (ho_i + ho_j), ho_b)) + bad
+    pick = np.argmax(allow.reshape(9, -1), 0)  # the first best pair
+    pa, pb = pick // 3, pick % 3
+
+    def at(X):
+        return X.reshape(9, -1)[pick, k]
+
+    zero, one = np.zeros(len(k)), np.ones(len(k))
+    ci = np.stack([one, zero, zero, one, at(ho_i), z_i, one, zero], 1)
+    cj = np.stack([zero, one, one, zero, at(ho_j), z_j, zero, one], 1)
+    bnd = np.stack([sep_i[pa, k], sep_j[pb, k], w_j[pa, k], w_i[pb, k], at(ho_b), z_b,
+                    at(d_i), at(d_j)], 1) + at(bad)[:, None]
+    bnd[:, 5] = z_b  # the innermost point's row does not need the apex
+    ii = np.repeat(gaps, _OPTION_TWO_BLOCKS)
+    return _rows(np.c_[ii, j[ii]], np.c_[ci.ravel(), cj.ravel()], bnd.ravel())
 
 
 def _nearest(pts, poly):
@@ -325,222 +524,57 @@ def _nearest(pts, poly):
     return np.stack(nearest_on_polygon(pts[:, 0], pts[:, 1], poly), -1)
 
 
-def _normal_at(B, r, Y):
-    """Outward unit normals of K = B + D(r) near boundary points Y (n, 2)."""
-    q = _nearest(Y, B)
-    v = Y - q
-    dist = np.hypot(v[:, 0], v[:, 1])
-    # points on B itself (r = 0): the normal of the nearest edge
-    e = np.roll(B, -1, axis=0) - B
-    o = _unit(np.stack([e[:, 1], -e[:, 0]], -1))
-    rel = Y[:, None, :] - B[None]
-    d = np.abs(rel[..., 0] * e[None, :, 1] - rel[..., 1] * e[None, :, 0]) / np.hypot(*e.T)[None]
-    edge_n = o[np.argmin(d, 1)]
-    return np.where((dist > _ON_B)[:, None], _unit(v), edge_n)
+def _support(B, r, nu):
+    """Support values of ``K = B + D(r)`` in the unit directions nu (..., 2)."""
+    return (nu @ B.T).max(-1) + r
 
 
-@lru_cache(maxsize=16)
-def _grown(data: bytes, shape: tuple, r: float) -> np.ndarray:
-    import shapely
-
-    B = np.frombuffer(data).reshape(shape)
-    grown = shapely.Polygon(B).buffer(r, quad_segs=_GROWN_QUAD_SEGS)
-    return np.asarray(grown.exterior.coords)[:-1]
-
-
-def _chord_normals(B, r, C, nxt):
-    """Normals of K where the gap lines enter and leave it (nan if they miss)."""
-    K = _grown(B.tobytes(), B.shape, r) if r > 0 else B
+def _constraints(F: _Frame, C: np.ndarray) -> _Constraints:
+    """The rows of every rule for centers C (n, 2) CCW, in the frame ``F``."""
+    n = len(C)
+    i = np.arange(n)
+    j, p = np.roll(i, -1), np.roll(i, 1)
+    nxt, prv = C[j], C[p]
     e = nxt - C
     g = np.hypot(e[:, 0], e[:, 1])
-    d = e / g[:, None]
-    lam = np.stack([-d[:, 1], d[:, 0]], -1)
-    rel = K[None] - C[:, None]
-    h = (rel * lam[:, None]).sum(-1)
-    s = (rel * d[:, None]).sum(-1)
-    h2, s2 = np.roll(h, -1, 1), np.roll(s, -1, 1)
-    cross = (h > 0) != (h2 > 0)
-    lamb = np.where(cross, h / np.where(h != h2, h - h2, 1.0), np.nan)
-    sc = s + np.nan_to_num(lamb) * (s2 - s)
-    s_in = np.where(cross, sc, np.inf).min(1)
-    s_out = np.where(cross, sc, -np.inf).max(1)
-    hit = np.isfinite(s_in)
-    ya = C + np.where(hit, s_in, 0.0)[:, None] * d
-    yb = C + np.where(hit, s_out, 0.0)[:, None] * d
-    na, nb = _normal_at(B, r, ya), _normal_at(B, r, yb)
-    return hit, na, nb
+    d = e / np.maximum(g, _TINY)[:, None]
+    lam = np.stack([-d[:, 1], d[:, 0]], 1)  # toward the inner side
+    common, U = _common_rows(F, C, g, nxt, prv)
+    one, one_owner, needs_two, H = _option_one(F, C, d, lam, g, U,
+                                               np.maximum(F.D - g - F.m, 0.0))
+    gaps = np.flatnonzero(needs_two)
+    two = (_option_two(F, C, nxt, d, lam, g, H, gaps, _bisectors(C)) if len(gaps)
+           else _rows(np.zeros((0, 2)), np.zeros((0, 2)), np.zeros(0)))
+    return _Constraints(common=common, one=one, one_owner=one_owner, two=two, two_gaps=gaps)
 
 
-def _normal_candidates(B, r, C):
-    """Candidate normals ``nu_i`` (at the gap's first disc) and ``nu_{i+1}``
-    (at its second) of option II: toward the nearest point of ``B``, the
-    bisector, and where the gap line enters / leaves ``K``."""
-    nxt = np.roll(C, -1, axis=0)
-    bis = _bisectors(C)
-    near = _unit(C - _nearest(C, B))
-    hit, na, nb = _chord_normals(B, r, C, nxt)
-    ca = [near, bis, np.where(hit[:, None], na, near)]
-    cb = [np.roll(near, -1, 0), np.roll(bis, -1, 0),
-          np.where(hit[:, None], nb, np.roll(near, -1, 0))]
-    return ca, cb
+def _options_per_gap(cons: _Constraints, n: int):
+    """The largest common radius option I and option II allow per gap (n,)
+    each: inf where the common rows imply option I, -inf where an option
+    has no rows that can hold."""
+    one = np.full(n, np.inf)
+    np.minimum.at(one, cons.one_owner, cons.one.common())
+    two = np.full(n, -np.inf)
+    if len(cons.two_gaps):
+        two[cons.two_gaps] = cons.two.common().reshape(-1, _OPTION_TWO_BLOCKS).min(1)
+    return one, two
 
 
-def _support(B, r, nu):
-    return (nu @ B.T).max(1) + r
-
-
-# ----------------------------------------------------------------------------- constraints
-
-
-class _Constraints(NamedTuple):
-    """The rows for fixed centers: ``common`` must all hold; for every gap
-    ``i`` the rows of option I owned by ``i`` or those of option II must."""
-
-    common: _Rows
-    one: _Rows
-    one_owner: np.ndarray  # (rows of one,) gap index
-    two: _Rows
-    two_owner: np.ndarray  # (rows of two,) gap index
-
-
-def _cols(*cols):
-    return np.stack(cols, 1)
-
-
-def _option_two(B, r, D, C, nxt, nu, nuj, z_h, z_t, m, beta, betaj, collinear) -> _Rows:
-    """Option II rows of every gap for one pair of normals (block-major:
-    row ``k n + i`` is block ``k`` of gap ``i``)."""
-    n = len(C)
-    i = np.arange(n)
-    j = (i + 1) % n
-    sep_i = (nu * C).sum(1) - beta - m
-    sep_j = (nuj * nxt).sum(1) - betaj - m
-    w_j = beta - (nu * nxt).sum(1)
-    w_i = betaj - (nuj * C).sum(1)
-    det = nu[:, 0] * nuj[:, 1] - nu[:, 1] * nuj[:, 0]
-    ok_det = np.abs(det) > collinear  # parallel normals: the wedge has no apex
-    sdet = np.where(ok_det, det, 1.0)
-    o = np.stack([(beta * nuj[:, 1] - betaj * nu[:, 1]) / sdet,
-                  (nu[:, 0] * betaj - nuj[:, 0] * beta) / sdet], -1)
-    ho, to, go = _line_terms(C, nxt, o, -1)
-    d_i = D - np.hypot(*(C - o).T) - m
-    d_j = D - np.hypot(*(nxt - o).T) - m
-    bad = np.where(ok_det, 0.0, -np.inf)
-    one, zero = np.ones(n), np.zeros(n)
-    ij = np.stack([i, j], 1)
-    blocks = [
-        (ij, _cols(one, zero), sep_i + bad),
-        (ij, _cols(zero, one), sep_j + bad),
-        (ij, _cols(zero, one), w_j + bad),
-        (ij, _cols(one, zero), w_i + bad),
-        (ij, _cols(ho / go + np.abs(1 - to), ho / go + np.abs(to)),
-         np.where(ho > 0, ho - m, -np.inf) + bad),
-        (ij, _cols(z_h / go + np.abs(1 - z_t), z_h / go + np.abs(z_t)),
-         np.where(z_h > 0, z_h - m, -np.inf)),
-        (ij, _cols(one, zero), d_i + bad),
-        (ij, _cols(zero, one), d_j + bad),
-    ]
-    return _rows(np.concatenate([b[0] for b in blocks]), np.concatenate([b[1] for b in blocks]),
-                 np.concatenate([b[2] for b in blocks]))
-
-
-def _apart_rows(C, dA, r, D, tol: Tolerance) -> _Rows | None:
-    """Rule o: ``rho_i + rho_j <= |c_i - c_j| - 2r`` for every pair that
-    could bind, or None.
-
-    The other rows bound each radius: ``rho_i <= dA_i - r`` (rule b) and
-    ``rho_i <= D - g`` for both gaps at ``i`` (rule c, with ``rho >= 0``), so
-    a pair farther apart than ``2r + u_i + u_j`` cannot bind; the search
-    reaches ``2r + 2 max(u)``.
-    """
-    g_next = np.hypot(*(np.roll(C, -1, axis=0) - C).T)
-    u = np.minimum(dA - r, D - np.maximum(g_next, np.roll(g_next, 1)))
-    u = max(float(np.max(u, initial=0.0)), 0.0)
-    reach = 2 * r + 2 * min(u, D) * (1 + _REACH_GROWTH) + _REACH_ROUNDING * D
-    pi_, pj_, dij = close_pairs(C, reach)
-    if not len(pi_):
-        return None
-    # a contact, not a strict rule: only a rounding hair of slack
-    return _rows(np.c_[pi_, pj_], np.ones((len(pi_), 2)), dij - 2 * r - tol.disc_contact * D)
-
-
-def _common_rows(A: Shape, r, D, C, m, tol: Tolerance) -> _Rows:
-    """Rules b, o, c and d (module docstring), in that order."""
-    n = len(C)
-    i = np.arange(n)
-    j = (i + 1) % n
-    p = (i - 1) % n
-    nxt, prv = C[j], C[p]
-    dA = A.signed_distance(C)
-    rows = [_rows(i[:, None], np.ones((n, 1)), dA - r)]  # b. no overlap
-    if r > 0:
-        apart = _apart_rows(C, dA, r, D, tol)  # o. robots apart
-        if apart is not None:
-            rows.append(apart)
-    g = np.hypot(*(nxt - C).T)
-    rows.append(_rows(np.c_[i, j], np.ones((n, 2)), D - g - m))  # c. gaps
-    # d. convexity at every vertex: C[i] right of prv -> nxt
-    h, t, L = _line_terms(prv, nxt, C, -1)
-    rows.append(_rows(np.c_[p, i, j],
-                      np.c_[h / L + np.abs(1 - t), np.ones(n), h / L + np.abs(t)],
-                      np.where(h > 0, h - m, -np.inf)))
-    return _Rows.join(rows)
-
-
-def _option_one(B, r, C, hv, tv, gv, m):
-    """Rule e, option I: every vertex of ``B`` left of every gap line by
-    more than ``r``.  Returns the rows and their gaps."""
-    n, kk = len(C), B.shape[0]
-    i = np.arange(n)
-    j = (i + 1) % n
-    ci = hv / gv[:, None] + np.abs(1 - tv)
-    cj = hv / gv[:, None] + np.abs(tv)
-    bI = np.where(hv - r > 0, hv - r - m, -np.inf)
-    rows = _rows(np.stack([np.repeat(i, kk), np.repeat(j, kk)], 1),
-                 np.c_[ci.ravel(), cj.ravel()], bI.ravel())
-    return rows, np.repeat(i, kk)
-
-
-def _option_two_best(B, r, D, C, hv, tv, m, tol: Tolerance):
-    """Rule e, option II with the best pair of candidate normals per gap
-    (the one whose rows allow the largest common radius).  Returns the rows
-    and their gaps."""
-    n = len(C)
-    i = np.arange(n)
-    nxt = np.roll(C, -1, axis=0)
-    owner = np.tile(i, _OPTION_TWO_BLOCKS)
-    z_h = hv.max(1) + r
-    z_t = tv[i, np.argmax(hv, 1)]
-    cands_a, cands_b = _normal_candidates(B, r, C)
-    beta_a = [_support(B, r, nu) for nu in cands_a]
-    beta_b = [_support(B, r, nu) for nu in cands_b]
-    best, best_val = None, np.full(n, -np.inf)
-    for nu_a, be_a in zip(cands_a, beta_a):
-        for nu_b, be_b in zip(cands_b, beta_b):
-            rows = _option_two(B, r, D, C, nxt, nu_a, nu_b, z_h, z_t, m, be_a, be_b,
-                               tol.collinear)
-            val = _per_gap_common(rows, owner, n)
-            if best is None:
-                best = rows
-            else:
-                sel = np.tile(val > best_val, _OPTION_TWO_BLOCKS)
-                best = _Rows(np.where(sel[:, None], rows.idx, best.idx),
-                             np.where(sel[:, None], rows.coef, best.coef),
-                             np.where(sel, rows.b, best.b))
-            best_val = np.maximum(best_val, val)
-    return best, owner
-
-
-def _constraints(A: Shape, B, r, D, C, tol: Tolerance) -> _Constraints:
-    """The rows of every rule for centers C (n, 2) CCW."""
-    n = len(C)
-    m = tol.disc_slack * D
-    nxt = np.roll(C, -1, axis=0)
-    hv, tv, gv = _line_terms(C, nxt, np.broadcast_to(B, (n,) + B.shape), +1)
-    one, one_owner = _option_one(B, r, C, hv, tv, gv, m)
-    two, two_owner = _option_two_best(B, r, D, C, hv, tv, m, tol)
-    return _Constraints(common=_common_rows(A, r, D, C, m, tol), one=one, one_owner=one_owner,
-                        two=two, two_owner=two_owner)
+def _allowances(cons: _Constraints, n: int) -> np.ndarray:
+    """The largest common radius each part of the rules allows (5, n): per
+    robot rule b, per gap rule c, per robot rule d, per robot rule o, per
+    gap rule e.  Their minimum is the largest smallest radius for these
+    centers (every coefficient is ``>= 0``, so equal radii do best)."""
+    a = cons.common.common()
+    E = np.full((5, n), np.inf)
+    E[0], E[1], E[2] = a[:n], a[n:2 * n], a[2 * n:3 * n]
+    if len(a) > 3 * n:
+        pair = cons.common.idx[3 * n:, :2]
+        np.minimum.at(E[3], pair[:, 0], a[3 * n:])
+        np.minimum.at(E[3], pair[:, 1], a[3 * n:])
+    one, two = _options_per_gap(cons, n)
+    E[4] = np.maximum(one, two)
+    return E
 
 
 def _feasible(cons: _Constraints, rho) -> bool:
@@ -550,8 +584,9 @@ def _feasible(cons: _Constraints, rho) -> bool:
     n = len(rho)
     ok_one = np.ones(n, bool)
     np.logical_and.at(ok_one, cons.one_owner, cons.one.ok(rho))
-    ok_two = np.ones(n, bool)
-    np.logical_and.at(ok_two, cons.two_owner, cons.two.ok(rho))
+    ok_two = np.zeros(n, bool)
+    if len(cons.two_gaps):
+        ok_two[cons.two_gaps] = cons.two.ok(rho).reshape(-1, _OPTION_TWO_BLOCKS).all(1)
     return bool((ok_one | ok_two).all())
 
 
@@ -563,42 +598,225 @@ class _Discs(NamedTuple):
     radii: np.ndarray  # (n,)
 
 
-def _uniform_feasible(A, B, r, D, P, u, rho: float, tol: Tolerance) -> bool:
-    """Whether discs of radius ``rho`` moved out by ``rho`` along ``u`` pass."""
-    return _feasible(_constraints(A, B, r, D, P + rho * u, tol), np.full(len(P), rho))
+class _Look(NamedTuple):
+    """Centers, their allowances (:func:`_allowances`) and the largest
+    smallest radius they allow."""
+
+    centers: np.ndarray  # (n, 2)
+    allow: np.ndarray  # (5, n)
+    t: float
 
 
-def _uniform(A, B, r, D, P, tol: Tolerance, rel: float = _UNIFORM_PRECISION) -> _Discs:
+def _look(F: _Frame, C: np.ndarray) -> _Look:
+    E = _allowances(_constraints(F, C), len(C))
+    return _Look(C, E, float(E.min()))
+
+
+def _uniform(F: _Frame, P: np.ndarray, rel: float = _UNIFORM_PRECISION) -> _Discs:
     """The paper's uniform discs: the largest common radius ``rho`` (to the
-    relative precision ``rel``), each disc touching its robot from outside."""
+    relative precision ``rel``), each disc touching its robot from outside
+    (its center moved out by ``rho`` along the bisector).  ``rho`` is
+    feasible when the discs' centers allow it: a root of ``t(rho) - rho``,
+    bracketed by the Illinois variant of regula falsi."""
     u = _bisectors(P)
-    if not _uniform_feasible(A, B, r, D, P, u, 0.0, tol):
+
+    def excess(rho: float) -> float:
+        return _look(F, P + rho * u).t - rho
+
+    lo, f_lo = 0.0, excess(0.0)
+    if not f_lo >= 0:
         return _Discs(P.copy(), np.zeros(len(P)))
-    lo, hi = 0.0, D / 2
-    # (the gaps bound the discs: this doubling is a safeguard that does not run)
-    while _uniform_feasible(A, B, r, D, P, u, hi, tol) and hi < _UNIFORM_CAP * D:
-        lo, hi = hi, 2 * hi
+    hi = F.D / 2  # the gap rows keep every common radius below (W + 2r) / 2
+    f_hi = excess(hi)
+    while f_hi >= 0 and hi < _UNIFORM_CAP * F.D:  # a safeguard that does not run
+        lo, f_lo, hi = hi, f_hi, 2 * hi
+        f_hi = excess(hi)
+    side = 0
     for _ in range(_UNIFORM_ROUNDS):
-        mid = 0.5 * (lo + hi)
-        if _uniform_feasible(A, B, r, D, P, u, mid, tol):
-            lo = mid
-        else:
-            hi = mid
-        if hi - lo <= rel * max(lo, _UNIFORM_FLOOR * D):
+        width_ = hi - lo
+        tol = rel * max(lo, _UNIFORM_FLOOR * F.D)
+        if width_ <= tol:
             break
+        if np.isfinite(f_hi) and f_lo - f_hi > 0:
+            x = lo + width_ * f_lo / (f_lo - f_hi)
+        else:
+            x = lo + 0.5 * width_
+        x = min(max(x, lo + 0.5 * tol), hi - 0.5 * tol)  # every step shrinks the bracket
+        fx = excess(x)
+        if fx >= 0:
+            lo, f_lo = x, fx
+            if side == 1 and np.isfinite(f_hi):
+                f_hi *= 0.5  # Illinois: the end kept twice counts half
+            side = 1
+        else:
+            hi, f_hi = x, fx
+            if side == -1:
+                f_lo *= 0.5
+            side = -1
     return _Discs(P + lo * u, np.full(len(P), lo))
 
 
+def _radial_scan(F: _Frame, P: np.ndarray, best: _Look) -> _Look:
+    """The centers ``P + s u`` (``u`` the outer bisectors) with the largest
+    smallest radius: a grid of ``s`` up to where a gap reaches ``W + 2r``,
+    refined by golden sections around the best grid point."""
+    u = _bisectors(P)
+    e, w = np.roll(P, -1, axis=0) - P, np.roll(u, -1, axis=0) - u
+    # |e + s w| = D: the largest useful s
+    a, b, c = (w * w).sum(1), (e * w).sum(1), (e * e).sum(1) - F.D ** 2
+    with np.errstate(divide="ignore", invalid="ignore"):
+        root = np.where(a > 0, (-b + np.sqrt(np.maximum(b * b - a * c, 0.0))) / a, np.inf)
+    top = float(min(root.min(), F.D))
+    if not top > 0:
+        return best
+    grid = top * np.arange(1, _SCAN_POINTS + 1) / (_SCAN_POINTS + 1)
+    looks = [_look(F, P + s * u) for s in grid]
+    k = int(np.argmax([lk.t for lk in looks]))
+    if looks[k].t > best.t:
+        best = looks[k]
+    lo, hi = grid[max(k - 1, 0)] if k else 0.0, grid[min(k + 1, len(grid) - 1)]
+    phi = (np.sqrt(5.0) - 1) / 2
+    x1, x2 = hi - phi * (hi - lo), lo + phi * (hi - lo)
+    l1, l2 = _look(F, P + x1 * u), _look(F, P + x2 * u)
+    for _ in range(_SCAN_REFINE):
+        if l1.t >= l2.t:
+            hi, x2, l2 = x2, x1, l1
+            x1 = hi - phi * (hi - lo)
+            l1 = _look(F, P + x1 * u)
+        else:
+            lo, x1, l1 = x1, x2, l2
+            x2 = lo + phi * (hi - lo)
+            l2 = _look(F, P + x2 * u)
+    for lk in (l1, l2):
+        if lk.t > best.t:
+            best = lk
+    return best
+
+
+#: Robots of a finite-difference group are this far apart along the cycle: a
+#: part of the rules (its window) then depends on at most one of them.
+_GROUP_STRIDE = 4
+#: The robots each part of the rules depends on, as offsets from its index
+#: (rule b; c; d; o, its neighbours only; e with its normals' bisectors).
+_WINDOWS = ((0,), (0, 1), (-1, 0, 1), (-1, 0, 1), (-1, 0, 1, 2))
+
+
+def _groups(n: int) -> list[np.ndarray]:
+    """Robots moved together for one finite difference: ``_GROUP_STRIDE``
+    apart along the cycle (and each leftover alone)."""
+    q = _GROUP_STRIDE
+    full = q * (n // q) if n >= 2 * q else 0
+    out = [np.arange(s, full, q) for s in range(q)] if full else []
+    return out + [np.array([k]) for k in range(full, n)]
+
+
+def _responsible(group: np.ndarray, n: int) -> np.ndarray:
+    """For each part of the rules (5, n) the robot of ``group`` in its window,
+    or -1; a lone robot answers for every part."""
+    if len(group) == 1:
+        return np.full((5, n), int(group[0]))
+    member = np.zeros(n, bool)
+    member[group] = True
+    e = np.arange(n)
+    out = np.full((5, n), -1)
+    for kind, offsets in enumerate(_WINDOWS):
+        for o in offsets:
+            c = (e + o) % n
+            out[kind] = np.where(member[c], c, out[kind])
+    return out
+
+
+def _gradients(F: _Frame, base: _Look, step: float):
+    """Finite-difference slopes of every finite allowance by every center
+    coordinate it depends on: (part, variable, slope) triplets, ``part``
+    indexing the flattened (5, n) allowances and ``variable`` ``2 i + c``."""
+    n = len(base.centers)
+    parts, vars_, slopes = [], [], []
+    for group in _groups(n):
+        who = _responsible(group, n).ravel()
+        for c in (0, 1):
+            C = base.centers.copy()
+            C[group, c] += step
+            E = _allowances(_constraints(F, C), n).ravel()
+            with np.errstate(invalid="ignore"):
+                slope = (E - base.allow.ravel()) / step
+            keep = (who >= 0) & np.isfinite(slope) & (slope != 0)
+            parts.append(np.flatnonzero(keep))
+            vars_.append(2 * who[keep] + c)
+            slopes.append(slope[keep])
+    return np.concatenate(parts), np.concatenate(vars_), np.concatenate(slopes)
+
+
+def _ascent_step(base: _Look, grads, radius: float):
+    """The move (n, 2) of the linearized allowances' smallest value's largest
+    increase with every coordinate moved at most ``radius``, and that
+    predicted value; None when the program fails."""
+    import scipy.sparse as sp
+    from scipy.optimize import linprog
+
+    n = len(base.centers)
+    E = base.allow.ravel()
+    part, var, slope = grads
+    reach = np.zeros(len(E))
+    np.add.at(reach, part, np.abs(slope) * radius)
+    cap = float(np.min(E + reach))  # no part rises above this
+    live = np.flatnonzero(np.isfinite(E) & (E - reach < cap))
+    row = np.full(len(E), -1)
+    row[live] = np.arange(len(live))
+    use = row[part] >= 0
+    # t - slope . move <= E  for every live part
+    M = sp.csr_matrix((np.r_[-slope[use], np.ones(len(live))],
+                       (np.r_[row[part[use]], np.arange(len(live))],
+                        np.r_[var[use], np.full(len(live), 2 * n)])),
+                      shape=(len(live), 2 * n + 1))
+    res = linprog(np.r_[np.zeros(2 * n), -1.0], A_ub=M, b_ub=E[live],
+                  bounds=[(-radius, radius)] * (2 * n) + [(None, cap)], method="highs")
+    if res.status != 0:
+        return None
+    return res.x[:2 * n].reshape(n, 2), float(res.x[-1])
+
+
+def _ascend(F: _Frame, best: _Look, max_iterations: int, progress=None) -> _Look:
+    """Sequential linear programming on the centers: linearize every
+    allowance by finite differences, take the move that raises the smallest
+    most within a trust region, keep it when the true smallest rises."""
+    D = F.D
+    radius = _FIRST_STEP * max(best.t, _SMALLEST_FIRST_STEP * D)
+    for it in range(max_iterations):
+        if progress is not None:
+            progress(it, max_iterations)
+        got = _ascent_step(best, _gradients(F, best, _FD_STEP * D), radius)
+        if got is None:
+            break
+        move, predicted = got
+        if predicted - best.t <= _CONVERGED * max(best.t, _SMALLEST_FIRST_STEP * D):
+            break
+        trial = _look(F, best.centers + move)
+        gain, promised = trial.t - best.t, predicted - best.t
+        if gain > _BETTER * max(best.t, _SMALLEST_FIRST_STEP * D):
+            best = trial
+            if gain >= _GOOD_GAIN * promised:
+                radius *= _STEP_GROWTH
+        else:
+            radius *= _STEP_DECAY
+        if radius < _SMALLEST_STEP * D:
+            break
+    if progress is not None:
+        progress(max_iterations, max_iterations)
+    return best
+
+
 def _linear_rows(cons: _Constraints, n: int):
-    """The rows the linear programs keep (per gap the option allowing the
+    """The rows the linear program keeps (per gap the option allowing the
     larger common radius) as a sparse matrix and bounds, or None when a row
     can never hold."""
     import scipy.sparse as sp
 
-    use_one = (_per_gap_common(cons.one, cons.one_owner, n)
-               >= _per_gap_common(cons.two, cons.two_owner, n))
+    one, two = _options_per_gap(cons, n)
+    use_one = one >= two
+    keep_two = np.repeat(~use_one[cons.two_gaps], _OPTION_TWO_BLOCKS)
     parts = _Rows.join([cons.common, cons.one.take(use_one[cons.one_owner]),
-                        cons.two.take(~use_one[cons.two_owner])])
+                        cons.two.take(keep_two)])
     if np.isneginf(parts.b).any():
         return None
     live = parts.idx >= 0
@@ -607,75 +825,43 @@ def _linear_rows(cons: _Constraints, n: int):
     return M, parts.b
 
 
-def _lp(A, B, r, D, C, tol: Tolerance):
-    """Max-min then max-sum radii for fixed centers (n,), or None."""
-    import scipy.sparse as sp
+def _largest_sum(F: _Frame, C: np.ndarray, t: float):
+    """Radii (n,) for fixed centers with the smallest at least ``t`` (a hair
+    less) and the largest sum, checked against every row; None when none
+    are found."""
     from scipy.optimize import linprog
 
     n = len(C)
-    cons = _constraints(A, B, r, D, C, tol)
+    cons = _constraints(F, C)
+    floor = max(t * (1 - _LP_SHRINK), 0.0)
+    rho = np.full(n, floor)
     got = _linear_rows(cons, n)
-    if got is None:
-        return None
-    M, b = got
-    # max t: variables (rho, t); rho_i >= t  <=>  t - rho_i <= 0
-    Mt = sp.hstack([M, sp.csr_matrix((len(b), 1))])
-    Et = sp.hstack([-sp.identity(n), sp.csr_matrix(np.ones((n, 1)))])
-    res = linprog(np.r_[np.zeros(n), -1.0], A_ub=sp.vstack([Mt, Et]).tocsr(),
-                  b_ub=np.r_[b, np.zeros(n)], bounds=[(0, None)] * (n + 1), method="highs")
-    if res.status != 0:
-        return None
-    t = float(res.x[-1]) * (1 - _LP_SHRINK)
-    res2 = linprog(-np.ones(n), A_ub=M, b_ub=b, bounds=[(t, None)] * n, method="highs")
-    rho = np.maximum(res2.x if res2.status == 0 else res.x[:n], 0.0)
-    # guard against solver rounding: shrink until every row holds
-    for _ in range(_ROUNDING_TRIES):
+    if got is not None:
+        M, b = got
+        res = linprog(-np.ones(n), A_ub=M, b_ub=b, bounds=[(floor, None)] * n, method="highs")
+        if res.status == 0:
+            rho = np.maximum(res.x, 0.0)
+    for _ in range(_ROUNDING_TRIES):  # guard against solver rounding
         if _feasible(cons, rho):
             return rho
-        rho = np.maximum(rho * (1 - _ROUNDING_SHRINK) - _ROUNDING_STEP * D, 0.0)
+        rho = np.maximum(rho * (1 - _ROUNDING_SHRINK) - _ROUNDING_STEP * F.D, 0.0)
     return None
 
 
-def _better(rho, score) -> bool:
-    """Whether radii beat ``score = (smallest, sum)``: a larger smallest
-    radius, or the same and a larger sum."""
-    t = float(rho.min())
-    return t > score[0] * (1 + _BETTER) or (t >= score[0] * (1 - _SAME)
-                                             and rho.sum() > score[1] * (1 + _BETTER))
-
-
-def _maximal(A, B, r, D, start: _Discs, g: np.random.Generator, max_iterations: int,
-             tol: Tolerance, progress=None) -> _Discs:
-    """Maximal discs: the linear programs on the uniform centers, then a
-    local search that moves some centers at random and keeps improvements."""
-    n = len(start.centers)
-    best_C = start.centers
-    best_rho = _lp(A, B, r, D, best_C, tol)
-    if best_rho is None or best_rho.min() < start.radii.min():
-        best_rho = start.radii
-    best_t = float(best_rho.min())
-    step = _FIRST_STEP * max(best_t, _SMALLEST_FIRST_STEP * D)
-    score = (best_t, best_rho.sum())
-    for it in range(max_iterations):
-        if progress is not None:
-            progress(it, max_iterations)
-        C = best_C.copy()
-        which = g.random(n) < max(2.0 / n, _MOVE_SHARE)
-        C[which] += g.normal(scale=step, size=(int(which.sum()), 2))
-        try:
-            rho = _lp(A, B, r, D, C, tol)
-        except ValueError:
-            rho = None
-        if rho is not None and _better(rho, score):
-            best_C, best_rho, score = C, rho, (float(rho.min()), rho.sum())
-            step *= _STEP_GROWTH
-        else:
-            step *= _STEP_DECAY
-        if step < _SMALLEST_STEP * D:
-            break
-    if progress is not None:
-        progress(max_iterations, max_iterations)
-    return _Discs(best_C, best_rho)
+def _maximal(F: _Frame, P: np.ndarray, start: _Discs, max_iterations: int,
+             progress=None) -> _Discs:
+    """Maximal discs: from the uniform discs, the best centers along the
+    bisectors, then sequential linear programming on every center; the
+    largest sum of radii for the final centers."""
+    best = _look(F, start.centers)
+    best = _radial_scan(F, P, best)
+    best = _ascend(F, best, max_iterations, progress)
+    if best.t > start.radii.min():
+        rho = _largest_sum(F, best.centers, best.t)
+        if rho is not None and rho.min() >= start.radii.min():
+            return _Discs(best.centers, rho)
+    rho = _largest_sum(F, start.centers, float(start.radii.min()))
+    return start if rho is None else _Discs(start.centers, rho)
 
 
 # ----------------------------------------------------------------------------- public
@@ -694,6 +880,38 @@ def _capture_cycle(A: Shape, P: np.ndarray, r: float, subset, tol: Tolerance):
     if not res:
         raise InfeasibleError(f"robots do not capture the object ({res.reason}: {res.detail})")
     return res, order
+
+
+def _frame(A: Shape, res, r: float, tol: Tolerance) -> _Frame:
+    """The frame of the rows for a capture check ``res`` of ``A``."""
+    if res.holes_filled:  # robots outside can never reach a hole
+        A = A.filled
+    return _Frame(A, np.asarray(res.subset, dtype=np.float64), r, float(res.width) + 2 * r, tol)
+
+
+def _passes(A: Shape, C: np.ndarray, rho: np.ndarray, r: float, subset, tol: Tolerance) -> bool:
+    """The test of :func:`is_capturing` on trusted arrays."""
+    res = check_capture(A, C, r, subset=subset, tolerance=tol, order="given")
+    if not res:
+        return False
+    if not rho.any():  # the only choice is the centers themselves
+        return True
+    if signed_area(C) < 0:
+        C, rho = C[::-1], rho[::-1]
+    F = _frame(A, res, r, tol)
+    return _feasible(_constraints(F, np.ascontiguousarray(C - F.origin)), rho)
+
+
+def _certified(A: Shape, discs: _Discs, F: _Frame, subset) -> _Discs | None:
+    """The discs of frame ``F`` in world coordinates, shrunk by a rounding
+    hair where needed, once they pass :func:`is_capturing`; None if they
+    do not."""
+    C, rho = discs.centers + F.origin, discs.radii
+    for _ in range(_ROUNDING_TRIES):
+        if _passes(A, C, rho, F.r, subset, F.tol):
+            return _Discs(C, rho)
+        rho = np.maximum(rho * (1 - _ROUNDING_SHRINK) - _ROUNDING_STEP * F.D, 0.0)
+    return None
 
 
 def capturing_discs(shape, robots, radius, *, subset=None, maximal: bool = False,
@@ -723,20 +941,21 @@ def capturing_discs(shape, robots, radius, *, subset=None, maximal: bool = False
         The margins of the capture check and of the guarantee
         (``disc_slack``, ``disc_contact``, ``collinear``).
     rng : numpy.random.Generator, int or None
-        The local search over centers (maximal only); default 0: the same
-        discs every call.
+        Checked and accepted for compatibility: the search for maximal
+        discs is deterministic (the same discs every call, whatever ``rng``).
     max_iterations : int
-        Local-search steps (maximal only).
+        Most steps of the search over the centers (maximal only).
     progress : callable, optional
-        ``progress(done, total)`` after each local-search step (maximal
+        ``progress(done, total)`` after each step of that search (maximal
         only), for a progress bar; nothing is printed.
 
     Returns
     -------
     CapturingDiscs
         Every choice of robot centers inside the discs passes
-        :func:`~corral.capture.check_capture` (module docstring).  Radii are
-        0 where the guarantee leaves no room (e.g. collinear robots).
+        :func:`~corral.capture.check_capture` (module docstring), and the
+        discs pass :func:`is_capturing`.  Radii are 0 where the guarantee
+        leaves no room (e.g. collinear robots).
 
     Raises
     ------
@@ -760,24 +979,28 @@ def capturing_discs(shape, robots, radius, *, subset=None, maximal: bool = False
     r = as_radius(radius)
     maximal = as_bool(maximal, "maximal")
     tol = as_tolerance(tolerance)
-    g = as_rng(rng)
+    as_rng(rng)
     max_iterations = as_int(max_iterations, "max_iterations", low=0)
     res, order = _capture_cycle(A, P, r, subset, tol)
-    if res.holes_filled:  # robots outside can never reach a hole
-        A = A.filled
     B = np.asarray(res.subset, dtype=np.float64)
-    W = float(width(B).value)
-    D = W + 2 * r
     if signed_area(P[order]) < 0:
         order = order[::-1]
-    discs = _uniform(A, B, r, D, P[order], tol)
+    F = _frame(A, res, r, tol)
+    Q = P[order] - F.origin
+    uniform = _uniform(F, Q)
+    discs = _certified(A, uniform, F, B)
+    if discs is None:  # pragma: no cover - rounding beyond the shrinking hairs
+        discs = _Discs(P[order].copy(), np.zeros(len(P)))
     if maximal:
-        discs = _maximal(A, B, r, D, discs, g, max_iterations, tol, progress)
+        big = _certified(A, _maximal(F, Q, uniform, max_iterations, progress), F, B)
+        if big is not None and big.radii.min() >= discs.radii.min():
+            discs = big
     back = np.argsort(order)  # disc k belongs to robot order[k]
     return CapturingDiscs(
         centers=np.ascontiguousarray(discs.centers[back]),
-        radii=np.ascontiguousarray(discs.radii[back]), robots=P, radius=r, subset=B, width=W,
-        maximal=maximal, strategy=None if source is None else source.strategy,
+        radii=np.ascontiguousarray(discs.radii[back]), robots=P, radius=r, subset=B,
+        width=float(res.width), maximal=maximal,
+        strategy=None if source is None else source.strategy,
         clearance=None if source is None else float(source.clearance))
 
 
@@ -786,9 +1009,10 @@ def is_capturing(shape, centers, radii, radius, *, subset=None, tolerance=None) 
 
     True when the disc centers capture the object (:func:`check_capture`,
     in the given cycle order) and the discs pass the sufficient condition
-    that :func:`capturing_discs` builds them with: then every choice of robot
-    centers inside the discs captures the object with the same subset and no
-    two robots can overlap.  False is "not proven", not "escapes".
+    that :func:`capturing_discs` builds them with (or all radii are 0: the
+    centers are then the only choice): then every choice of robot centers
+    inside the discs captures the object with the same subset and no two
+    robots can overlap.  False is "not proven", not "escapes".
 
     Parameters
     ----------
@@ -822,16 +1046,7 @@ def is_capturing(shape, centers, radii, radius, *, subset=None, tolerance=None) 
             f"radii must be {len(C)} finite numbers >= 0, one per center, got shape {rho.shape}")
     r = as_radius(radius)
     tol = as_tolerance(tolerance)
-    res = check_capture(A, C, r, subset=subset, tolerance=tol, order="given")
-    if not res:
-        return False
-    if res.holes_filled:
-        A = A.filled
-    B = np.asarray(res.subset, dtype=np.float64)
-    if signed_area(C) < 0:
-        C, rho = C[::-1], rho[::-1]
-    D = float(res.width) + 2 * r
-    return _feasible(_constraints(A, B, r, D, np.ascontiguousarray(C), tol), rho)
+    return _passes(A, C, rho, r, subset, tol)
 
 
 # ----------------------------------------------------------------------------- best cage
@@ -910,8 +1125,8 @@ def _formations(A: Shape, r: float, n, subset, tol: Tolerance, combos, max_extra
 
 def _uniform_radius(A: Shape, r: float, f: Formation, tol: Tolerance, rel: float) -> float:
     P = f.robots[::-1].copy() if signed_area(f.robots) < 0 else f.robots
-    B = np.asarray(f.subset, dtype=np.float64)
-    return float(_uniform(A, B, r, f.width + 2 * r, P, tol, rel=rel).radii.min())
+    F = _frame(A, f.capture, r, tol)
+    return float(_uniform(F, P - F.origin, rel=rel).radii.min())
 
 
 def _screen(A: Shape, r: float, forms: list, tol: Tolerance) -> Formation:
