@@ -87,7 +87,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ._checks import as_bool, as_int, as_radius, as_rng, as_robots, freeze
-from ._geometry import close_pairs, nearest_on_polygon, signed_area
+from ._geometry import close_pairs, signed_area
 from .capture import check_capture
 from .errors import InfeasibleError, InvalidParameterError
 from .formation import STRATEGIES, Formation, formation
@@ -100,10 +100,17 @@ __all__ = ["CapturingDiscs", "best_cage", "capturing_discs", "is_capturing"]
 # Numeric constants: floating-point guards and search sizes.  The margins of
 # the guarantee are Tolerance fields (disc_slack, disc_contact, collinear).
 _TINY = 1e-300  # guards divisions by lengths that underflow
+_NOT_CONVEX = 1e-12  # a robot not right of its neighbours' line: its row's bound is below 0
 _IMPLIED = 1e-9  # a row is dropped as implied by the radius bounds only with this to spare
 _REACH_GROWTH = 1e-9  # relative growth of the robots-apart search reach (rounding) ...
 _REACH_ROUNDING = 1e-12  # ... and this fraction of W + 2r on top
 _OPTION_TWO_BLOCKS = 8  # rows of option II per gap
+_SIMPLEX_ROBOTS = 64  # the center search's programs: simplex up to this many robots, else IPM
+_GRID_VERTICES = 64  # up to this many vertices of B, every row reads all of them ...
+_FIRST_WINDOW = 4  # ... beyond, a window of 2 * 4 + 1 vertices around each gap line's nearest
+_WINDOW_REACH = 0.5  # the windows reach this many W + 2r beyond the rows' needs (for normals)
+_SUPPORT_ROUNDING = 1e-13  # support values found by angle grow by this many B's perimeter
+_TREE_EDGES = 64  # beyond this many edges of A, distances to A through an STRtree
 _UNIFORM_PRECISION = 1e-6  # relative precision of the uniform radius ...
 _UNIFORM_FLOOR = 1e-6  # ... at least this fraction of W + 2r
 _UNIFORM_ROUNDS = 60  # regula falsi rounds of the uniform radius
@@ -121,6 +128,7 @@ _GOOD_GAIN = 0.5  # a step is good when it brings this share of the predicted ga
 _SMALLEST_STEP = 1e-7  # the center search stops below this trust region, per W + 2r ...
 _CONVERGED = 1e-9  # ... or when the predicted relative gain is below this
 _BETTER = 1e-9  # relative gain a step must bring to be kept
+_PATIENCE, _SLOW = 4, 1e-3  # the search stops when 4 steps gained less than 0.1 %
 _FD_STEP = 1e-7  # finite-difference step of the center search, per W + 2r
 _COARSE_PRECISION = 1e-2  # relative precision of best_cage's screening of uniform radii
 _SCREENED = 3  # formations best_cage re-solves exactly after the screening
@@ -254,14 +262,89 @@ class _Frame:
     coordinates far from the origin lose no precision then)."""
 
     def __init__(self, A: Shape, B: np.ndarray, r: float, D: float, tol: Tolerance):
+        import shapely
+
         self.origin = B[0].copy()
         self.A = A.moved((-self.origin[0], -self.origin[1], 0.0))
         self.B = B - self.origin
         self.r, self.D, self.tol = r, D, tol
         self.m = tol.disc_slack * D  # the slack of the strict rules
-        self.O = _unit(_right(np.roll(self.B, -1, axis=0) - self.B))  # outward edge normals
+        E = np.roll(self.B, -1, axis=0) - self.B
+        self.O = _unit(_right(E))  # outward edge normals
         self.ctr = self.B.mean(0)
         self.rad = float(np.hypot(*(self.B - self.ctr).T).max())
+        # the edge normals' angles, increasing over one turn from edge 0's
+        th = np.arctan2(self.O[:, 1], self.O[:, 0])
+        self.theta = th[0] + np.r_[0.0, np.cumsum(np.diff(th) % (2 * np.pi))]
+        # rounding of the support values found through theta (module docstring)
+        self.pad = _SUPPORT_ROUNDING * float(np.hypot(E[:, 0], E[:, 1]).sum() + self.rad)
+        rings = (self.A.exterior, *self.A.holes)
+        self._edges = None
+        if sum(len(q) for q in rings) > _TREE_EDGES:  # nearest edges through a tree
+            ends = np.concatenate([np.stack([q, np.roll(q, -1, axis=0)], 1) for q in rings])
+            self._edges = shapely.STRtree(shapely.linestrings(ends))
+        else:
+            self._boundary = self.A.geometry.boundary
+
+    def signed_distance(self, P: np.ndarray) -> np.ndarray:
+        """Distance of points (n, 2) to ``A``'s boundary, negative inside."""
+        import shapely
+
+        pts = shapely.points(P)
+        if self._edges is None:
+            dist = shapely.distance(self._boundary, pts)
+        else:
+            dist = self._edges.query_nearest(pts, return_distance=True, all_matches=False)[1]
+        inside = shapely.contains_xy(self.A.geometry, P[:, 0], P[:, 1])
+        return np.where(inside, -dist, dist)
+
+    def support_vertex(self, nu: np.ndarray) -> np.ndarray:
+        """The vertex of ``B`` farthest in the unit directions nu (..., 2)."""
+        phi = np.arctan2(nu[..., 1], nu[..., 0])
+        t0 = self.theta[0]
+        return np.searchsorted(self.theta, t0 + (phi - t0) % (2 * np.pi)) % len(self.B)
+
+    def support(self, nu: np.ndarray) -> np.ndarray:
+        """Support values of ``K = B + D(r)`` in the unit directions nu (..., 2)."""
+        k = len(self.B)
+        if k <= _GRID_VERTICES:
+            return (nu @ self.B.T).max(-1) + self.r
+        near = (self.support_vertex(nu)[..., None] + np.arange(-2, 3)) % k
+        return (self.B[near] * nu[..., None, :]).sum(-1).max(-1) + self.r + self.pad
+
+
+class _Window(NamedTuple):
+    """Vertices of ``B`` near each gap line: every vertex closer than the
+    window's threshold is among them (all of ``B`` for small ``B``)."""
+
+    idx: np.ndarray  # (L, w) vertex indices, counter-clockwise
+    H: np.ndarray  # (L, w) their distances left of the gap lines
+    cyclic: bool  # the window is all of B: its last vertex is joined to its first
+
+
+def _window(F: _Frame, C, lam, thr) -> _Window:
+    """The vertices of ``B`` that lie less than ``thr`` (L,) left of the lines
+    through C (L, 2) with inner normals lam, with their neighbours.
+
+    ``B`` is convex, so a vertex's distance to a line is unimodal along its
+    boundary: around the nearest vertex (found by its edge normals'
+    angles), the window grows until both its ends are at least ``thr``
+    away; every vertex outside is then at least as far as an end.
+    """
+    B = F.B
+    k = len(B)
+    off = (lam * C).sum(1)[:, None]
+    if k > _GRID_VERTICES:
+        s = F.support_vertex(-lam)
+        w = _FIRST_WINDOW
+        while 2 * w + 1 < k:
+            idx = (s[:, None] + np.arange(-w, w + 1)) % k
+            H = (B[idx] * lam[:, None, :]).sum(-1) - off
+            if (np.minimum(H[:, 0], H[:, -1]) >= thr).all():
+                return _Window(idx, H, False)
+            w *= 2
+    idx = np.broadcast_to(np.arange(k), (len(C), k))
+    return _Window(idx, lam @ B.T - off, True)
 
 
 def _line_terms(ca, cb, y, side):
@@ -346,15 +429,17 @@ def _common_rows(F: _Frame, C, g, nxt, prv):
     n, r, m, D = len(C), F.r, F.m, F.D
     i = np.arange(n)
     j, p = np.roll(i, -1), np.roll(i, 1)
-    dA = F.A.signed_distance(C)
+    dA = F.signed_distance(C)
     gap_b = D - g - m
-    h, t, L = _line_terms(prv, nxt, C, -1)  # d. C[i] right of prv -> nxt
-    conv_b = np.where(h > 0, h - m, -np.inf)
+    # d. C[i] right of prv -> nxt; where it is not, the row cannot hold (b < 0)
+    # but its allowance still tells the search how far off it is
+    h, t, L = _line_terms(prv, nxt, C, -1)
+    conv_b = np.where(h > 0, h - m, h - m - _NOT_CONVEX * D)
     U = np.maximum(np.minimum.reduce([dA - r, gap_b, np.roll(gap_b, 1), conv_b]), 0.0)
     rows = [_rows(i, np.ones(n), dA - r),  # b. no overlap
             _rows(np.c_[i, j], np.ones((n, 2)), gap_b),  # c. gaps
-            _rows(np.c_[p, i, j], np.c_[h / L + np.abs(1 - t), np.ones(n), h / L + np.abs(t)],
-                  conv_b)]
+            _rows(np.c_[p, i, j], np.maximum(np.c_[h / L + np.abs(1 - t), np.ones(n),
+                                                   h / L + np.abs(t)], 0.0), conv_b)]
     if r > 0:
         apart = _apart_rows(C, U, F)
         if apart is not None:
@@ -386,13 +471,10 @@ def _option_one(F: _Frame, C, d, lam, g, U, S):
     """Rule e, option I: every vertex of ``B`` left of every gap line by more
     than ``r``, only the rows the bounds do not imply.  Returns the rows,
     their gaps, the gaps that need option II (option I cannot hold or has
-    rows) and the (n, k) distances ``H`` of ``B``'s vertices left of the
-    gap lines."""
+    rows)."""
     B, r, m = F.B, F.r, F.m
     n = len(C)
     j = np.roll(np.arange(n), -1)
-    H = lam @ B.T - (lam * C).sum(1)[:, None]
-    never = H.min(1) <= r
     # the largest rho_i, rho_j the bounds allow, and their largest sum
     Ui, Uj = U, U[j]
     x1 = np.minimum(Ui, S)
@@ -405,8 +487,13 @@ def _option_one(F: _Frame, C, d, lam, g, U, S):
     tau = (np.hypot(*(0.5 * (C + C[j]) - F.ctr).T) + F.rad) / g
     with np.errstate(divide="ignore", invalid="ignore"):
         far = np.where(most < g, (r + m + (0.5 + tau) * most) / (1 - most / g), np.inf)
-    gi, vi = np.nonzero((H < far[:, None] * (1 + _IMPLIED)) & ~never[:, None])
-    h = H[gi, vi]
+    far = far * (1 + _IMPLIED)
+    win = _window(F, C, lam, far)
+    H = win.H
+    never = H.min(1) <= r
+    gi, q = np.nonzero((H < far[:, None]) & ~never[:, None])
+    vi = win.idx[gi, q]
+    h = H[gi, q]
     gg = g[gi]
     t = ((B[vi] - C[gi]) * d[gi]).sum(1) / gg
     ci, cj, b = h / gg + np.abs(1 - t), h / gg + np.abs(t), h - r - m
@@ -419,20 +506,40 @@ def _option_one(F: _Frame, C, d, lam, g, U, S):
     order = np.argsort(owner, kind="stable")
     needs_two = never.copy()
     needs_two[gi] = True
-    return rows.take(order), owner[order], needs_two, H
+    return rows.take(order), owner[order], needs_two
 
 
-def _chord_normals(F: _Frame, H, S, d, lam):
+def _chain(V: np.ndarray, cyclic: bool):
+    """The edges of vertex chains V (L, w, 2): start and end points."""
+    if cyclic:
+        return V, np.roll(V, -1, axis=1)
+    return V[:, :-1], V[:, 1:]
+
+
+def _nearest(P, V, cyclic: bool):
+    """Nearest points (L, 2) of the chains V (L, w, 2) to the points P (L, 2)."""
+    a, b = _chain(V, cyclic)
+    e = b - a
+    rel = P[:, None] - a
+    ee = np.maximum((e * e).sum(-1), np.finfo(float).tiny)
+    q = a + np.clip((rel * e).sum(-1) / ee, 0.0, 1.0)[..., None] * e
+    k = np.argmin(((P[:, None] - q) ** 2).sum(-1), 1)
+    return q[np.arange(len(P)), k]
+
+
+def _chord_normals(F: _Frame, win: _Window, S, d, lam):
     """Normals of ``K = B + D(r)`` where the lines ``c + s d`` (inner normal
-    ``lam``) enter and leave it, and whether they meet it.  ``H``, ``S``
-    (L, k): the vertices of ``B`` as ``c + S d + H lam``.  The chord of
-    ``K`` runs between the extreme crossings of the vertex discs and the
-    edges offset by ``r``."""
-    r, O = F.r, F.O
-    oh = r * (lam @ O.T)
-    os_ = r * (d @ O.T)
-    hu, hw = H + oh, np.roll(H, -1, axis=1) + oh
-    su, sw = S + os_, np.roll(S, -1, axis=1) + os_
+    ``lam``) enter and leave it, and whether they meet it.  The window's
+    vertices are ``c + S d + H lam`` (L, w); the chord of ``K`` runs
+    between the extreme crossings of the vertex discs and of the edges
+    offset by ``r``."""
+    r, H = F.r, win.H
+    O = F.O[win.idx if win.cyclic else win.idx[:, :-1]]  # (L, e, 2) the edges' normals
+    oh = r * (O * lam[:, None]).sum(-1)
+    os_ = r * (O * d[:, None]).sum(-1)
+    h0, h1 = _chain(H[..., None], win.cyclic)
+    s0, s1 = _chain(S[..., None], win.cyclic)
+    hu, hw, su, sw = h0[..., 0] + oh, h1[..., 0] + oh, s0[..., 0] + os_, s1[..., 0] + os_
     hit = ((hu <= 0) != (hw <= 0)) | (hu == 0) | (hw == 0)
     diff = hu - hw
     frac = np.clip(np.divide(hu, diff, out=np.zeros_like(hu), where=diff != 0), 0.0, 1.0)
@@ -442,7 +549,7 @@ def _chord_normals(F: _Frame, H, S, d, lam):
     for sign in (1.0, -1.0):  # entry: the smallest s; exit: the largest
         key = np.where(hit, sign * s_edge, np.inf)
         ke = np.argmin(key, 1)
-        best, normal = key[rows, ke], O[ke]
+        best, normal = key[rows, ke], O[rows, ke]
         if r > 0:
             w2 = r * r - H * H
             ok = w2 >= 0
@@ -454,29 +561,35 @@ def _chord_normals(F: _Frame, H, S, d, lam):
             normal = np.where(disc[:, None], _unit(at), normal)
             best = np.minimum(best, keyv[rows, kv])
         ends.append(normal)
-    met = np.isfinite(best)
-    return met, ends[0], ends[1]
+    return np.isfinite(best), ends[0], ends[1]
 
 
-def _option_two(F: _Frame, C, nxt, d, lam, g, H, gaps, bis):
+def _option_two(F: _Frame, C, nxt, d, lam, g, gaps, bis):
     """Rule e, option II for the given gaps, with the pair of candidate
     normals whose rows allow the largest common radius: eight rows per gap
     (gap-major)."""
     B, r, m, D = F.B, F.r, F.m, F.D
     j = np.roll(np.arange(len(C)), -1)
-    Cs, Ns, ds, gs, Hs = C[gaps], nxt[gaps], d[gaps], g[gaps], H[gaps]
-    S = ds @ B.T - (ds * Cs).sum(1)[:, None]
+    Cs, Ns, ds, ls, gs = C[gaps], nxt[gaps], d[gaps], lam[gaps], g[gaps]
+    # the normals look at the vertices near the line and near both discs
+    nearest = B[F.support_vertex(-ls)]
+    reach = np.maximum(np.hypot(*(Cs - nearest).T), np.hypot(*(Ns - nearest).T))
+    win = _window(F, Cs, ls, np.minimum(np.maximum(reach, 2 * r), _WINDOW_REACH * D))
+    V = B[win.idx]
+    S = ((V - Cs[:, None]) * ds[:, None]).sum(-1)
     k = np.arange(len(gaps))
-    far = np.argmax(Hs, 1)  # the innermost point of K
-    z_h = Hs[k, far] + r
-    z_t = S[k, far] / gs
+    # a point of K well inside (the innermost, for small B)
+    inner = B[F.support_vertex(ls)] if not win.cyclic else V[k, np.argmax(win.H, 1)]
+    z_h = ((inner - Cs) * ls).sum(1) + r
+    z_t = ((inner - Cs) * ds).sum(1) / gs
     # candidates (3, k, 2): toward the nearest point of B, the bisector, where
     # the gap line enters (at disc i) or leaves (at disc i + 1) K
-    near_a, near_b = _unit(Cs - _nearest(Cs, B)), _unit(Ns - _nearest(Ns, B))
-    met, n_in, n_out = _chord_normals(F, Hs, S, ds, lam[gaps])
+    near_a = _unit(Cs - _nearest(Cs, V, win.cyclic))
+    near_b = _unit(Ns - _nearest(Ns, V, win.cyclic))
+    met, n_in, n_out = _chord_normals(F, win, S, ds, ls)
     nu = np.stack([near_a, bis[gaps], np.where(met[:, None], n_in, near_a)])
     nuj = np.stack([near_b, bis[j[gaps]], np.where(met[:, None], n_out, near_b)])
-    beta, betaj = _support(B, r, nu), _support(B, r, nuj)  # (3, k)
+    beta, betaj = F.support(nu), F.support(nuj)  # (3, k)
     # single-radius bounds of one normal: disc i strictly outside H_i and disc
     # i + 1 inside it; disc i + 1 strictly outside H_{i+1} and disc i inside it
     sep_i, w_j = (nu * Cs).sum(-1) - beta - m, beta - (nu * Ns).sum(-1)
@@ -519,16 +632,6 @@ def _option_two(F: _Frame, C, nxt, d, lam, g, H, gaps, bis):
     return _rows(np.c_[ii, j[ii]], np.c_[ci.ravel(), cj.ravel()], bnd.ravel())
 
 
-def _nearest(pts, poly):
-    """Nearest points of the closed polygon boundary to pts (n, 2)."""
-    return np.stack(nearest_on_polygon(pts[:, 0], pts[:, 1], poly), -1)
-
-
-def _support(B, r, nu):
-    """Support values of ``K = B + D(r)`` in the unit directions nu (..., 2)."""
-    return (nu @ B.T).max(-1) + r
-
-
 def _constraints(F: _Frame, C: np.ndarray) -> _Constraints:
     """The rows of every rule for centers C (n, 2) CCW, in the frame ``F``."""
     n = len(C)
@@ -540,10 +643,9 @@ def _constraints(F: _Frame, C: np.ndarray) -> _Constraints:
     d = e / np.maximum(g, _TINY)[:, None]
     lam = np.stack([-d[:, 1], d[:, 0]], 1)  # toward the inner side
     common, U = _common_rows(F, C, g, nxt, prv)
-    one, one_owner, needs_two, H = _option_one(F, C, d, lam, g, U,
-                                               np.maximum(F.D - g - F.m, 0.0))
+    one, one_owner, needs_two = _option_one(F, C, d, lam, g, U, np.maximum(F.D - g - F.m, 0.0))
     gaps = np.flatnonzero(needs_two)
-    two = (_option_two(F, C, nxt, d, lam, g, H, gaps, _bisectors(C)) if len(gaps)
+    two = (_option_two(F, C, nxt, d, lam, g, gaps, _bisectors(C)) if len(gaps)
            else _rows(np.zeros((0, 2)), np.zeros((0, 2)), np.zeros(0)))
     return _Constraints(common=common, one=one, one_owner=one_owner, two=two, two_gaps=gaps)
 
@@ -747,18 +849,20 @@ def _gradients(F: _Frame, base: _Look, step: float):
     return np.concatenate(parts), np.concatenate(vars_), np.concatenate(slopes)
 
 
-def _ascent_step(base: _Look, grads, radius: float):
+def _ascent_step(base: _Look, grads, radius: float, scale: float):
     """The move (n, 2) of the linearized allowances' smallest value's largest
     increase with every coordinate moved at most ``radius``, and that
-    predicted value; None when the program fails."""
+    predicted value; None when the program fails.  Lengths enter the
+    program in units of ``scale`` (the solver's tolerances are absolute)."""
     import scipy.sparse as sp
     from scipy.optimize import linprog
 
     n = len(base.centers)
-    E = base.allow.ravel()
+    E = base.allow.ravel() / scale
     part, var, slope = grads
+    step = radius / scale
     reach = np.zeros(len(E))
-    np.add.at(reach, part, np.abs(slope) * radius)
+    np.add.at(reach, part, np.abs(slope) * step)
     cap = float(np.min(E + reach))  # no part rises above this
     live = np.flatnonzero(np.isfinite(E) & (E - reach < cap))
     row = np.full(len(E), -1)
@@ -770,31 +874,43 @@ def _ascent_step(base: _Look, grads, radius: float):
                         np.r_[var[use], np.full(len(live), 2 * n)])),
                       shape=(len(live), 2 * n + 1))
     res = linprog(np.r_[np.zeros(2 * n), -1.0], A_ub=M, b_ub=E[live],
-                  bounds=[(-radius, radius)] * (2 * n) + [(None, cap)], method="highs")
+                  bounds=[(-step, step)] * (2 * n) + [(None, cap)],
+                  method="highs-ipm" if n > _SIMPLEX_ROBOTS else "highs")
     if res.status != 0:
         return None
-    return res.x[:2 * n].reshape(n, 2), float(res.x[-1])
+    return res.x[:2 * n].reshape(n, 2) * scale, float(res.x[-1]) * scale
 
 
 def _ascend(F: _Frame, best: _Look, max_iterations: int, progress=None) -> _Look:
     """Sequential linear programming on the centers: linearize every
     allowance by finite differences, take the move that raises the smallest
-    most within a trust region, keep it when the true smallest rises."""
+    most within a trust region, keep it when the true smallest rises.
+    Stops after ``max_iterations`` steps, when the trust region or the
+    predicted gain is negligible, or when ``_PATIENCE`` steps gained less
+    than ``_SLOW`` together."""
     D = F.D
-    radius = _FIRST_STEP * max(best.t, _SMALLEST_FIRST_STEP * D)
+    floor = _SMALLEST_FIRST_STEP * D
+    radius = _FIRST_STEP * max(best.t, floor)
+    grads, history = None, []
     for it in range(max_iterations):
         if progress is not None:
             progress(it, max_iterations)
-        got = _ascent_step(best, _gradients(F, best, _FD_STEP * D), radius)
+        history.append(best.t)
+        if it >= _PATIENCE and (best.t - history[it - _PATIENCE]
+                                <= _SLOW * max(abs(history[it - _PATIENCE]), floor)):
+            break
+        if grads is None:
+            grads = _gradients(F, best, _FD_STEP * D)
+        got = _ascent_step(best, grads, radius, D)
         if got is None:
             break
         move, predicted = got
-        if predicted - best.t <= _CONVERGED * max(best.t, _SMALLEST_FIRST_STEP * D):
+        if predicted - best.t <= _CONVERGED * max(best.t, floor):
             break
         trial = _look(F, best.centers + move)
         gain, promised = trial.t - best.t, predicted - best.t
-        if gain > _BETTER * max(best.t, _SMALLEST_FIRST_STEP * D):
-            best = trial
+        if gain > _BETTER * max(best.t, floor):
+            best, grads = trial, None
             if gain >= _GOOD_GAIN * promised:
                 radius *= _STEP_GROWTH
         else:
@@ -828,20 +944,27 @@ def _linear_rows(cons: _Constraints, n: int):
 def _largest_sum(F: _Frame, C: np.ndarray, t: float):
     """Radii (n,) for fixed centers with the smallest at least ``t`` (a hair
     less) and the largest sum, checked against every row; None when none
-    are found."""
+    are found.  The solver's answer is pulled back toward the equal radii
+    (which hold) until every row holds: rows are linear, so the largest
+    share of the way that keeps each row is exact."""
     from scipy.optimize import linprog
 
     n = len(C)
     cons = _constraints(F, C)
-    floor = max(t * (1 - _LP_SHRINK), 0.0)
-    rho = np.full(n, floor)
+    floor = np.full(n, max(t * (1 - _LP_SHRINK), 0.0))
+    rho = floor
     got = _linear_rows(cons, n)
     if got is not None:
         M, b = got
-        res = linprog(-np.ones(n), A_ub=M, b_ub=b, bounds=[(floor, None)] * n, method="highs")
+        res = linprog(-np.ones(n), A_ub=M, b_ub=b / F.D, bounds=[(floor[0] / F.D, None)] * n,
+                      method="highs")
         if res.status == 0:
-            rho = np.maximum(res.x, 0.0)
-    for _ in range(_ROUNDING_TRIES):  # guard against solver rounding
+            top = np.maximum(res.x * F.D, floor)
+            v0, v1 = M @ floor, M @ top
+            over = v1 > b
+            share = np.min((b[over] - v0[over]) / (v1[over] - v0[over]), initial=1.0)
+            rho = floor + max(share * (1 - _ROUNDING_SHRINK), 0.0) * (top - floor)
+    for _ in range(_ROUNDING_TRIES):  # guard against rounding
         if _feasible(cons, rho):
             return rho
         rho = np.maximum(rho * (1 - _ROUNDING_SHRINK) - _ROUNDING_STEP * F.D, 0.0)
