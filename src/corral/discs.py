@@ -104,7 +104,8 @@ _NOT_CONVEX = 1e-12  # a robot not right of its neighbours' line: its row's boun
 _IMPLIED = 1e-9  # a row is dropped as implied by the radius bounds only with this to spare
 _REACH_GROWTH = 1e-9  # relative growth of the robots-apart search reach (rounding) ...
 _REACH_ROUNDING = 1e-12  # ... and this fraction of W + 2r on top
-_OPTION_TWO_BLOCKS = 8  # rows of option II per gap
+_OPTION_TWO_BLOCKS = 8  # rows of option II per gap ...
+_PAIRS = 4  # ... for the best of this many pairs of candidate normals
 _SIMPLEX_ROBOTS = 64  # the center search's programs: simplex up to this many robots, else IPM
 _GRID_VERTICES = 64  # up to this many vertices of B, every row reads all of them ...
 _FIRST_WINDOW = 4  # ... beyond, a window of 2 * 4 + 1 vertices around each gap line's nearest
@@ -128,10 +129,13 @@ _GOOD_GAIN = 0.5  # a step is good when it brings this share of the predicted ga
 _SMALLEST_STEP = 1e-7  # the center search stops below this trust region, per W + 2r ...
 _CONVERGED = 1e-9  # ... or when the predicted relative gain is below this
 _BETTER = 1e-9  # relative gain a step must bring to be kept
+_REFRESH = 6  # the center search measures its slopes again after this many updates
 _PATIENCE, _SLOW = 4, 1e-3  # the search stops when 4 steps gained less than 0.1 %
 _FD_STEP = 1e-7  # finite-difference step of the center search, per W + 2r
 _COARSE_PRECISION = 1e-2  # relative precision of best_cage's screening of uniform radii
-_SCREENED = 3  # formations best_cage re-solves exactly after the screening
+_SCREEN_POINTS = 6  # offsets of best_cage's screening scan for maximal discs
+_SCREENED = 3  # formations best_cage re-solves exactly after screening uniform discs ...
+_REFINED = 1  # ... and gives maximal discs after screening for them (and the plain one)
 
 
 @dataclass(frozen=True, eq=False)
@@ -249,10 +253,15 @@ def _right(e):
     return np.stack([e[..., 1], -e[..., 0]], -1)
 
 
+def _shift(X, k: int):
+    """``X[(i + k) % n]`` along the first axis (faster than ``np.roll``)."""
+    return np.concatenate([X[k:], X[:k]]) if k > 0 else np.concatenate([X[k:], X[:len(X) + k]])
+
+
 def _bisectors(C):
     """Outer unit bisectors of the CCW polygon ``C`` at its vertices."""
-    e1 = _unit(C - np.roll(C, 1, axis=0))
-    e2 = _unit(np.roll(C, -1, axis=0) - C)
+    e1 = _unit(C - _shift(C, -1))
+    e2 = _unit(_shift(C, 1) - C)
     return _unit(_right(e1) + _right(e2))
 
 
@@ -428,18 +437,20 @@ def _common_rows(F: _Frame, C, g, nxt, prv):
     they put on each radius (for ``rho >= 0``)."""
     n, r, m, D = len(C), F.r, F.m, F.D
     i = np.arange(n)
-    j, p = np.roll(i, -1), np.roll(i, 1)
+    j, p = _shift(i, 1), _shift(i, -1)
     dA = F.signed_distance(C)
     gap_b = D - g - m
     # d. C[i] right of prv -> nxt; where it is not, the row cannot hold (b < 0)
     # but its allowance still tells the search how far off it is
     h, t, L = _line_terms(prv, nxt, C, -1)
     conv_b = np.where(h > 0, h - m, h - m - _NOT_CONVEX * D)
-    U = np.maximum(np.minimum.reduce([dA - r, gap_b, np.roll(gap_b, 1), conv_b]), 0.0)
-    rows = [_rows(i, np.ones(n), dA - r),  # b. no overlap
-            _rows(np.c_[i, j], np.ones((n, 2)), gap_b),  # c. gaps
-            _rows(np.c_[p, i, j], np.maximum(np.c_[h / L + np.abs(1 - t), np.ones(n),
-                                                   h / L + np.abs(t)], 0.0), conv_b)]
+    U = np.maximum(np.minimum(np.minimum(dA - r, gap_b), np.minimum(gap_b[p], conv_b)), 0.0)
+    one = np.ones(n)
+    rows = [_rows(i, one, dA - r),  # b. no overlap
+            _rows(np.stack([i, j], 1), np.stack([one, one], 1), gap_b),  # c. gaps
+            _rows(np.stack([p, i, j], 1),
+                  np.maximum(np.stack([h / L + np.abs(1 - t), one, h / L + np.abs(t)], 1), 0.0),
+                  conv_b)]
     if r > 0:
         apart = _apart_rows(C, U, F)
         if apart is not None:
@@ -458,7 +469,7 @@ def _apart_rows(C, U, F: _Frame) -> _Rows | None:
     keep = _binds(U[pi_] + U[pj_], b)
     if not keep.any():
         return None
-    return _rows(np.c_[pi_[keep], pj_[keep]], np.ones((int(keep.sum()), 2)), b[keep])
+    return _rows(np.stack([pi_[keep], pj_[keep]], 1), np.ones((int(keep.sum()), 2)), b[keep])
 
 
 def _binds(most, b):
@@ -474,7 +485,7 @@ def _option_one(F: _Frame, C, d, lam, g, U, S):
     rows)."""
     B, r, m = F.B, F.r, F.m
     n = len(C)
-    j = np.roll(np.arange(n), -1)
+    j = _shift(np.arange(n), 1)
     # the largest rho_i, rho_j the bounds allow, and their largest sum
     Ui, Uj = U, U[j]
     x1 = np.minimum(Ui, S)
@@ -501,24 +512,19 @@ def _option_one(F: _Frame, C, d, lam, g, U, S):
     gi = gi[keep]
     bad = np.flatnonzero(never)
     owner = np.concatenate([gi, bad])
-    rows = _rows(np.c_[owner, j[owner]], np.r_[np.c_[ci[keep], cj[keep]], np.ones((len(bad), 2))],
-                 np.r_[b[keep], np.full(len(bad), -np.inf)])
+    rows = _rows(np.stack([owner, j[owner]], 1),
+                 np.concatenate([np.stack([ci[keep], cj[keep]], 1), np.ones((len(bad), 2))]),
+                 np.concatenate([b[keep], np.full(len(bad), -np.inf)]))
     order = np.argsort(owner, kind="stable")
     needs_two = never.copy()
     needs_two[gi] = True
     return rows.take(order), owner[order], needs_two
 
 
-def _chain(V: np.ndarray, cyclic: bool):
-    """The edges of vertex chains V (L, w, 2): start and end points."""
-    if cyclic:
-        return V, np.roll(V, -1, axis=1)
-    return V[:, :-1], V[:, 1:]
-
-
 def _nearest(P, V, cyclic: bool):
-    """Nearest points (L, 2) of the chains V (L, w, 2) to the points P (L, 2)."""
-    a, b = _chain(V, cyclic)
+    """Nearest points (L, 2) to the points P (L, 2) of the vertex chains
+    V (L, w, 2), closed when ``cyclic``."""
+    a, b = (V, np.concatenate([V[:, 1:], V[:, :1]], 1)) if cyclic else (V[:, :-1], V[:, 1:])
     e = b - a
     rel = P[:, None] - a
     ee = np.maximum((e * e).sum(-1), np.finfo(float).tiny)
@@ -527,74 +533,34 @@ def _nearest(P, V, cyclic: bool):
     return q[np.arange(len(P)), k]
 
 
-def _chord_normals(F: _Frame, win: _Window, S, d, lam):
-    """Normals of ``K = B + D(r)`` where the lines ``c + s d`` (inner normal
-    ``lam``) enter and leave it, and whether they meet it.  The window's
-    vertices are ``c + S d + H lam`` (L, w); the chord of ``K`` runs
-    between the extreme crossings of the vertex discs and of the edges
-    offset by ``r``."""
-    r, H = F.r, win.H
-    O = F.O[win.idx if win.cyclic else win.idx[:, :-1]]  # (L, e, 2) the edges' normals
-    oh = r * (O * lam[:, None]).sum(-1)
-    os_ = r * (O * d[:, None]).sum(-1)
-    h0, h1 = _chain(H[..., None], win.cyclic)
-    s0, s1 = _chain(S[..., None], win.cyclic)
-    hu, hw, su, sw = h0[..., 0] + oh, h1[..., 0] + oh, s0[..., 0] + os_, s1[..., 0] + os_
-    hit = ((hu <= 0) != (hw <= 0)) | (hu == 0) | (hw == 0)
-    diff = hu - hw
-    frac = np.clip(np.divide(hu, diff, out=np.zeros_like(hu), where=diff != 0), 0.0, 1.0)
-    s_edge = su + frac * (sw - su)
-    rows = np.arange(len(H))
-    ends = []
-    for sign in (1.0, -1.0):  # entry: the smallest s; exit: the largest
-        key = np.where(hit, sign * s_edge, np.inf)
-        ke = np.argmin(key, 1)
-        best, normal = key[rows, ke], O[rows, ke]
-        if r > 0:
-            w2 = r * r - H * H
-            ok = w2 >= 0
-            s_disc = S - sign * np.sqrt(np.where(ok, w2, 0.0))
-            keyv = np.where(ok, sign * s_disc, np.inf)
-            kv = np.argmin(keyv, 1)
-            disc = keyv[rows, kv] < best
-            at = (s_disc[rows, kv] - S[rows, kv])[:, None] * d - H[rows, kv][:, None] * lam
-            normal = np.where(disc[:, None], _unit(at), normal)
-            best = np.minimum(best, keyv[rows, kv])
-        ends.append(normal)
-    return np.isfinite(best), ends[0], ends[1]
-
-
 def _option_two(F: _Frame, C, nxt, d, lam, g, gaps, bis):
     """Rule e, option II for the given gaps, with the pair of candidate
     normals whose rows allow the largest common radius: eight rows per gap
-    (gap-major)."""
+    (gap-major).  The candidates at each disc: toward the nearest point of
+    ``B`` and the bisector."""
     B, r, m, D = F.B, F.r, F.m, F.D
-    j = np.roll(np.arange(len(C)), -1)
+    j = _shift(np.arange(len(C)), 1)
     Cs, Ns, ds, ls, gs = C[gaps], nxt[gaps], d[gaps], lam[gaps], g[gaps]
-    # the normals look at the vertices near the line and near both discs
-    nearest = B[F.support_vertex(-ls)]
-    reach = np.maximum(np.hypot(*(Cs - nearest).T), np.hypot(*(Ns - nearest).T))
-    win = _window(F, Cs, ls, np.minimum(np.maximum(reach, 2 * r), _WINDOW_REACH * D))
-    V = B[win.idx]
-    S = ((V - Cs[:, None]) * ds[:, None]).sum(-1)
     k = np.arange(len(gaps))
+    # the nearest points lie among the vertices near the line and near both discs
+    base = B[F.support_vertex(-ls)]
+    reach = np.maximum(np.hypot(*(Cs - base).T), np.hypot(*(Ns - base).T))
+    win = _window(F, Cs, ls, np.minimum(reach, _WINDOW_REACH * D))
+    V = B[win.idx]
     # a point of K well inside (the innermost, for small B)
     inner = B[F.support_vertex(ls)] if not win.cyclic else V[k, np.argmax(win.H, 1)]
     z_h = ((inner - Cs) * ls).sum(1) + r
     z_t = ((inner - Cs) * ds).sum(1) / gs
-    # candidates (3, k, 2): toward the nearest point of B, the bisector, where
-    # the gap line enters (at disc i) or leaves (at disc i + 1) K
-    near_a = _unit(Cs - _nearest(Cs, V, win.cyclic))
-    near_b = _unit(Ns - _nearest(Ns, V, win.cyclic))
-    met, n_in, n_out = _chord_normals(F, win, S, ds, ls)
-    nu = np.stack([near_a, bis[gaps], np.where(met[:, None], n_in, near_a)])
-    nuj = np.stack([near_b, bis[j[gaps]], np.where(met[:, None], n_out, near_b)])
-    beta, betaj = F.support(nu), F.support(nuj)  # (3, k)
+    ends = np.concatenate([Cs, Ns])
+    near = _unit(ends - _nearest(ends, np.concatenate([V, V]), win.cyclic))
+    nu = np.stack([near[:len(k)], bis[gaps]])  # (2, k, 2) at disc i ...
+    nuj = np.stack([near[len(k):], bis[j[gaps]]])  # ... and at disc i + 1
+    beta, betaj = F.support(nu), F.support(nuj)  # (2, k)
     # single-radius bounds of one normal: disc i strictly outside H_i and disc
     # i + 1 inside it; disc i + 1 strictly outside H_{i+1} and disc i inside it
     sep_i, w_j = (nu * Cs).sum(-1) - beta - m, beta - (nu * Ns).sum(-1)
     sep_j, w_i = (nuj * Ns).sum(-1) - betaj - m, betaj - (nuj * Cs).sum(-1)
-    # the apex o of the wedge, per pair (3, 3, k): a-major
+    # the apex o of the wedge, per pair (2, 2, k): a-major
     a, b = nu[:, None], nuj[None]
     det = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
     bad = np.where(np.abs(det) > F.tol.collinear, 0.0, -np.inf)  # parallel: no apex
@@ -616,11 +582,11 @@ def _option_two(F: _Frame, C, nxt, d, lam, g, gaps, bis):
                                       np.minimum(sep_j, w_i)[None]),
                            np.minimum(np.minimum(d_i, d_j), z_b / (z_i + z_j)))
         allow = np.minimum(allow, np.where(ho_i + ho_j > 0, ho_b / (ho_i + ho_j), ho_b)) + bad
-    pick = np.argmax(allow.reshape(9, -1), 0)  # the first best pair
-    pa, pb = pick // 3, pick % 3
+    pick = np.argmax(allow.reshape(_PAIRS, -1), 0)  # the first best pair
+    pa, pb = pick // 2, pick % 2
 
     def at(X):
-        return X.reshape(9, -1)[pick, k]
+        return X.reshape(_PAIRS, -1)[pick, k]
 
     zero, one = np.zeros(len(k)), np.ones(len(k))
     ci = np.stack([one, zero, zero, one, at(ho_i), z_i, one, zero], 1)
@@ -629,14 +595,14 @@ def _option_two(F: _Frame, C, nxt, d, lam, g, gaps, bis):
                     at(d_i), at(d_j)], 1) + at(bad)[:, None]
     bnd[:, 5] = z_b  # the innermost point's row does not need the apex
     ii = np.repeat(gaps, _OPTION_TWO_BLOCKS)
-    return _rows(np.c_[ii, j[ii]], np.c_[ci.ravel(), cj.ravel()], bnd.ravel())
+    return _rows(np.stack([ii, j[ii]], 1), np.stack([ci.ravel(), cj.ravel()], 1), bnd.ravel())
 
 
 def _constraints(F: _Frame, C: np.ndarray) -> _Constraints:
     """The rows of every rule for centers C (n, 2) CCW, in the frame ``F``."""
     n = len(C)
     i = np.arange(n)
-    j, p = np.roll(i, -1), np.roll(i, 1)
+    j, p = _shift(i, 1), _shift(i, -1)
     nxt, prv = C[j], C[p]
     e = nxt - C
     g = np.hypot(e[:, 0], e[:, 1])
@@ -758,7 +724,8 @@ def _uniform(F: _Frame, P: np.ndarray, rel: float = _UNIFORM_PRECISION) -> _Disc
     return _Discs(P + lo * u, np.full(len(P), lo))
 
 
-def _radial_scan(F: _Frame, P: np.ndarray, best: _Look) -> _Look:
+def _radial_scan(F: _Frame, P: np.ndarray, best: _Look, points: int = _SCAN_POINTS,
+                 refine: int = _SCAN_REFINE) -> _Look:
     """The centers ``P + s u`` (``u`` the outer bisectors) with the largest
     smallest radius: a grid of ``s`` up to where a gap reaches ``W + 2r``,
     refined by golden sections around the best grid point."""
@@ -771,16 +738,18 @@ def _radial_scan(F: _Frame, P: np.ndarray, best: _Look) -> _Look:
     top = float(min(root.min(), F.D))
     if not top > 0:
         return best
-    grid = top * np.arange(1, _SCAN_POINTS + 1) / (_SCAN_POINTS + 1)
+    grid = top * np.arange(1, points + 1) / (points + 1)
     looks = [_look(F, P + s * u) for s in grid]
     k = int(np.argmax([lk.t for lk in looks]))
     if looks[k].t > best.t:
         best = looks[k]
+    if not refine:
+        return best
     lo, hi = grid[max(k - 1, 0)] if k else 0.0, grid[min(k + 1, len(grid) - 1)]
     phi = (np.sqrt(5.0) - 1) / 2
     x1, x2 = hi - phi * (hi - lo), lo + phi * (hi - lo)
     l1, l2 = _look(F, P + x1 * u), _look(F, P + x2 * u)
-    for _ in range(_SCAN_REFINE):
+    for _ in range(refine):
         if l1.t >= l2.t:
             hi, x2, l2 = x2, x1, l1
             x1 = hi - phi * (hi - lo)
@@ -881,17 +850,35 @@ def _ascent_step(base: _Look, grads, radius: float, scale: float):
     return res.x[:2 * n].reshape(n, 2) * scale, float(res.x[-1]) * scale
 
 
+def _updated(grads, base: _Look, trial: _Look):
+    """The slopes after a step from ``base`` to ``trial``, corrected by what the
+    step showed (Broyden's update, on each part's own coordinates)."""
+    part, var, slope = grads
+    move = (trial.centers - base.centers).ravel()[var]
+    with np.errstate(invalid="ignore"):
+        change = trial.allow.ravel() - base.allow.ravel()
+    guess = np.zeros(len(change))
+    np.add.at(guess, part, slope * move)
+    size = np.zeros(len(change))
+    np.add.at(size, part, move * move)
+    miss = change - guess
+    ok = np.isfinite(miss[part]) & (size[part] > 0)
+    fix = np.divide(miss[part] * move, size[part], out=np.zeros(len(move)), where=ok)
+    return part, var, slope + fix
+
+
 def _ascend(F: _Frame, best: _Look, max_iterations: int, progress=None) -> _Look:
     """Sequential linear programming on the centers: linearize every
-    allowance by finite differences, take the move that raises the smallest
-    most within a trust region, keep it when the true smallest rises.
-    Stops after ``max_iterations`` steps, when the trust region or the
-    predicted gain is negligible, or when ``_PATIENCE`` steps gained less
-    than ``_SLOW`` together."""
+    allowance (finite differences, then Broyden's updates for a few
+    steps), take the move that raises the smallest most within a trust
+    region, keep it when the true smallest rises.  Stops after
+    ``max_iterations`` steps, when the trust region or the predicted gain
+    is negligible, or when ``_PATIENCE`` steps gained less than ``_SLOW``
+    together."""
     D = F.D
     floor = _SMALLEST_FIRST_STEP * D
     radius = _FIRST_STEP * max(best.t, floor)
-    grads, history = None, []
+    grads, updates, history = None, 0, []
     for it in range(max_iterations):
         if progress is not None:
             progress(it, max_iterations)
@@ -900,7 +887,7 @@ def _ascend(F: _Frame, best: _Look, max_iterations: int, progress=None) -> _Look
                                 <= _SLOW * max(abs(history[it - _PATIENCE]), floor)):
             break
         if grads is None:
-            grads = _gradients(F, best, _FD_STEP * D)
+            grads, updates = _gradients(F, best, _FD_STEP * D), 0
         got = _ascent_step(best, grads, radius, D)
         if got is None:
             break
@@ -910,9 +897,13 @@ def _ascend(F: _Frame, best: _Look, max_iterations: int, progress=None) -> _Look
         trial = _look(F, best.centers + move)
         gain, promised = trial.t - best.t, predicted - best.t
         if gain > _BETTER * max(best.t, floor):
-            best, grads = trial, None
+            updates += 1
+            grads = _updated(grads, best, trial) if updates < _REFRESH else None
+            best = trial
             if gain >= _GOOD_GAIN * promised:
                 radius *= _STEP_GROWTH
+        elif updates:  # the updated slopes may be what failed: measure them again
+            grads = None
         else:
             radius *= _STEP_DECAY
         if radius < _SMALLEST_STEP * D:
@@ -1207,11 +1198,22 @@ def _candidates(candidates) -> tuple:
     return cands
 
 
+def _spread_evenly(strategy: str, A: Shape) -> bool:
+    """Whether ``strategy`` puts extra robots on an even ring: the enclosing
+    circle always, the subset circle around a convex object.  The others
+    (and the subset circle around a nonconvex object, whose robots avoid
+    the parts outside its circle) insert extra robots into the widest gaps
+    among curve samples: they bunch, their discs do not grow (see the
+    benchmark), and each such formation costs a search over the samples."""
+    return strategy == "enclosing-circle" or (strategy == "subset-circle" and A.is_convex)
+
+
 def _formations(A: Shape, r: float, n, subset, tol: Tolerance, combos, max_extra_robots: int,
                 ticks: _Ticks):
     """The plain formation (or None) and every candidate formation: each
     strategy and clearance of ``combos``, with ``n`` robots or (``n=None``)
-    from the strategy's fewest to ``max_extra_robots`` more."""
+    from the strategy's fewest to ``max_extra_robots`` more where it
+    spreads them evenly (:func:`_spread_evenly`)."""
     forms, errors = [], []
     # the plain formation fixes the subset B for all (computed once)
     try:
@@ -1227,14 +1229,14 @@ def _formations(A: Shape, r: float, n, subset, tol: Tolerance, combos, max_extra
         if c and not scale > 0:
             continue
         try:
-            f0 = (plain if strategy == "fewest" and plain is not None else
+            f0 = (plain if strategy == "fewest" and not c and plain is not None else
                   formation(A, r, strategy=strategy, n=n, subset=subset,
                             clearance=c * scale, tolerance=tol))
         except InfeasibleError as e:
             errors.append(f"{strategy}: {e}")
             continue
         forms.append(f0)
-        if n is None:
+        if n is None and _spread_evenly(strategy, A):
             for k in range(f0.n + 1, f0.n + max_extra_robots + 1):
                 try:
                     forms.append(formation(A, r, strategy=strategy, n=k, subset=subset,
@@ -1246,19 +1248,16 @@ def _formations(A: Shape, r: float, n, subset, tol: Tolerance, combos, max_extra
     return plain, forms
 
 
-def _uniform_radius(A: Shape, r: float, f: Formation, tol: Tolerance, rel: float) -> float:
+def _screening(A: Shape, r: float, f: Formation, tol: Tolerance, maximal: bool) -> float:
+    """A quick estimate of a formation's smallest disc: its uniform radius to
+    ``_COARSE_PRECISION``; for maximal discs the best of a coarse radial
+    scan along the bisectors."""
     P = f.robots[::-1].copy() if signed_area(f.robots) < 0 else f.robots
     F = _frame(A, f.capture, r, tol)
-    return float(_uniform(F, P - F.origin, rel=rel).radii.min())
-
-
-def _screen(A: Shape, r: float, forms: list, tol: Tolerance) -> Formation:
-    """The formation with the largest uniform radius (fewer robots on ties):
-    a coarse screening, then the best few exactly."""
-    coarse = [_uniform_radius(A, r, f, tol, _COARSE_PRECISION) for f in forms]
-    order = sorted(range(len(forms)), key=lambda k: (-coarse[k], forms[k].n))[:_SCREENED]
-    exact = {k: _uniform_radius(A, r, forms[k], tol, _UNIFORM_PRECISION) for k in order}
-    return forms[max(order, key=lambda k: (exact[k], -forms[k].n))]
+    Q = P - F.origin
+    if maximal:  # the robots themselves and a coarse scan outward
+        return _radial_scan(F, Q, _look(F, Q), _SCREEN_POINTS, 0).t
+    return float(_uniform(F, Q, rel=_COARSE_PRECISION).radii.min())
 
 
 def best_cage(shape, radius, *, n: int | None = None, subset=None, maximal: bool = True,
@@ -1345,19 +1344,22 @@ def best_cage(shape, radius, *, n: int | None = None, subset=None, maximal: bool
     as_rng(rng)  # checked here; each disc search below starts from it
     max_extra_robots = as_int(max_extra_robots, "max_extra_robots", low=0)
     max_iterations = as_int(max_iterations, "max_iterations", low=0)
+    circles = ("enclosing-circle", "subset-circle")
     combos = [(st, c) for st in cands
-              for c in (clearances if st in ("enclosing-circle", "subset-circle") else (0.0,))]
+              for c in (clearances if st in circles and not maximal else (0.0,))]
     ticks = _Ticks(progress, len(combos) + 1 + (2 * max_iterations if maximal else 0))
     plain, forms = _formations(A, r, n, subset, tol, combos, max_extra_robots, ticks)
-    f = _screen(A, r, forms, tol)
+    score = [_screening(A, r, f, tol, maximal) for f in forms]
     ticks.tick()
-    out = capturing_discs(A, f, r, subset=f.subset, maximal=maximal, tolerance=tol, rng=rng,
-                          max_iterations=max_iterations, progress=ticks.step)
-    if maximal and plain is not None and f is not plain:
-        # maximal discs of the plain formation may still beat ours: keep the larger
-        alt = capturing_discs(A, plain, r, subset=plain.subset, maximal=True, tolerance=tol,
-                              rng=rng, max_iterations=max_iterations, progress=ticks.step)
-        if alt.min_radius > out.min_radius:
-            out = alt
+    order = sorted(range(len(forms)), key=lambda k: (-score[k], forms[k].n))
+    picks = [forms[k] for k in order[:_REFINED if maximal else _SCREENED]]
+    if plain is not None and not any(f is plain for f in picks):
+        picks.append(plain)  # the result is never worse than the plain formation's
+    out = None
+    for f in picks:
+        got = capturing_discs(A, f, r, subset=f.subset, maximal=maximal, tolerance=tol, rng=rng,
+                              max_iterations=max_iterations, progress=ticks.step)
+        if out is None or (got.min_radius, -len(got.robots)) > (out.min_radius, -len(out.robots)):
+            out = got
     ticks.finish()
     return out
