@@ -340,3 +340,208 @@ def test_disc_contact_keeps_robots_apart():
     cap = (R * s - r - 0.5e-3 * (f.width + 2 * r)) / (1 - s)
     assert b.min_radius == pytest.approx(cap, rel=1e-5) and b.min_radius <= cap * (1 + 1e-12)
     assert b.min_radius < a.min_radius
+
+
+# ----------------------------------------------------------------------------- speed-ups keep the rows
+
+
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+from corral import discs as discs_module  # noqa: E402
+from corral.tolerance import as_tolerance  # noqa: E402
+
+
+def _frame_and_robots(shape, r, n, strategy="enclosing-circle"):
+    f = formation(shape, r, strategy=strategy, n=n)
+    F = discs_module._frame(shape, f.capture, r, as_tolerance(None))
+    return F, f.robots - F.origin
+
+
+def _wobbled(P, scale, seed, about=0.1):
+    """The robots moved outward (up to ``scale``) and about at random."""
+    g = np.random.default_rng(seed)
+    u = discs_module._bisectors(P)
+    return P + u * scale * g.random((len(P), 1)) + about * scale * g.normal(size=P.shape)
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), which=st.sampled_from(["L", "hexagon", "64-gon"]))
+def test_implied_rows_are_implied(seed, which):
+    # the rows dropped as implied by the radius bounds change no verdict: the
+    # same radii pass or fail with every row kept (_IMPLIED = inf keeps all)
+    shape = {"L": ex.l_shape(), "hexagon": ex.regular_polygon(6),
+             "64-gon": ex.regular_polygon(64)}[which]
+    g = np.random.default_rng(seed)
+    n = int(g.integers(6, 13))
+    F, P = _frame_and_robots(shape, 0.1, n)
+    C = _wobbled(P, 0.3 * F.D, seed)
+    pruned = discs_module._constraints(F, C)
+    t = float(discs_module._allowances(pruned, n).min())
+    if not t > 0:
+        return
+    saved = discs_module._IMPLIED
+    discs_module._IMPLIED = np.inf
+    try:
+        full = discs_module._constraints(F, C)
+    finally:
+        discs_module._IMPLIED = saved
+    assert len(full.one.b) >= len(pruned.one.b)
+    assert float(discs_module._allowances(full, n).min()) == pytest.approx(t, rel=1e-12)
+    for _ in range(20):
+        rho = t * g.random(n) * 3
+        assert discs_module._feasible(pruned, rho) == discs_module._feasible(full, rho)
+
+
+def test_windows_read_the_same_rows_as_all_vertices():
+    # a 1024-gon: rows from windows of B's vertices near each gap line (found by
+    # edge-normal angles) against rows from every vertex
+    A = ex.regular_polygon(1024, 1.0)
+    F, P = _frame_and_robots(A, 0.05, 40)
+    tried = 0
+    for seed in range(8):
+        C = _wobbled(P, 0.003 * F.D, seed, about=0.05)
+        win = discs_module._constraints(F, C)
+        saved = discs_module._GRID_VERTICES
+        discs_module._GRID_VERTICES = 10**9
+        try:
+            grid = discs_module._constraints(F, C)
+        finally:
+            discs_module._GRID_VERTICES = saved
+        a, b = discs_module._allowances(win, 40), discs_module._allowances(grid, 40)
+        assert a.min() == pytest.approx(b.min(), rel=1e-9)
+        if not a.min() > 0:
+            continue
+        tried += 1
+        g = np.random.default_rng(seed)
+        for _ in range(20):
+            rho = a.min() * g.random(40) * 2
+            assert discs_module._feasible(win, rho) == discs_module._feasible(grid, rho)
+    assert tried >= 4
+
+
+def test_closed_form_max_min_matches_a_linear_program():
+    # for fixed centers the largest smallest radius is the smallest allowance
+    # (coefficients >= 0): the same as maximizing t with rho_i >= t by HiGHS
+    import scipy.sparse as sp
+    from scipy.optimize import linprog
+
+    for shape, n in ((ex.l_shape(), 9), (ex.glyph("A"), 8), (ex.rectangle(1.0, 1.0), 7)):
+        F, P = _frame_and_robots(shape, 0.1, n)
+        C = P + 0.05 * F.D * discs_module._bisectors(P)
+        cons = discs_module._constraints(F, C)
+        t = float(discs_module._allowances(cons, n).min())
+        M, b = discs_module._linear_rows(cons, n)
+        A_ub = sp.vstack([sp.hstack([M, sp.csr_matrix((M.shape[0], 1))]),
+                          sp.hstack([-sp.identity(n), sp.csr_matrix(np.ones((n, 1)))])])
+        res = linprog(np.r_[np.zeros(n), -1.0], A_ub=A_ub.tocsr(), b_ub=np.r_[b, np.zeros(n)],
+                      bounds=[(0, None)] * (n + 1), method="highs")
+        assert res.status == 0 and res.x[-1] == pytest.approx(t, rel=1e-7)
+
+
+# ----------------------------------------------------------------------------- maximal discs
+
+
+def test_maximal_grows_with_robots_on_a_disc():
+    # Fig. 10c: more robots on the ring, shorter gaps, larger discs; from the
+    # fewest (3) to three more, the smallest maximal disc grows strictly, and
+    # beats the paper's uniform discs
+    A = ex.regular_polygon(64, 1.0)
+    r = 0.1
+    n0 = formation(A, r, strategy="enclosing-circle").n
+    assert n0 == 3
+    got = []
+    for n in range(n0, n0 + 4):
+        f = formation(A, r, strategy="enclosing-circle", n=n)
+        mx = capturing_discs(A, f, r, maximal=True, max_iterations=30)
+        uni = capturing_discs(A, f, r)
+        assert mx.min_radius >= uni.min_radius
+        assert is_capturing(A, mx.centers, mx.radii, r, subset=mx.subset)
+        got.append(mx.min_radius)
+    assert all(b > a * 1.05 for a, b in zip(got, got[1:])), got
+    # reference values of this search (W + 2r = 2.2): 0.079, 0.188, 0.215, 0.244
+    assert got[0] > 0.075 and got[-1] > 0.24
+
+
+def test_convexity_caps_the_discs_of_many_robots():
+    # every robot must stick out of its neighbours' chord by more than twice the
+    # smallest radius (rule d for every choice) while the gaps stay below W + 2r
+    # and the turning sums to 2 pi: rho <= D sin(2 pi / n) / (2 (1 + sin(2 pi / n)))
+    A = ex.regular_polygon(64, 1.0)
+    r = 0.1
+    for n in (8, 12, 20):
+        f = formation(A, r, strategy="enclosing-circle", n=n)
+        mx = capturing_discs(A, f, r, maximal=True, max_iterations=20)
+        s = np.sin(2 * np.pi / n)
+        assert 0 < mx.min_radius <= (f.width + 2 * r) * s / (2 * (1 + s))
+
+
+def test_maximal_discs_move_the_ring_out():
+    # the paper's uniform discs stay on the formation's ring; maximal discs find
+    # the better ring radius along the bisectors (6 robots around a disc: 0.145 -> 0.244)
+    A = ex.regular_polygon(64, 1.0)
+    f = formation(A, 0.1, strategy="enclosing-circle", n=6)
+    uni = capturing_discs(A, f, 0.1)
+    mx = capturing_discs(A, f, 0.1, maximal=True, max_iterations=10)
+    assert uni.min_radius == pytest.approx(0.1453, abs=1e-4)
+    assert mx.min_radius > 1.6 * uni.min_radius
+    assert np.hypot(*mx.centers.T).mean() > np.hypot(*uni.centers.T).mean()
+
+
+@pytest.mark.parametrize("name", ["square", "l_shape", "glyph_A", "horse"])
+def test_best_cage_is_certified_and_deterministic(name):
+    A = ex.catalogue()[name]
+    a = best_cage(A, 0.1, max_iterations=15)
+    b = best_cage(A, 0.1, max_iterations=15)
+    assert np.array_equal(a.centers, b.centers) and np.array_equal(a.radii, b.radii)
+    assert is_capturing(A, a.centers, a.radii, 0.1, subset=a.subset)
+    assert a.min_radius > 0
+
+
+def test_every_returned_disc_set_passes_is_capturing(case):
+    shape, r, f, uni, mx = case
+    for icd in (uni, mx):
+        assert is_capturing(shape, icd.centers, icd.radii, r, subset=f.subset)
+
+
+def test_zero_discs_are_the_robots_themselves():
+    # collinear robots leave uniform discs no room: radius 0, and the robots,
+    # the only choice, capture
+    A = ex.rectangle(3.0, 1.0)
+    f = formation(A, 0.05, strategy="hull")
+    icd = capturing_discs(A, f.robots, 0.05)
+    assert icd.min_radius == 0
+    assert is_capturing(A, icd.centers, icd.radii, 0.05, subset=icd.subset)
+    # maximal discs move the robots off the lines: every disc gets room
+    mx = capturing_discs(A, f.robots, 0.05, maximal=True, max_iterations=40)
+    assert mx.min_radius > 0.005
+    assert is_capturing(A, mx.centers, mx.radii, 0.05, subset=mx.subset)
+
+
+@settings(max_examples=15, deadline=None)
+@given(angle=st.floats(0, 2 * np.pi), dx=st.floats(-1e6, 1e6), dy=st.floats(-1e6, 1e6))
+def test_uniform_discs_move_with_the_scene(angle, dx, dy):
+    # rotating and translating the object and the robots moves the discs along
+    A = ex.ellipse(1.0, 0.6, 32)
+    f = formation(A, 0.1, strategy="enclosing-circle", n=9)
+    c, s = np.cos(angle), np.sin(angle)
+    R = np.array([[c, -s], [s, c]])
+    a = capturing_discs(A, f.robots, 0.1)
+    b = capturing_discs(A.exterior @ R.T + [dx, dy], f.robots @ R.T + [dx, dy], 0.1)
+    assert b.min_radius == pytest.approx(a.min_radius, rel=1e-5)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("sides,R,r", [(64, 1.0, 0.001), (1024, 100.0, 0.1)])
+def test_maximal_discs_for_a_thousand_robots(sides, R, r):
+    import time
+
+    A = ex.regular_polygon(sides, R)
+    f = formation(A, r, strategy="enclosing-circle", n=1000)
+    t = time.perf_counter()
+    mx = capturing_discs(A, f, r, maximal=True)
+    took = time.perf_counter() - t
+    uni = capturing_discs(A, f, r)
+    assert mx.min_radius > 2 * uni.min_radius
+    assert is_capturing(A, mx.centers, mx.radii, r, subset=mx.subset)
+    assert took < 10  # 0.7 s and 1.3 s on the 2-core machine; a loose bound against hangs

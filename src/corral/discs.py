@@ -676,7 +676,12 @@ class _Look(NamedTuple):
 
 
 def _look(F: _Frame, C: np.ndarray) -> _Look:
-    E = _allowances(_constraints(F, C), len(C))
+    """The allowances of centers C; a search may try degenerate centers
+    (coincident, folded): their rounding is ignored and they count as
+    allowing nothing."""
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        E = _allowances(_constraints(F, C), len(C))
+    E = np.where(np.isnan(E), -np.inf, E)
     return _Look(C, E, float(E.min()))
 
 
@@ -808,7 +813,7 @@ def _gradients(F: _Frame, base: _Look, step: float):
         for c in (0, 1):
             C = base.centers.copy()
             C[group, c] += step
-            E = _allowances(_constraints(F, C), n).ravel()
+            E = _look(F, C).allow.ravel()
             with np.errstate(invalid="ignore"):
                 slope = (E - base.allow.ravel()) / step
             keep = (who >= 0) & np.isfinite(slope) & (slope != 0)
