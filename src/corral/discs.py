@@ -287,6 +287,8 @@ class _Frame:
         self.theta = th[0] + np.r_[0.0, np.cumsum(np.diff(th) % (2 * np.pi))]
         # rounding of the support values found through theta (module docstring)
         self.pad = _SUPPORT_ROUNDING * float(np.hypot(E[:, 0], E[:, 1]).sum() + self.rad)
+        self.A_center = self.A.exterior.mean(0)
+        self.A_radius = float(np.hypot(*(self.A.exterior - self.A_center).T).max())
         rings = (self.A.exterior, *self.A.holes)
         self._edges = None
         if sum(len(q) for q in rings) > _TREE_EDGES:  # nearest edges through a tree
@@ -438,13 +440,19 @@ def _common_rows(F: _Frame, C, g, nxt, prv):
     n, r, m, D = len(C), F.r, F.m, F.D
     i = np.arange(n)
     j, p = _shift(i, 1), _shift(i, -1)
-    dA = F.signed_distance(C)
     gap_b = D - g - m
     # d. C[i] right of prv -> nxt; where it is not, the row cannot hold (b < 0)
     # but its allowance still tells the search how far off it is
     h, t, L = _line_terms(prv, nxt, C, -1)
     conv_b = np.where(h > 0, h - m, h - m - _NOT_CONVEX * D)
-    U = np.maximum(np.minimum(np.minimum(dA - r, gap_b), np.minimum(gap_b[p], conv_b)), 0.0)
+    # b. a center outside A's bounding circle is at least this far from A; where
+    # that alone implies the row, the exact distance is not needed
+    other = np.minimum(np.minimum(gap_b, gap_b[p]), conv_b)
+    dA = np.hypot(*(C - F.A_center).T) - F.A_radius
+    near = _binds(np.maximum(other, 0.0), dA - r)
+    if near.any():
+        dA[near] = F.signed_distance(C[near])
+    U = np.maximum(np.minimum(dA - r, other), 0.0)
     one = np.ones(n)
     rows = [_rows(i, one, dA - r),  # b. no overlap
             _rows(np.stack([i, j], 1), np.stack([one, one], 1), gap_b),  # c. gaps
@@ -729,22 +737,23 @@ def _uniform(F: _Frame, P: np.ndarray, rel: float = _UNIFORM_PRECISION) -> _Disc
     return _Discs(P + lo * u, np.full(len(P), lo))
 
 
-def _radial_scan(F: _Frame, P: np.ndarray, best: _Look, points: int = _SCAN_POINTS,
-                 refine: int = _SCAN_REFINE) -> _Look:
-    """The centers ``P + s u`` (``u`` the outer bisectors) with the largest
-    smallest radius: a grid of ``s`` up to where a gap reaches ``W + 2r``,
-    refined by golden sections around the best grid point."""
-    u = _bisectors(P)
-    e, w = np.roll(P, -1, axis=0) - P, np.roll(u, -1, axis=0) - u
-    # |e + s w| = D: the largest useful s
-    a, b, c = (w * w).sum(1), (e * w).sum(1), (e * e).sum(1) - F.D ** 2
+def _reach(e, w, D: float) -> float:
+    """The largest ``s`` with every gap ``|e + s w|`` (n, 2) below ``D``."""
+    a, b, c = (w * w).sum(1), (e * w).sum(1), (e * e).sum(1) - D ** 2
     with np.errstate(divide="ignore", invalid="ignore"):
         root = np.where(a > 0, (-b + np.sqrt(np.maximum(b * b - a * c, 0.0))) / a, np.inf)
-    top = float(min(root.min(), F.D))
+    top = float(root.min())
+    return top if np.isfinite(top) else D  # no gap grows: look as far as W + 2r
+
+
+def _line_search(F: _Frame, base, dirs, top: float, best: _Look, points: int,
+                 refine: int) -> _Look:
+    """The best of ``best`` and the centers ``base + s dirs`` for ``s`` on a grid
+    over ``(0, top)``, refined by golden sections around the best grid point."""
     if not top > 0:
         return best
     grid = top * np.arange(1, points + 1) / (points + 1)
-    looks = [_look(F, P + s * u) for s in grid]
+    looks = [_look(F, base + s * dirs) for s in grid]
     k = int(np.argmax([lk.t for lk in looks]))
     if looks[k].t > best.t:
         best = looks[k]
@@ -753,20 +762,41 @@ def _radial_scan(F: _Frame, P: np.ndarray, best: _Look, points: int = _SCAN_POIN
     lo, hi = grid[max(k - 1, 0)] if k else 0.0, grid[min(k + 1, len(grid) - 1)]
     phi = (np.sqrt(5.0) - 1) / 2
     x1, x2 = hi - phi * (hi - lo), lo + phi * (hi - lo)
-    l1, l2 = _look(F, P + x1 * u), _look(F, P + x2 * u)
+    l1, l2 = _look(F, base + x1 * dirs), _look(F, base + x2 * dirs)
     for _ in range(refine):
         if l1.t >= l2.t:
             hi, x2, l2 = x2, x1, l1
             x1 = hi - phi * (hi - lo)
-            l1 = _look(F, P + x1 * u)
+            l1 = _look(F, base + x1 * dirs)
         else:
             lo, x1, l1 = x1, x2, l2
             x2 = lo + phi * (hi - lo)
-            l2 = _look(F, P + x2 * u)
+            l2 = _look(F, base + x2 * dirs)
     for lk in (l1, l2):
         if lk.t > best.t:
             best = lk
     return best
+
+
+def _radial_scan(F: _Frame, P: np.ndarray, best: _Look, points: int = _SCAN_POINTS,
+                 refine: int = _SCAN_REFINE) -> _Look:
+    """The best of ``best`` and the centers ``P + s u`` (``u`` the outer
+    bisectors), ``s`` up to where a gap reaches ``W + 2r``."""
+    u = _bisectors(P)
+    return _line_search(F, P, u, _reach(_shift(P, 1) - P, _shift(u, 1) - u, F.D), best,
+                        points, refine)
+
+
+def _circle_scan(F: _Frame, P: np.ndarray, best: _Look) -> _Look:
+    """The best of ``best`` and the robots' directions from ``B``'s centroid
+    put on a circle as far out as the farthest robot or farther, up to where
+    a gap reaches ``W + 2r`` (robots on straight runs, which the bisectors
+    keep in line, get room this way)."""
+    v = _unit(P - F.ctr)
+    R0 = float(np.hypot(*(P - F.ctr).T).max())
+    w = _shift(v, 1) - v
+    return _line_search(F, F.ctr + R0 * v, v, _reach(R0 * w, w, F.D), best, _SCAN_POINTS,
+                        _SCAN_REFINE)
 
 
 #: Robots of a finite-difference group are this far apart along the cycle: a
@@ -973,7 +1003,7 @@ def _maximal(F: _Frame, P: np.ndarray, start: _Discs, max_iterations: int,
     bisectors, then sequential linear programming on every center; the
     largest sum of radii for the final centers."""
     best = _look(F, start.centers)
-    best = _radial_scan(F, P, best)
+    best = _circle_scan(F, P, _radial_scan(F, P, best))
     best = _ascend(F, best, max_iterations, progress)
     if best.t > start.radii.min():
         rho = _largest_sum(F, best.centers, best.t)
