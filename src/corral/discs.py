@@ -120,8 +120,8 @@ _LP_SHRINK = 1e-9  # relative shrink of the max-min radius before the max-sum pr
 _ROUNDING_TRIES = 8  # shrinks of solver radii until every row holds ...
 _ROUNDING_SHRINK = 1e-6  # ... each by this fraction ...
 _ROUNDING_STEP = 1e-12  # ... and this fraction of W + 2r
-_SCAN_POINTS = 12  # offsets along the bisectors tried by the radial scan ...
-_SCAN_REFINE = 8  # ... and golden-section steps around the best of them
+_SCAN_POINTS = 8  # offsets along the bisectors tried by the radial scan ...
+_SCAN_REFINE = 6  # ... and golden-section steps around the best of them
 _FIRST_STEP = 0.25  # first trust region of the center search, per smallest radius ...
 _SMALLEST_FIRST_STEP = 1e-3  # ... at least this fraction of W + 2r
 _STEP_GROWTH, _STEP_DECAY = 2.0, 0.3  # the trust region after a good step, after a failed one
@@ -133,7 +133,7 @@ _REFRESH = 6  # the center search measures its slopes again after this many upda
 _PATIENCE, _SLOW = 4, 1e-3  # the search stops when 4 steps gained less than 0.1 %
 _FD_STEP = 1e-7  # finite-difference step of the center search, per W + 2r
 _COARSE_PRECISION = 1e-2  # relative precision of best_cage's screening of uniform radii
-_SCREEN_POINTS = 6  # offsets of best_cage's screening scan for maximal discs
+_SCREEN_POINTS = 5  # offsets of best_cage's screening scan for maximal discs
 _SCREENED = 3  # formations best_cage re-solves exactly after screening uniform discs ...
 _REFINED = 1  # ... and gives maximal discs after screening for them (and the plain one)
 
@@ -790,8 +790,7 @@ def _radial_scan(F: _Frame, P: np.ndarray, best: _Look, points: int = _SCAN_POIN
 def _circle_scan(F: _Frame, P: np.ndarray, best: _Look) -> _Look:
     """The best of ``best`` and the robots' directions from ``B``'s centroid
     put on a circle as far out as the farthest robot or farther, up to where
-    a gap reaches ``W + 2r`` (robots on straight runs, which the bisectors
-    keep in line, get room this way)."""
+    a gap reaches ``W + 2r``."""
     v = _unit(P - F.ctr)
     R0 = float(np.hypot(*(P - F.ctr).T).max())
     w = _shift(v, 1) - v
@@ -1002,8 +1001,9 @@ def _maximal(F: _Frame, P: np.ndarray, start: _Discs, max_iterations: int,
     """Maximal discs: from the uniform discs, the best centers along the
     bisectors, then sequential linear programming on every center; the
     largest sum of radii for the final centers."""
-    best = _look(F, start.centers)
-    best = _circle_scan(F, P, _radial_scan(F, P, best))
+    best = _radial_scan(F, P, _look(F, start.centers))
+    if not best.t > 0:  # e.g. robots on straight runs: the bisectors keep them in line
+        best = _circle_scan(F, P, best)
     best = _ascend(F, best, max_iterations, progress)
     if best.t > start.radii.min():
         rho = _largest_sum(F, best.centers, best.t)
@@ -1297,7 +1297,7 @@ def _screening(A: Shape, r: float, f: Formation, tol: Tolerance, maximal: bool) 
 
 def best_cage(shape, radius, *, n: int | None = None, subset=None, maximal: bool = True,
               candidates=("fewest", "enclosing-circle", "subset-circle", "hull"),
-              tolerance=None, rng=0, max_iterations: int = 40, max_extra_robots: int = 4,
+              tolerance=None, rng=0, max_iterations: int = 20, max_extra_robots: int = 4,
               clearances=(0.0, 0.1, 0.25), progress=None) -> CapturingDiscs:
     """The formation with the largest smallest disc, and its capturing discs.
 
