@@ -16,9 +16,8 @@ b. **No overlap**: ``distance(c_i, A) >= rho_i + r``.
 o. **Robots apart** (rule ``"robots-overlap"``):
    ``|c_i - c_j| >= rho_i + rho_j + 2r`` for every pair
    ``i != j`` (touching allowed): robots anywhere in their discs never
-   overlap each other.  Only pairs with
-   ``|c_i - c_j| < 2r + 2D`` get a row: the gap rows give ``rho_i < D``, so
-   the others hold anyway.
+   overlap each other.  Only pairs that the bounds of rules b, c, d leave
+   room to bind get a row (see *Solving*).
 c. **Gaps**: ``|c_i - c_{i+1}| + rho_i + rho_{i+1} < D``.
 a, d. **Convex cycle**.  The *line bound*: if a line meets the discs of
    radii ``rho_a, rho_b`` around ``c_a, c_b`` (``g = |c_b - c_a|``), a point
@@ -54,24 +53,85 @@ e. **Surrounding**, gap ``i`` (discs ``i, i + 1``), by either of:
       support points of ``K`` at distance ``>= D``, the width of ``K``
       (Lemma 1).
 
-All constraints are linear in the radii for fixed centers: the maximal discs
-solve a linear program (:func:`scipy.optimize.linprog`, HiGHS) for the
-largest smallest radius, then the largest sum, and move the centers by a
-seeded local search.
+Solving
+-------
+For fixed centers every rule above is a set of rows ``sum_k a_k rho_k <= b``
+in at most three radii with every ``a_k >= 0`` (rule d keeps a bound below
+0 where a robot is not right of its neighbours' line: no radii hold then).
 
-Margins and layout
-------------------
-The strict inequalities keep a slack of ``Tolerance.disc_slack * D`` and
-the robots-apart rows ``Tolerance.disc_contact * D`` (a contact: a rounding
-hair); :func:`capturing_discs`, :func:`is_capturing` and :func:`best_cage`
-take ``tolerance=`` and pass it down.  The other constants of this module
-are floating-point guards and search sizes.  The rows of every rule above
-are built for fixed centers (each linear in at most three radii);
-uniform discs are found by bisection on the common radius, maximal discs
-by the two linear programs and a seeded local search over the centers.
-:func:`best_cage` tries formations of several strategies, screens their
-uniform discs and gives the winner maximal discs; the result names the
-strategy and clearance it came from.
+* **Implied rows are dropped.**  Rules b, c and d bound every radius,
+  ``rho_i <= U_i``, and every gap, ``rho_i + rho_{i+1} <= D - g_i``; a row
+  whose left side cannot reach its bound under these (option I rows of
+  vertices of ``B`` far from the gap line, robot pairs far apart, rule b for
+  a center far outside ``A``'s bounding circle) changes no verdict and is
+  left out (with ``1e-9`` to spare).  A gap whose option I rows are all
+  implied needs no option II.  Around a ``B`` of more than 64 vertices the
+  rows read only a window of vertices around each gap line's nearest one:
+  ``B`` is convex, so the distance of its vertices to a line is unimodal
+  along its boundary, and the window grows until both its ends are farther
+  than any row needs; support values there come from the edge normals'
+  angles and are grown by ``1e-13`` of ``B``'s perimeter against rounding.
+  Option II tries the normals toward the nearest point of ``B`` and the
+  bisectors at both discs and keeps the pair that allows the larger radius.
+* **Largest smallest radius.**  With coefficients ``>= 0`` equal radii do
+  best, so for fixed centers it is the smallest ratio ``b / sum a_k``
+  (per gap the better option): no linear program is needed.
+* **Uniform discs**: the largest ``rho`` that the centers ``P + rho u``
+  (``u`` the outer bisectors) allow, a root of ``t(rho) - rho`` bracketed by
+  regula falsi (Illinois).
+* **Maximal discs**, from the uniform discs: (1) the centers ``P + s u``
+  for ``s`` on a grid up to where a gap reaches ``D``, refined by golden
+  sections (and, when that leaves no room, the robots' directions put on a
+  circle about ``B``'s centroid); (2) sequential linear programming on all
+  centers: the allowances (the largest common radius of each rule at each
+  robot or gap) are linearized by finite differences, robots four apart
+  along the cycle moved together (each allowance depends on at most one of
+  them), then by Broyden's updates; a linear program (HiGHS) maximizes their
+  smallest value in a trust region, and a step is kept when the true
+  smallest value rises; (3) for the final centers one linear program for the
+  largest sum with the smallest radius kept, pulled back toward the equal
+  radii until every row holds.  The search is deterministic.
+
+Every disc set returned is checked by :func:`is_capturing`'s own test
+(shrunk by rounding hairs if needed).
+
+How large the discs get (Fig. 10c)
+----------------------------------
+More robots shorten the gaps, so rule c leaves more room, and the smallest
+maximal disc grows, up to a point: around the disc ``regular_polygon(64)``
+(``r = 0.1``, ``D = 2.198``), robots evenly on the enclosing circle get
+smallest maximal discs 0.079, 0.188, 0.215, 0.243, 0.285 for ``n = 3 ... 7``,
+then 0.265, 0.247 for 8, 9 (uniform discs of the same formations: 0.077,
+0.187, 0.214, 0.145, 0.105, 0.081, 0.063); around the L bracket
+(``D = 1.614``) 0.072, 0.125, 0.157, 0.179 for ``n = 6 ... 9``, then 0.170,
+0.159, 0.150.  What stops the growth is rule d for every choice: each robot
+must stay strictly outside the line through its neighbours wherever the
+three are in their discs, so its height over that chord must exceed about
+twice the smallest radius, while the exterior angles of the cycle sum to
+``2 pi``.  Some robot turns by at most ``2 pi / n``, its height is at most
+``(D - 2 rho) sin(2 pi / n)``, hence ``rho <= D s / (2 (1 + s))`` with
+``s = sin(2 pi / n)``; for ``n`` robots on a ring of radius ``R`` the height
+is ``R (1 - cos(2 pi / n))`` and the gap ``2 R sin(pi / n) < D``, so
+``rho < ~ pi D / (2 n)``: discs shrink like ``1 / n`` once the ring is as
+large as the gaps allow (1000 robots: 0.0029 around the 64-gon, 0.29
+around a 1024-gon of radius 100, against the bound's 0.0031 and 0.31; the
+radial scan finds that large ring).  What would lift the limit is capture
+rule d's other half: a cycle that is not convex still captures when the
+robots on its convex hull do, the others being extra obstacles.  A
+guarantee that, for every choice, a fixed sub-cycle captures would leave
+the other robots' discs bound only by rules b and o; corral does not claim
+that (:func:`is_capturing` keeps rule d at every robot).
+
+best_cage
+---------
+:func:`best_cage` builds the plain formation, the candidate strategies
+(for maximal discs the circles without extra clearance: the radial scan
+searches that offset itself), and extra robots where they go on an even
+ring (the enclosing circle; the subset circle around a convex object);
+it screens them by a coarse radial scan (maximal) or a coarse uniform
+radius (uniform), and gives the best (best three for uniform discs) and
+the plain formation their discs; the result names the strategy and
+clearance it came from.
 
 References
 ----------
@@ -93,7 +153,6 @@ from .errors import InfeasibleError, InvalidParameterError
 from .formation import STRATEGIES, Formation, formation
 from .shapes import Shape, as_shape
 from .tolerance import Tolerance, as_tolerance
-from .width import width
 
 __all__ = ["CapturingDiscs", "best_cage", "capturing_discs", "is_capturing"]
 
@@ -1093,7 +1152,8 @@ def capturing_discs(shape, robots, radius, *, subset=None, maximal: bool = False
         Checked and accepted for compatibility: the search for maximal
         discs is deterministic (the same discs every call, whatever ``rng``).
     max_iterations : int
-        Most steps of the search over the centers (maximal only).
+        Most steps of the search over the centers (maximal only); it stops
+        earlier once four steps gained less than 0.1 %.
     progress : callable, optional
         ``progress(done, total)`` after each step of that search (maximal
         only), for a progress bar; nothing is printed.
@@ -1302,14 +1362,16 @@ def best_cage(shape, radius, *, n: int | None = None, subset=None, maximal: bool
     """The formation with the largest smallest disc, and its capturing discs.
 
     For transport, the robots should be free to wander as far as possible.
-    Every strategy of ``candidates`` is tried with ``n`` robots, or with
-    every ``n`` from the strategy's minimum to minimum ``+ max_extra_robots``;
-    each formation gets the paper's uniform discs, screened with a coarse
-    bisection whose three best are re-solved exactly; the formation with the
-    largest uniform radius (fewer robots on ties) then gets maximal discs
-    (when ``maximal``; if the plain ``formation(shape, radius)`` has larger
-    maximal discs, those are returned, so the result is never worse than
-    the plain formation).
+    Every strategy of ``candidates`` is tried with ``n`` robots, or from the
+    strategy's minimum on, with up to ``max_extra_robots`` more where it
+    spreads them evenly (the enclosing circle; the subset circle around a
+    convex object: elsewhere extra robots bunch in the widest gaps and the
+    discs do not grow).  The formations are screened cheaply (a coarse
+    radial scan for maximal discs, a coarse uniform radius for uniform
+    ones); the best (fewer robots on ties; for uniform discs the best three)
+    and the plain ``formation(shape, radius)`` get their discs, and the
+    largest smallest disc wins, so the result is never worse than the plain
+    formation's.
 
     Parameters
     ----------
@@ -1329,16 +1391,17 @@ def best_cage(shape, radius, *, n: int | None = None, subset=None, maximal: bool
         Passed to :func:`~corral.formation.formation` and
         :func:`capturing_discs`.
     rng : numpy.random.Generator, int or None
-        The maximal-disc search (each search starts from it afresh when it
-        is a seed); default 0.
+        Checked and accepted for compatibility: the searches are
+        deterministic.
     max_iterations : int
-        Local-search steps of the maximal discs.
+        Most steps of each maximal-disc search over the centers.
     max_extra_robots : int
         How many robots beyond each strategy's minimum to try (``n=None``).
     clearances : sequence of float
         Extra clearances between robots and object tried for the two circle
-        strategies, as fractions of ``W + 2r``: a circle a little farther
-        out leaves the discs room to grow toward the object.
+        strategies with uniform discs, as fractions of ``W + 2r``: a circle a
+        little farther out leaves the discs room to grow toward the object
+        (maximal discs search that offset themselves).
     progress : callable, optional
         ``progress(done, total)`` after each candidate strategy and clearance,
         the screening, and each maximal-disc step; for a progress bar.
