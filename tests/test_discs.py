@@ -4,15 +4,18 @@ import json
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from helpers import make_ring
 
+from corral import discs as discs_module
 from corral import examples as ex
 from corral.capture import check_capture, check_capture_batch
 from corral.discs import best_cage, capturing_discs, is_capturing
 from corral.errors import InfeasibleError, InvalidParameterError
 from corral.formation import STRATEGIES, formation
-from corral.tolerance import Tolerance
+from corral.tolerance import Tolerance, as_tolerance
 
 L_SUBSET = [[0, 0], [2, 0], [2, 1], [0, 1]]
 
@@ -286,7 +289,8 @@ def test_best_cage_progress_counts_to_its_total():
               candidates=("fewest", "enclosing-circle"), clearances=(0.0,),
               progress=lambda done, total: calls.append((done, total)))
     total = calls[-1][1]
-    assert calls[-1] == (total, total) and total == 2 + 1 + 2 * 3
+    # two strategies, the screening, and 3 steps for each search (the best few and the plain)
+    assert calls[-1] == (total, total) and total == 2 + 1 + (discs_module._REFINED + 1) * 3
     done = [c[0] for c in calls]
     assert done == sorted(done) and all(t == total for _, t in calls)
 
@@ -343,13 +347,6 @@ def test_disc_contact_keeps_robots_apart():
 
 
 # ----------------------------------------------------------------------------- speed-ups keep the rows
-
-
-from hypothesis import given, settings  # noqa: E402
-from hypothesis import strategies as st  # noqa: E402
-
-from corral import discs as discs_module  # noqa: E402
-from corral.tolerance import as_tolerance  # noqa: E402
 
 
 def _frame_and_robots(shape, r, n, strategy="enclosing-circle"):

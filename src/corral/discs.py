@@ -129,9 +129,9 @@ best_cage
 searches that offset itself), and extra robots where they go on an even
 ring (the enclosing circle; the subset circle around a convex object);
 it screens them by a coarse radial scan (maximal) or a coarse uniform
-radius (uniform), and gives the best (best three for uniform discs) and
-the plain formation their discs; the result names the strategy and
-clearance it came from.
+radius (uniform), and gives the best three (the screen misses what the
+center search adds) and the plain formation their discs; the result
+names the strategy and clearance it came from.
 
 References
 ----------
@@ -194,7 +194,7 @@ _FD_STEP = 1e-7  # finite-difference step of the center search, per W + 2r
 _COARSE_PRECISION = 1e-2  # relative precision of best_cage's screening of uniform radii
 _SCREEN_POINTS = 5  # offsets of best_cage's screening scan for maximal discs
 _SCREENED = 3  # formations best_cage re-solves exactly after screening uniform discs ...
-_REFINED = 1  # ... and gives maximal discs after screening for them (and the plain one)
+_REFINED = 3  # ... and gives maximal discs after screening for them (and the plain one)
 
 
 @dataclass(frozen=True, eq=False)
@@ -1263,7 +1263,8 @@ def is_capturing(shape, centers, radii, radius, *, subset=None, tolerance=None) 
 
 class _Ticks:
     """``progress(done, total)`` of :func:`best_cage`: one step per candidate
-    strategy and clearance, one for the screening, one per maximal-disc step."""
+    strategy and clearance, one for the screening, one per maximal-disc step
+    (budgeted for every search; a search that stops early skips its rest)."""
 
     def __init__(self, progress, total: int):
         self.progress, self.total, self.done = progress, total, 0
@@ -1368,10 +1369,9 @@ def best_cage(shape, radius, *, n: int | None = None, subset=None, maximal: bool
     convex object: elsewhere extra robots bunch in the widest gaps and the
     discs do not grow).  The formations are screened cheaply (a coarse
     radial scan for maximal discs, a coarse uniform radius for uniform
-    ones); the best (fewer robots on ties; for uniform discs the best three)
-    and the plain ``formation(shape, radius)`` get their discs, and the
-    largest smallest disc wins, so the result is never worse than the plain
-    formation's.
+    ones); the best three (fewer robots on ties) and the plain
+    ``formation(shape, radius)`` get their discs, and the largest smallest
+    disc wins, so the result is never worse than the plain formation's.
 
     Parameters
     ----------
@@ -1445,7 +1445,7 @@ def best_cage(shape, radius, *, n: int | None = None, subset=None, maximal: bool
     circles = ("enclosing-circle", "subset-circle")
     combos = [(st, c) for st in cands
               for c in (clearances if st in circles and not maximal else (0.0,))]
-    ticks = _Ticks(progress, len(combos) + 1 + (2 * max_iterations if maximal else 0))
+    ticks = _Ticks(progress, len(combos) + 1 + ((_REFINED + 1) * max_iterations if maximal else 0))
     plain, forms = _formations(A, r, n, subset, tol, combos, max_extra_robots, ticks)
     score = [_screening(A, r, f, tol, maximal) for f in forms]
     ticks.tick()
