@@ -309,7 +309,15 @@ def _unit(v):
 
 def _right(e):
     """``e`` turned clockwise by a right angle."""
-    return np.stack([e[..., 1], -e[..., 0]], -1)
+    out = np.empty_like(e)
+    out[..., 0] = e[..., 1]
+    out[..., 1] = -e[..., 0]
+    return out
+
+
+def _dot(a, b):
+    """Dot products of 2-vectors along the last axis (broadcasting)."""
+    return a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1]
 
 
 def _shift(X, k: int):
@@ -380,7 +388,7 @@ class _Frame:
         if k <= _GRID_VERTICES:
             return (nu @ self.B.T).max(-1) + self.r
         near = (self.support_vertex(nu)[..., None] + np.arange(-2, 3)) % k
-        return (self.B[near] * nu[..., None, :]).sum(-1).max(-1) + self.r + self.pad
+        return _dot(self.B[near], nu[..., None, :]).max(-1) + self.r + self.pad
 
 
 class _Window(NamedTuple):
@@ -403,13 +411,13 @@ def _window(F: _Frame, C, lam, thr) -> _Window:
     """
     B = F.B
     k = len(B)
-    off = (lam * C).sum(1)[:, None]
+    off = _dot(lam, C)[:, None]
     if k > _GRID_VERTICES:
         s = F.support_vertex(-lam)
         w = _FIRST_WINDOW
         while 2 * w + 1 < k:
             idx = (s[:, None] + np.arange(-w, w + 1)) % k
-            H = (B[idx] * lam[:, None, :]).sum(-1) - off
+            H = _dot(B[idx], lam[:, None, :]) - off
             if (np.minimum(H[:, 0], H[:, -1]) >= thr).all():
                 return _Window(idx, H, False)
             w *= 2
@@ -426,7 +434,7 @@ def _line_terms(ca, cb, y, side):
     d = e / g[:, None]
     rel = y - ca
     h = side * (rel[:, 1] * d[:, 0] - rel[:, 0] * d[:, 1])
-    return h, (rel * d).sum(-1) / g, g
+    return h, _dot(rel, d) / g, g
 
 
 # ----------------------------------------------------------------------------- rows
@@ -466,16 +474,14 @@ class _Rows:
 
 
 def _rows(idx, coef, b) -> _Rows:
+    """Rows from up to three columns of radius indices and of coefficients
+    (each (R,) or a scalar) and the bounds (R,)."""
     b = np.asarray(b, dtype=np.float64).ravel()
-    idx = np.asarray(idx, dtype=np.int64)
-    coef = np.asarray(coef, dtype=np.float64)
-    if idx.ndim == 1:
-        idx, coef = idx[:, None], coef[:, None]
-    pad = 3 - idx.shape[1]
-    if pad:
-        idx = np.concatenate([idx, -np.ones((len(b), pad), np.int64)], 1)
-        coef = np.concatenate([coef, np.zeros((len(b), pad))], 1)
-    return _Rows(idx, coef, b)
+    I = np.full((len(b), 3), -1, dtype=np.int64)
+    A = np.zeros((len(b), 3))
+    for k, (ix, cf) in enumerate(zip(idx, coef)):
+        I[:, k], A[:, k] = ix, cf
+    return _Rows(I, A, b)
 
 
 class _Constraints(NamedTuple):
@@ -512,12 +518,10 @@ def _common_rows(F: _Frame, C, g, nxt, prv):
     if near.any():
         dA[near] = F.signed_distance(C[near])
     U = np.maximum(np.minimum(dA - r, other), 0.0)
-    one = np.ones(n)
-    rows = [_rows(i, one, dA - r),  # b. no overlap
-            _rows(np.stack([i, j], 1), np.stack([one, one], 1), gap_b),  # c. gaps
-            _rows(np.stack([p, i, j], 1),
-                  np.maximum(np.stack([h / L + np.abs(1 - t), one, h / L + np.abs(t)], 1), 0.0),
-                  conv_b)]
+    rows = [_rows([i], [1.0], dA - r),  # b. no overlap
+            _rows([i, j], [1.0, 1.0], gap_b),  # c. gaps
+            _rows([p, i, j], [np.maximum(h / L + np.abs(1 - t), 0.0), 1.0,
+                              np.maximum(h / L + np.abs(t), 0.0)], conv_b)]
     if r > 0:
         apart = _apart_rows(C, U, F)
         if apart is not None:
@@ -536,7 +540,7 @@ def _apart_rows(C, U, F: _Frame) -> _Rows | None:
     keep = _binds(U[pi_] + U[pj_], b)
     if not keep.any():
         return None
-    return _rows(np.stack([pi_[keep], pj_[keep]], 1), np.ones((int(keep.sum()), 2)), b[keep])
+    return _rows([pi_[keep], pj_[keep]], [1.0, 1.0], b[keep])
 
 
 def _binds(most, b):
@@ -573,14 +577,15 @@ def _option_one(F: _Frame, C, d, lam, g, U, S):
     vi = win.idx[gi, q]
     h = H[gi, q]
     gg = g[gi]
-    t = ((B[vi] - C[gi]) * d[gi]).sum(1) / gg
+    t = _dot(B[vi] - C[gi], d[gi]) / gg
     ci, cj, b = h / gg + np.abs(1 - t), h / gg + np.abs(t), h - r - m
     keep = _binds(np.maximum(ci * x1[gi] + cj * y1[gi], ci * x2[gi] + cj * y2[gi]), b)
     gi = gi[keep]
     bad = np.flatnonzero(never)
     owner = np.concatenate([gi, bad])
-    rows = _rows(np.stack([owner, j[owner]], 1),
-                 np.concatenate([np.stack([ci[keep], cj[keep]], 1), np.ones((len(bad), 2))]),
+    ones = np.ones(len(bad))
+    rows = _rows([owner, j[owner]], [np.concatenate([ci[keep], ones]),
+                                     np.concatenate([cj[keep], ones])],
                  np.concatenate([b[keep], np.full(len(bad), -np.inf)]))
     order = np.argsort(owner, kind="stable")
     needs_two = never.copy()
@@ -594,9 +599,10 @@ def _nearest(P, V, cyclic: bool):
     a, b = (V, np.concatenate([V[:, 1:], V[:, :1]], 1)) if cyclic else (V[:, :-1], V[:, 1:])
     e = b - a
     rel = P[:, None] - a
-    ee = np.maximum((e * e).sum(-1), np.finfo(float).tiny)
-    q = a + np.clip((rel * e).sum(-1) / ee, 0.0, 1.0)[..., None] * e
-    k = np.argmin(((P[:, None] - q) ** 2).sum(-1), 1)
+    ee = np.maximum(_dot(e, e), np.finfo(float).tiny)
+    q = a + np.clip(_dot(rel, e) / ee, 0.0, 1.0)[..., None] * e
+    dq = P[:, None] - q
+    k = np.argmin(_dot(dq, dq), 1)
     return q[np.arange(len(P)), k]
 
 
@@ -616,17 +622,17 @@ def _option_two(F: _Frame, C, nxt, d, lam, g, gaps, bis):
     V = B[win.idx]
     # a point of K well inside (the innermost, for small B)
     inner = B[F.support_vertex(ls)] if not win.cyclic else V[k, np.argmax(win.H, 1)]
-    z_h = ((inner - Cs) * ls).sum(1) + r
-    z_t = ((inner - Cs) * ds).sum(1) / gs
+    z_h = _dot(inner - Cs, ls) + r
+    z_t = _dot(inner - Cs, ds) / gs
     ends = np.concatenate([Cs, Ns])
     near = _unit(ends - _nearest(ends, np.concatenate([V, V]), win.cyclic))
-    nu = np.stack([near[:len(k)], bis[gaps]])  # (2, k, 2) at disc i ...
-    nuj = np.stack([near[len(k):], bis[j[gaps]]])  # ... and at disc i + 1
+    nu = np.concatenate([near[None, :len(k)], bis[None, gaps]])  # (2, k, 2) at disc i ...
+    nuj = np.concatenate([near[None, len(k):], bis[None, j[gaps]]])  # ... and at disc i + 1
     beta, betaj = F.support(nu), F.support(nuj)  # (2, k)
     # single-radius bounds of one normal: disc i strictly outside H_i and disc
     # i + 1 inside it; disc i + 1 strictly outside H_{i+1} and disc i inside it
-    sep_i, w_j = (nu * Cs).sum(-1) - beta - m, beta - (nu * Ns).sum(-1)
-    sep_j, w_i = (nuj * Ns).sum(-1) - betaj - m, betaj - (nuj * Cs).sum(-1)
+    sep_i, w_j = _dot(nu, Cs) - beta - m, beta - _dot(nu, Ns)
+    sep_j, w_i = _dot(nuj, Ns) - betaj - m, betaj - _dot(nuj, Cs)
     # the apex o of the wedge, per pair (2, 2, k): a-major
     a, b = nu[:, None], nuj[None]
     det = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
@@ -655,14 +661,18 @@ def _option_two(F: _Frame, C, nxt, d, lam, g, gaps, bis):
     def at(X):
         return X.reshape(_PAIRS, -1)[pick, k]
 
-    zero, one = np.zeros(len(k)), np.ones(len(k))
-    ci = np.stack([one, zero, zero, one, at(ho_i), z_i, one, zero], 1)
-    cj = np.stack([zero, one, one, zero, at(ho_j), z_j, zero, one], 1)
-    bnd = np.stack([sep_i[pa, k], sep_j[pb, k], w_j[pa, k], w_i[pb, k], at(ho_b), z_b,
-                    at(d_i), at(d_j)], 1) + at(bad)[:, None]
+    L = len(k)
+    ci, cj, bnd = np.zeros((L, 8)), np.zeros((L, 8)), np.empty((L, 8))
+    ci[:, [0, 3, 6]] = 1.0
+    cj[:, [1, 2, 7]] = 1.0
+    ci[:, 4], cj[:, 4], ci[:, 5], cj[:, 5] = at(ho_i), at(ho_j), z_i, z_j
+    for col, v in enumerate((sep_i[pa, k], sep_j[pb, k], w_j[pa, k], w_i[pb, k], at(ho_b),
+                             z_b, at(d_i), at(d_j))):
+        bnd[:, col] = v
+    bnd += at(bad)[:, None]
     bnd[:, 5] = z_b  # the innermost point's row does not need the apex
     ii = np.repeat(gaps, _OPTION_TWO_BLOCKS)
-    return _rows(np.stack([ii, j[ii]], 1), np.stack([ci.ravel(), cj.ravel()], 1), bnd.ravel())
+    return _rows([ii, j[ii]], [ci.ravel(), cj.ravel()], bnd.ravel())
 
 
 def _constraints(F: _Frame, C: np.ndarray) -> _Constraints:
@@ -674,12 +684,12 @@ def _constraints(F: _Frame, C: np.ndarray) -> _Constraints:
     e = nxt - C
     g = np.hypot(e[:, 0], e[:, 1])
     d = e / np.maximum(g, _TINY)[:, None]
-    lam = np.stack([-d[:, 1], d[:, 0]], 1)  # toward the inner side
+    lam = -_right(d)  # toward the inner side
     common, U = _common_rows(F, C, g, nxt, prv)
     one, one_owner, needs_two = _option_one(F, C, d, lam, g, U, np.maximum(F.D - g - F.m, 0.0))
     gaps = np.flatnonzero(needs_two)
     two = (_option_two(F, C, nxt, d, lam, g, gaps, _bisectors(C)) if len(gaps)
-           else _rows(np.zeros((0, 2)), np.zeros((0, 2)), np.zeros(0)))
+           else _rows([], [], np.zeros(0)))
     return _Constraints(common=common, one=one, one_owner=one_owner, two=two, two_gaps=gaps)
 
 
@@ -798,7 +808,7 @@ def _uniform(F: _Frame, P: np.ndarray, rel: float = _UNIFORM_PRECISION) -> _Disc
 
 def _reach(e, w, D: float) -> float:
     """The largest ``s`` with every gap ``|e + s w|`` (n, 2) below ``D``."""
-    a, b, c = (w * w).sum(1), (e * w).sum(1), (e * e).sum(1) - D ** 2
+    a, b, c = _dot(w, w), _dot(e, w), _dot(e, e) - D ** 2
     with np.errstate(divide="ignore", invalid="ignore"):
         root = np.where(a > 0, (-b + np.sqrt(np.maximum(b * b - a * c, 0.0))) / a, np.inf)
     top = float(root.min())
