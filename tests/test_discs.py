@@ -346,7 +346,7 @@ def test_disc_contact_keeps_robots_apart():
     assert b.min_radius < a.min_radius
 
 
-# ----------------------------------------------------------------------------- speed-ups keep the rows
+# ----------------------------------------------------------------------------- the rows
 
 
 def _frame_and_robots(shape, r, n, strategy="enclosing-circle"):

@@ -109,13 +109,13 @@ must stay strictly outside the line through its neighbours wherever the
 three are in their discs, so its height over that chord must exceed about
 twice the smallest radius, while the exterior angles of the cycle sum to
 ``2 pi``.  Some robot turns by at most ``2 pi / n``, its height is at most
-``(D - 2 rho) sin(2 pi / n)``, hence ``rho <= D s / (2 (1 + s))`` with
-``s = sin(2 pi / n)``; for ``n`` robots on a ring of radius ``R`` the height
-is ``R (1 - cos(2 pi / n))`` and the gap ``2 R sin(pi / n) < D``, so
+``(D - 2 rho) s`` with ``s = sin(min(2 pi / n, pi / 2))``, hence
+``rho <= D s / (2 (1 + s))``; for ``n`` robots on a ring of radius ``R``
+the height is ``R (1 - cos(2 pi / n))`` and the gap ``2 R sin(pi / n) < D``, so
 ``rho < ~ pi D / (2 n)``: discs shrink like ``1 / n`` once the ring is as
-large as the gaps allow (1000 robots: 0.0029 around the 64-gon, 0.29
-around a 1024-gon of radius 100, against the bound's 0.0031 and 0.31; the
-radial scan finds that large ring).  What would lift the limit is capture
+large as the gaps allow (1000 robots: 0.0028 around the 64-gon, 0.28
+around a 1024-gon of radius 100, against ``pi D / (2 n)`` = 0.0031 and
+0.31; the radial scan finds that large ring).  What would lift the limit is capture
 rule d's other half: a cycle that is not convex still captures when the
 robots on its convex hull do, the others being extra obstacles.  A
 guarantee that, for every choice, a fixed sub-cycle captures would leave
