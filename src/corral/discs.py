@@ -945,9 +945,11 @@ def _ascent_step(base: _Look, grads, radius: float, scale: float):
                        (np.r_[row[part[use]], np.arange(len(live))],
                         np.r_[var[use], np.full(len(live), 2 * n)])),
                       shape=(len(live), 2 * n + 1))
-    res = linprog(np.r_[np.zeros(2 * n), -1.0], A_ub=M, b_ub=E[live],
+    small = n <= _SIMPLEX_ROBOTS  # small programs: dense, no presolve (less overhead)
+    res = linprog(np.r_[np.zeros(2 * n), -1.0], A_ub=M.toarray() if small else M, b_ub=E[live],
                   bounds=[(-step, step)] * (2 * n) + [(None, cap)],
-                  method="highs-ipm" if n > _SIMPLEX_ROBOTS else "highs")
+                  method="highs" if small else "highs-ipm",
+                  options={"presolve": False} if small else None)
     if res.status != 0:
         return None
     return res.x[:2 * n].reshape(n, 2) * scale, float(res.x[-1]) * scale
