@@ -16,9 +16,8 @@ b. **No overlap**: ``distance(c_i, A) >= rho_i + r``.
 o. **Robots apart** (rule ``"robots-overlap"``):
    ``|c_i - c_j| >= rho_i + rho_j + 2r`` for every pair
    ``i != j`` (touching allowed): robots anywhere in their discs never
-   overlap each other.  Only pairs with
-   ``|c_i - c_j| < 2r + 2D`` get a row: the gap rows give ``rho_i < D``, so
-   the others hold anyway.
+   overlap each other.  Only pairs that the bounds of rules b, c, d leave
+   room to bind get a row (see *Solving*).
 c. **Gaps**: ``|c_i - c_{i+1}| + rho_i + rho_{i+1} < D``.
 a, d. **Convex cycle**.  The *line bound*: if a line meets the discs of
    radii ``rho_a, rho_b`` around ``c_a, c_b`` (``g = |c_b - c_a|``), a point
@@ -54,24 +53,85 @@ e. **Surrounding**, gap ``i`` (discs ``i, i + 1``), by either of:
       support points of ``K`` at distance ``>= D``, the width of ``K``
       (Lemma 1).
 
-All constraints are linear in the radii for fixed centers: the maximal discs
-solve a linear program (:func:`scipy.optimize.linprog`, HiGHS) for the
-largest smallest radius, then the largest sum, and move the centers by a
-seeded local search.
+Solving
+-------
+For fixed centers every rule above is a set of rows ``sum_k a_k rho_k <= b``
+in at most three radii with every ``a_k >= 0`` (rule d keeps a bound below
+0 where a robot is not right of its neighbours' line: no radii hold then).
 
-Margins and layout
-------------------
-The strict inequalities keep a slack of ``Tolerance.disc_slack * D`` and
-the robots-apart rows ``Tolerance.disc_contact * D`` (a contact: a rounding
-hair); :func:`capturing_discs`, :func:`is_capturing` and :func:`best_cage`
-take ``tolerance=`` and pass it down.  The other constants of this module
-are floating-point guards and search sizes.  The rows of every rule above
-are built for fixed centers (each linear in at most three radii);
-uniform discs are found by bisection on the common radius, maximal discs
-by the two linear programs and a seeded local search over the centers.
-:func:`best_cage` tries formations of several strategies, screens their
-uniform discs and gives the winner maximal discs; the result names the
-strategy and clearance it came from.
+* **Implied rows are dropped.**  Rules b, c and d bound every radius,
+  ``rho_i <= U_i``, and every gap, ``rho_i + rho_{i+1} <= D - g_i``; a row
+  whose left side cannot reach its bound under these (option I rows of
+  vertices of ``B`` far from the gap line, robot pairs far apart, rule b for
+  a center far outside ``A``'s bounding circle) changes no verdict and is
+  left out (with ``1e-9`` to spare).  A gap whose option I rows are all
+  implied needs no option II.  Around a ``B`` of more than 64 vertices the
+  rows read only a window of vertices around each gap line's nearest one:
+  ``B`` is convex, so the distance of its vertices to a line is unimodal
+  along its boundary, and the window grows until both its ends are farther
+  than any row needs; support values there come from the edge normals'
+  angles and are grown by ``1e-13`` of ``B``'s perimeter against rounding.
+  Option II tries the normals toward the nearest point of ``B`` and the
+  bisectors at both discs and keeps the pair that allows the larger radius.
+* **Largest smallest radius.**  With coefficients ``>= 0`` equal radii do
+  best, so for fixed centers it is the smallest ratio ``b / sum a_k``
+  (per gap the better option): no linear program is needed.
+* **Uniform discs**: the largest ``rho`` that the centers ``P + rho u``
+  (``u`` the outer bisectors) allow, a root of ``t(rho) - rho`` bracketed by
+  regula falsi (Illinois).
+* **Maximal discs**, from the uniform discs: (1) the centers ``P + s u``
+  for ``s`` on a grid up to where a gap reaches ``D``, refined by golden
+  sections (and, when that leaves no room, the robots' directions put on a
+  circle about ``B``'s centroid); (2) sequential linear programming on all
+  centers: the allowances (the largest common radius of each rule at each
+  robot or gap) are linearized by finite differences, robots four apart
+  along the cycle moved together (each allowance depends on at most one of
+  them), then by Broyden's updates; a linear program (HiGHS) maximizes their
+  smallest value in a trust region, and a step is kept when the true
+  smallest value rises; (3) for the final centers one linear program for the
+  largest sum with the smallest radius kept, pulled back toward the equal
+  radii until every row holds.  The search is deterministic.
+
+Every disc set returned is checked by :func:`is_capturing`'s own test
+(shrunk by rounding hairs if needed).
+
+How large the discs get (Fig. 10c)
+----------------------------------
+More robots shorten the gaps, so rule c leaves more room, and the smallest
+maximal disc grows, up to a point: around the disc ``regular_polygon(64)``
+(``r = 0.1``, ``D = 2.198``), robots evenly on the enclosing circle get
+smallest maximal discs 0.079, 0.188, 0.215, 0.243, 0.285 for ``n = 3 ... 7``,
+then 0.265, 0.247 for 8, 9 (uniform discs of the same formations: 0.077,
+0.187, 0.214, 0.145, 0.105, 0.081, 0.063); around the L bracket
+(``D = 1.614``) 0.072, 0.125, 0.157, 0.179 for ``n = 6 ... 9``, then 0.170,
+0.159, 0.150.  What stops the growth is rule d for every choice: each robot
+must stay strictly outside the line through its neighbours wherever the
+three are in their discs, so its height over that chord must exceed about
+twice the smallest radius, while the exterior angles of the cycle sum to
+``2 pi``.  Some robot turns by at most ``2 pi / n``, its height is at most
+``(D - 2 rho) s`` with ``s = sin(min(2 pi / n, pi / 2))``, hence
+``rho <= D s / (2 (1 + s))``; for ``n`` robots on a ring of radius ``R``
+the height is ``R (1 - cos(2 pi / n))`` and the gap ``2 R sin(pi / n) < D``, so
+``rho < ~ pi D / (2 n)``: discs shrink like ``1 / n`` once the ring is as
+large as the gaps allow (1000 robots: 0.0028 around the 64-gon, 0.28
+around a 1024-gon of radius 100, against ``pi D / (2 n)`` = 0.0031 and
+0.31; the radial scan finds that large ring).  What would lift the limit is capture
+rule d's other half: a cycle that is not convex still captures when the
+robots on its convex hull do, the others being extra obstacles.  A
+guarantee that, for every choice, a fixed sub-cycle captures would leave
+the other robots' discs bound only by rules b and o; corral does not claim
+that (:func:`is_capturing` keeps rule d at every robot).
+
+best_cage
+---------
+:func:`best_cage` builds the plain formation, the candidate strategies
+(for maximal discs the circles without extra clearance: the radial scan
+searches that offset itself), and extra robots where they go on an even
+ring (the enclosing circle; the subset circle around a convex object);
+it screens them by a coarse radial scan (maximal) or a coarse uniform
+radius (uniform), and gives the best three (the screen misses what the
+center search adds) and the plain formation their discs; the result
+names the strategy and clearance it came from.
 
 References
 ----------
@@ -82,47 +142,59 @@ References
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from functools import lru_cache
 from typing import NamedTuple
 
 import numpy as np
 
 from ._checks import as_bool, as_int, as_radius, as_rng, as_robots, freeze
-from ._geometry import close_pairs, nearest_on_polygon, signed_area
+from ._geometry import close_pairs, signed_area
 from .capture import check_capture
 from .errors import InfeasibleError, InvalidParameterError
 from .formation import STRATEGIES, Formation, formation
 from .shapes import Shape, as_shape
 from .tolerance import Tolerance, as_tolerance
-from .width import width
 
 __all__ = ["CapturingDiscs", "best_cage", "capturing_discs", "is_capturing"]
 
 # Numeric constants: floating-point guards and search sizes.  The margins of
 # the guarantee are Tolerance fields (disc_slack, disc_contact, collinear).
 _TINY = 1e-300  # guards divisions by lengths that underflow
-_ON_B = 1e-12  # a point of K closer than this to B lies on B (r = 0): use an edge normal
-_GROWN_QUAD_SEGS = 8  # buffer segments per quarter turn of the polygon of K = B + D(r)
+_NOT_CONVEX = 1e-12  # a robot not right of its neighbours' line: its row's bound is below 0
+_IMPLIED = 1e-9  # a row is dropped as implied by the radius bounds only with this to spare
 _REACH_GROWTH = 1e-9  # relative growth of the robots-apart search reach (rounding) ...
 _REACH_ROUNDING = 1e-12  # ... and this fraction of W + 2r on top
-_OPTION_TWO_BLOCKS = 8  # row blocks of option II, each with one row per gap
-_UNIFORM_PRECISION = 1e-6  # relative precision of the uniform radius (bisection) ...
+_OPTION_TWO_BLOCKS = 8  # rows of option II per gap ...
+_PAIRS = 4  # ... for the best of this many pairs of candidate normals
+_SIMPLEX_ROBOTS = 64  # the center search's programs: simplex up to this many robots, else IPM
+_GRID_VERTICES = 64  # up to this many vertices of B, every row reads all of them ...
+_FIRST_WINDOW = 4  # ... beyond, a window of 2 * 4 + 1 vertices around each gap line's nearest
+_WINDOW_REACH = 0.5  # the windows reach this many W + 2r beyond the rows' needs (for normals)
+_SUPPORT_ROUNDING = 1e-13  # support values found by angle grow by this many B's perimeter
+_TREE_EDGES = 64  # beyond this many edges of A, distances to A through an STRtree
+_UNIFORM_PRECISION = 1e-6  # relative precision of the uniform radius ...
 _UNIFORM_FLOOR = 1e-6  # ... at least this fraction of W + 2r
-_UNIFORM_ROUNDS = 40  # bisection rounds of the uniform radius
+_UNIFORM_ROUNDS = 60  # regula falsi rounds of the uniform radius
 _UNIFORM_CAP = 1e6  # the uniform radius is sought below this many W + 2r
 _LP_SHRINK = 1e-9  # relative shrink of the max-min radius before the max-sum program
 _ROUNDING_TRIES = 8  # shrinks of solver radii until every row holds ...
 _ROUNDING_SHRINK = 1e-6  # ... each by this fraction ...
 _ROUNDING_STEP = 1e-12  # ... and this fraction of W + 2r
-_MOVE_SHARE = 0.3  # share of the centers a local-search step moves (at least 2)
-_FIRST_STEP = 0.25  # first local-search step, per smallest radius ...
+_SCAN_POINTS = 8  # offsets along the bisectors tried by the radial scan ...
+_SCAN_REFINE = 6  # ... and golden-section steps around the best of them
+_FIRST_STEP = 0.25  # first trust region of the center search, per smallest radius ...
 _SMALLEST_FIRST_STEP = 1e-3  # ... at least this fraction of W + 2r
-_STEP_GROWTH, _STEP_DECAY = 1.3, 0.93  # the step after a success, after a failure
-_SMALLEST_STEP = 1e-7  # the local search stops below this step, per W + 2r
-_BETTER = 1e-9  # relative gain a local-search step must bring ...
-_SAME = 1e-12  # ... in the smallest radius, or in the sum with the smallest radius kept
+_STEP_GROWTH, _STEP_DECAY = 2.0, 0.3  # the trust region after a good step, after a failed one
+_GOOD_GAIN = 0.5  # a step is good when it brings this share of the predicted gain
+_SMALLEST_STEP = 1e-7  # the center search stops below this trust region, per W + 2r ...
+_CONVERGED = 1e-9  # ... or when the predicted relative gain is below this
+_BETTER = 1e-9  # relative gain a step must bring to be kept
+_REFRESH = 6  # the center search measures its slopes again after this many updates
+_PATIENCE, _SLOW = 4, 1e-3  # the search stops when 4 steps gained less than 0.1 %
+_FD_STEP = 1e-7  # finite-difference step of the center search, per W + 2r
 _COARSE_PRECISION = 1e-2  # relative precision of best_cage's screening of uniform radii
-_SCREENED = 3  # formations best_cage re-solves exactly after the screening
+_SCREEN_POINTS = 5  # offsets of best_cage's screening scan for maximal discs
+_SCREENED = 3  # formations best_cage re-solves exactly after screening uniform discs ...
+_REFINED = 3  # ... and gives maximal discs after screening for them (and the plain one)
 
 
 @dataclass(frozen=True, eq=False)
@@ -228,7 +300,7 @@ class CapturingDiscs:
         }
 
 
-# ----------------------------------------------------------------------------- rows
+# ----------------------------------------------------------------------------- frame
 
 
 def _unit(v):
@@ -237,40 +309,141 @@ def _unit(v):
 
 def _right(e):
     """``e`` turned clockwise by a right angle."""
-    return np.stack([e[..., 1], -e[..., 0]], -1)
+    out = np.empty_like(e)
+    out[..., 0] = e[..., 1]
+    out[..., 1] = -e[..., 0]
+    return out
+
+
+def _dot(a, b):
+    """Dot products of 2-vectors along the last axis (broadcasting)."""
+    return a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1]
+
+
+def _shift(X, k: int):
+    """``X[(i + k) % n]`` along the first axis (faster than ``np.roll``)."""
+    return np.concatenate([X[k:], X[:k]]) if k > 0 else np.concatenate([X[k:], X[:len(X) + k]])
 
 
 def _bisectors(C):
     """Outer unit bisectors of the CCW polygon ``C`` at its vertices."""
-    e1 = _unit(C - np.roll(C, 1, axis=0))
-    e2 = _unit(np.roll(C, -1, axis=0) - C)
+    e1 = _unit(C - _shift(C, -1))
+    e2 = _unit(_shift(C, 1) - C)
     return _unit(_right(e1) + _right(e2))
 
 
-def _line_terms(ca, cb, y, side):
-    """h, t of points y (..., 2) to the directed lines ca -> cb (n, 2).
+class _Frame:
+    """The scene the rows are built in: ``A``, ``B`` (CCW), ``r``, ``D`` and the
+    tolerance, moved so that ``B``'s first vertex is the origin (products of
+    coordinates far from the origin lose no precision then)."""
 
-    side=+1 measures to the left, -1 to the right.  Returns h, t, g with
-    broadcasting y (n, m, 2) or (n, 2).
+    def __init__(self, A: Shape, B: np.ndarray, r: float, D: float, tol: Tolerance):
+        import shapely
+
+        self.origin = B[0].copy()
+        self.A = A.moved((-self.origin[0], -self.origin[1], 0.0))
+        self.B = B - self.origin
+        self.r, self.D, self.tol = r, D, tol
+        self.m = tol.disc_slack * D  # the slack of the strict rules
+        E = np.roll(self.B, -1, axis=0) - self.B
+        self.O = _unit(_right(E))  # outward edge normals
+        self.ctr = self.B.mean(0)
+        self.rad = float(np.hypot(*(self.B - self.ctr).T).max())
+        # the edge normals' angles, increasing over one turn from edge 0's
+        th = np.arctan2(self.O[:, 1], self.O[:, 0])
+        self.theta = th[0] + np.r_[0.0, np.cumsum(np.diff(th) % (2 * np.pi))]
+        # rounding of the support values found through theta (module docstring)
+        self.pad = _SUPPORT_ROUNDING * float(np.hypot(E[:, 0], E[:, 1]).sum() + self.rad)
+        self.A_center = self.A.exterior.mean(0)
+        self.A_radius = float(np.hypot(*(self.A.exterior - self.A_center).T).max())
+        rings = (self.A.exterior, *self.A.holes)
+        self._edges = None
+        if sum(len(q) for q in rings) > _TREE_EDGES:  # nearest edges through a tree
+            ends = np.concatenate([np.stack([q, np.roll(q, -1, axis=0)], 1) for q in rings])
+            self._edges = shapely.STRtree(shapely.linestrings(ends))
+        else:
+            self._boundary = self.A.geometry.boundary
+
+    def signed_distance(self, P: np.ndarray) -> np.ndarray:
+        """Distance of points (n, 2) to ``A``'s boundary, negative inside."""
+        import shapely
+
+        pts = shapely.points(P)
+        if self._edges is None:
+            dist = shapely.distance(self._boundary, pts)
+        else:
+            dist = self._edges.query_nearest(pts, return_distance=True, all_matches=False)[1]
+        inside = shapely.contains_xy(self.A.geometry, P[:, 0], P[:, 1])
+        return np.where(inside, -dist, dist)
+
+    def support_vertex(self, nu: np.ndarray) -> np.ndarray:
+        """The vertex of ``B`` farthest in the unit directions nu (..., 2)."""
+        phi = np.arctan2(nu[..., 1], nu[..., 0])
+        t0 = self.theta[0]
+        return np.searchsorted(self.theta, t0 + (phi - t0) % (2 * np.pi)) % len(self.B)
+
+    def support(self, nu: np.ndarray) -> np.ndarray:
+        """Support values of ``K = B + D(r)`` in the unit directions nu (..., 2)."""
+        k = len(self.B)
+        if k <= _GRID_VERTICES:
+            return (nu @ self.B.T).max(-1) + self.r
+        near = (self.support_vertex(nu)[..., None] + np.arange(-2, 3)) % k
+        return _dot(self.B[near], nu[..., None, :]).max(-1) + self.r + self.pad
+
+
+class _Window(NamedTuple):
+    """Vertices of ``B`` near each gap line: every vertex closer than the
+    window's threshold is among them (all of ``B`` for small ``B``)."""
+
+    idx: np.ndarray  # (L, w) vertex indices, counter-clockwise
+    H: np.ndarray  # (L, w) their distances left of the gap lines
+    cyclic: bool  # the window is all of B: its last vertex is joined to its first
+
+
+def _window(F: _Frame, C, lam, thr) -> _Window:
+    """The vertices of ``B`` that lie less than ``thr`` (L,) left of the lines
+    through C (L, 2) with inner normals lam, with their neighbours.
+
+    ``B`` is convex, so a vertex's distance to a line is unimodal along its
+    boundary: around the nearest vertex (found by its edge normals'
+    angles), the window grows until both its ends are at least ``thr``
+    away; every vertex outside is then at least as far as an end.
     """
+    B = F.B
+    k = len(B)
+    off = _dot(lam, C)[:, None]
+    if k > _GRID_VERTICES:
+        s = F.support_vertex(-lam)
+        w = _FIRST_WINDOW
+        while 2 * w + 1 < k:
+            idx = (s[:, None] + np.arange(-w, w + 1)) % k
+            H = _dot(B[idx], lam[:, None, :]) - off
+            if (np.minimum(H[:, 0], H[:, -1]) >= thr).all():
+                return _Window(idx, H, False)
+            w *= 2
+    idx = np.broadcast_to(np.arange(k), (len(C), k))
+    return _Window(idx, lam @ B.T - off, True)
+
+
+def _line_terms(ca, cb, y, side):
+    """h, t, g of points y (n, 2) to the directed lines ca -> cb (n, 2): the
+    distance ``h`` to the left (``side=+1``) or right (``-1``), the foot at
+    ``ca + t (cb - ca)`` and the length ``g = |cb - ca|``."""
     e = cb - ca
     g = np.hypot(e[:, 0], e[:, 1])
     d = e / g[:, None]
-    lam = side * np.stack([-d[:, 1], d[:, 0]], -1)
-    if y.ndim == 3:
-        rel = y - ca[:, None, :]
-        h = (rel * lam[:, None, :]).sum(-1)
-        t = (rel * d[:, None, :]).sum(-1) / g[:, None]
-    else:
-        rel = y - ca
-        h = (rel * lam).sum(-1)
-        t = (rel * d).sum(-1) / g
-    return h, t, g
+    rel = y - ca
+    h = side * (rel[:, 1] * d[:, 0] - rel[:, 0] * d[:, 1])
+    return h, _dot(rel, d) / g, g
+
+
+# ----------------------------------------------------------------------------- rows
 
 
 @dataclass
 class _Rows:
-    """Constraint rows ``sum_k a_k rho_{j_k} <= b`` (at most 3 terms each)."""
+    """Constraint rows ``sum_k a_k rho_{j_k} <= b`` (at most 3 terms, every
+    ``a_k >= 0``)."""
 
     idx: np.ndarray  # (R, 3) int, -1 unused
     coef: np.ndarray  # (R, 3)
@@ -301,246 +474,252 @@ class _Rows:
 
 
 def _rows(idx, coef, b) -> _Rows:
-    idx = np.asarray(idx, dtype=np.int64).reshape(len(b), -1)
-    coef = np.asarray(coef, dtype=np.float64).reshape(len(b), -1)
-    pad = 3 - idx.shape[1]
-    if pad:
-        idx = np.concatenate([idx, -np.ones((len(b), pad), np.int64)], 1)
-        coef = np.concatenate([coef, np.zeros((len(b), pad))], 1)
-    return _Rows(idx, coef, np.asarray(b, dtype=np.float64))
-
-
-def _per_gap_common(rows: _Rows, owner, n):
-    """The largest common radius the rows of each gap allow (n,)."""
-    out = np.full(n, np.inf)
-    np.minimum.at(out, owner, rows.common())
-    return out
-
-
-# ----------------------------------------------------------------------------- normals
-
-
-def _nearest(pts, poly):
-    """Nearest points of the closed polygon boundary to pts (n, 2)."""
-    return np.stack(nearest_on_polygon(pts[:, 0], pts[:, 1], poly), -1)
-
-
-def _normal_at(B, r, Y):
-    """Outward unit normals of K = B + D(r) near boundary points Y (n, 2)."""
-    q = _nearest(Y, B)
-    v = Y - q
-    dist = np.hypot(v[:, 0], v[:, 1])
-    # points on B itself (r = 0): the normal of the nearest edge
-    e = np.roll(B, -1, axis=0) - B
-    o = _unit(np.stack([e[:, 1], -e[:, 0]], -1))
-    rel = Y[:, None, :] - B[None]
-    d = np.abs(rel[..., 0] * e[None, :, 1] - rel[..., 1] * e[None, :, 0]) / np.hypot(*e.T)[None]
-    edge_n = o[np.argmin(d, 1)]
-    return np.where((dist > _ON_B)[:, None], _unit(v), edge_n)
-
-
-@lru_cache(maxsize=16)
-def _grown(data: bytes, shape: tuple, r: float) -> np.ndarray:
-    import shapely
-
-    B = np.frombuffer(data).reshape(shape)
-    grown = shapely.Polygon(B).buffer(r, quad_segs=_GROWN_QUAD_SEGS)
-    return np.asarray(grown.exterior.coords)[:-1]
-
-
-def _chord_normals(B, r, C, nxt):
-    """Normals of K where the gap lines enter and leave it (nan if they miss)."""
-    K = _grown(B.tobytes(), B.shape, r) if r > 0 else B
-    e = nxt - C
-    g = np.hypot(e[:, 0], e[:, 1])
-    d = e / g[:, None]
-    lam = np.stack([-d[:, 1], d[:, 0]], -1)
-    rel = K[None] - C[:, None]
-    h = (rel * lam[:, None]).sum(-1)
-    s = (rel * d[:, None]).sum(-1)
-    h2, s2 = np.roll(h, -1, 1), np.roll(s, -1, 1)
-    cross = (h > 0) != (h2 > 0)
-    lamb = np.where(cross, h / np.where(h != h2, h - h2, 1.0), np.nan)
-    sc = s + np.nan_to_num(lamb) * (s2 - s)
-    s_in = np.where(cross, sc, np.inf).min(1)
-    s_out = np.where(cross, sc, -np.inf).max(1)
-    hit = np.isfinite(s_in)
-    ya = C + np.where(hit, s_in, 0.0)[:, None] * d
-    yb = C + np.where(hit, s_out, 0.0)[:, None] * d
-    na, nb = _normal_at(B, r, ya), _normal_at(B, r, yb)
-    return hit, na, nb
-
-
-def _normal_candidates(B, r, C):
-    """Candidate normals ``nu_i`` (at the gap's first disc) and ``nu_{i+1}``
-    (at its second) of option II: toward the nearest point of ``B``, the
-    bisector, and where the gap line enters / leaves ``K``."""
-    nxt = np.roll(C, -1, axis=0)
-    bis = _bisectors(C)
-    near = _unit(C - _nearest(C, B))
-    hit, na, nb = _chord_normals(B, r, C, nxt)
-    ca = [near, bis, np.where(hit[:, None], na, near)]
-    cb = [np.roll(near, -1, 0), np.roll(bis, -1, 0),
-          np.where(hit[:, None], nb, np.roll(near, -1, 0))]
-    return ca, cb
-
-
-def _support(B, r, nu):
-    return (nu @ B.T).max(1) + r
-
-
-# ----------------------------------------------------------------------------- constraints
+    """Rows from up to three columns of radius indices and of coefficients
+    (each (R,) or a scalar) and the bounds (R,)."""
+    b = np.asarray(b, dtype=np.float64).ravel()
+    I = np.full((len(b), 3), -1, dtype=np.int64)
+    A = np.zeros((len(b), 3))
+    for k, (ix, cf) in enumerate(zip(idx, coef)):
+        I[:, k], A[:, k] = ix, cf
+    return _Rows(I, A, b)
 
 
 class _Constraints(NamedTuple):
-    """The rows for fixed centers: ``common`` must all hold; for every gap
-    ``i`` the rows of option I owned by ``i`` or those of option II must."""
+    """The rows for fixed centers.  ``common`` must all hold: one row of rule
+    b per robot, one of rule c per gap, one of rule d per robot, then the
+    robots-apart rows; for every gap ``i`` the rows of option I owned by
+    ``i`` or the eight rows of option II owned by ``i`` must.  A gap without
+    option I rows needs nothing more (the common rows imply them); a gap
+    whose option I cannot hold has one row ``b = -inf``."""
 
     common: _Rows
     one: _Rows
-    one_owner: np.ndarray  # (rows of one,) gap index
-    two: _Rows
-    two_owner: np.ndarray  # (rows of two,) gap index
+    one_owner: np.ndarray  # (rows of one,) gap index, sorted
+    two: _Rows  # eight consecutive rows per gap of two_gaps
+    two_gaps: np.ndarray  # (k,) the gaps with option II rows, sorted
 
 
-def _cols(*cols):
-    return np.stack(cols, 1)
-
-
-def _option_two(B, r, D, C, nxt, nu, nuj, z_h, z_t, m, beta, betaj, collinear) -> _Rows:
-    """Option II rows of every gap for one pair of normals (block-major:
-    row ``k n + i`` is block ``k`` of gap ``i``)."""
-    n = len(C)
+def _common_rows(F: _Frame, C, g, nxt, prv):
+    """Rules b, c, d and o (module docstring), and the upper bound ``U`` (n,)
+    they put on each radius (for ``rho >= 0``)."""
+    n, r, m, D = len(C), F.r, F.m, F.D
     i = np.arange(n)
-    j = (i + 1) % n
-    sep_i = (nu * C).sum(1) - beta - m
-    sep_j = (nuj * nxt).sum(1) - betaj - m
-    w_j = beta - (nu * nxt).sum(1)
-    w_i = betaj - (nuj * C).sum(1)
-    det = nu[:, 0] * nuj[:, 1] - nu[:, 1] * nuj[:, 0]
-    ok_det = np.abs(det) > collinear  # parallel normals: the wedge has no apex
-    sdet = np.where(ok_det, det, 1.0)
-    o = np.stack([(beta * nuj[:, 1] - betaj * nu[:, 1]) / sdet,
-                  (nu[:, 0] * betaj - nuj[:, 0] * beta) / sdet], -1)
-    ho, to, go = _line_terms(C, nxt, o, -1)
-    d_i = D - np.hypot(*(C - o).T) - m
-    d_j = D - np.hypot(*(nxt - o).T) - m
-    bad = np.where(ok_det, 0.0, -np.inf)
-    one, zero = np.ones(n), np.zeros(n)
-    ij = np.stack([i, j], 1)
-    blocks = [
-        (ij, _cols(one, zero), sep_i + bad),
-        (ij, _cols(zero, one), sep_j + bad),
-        (ij, _cols(zero, one), w_j + bad),
-        (ij, _cols(one, zero), w_i + bad),
-        (ij, _cols(ho / go + np.abs(1 - to), ho / go + np.abs(to)),
-         np.where(ho > 0, ho - m, -np.inf) + bad),
-        (ij, _cols(z_h / go + np.abs(1 - z_t), z_h / go + np.abs(z_t)),
-         np.where(z_h > 0, z_h - m, -np.inf)),
-        (ij, _cols(one, zero), d_i + bad),
-        (ij, _cols(zero, one), d_j + bad),
-    ]
-    return _rows(np.concatenate([b[0] for b in blocks]), np.concatenate([b[1] for b in blocks]),
-                 np.concatenate([b[2] for b in blocks]))
-
-
-def _apart_rows(C, dA, r, D, tol: Tolerance) -> _Rows | None:
-    """Rule o: ``rho_i + rho_j <= |c_i - c_j| - 2r`` for every pair that
-    could bind, or None.
-
-    The other rows bound each radius: ``rho_i <= dA_i - r`` (rule b) and
-    ``rho_i <= D - g`` for both gaps at ``i`` (rule c, with ``rho >= 0``), so
-    a pair farther apart than ``2r + u_i + u_j`` cannot bind; the search
-    reaches ``2r + 2 max(u)``.
-    """
-    g_next = np.hypot(*(np.roll(C, -1, axis=0) - C).T)
-    u = np.minimum(dA - r, D - np.maximum(g_next, np.roll(g_next, 1)))
-    u = max(float(np.max(u, initial=0.0)), 0.0)
-    reach = 2 * r + 2 * min(u, D) * (1 + _REACH_GROWTH) + _REACH_ROUNDING * D
-    pi_, pj_, dij = close_pairs(C, reach)
-    if not len(pi_):
-        return None
-    # a contact, not a strict rule: only a rounding hair of slack
-    return _rows(np.c_[pi_, pj_], np.ones((len(pi_), 2)), dij - 2 * r - tol.disc_contact * D)
-
-
-def _common_rows(A: Shape, r, D, C, m, tol: Tolerance) -> _Rows:
-    """Rules b, o, c and d (module docstring), in that order."""
-    n = len(C)
-    i = np.arange(n)
-    j = (i + 1) % n
-    p = (i - 1) % n
-    nxt, prv = C[j], C[p]
-    dA = A.signed_distance(C)
-    rows = [_rows(i[:, None], np.ones((n, 1)), dA - r)]  # b. no overlap
+    j, p = _shift(i, 1), _shift(i, -1)
+    gap_b = D - g - m
+    # d. C[i] right of prv -> nxt; where it is not, the row cannot hold (b < 0)
+    # but its allowance still tells the search how far off it is
+    h, t, L = _line_terms(prv, nxt, C, -1)
+    conv_b = np.where(h > 0, h - m, h - m - _NOT_CONVEX * D)
+    # b. a center outside A's bounding circle is at least this far from A; where
+    # that alone implies the row, the exact distance is not needed
+    other = np.minimum(np.minimum(gap_b, gap_b[p]), conv_b)
+    dA = np.hypot(*(C - F.A_center).T) - F.A_radius
+    near = _binds(np.maximum(other, 0.0), dA - r)
+    if near.any():
+        dA[near] = F.signed_distance(C[near])
+    U = np.maximum(np.minimum(dA - r, other), 0.0)
+    rows = [_rows([i], [1.0], dA - r),  # b. no overlap
+            _rows([i, j], [1.0, 1.0], gap_b),  # c. gaps
+            _rows([p, i, j], [np.maximum(h / L + np.abs(1 - t), 0.0), 1.0,
+                              np.maximum(h / L + np.abs(t), 0.0)], conv_b)]
     if r > 0:
-        apart = _apart_rows(C, dA, r, D, tol)  # o. robots apart
+        apart = _apart_rows(C, U, F)
         if apart is not None:
             rows.append(apart)
-    g = np.hypot(*(nxt - C).T)
-    rows.append(_rows(np.c_[i, j], np.ones((n, 2)), D - g - m))  # c. gaps
-    # d. convexity at every vertex: C[i] right of prv -> nxt
-    h, t, L = _line_terms(prv, nxt, C, -1)
-    rows.append(_rows(np.c_[p, i, j],
-                      np.c_[h / L + np.abs(1 - t), np.ones(n), h / L + np.abs(t)],
-                      np.where(h > 0, h - m, -np.inf)))
-    return _Rows.join(rows)
+    return _Rows.join(rows), U
 
 
-def _option_one(B, r, C, hv, tv, gv, m):
-    """Rule e, option I: every vertex of ``B`` left of every gap line by
-    more than ``r``.  Returns the rows and their gaps."""
-    n, kk = len(C), B.shape[0]
-    i = np.arange(n)
-    j = (i + 1) % n
-    ci = hv / gv[:, None] + np.abs(1 - tv)
-    cj = hv / gv[:, None] + np.abs(tv)
-    bI = np.where(hv - r > 0, hv - r - m, -np.inf)
-    rows = _rows(np.stack([np.repeat(i, kk), np.repeat(j, kk)], 1),
-                 np.c_[ci.ravel(), cj.ravel()], bI.ravel())
-    return rows, np.repeat(i, kk)
+def _apart_rows(C, U, F: _Frame) -> _Rows | None:
+    """Rule o: ``rho_i + rho_j <= |c_i - c_j| - 2r`` (and the contact hair)
+    for every pair the bounds ``U`` leave room to bind, or None."""
+    contact = F.tol.disc_contact * F.D
+    u = min(float(U.max(initial=0.0)), F.D)
+    reach = 2 * F.r + contact + 2 * u * (1 + _REACH_GROWTH) + _REACH_ROUNDING * F.D
+    pi_, pj_, dij = close_pairs(C, reach)
+    b = dij - 2 * F.r - contact
+    keep = _binds(U[pi_] + U[pj_], b)
+    if not keep.any():
+        return None
+    return _rows([pi_[keep], pj_[keep]], [1.0, 1.0], b[keep])
 
 
-def _option_two_best(B, r, D, C, hv, tv, m, tol: Tolerance):
-    """Rule e, option II with the best pair of candidate normals per gap
-    (the one whose rows allow the largest common radius).  Returns the rows
-    and their gaps."""
+def _binds(most, b):
+    """Whether a row ``... <= b`` can bind when the bounds let its left side
+    reach ``most``: rows that cannot are implied by the bounds and dropped."""
+    return ~(most * (1 + _IMPLIED) <= b)
+
+
+def _option_one(F: _Frame, C, d, lam, g, U, S):
+    """Rule e, option I: every vertex of ``B`` left of every gap line by more
+    than ``r``, only the rows the bounds do not imply.  Returns the rows,
+    their gaps, the gaps that need option II (option I cannot hold or has
+    rows)."""
+    B, r, m = F.B, F.r, F.m
+    n = len(C)
+    j = _shift(np.arange(n), 1)
+    # the largest rho_i, rho_j the bounds allow, and their largest sum
+    Ui, Uj = U, U[j]
+    x1 = np.minimum(Ui, S)
+    y1 = np.minimum(Uj, np.maximum(S - x1, 0.0))
+    y2 = np.minimum(Uj, S)
+    x2 = np.minimum(Ui, np.maximum(S - y2, 0.0))
+    most = np.minimum(Ui + Uj, S)
+    # a vertex this far from the line has an implied row: h (1 - most / g) >=
+    # r + m + (1/2 + tau) most, with |t - 1/2| <= tau for every vertex
+    tau = (np.hypot(*(0.5 * (C + C[j]) - F.ctr).T) + F.rad) / g
+    with np.errstate(divide="ignore", invalid="ignore"):
+        far = np.where(most < g, (r + m + (0.5 + tau) * most) / (1 - most / g), np.inf)
+    far = far * (1 + _IMPLIED)
+    win = _window(F, C, lam, far)
+    H = win.H
+    never = H.min(1) <= r
+    gi, q = np.nonzero((H < far[:, None]) & ~never[:, None])
+    vi = win.idx[gi, q]
+    h = H[gi, q]
+    gg = g[gi]
+    t = _dot(B[vi] - C[gi], d[gi]) / gg
+    ci, cj, b = h / gg + np.abs(1 - t), h / gg + np.abs(t), h - r - m
+    keep = _binds(np.maximum(ci * x1[gi] + cj * y1[gi], ci * x2[gi] + cj * y2[gi]), b)
+    gi = gi[keep]
+    bad = np.flatnonzero(never)
+    owner = np.concatenate([gi, bad])
+    ones = np.ones(len(bad))
+    rows = _rows([owner, j[owner]], [np.concatenate([ci[keep], ones]),
+                                     np.concatenate([cj[keep], ones])],
+                 np.concatenate([b[keep], np.full(len(bad), -np.inf)]))
+    order = np.argsort(owner, kind="stable")
+    needs_two = never.copy()
+    needs_two[gi] = True
+    return rows.take(order), owner[order], needs_two
+
+
+def _nearest(P, V, cyclic: bool):
+    """Nearest points (L, 2) to the points P (L, 2) of the vertex chains
+    V (L, w, 2), closed when ``cyclic``."""
+    a, b = (V, np.concatenate([V[:, 1:], V[:, :1]], 1)) if cyclic else (V[:, :-1], V[:, 1:])
+    e = b - a
+    rel = P[:, None] - a
+    ee = np.maximum(_dot(e, e), np.finfo(float).tiny)
+    q = a + np.clip(_dot(rel, e) / ee, 0.0, 1.0)[..., None] * e
+    dq = P[:, None] - q
+    k = np.argmin(_dot(dq, dq), 1)
+    return q[np.arange(len(P)), k]
+
+
+def _option_two(F: _Frame, C, nxt, d, lam, g, gaps, bis):
+    """Rule e, option II for the given gaps, with the pair of candidate
+    normals whose rows allow the largest common radius: eight rows per gap
+    (gap-major).  The candidates at each disc: toward the nearest point of
+    ``B`` and the bisector."""
+    B, r, m, D = F.B, F.r, F.m, F.D
+    j = _shift(np.arange(len(C)), 1)
+    Cs, Ns, ds, ls, gs = C[gaps], nxt[gaps], d[gaps], lam[gaps], g[gaps]
+    k = np.arange(len(gaps))
+    # the nearest points lie among the vertices near the line and near both discs
+    base = B[F.support_vertex(-ls)]
+    reach = np.maximum(np.hypot(*(Cs - base).T), np.hypot(*(Ns - base).T))
+    win = _window(F, Cs, ls, np.minimum(reach, _WINDOW_REACH * D))
+    V = B[win.idx]
+    # a point of K well inside (the innermost, for small B)
+    inner = B[F.support_vertex(ls)] if not win.cyclic else V[k, np.argmax(win.H, 1)]
+    z_h = _dot(inner - Cs, ls) + r
+    z_t = _dot(inner - Cs, ds) / gs
+    ends = np.concatenate([Cs, Ns])
+    near = _unit(ends - _nearest(ends, np.concatenate([V, V]), win.cyclic))
+    nu = np.concatenate([near[None, :len(k)], bis[None, gaps]])  # (2, k, 2) at disc i ...
+    nuj = np.concatenate([near[None, len(k):], bis[None, j[gaps]]])  # ... and at disc i + 1
+    beta, betaj = F.support(nu), F.support(nuj)  # (2, k)
+    # single-radius bounds of one normal: disc i strictly outside H_i and disc
+    # i + 1 inside it; disc i + 1 strictly outside H_{i+1} and disc i inside it
+    sep_i, w_j = _dot(nu, Cs) - beta - m, beta - _dot(nu, Ns)
+    sep_j, w_i = _dot(nuj, Ns) - betaj - m, betaj - _dot(nuj, Cs)
+    # the apex o of the wedge, per pair (2, 2, k): a-major
+    a, b = nu[:, None], nuj[None]
+    det = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+    bad = np.where(np.abs(det) > F.tol.collinear, 0.0, -np.inf)  # parallel: no apex
+    sdet = np.where(bad == 0, det, 1.0)
+    ba, bb_ = beta[:, None], betaj[None]
+    ox = (ba * b[..., 1] - bb_ * a[..., 1]) / sdet
+    oy = (a[..., 0] * bb_ - b[..., 0] * ba) / sdet
+    rx, ry = ox - Cs[:, 0], oy - Cs[:, 1]
+    ho = rx * ds[:, 1] - ry * ds[:, 0]  # the apex right of the gap line ...
+    to = (rx * ds[:, 0] + ry * ds[:, 1]) / gs  # ... with its foot here
+    d_i = D - np.hypot(rx, ry) - m
+    d_j = D - np.hypot(ox - Ns[:, 0], oy - Ns[:, 1]) - m
+    ho_i, ho_j = ho / gs + np.abs(1 - to), ho / gs + np.abs(to)
+    ho_b = np.where(ho > 0, ho - m, -np.inf)
+    z_i, z_j = z_h / gs + np.abs(1 - z_t), z_h / gs + np.abs(z_t)
+    z_b = np.where(z_h > 0, z_h - m, -np.inf)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        allow = np.minimum(np.minimum(np.minimum(sep_i, w_j)[:, None],
+                                      np.minimum(sep_j, w_i)[None]),
+                           np.minimum(np.minimum(d_i, d_j), z_b / (z_i + z_j)))
+        allow = np.minimum(allow, np.where(ho_i + ho_j > 0, ho_b / (ho_i + ho_j), ho_b)) + bad
+    pick = np.argmax(allow.reshape(_PAIRS, -1), 0)  # the first best pair
+    pa, pb = pick // 2, pick % 2
+
+    def at(X):
+        return X.reshape(_PAIRS, -1)[pick, k]
+
+    L = len(k)
+    ci, cj, bnd = np.zeros((L, 8)), np.zeros((L, 8)), np.empty((L, 8))
+    ci[:, [0, 3, 6]] = 1.0
+    cj[:, [1, 2, 7]] = 1.0
+    ci[:, 4], cj[:, 4], ci[:, 5], cj[:, 5] = at(ho_i), at(ho_j), z_i, z_j
+    for col, v in enumerate((sep_i[pa, k], sep_j[pb, k], w_j[pa, k], w_i[pb, k], at(ho_b),
+                             z_b, at(d_i), at(d_j))):
+        bnd[:, col] = v
+    bnd += at(bad)[:, None]
+    bnd[:, 5] = z_b  # the innermost point's row does not need the apex
+    ii = np.repeat(gaps, _OPTION_TWO_BLOCKS)
+    return _rows([ii, j[ii]], [ci.ravel(), cj.ravel()], bnd.ravel())
+
+
+def _constraints(F: _Frame, C: np.ndarray) -> _Constraints:
+    """The rows of every rule for centers C (n, 2) CCW, in the frame ``F``."""
     n = len(C)
     i = np.arange(n)
-    nxt = np.roll(C, -1, axis=0)
-    owner = np.tile(i, _OPTION_TWO_BLOCKS)
-    z_h = hv.max(1) + r
-    z_t = tv[i, np.argmax(hv, 1)]
-    cands_a, cands_b = _normal_candidates(B, r, C)
-    beta_a = [_support(B, r, nu) for nu in cands_a]
-    beta_b = [_support(B, r, nu) for nu in cands_b]
-    best, best_val = None, np.full(n, -np.inf)
-    for nu_a, be_a in zip(cands_a, beta_a):
-        for nu_b, be_b in zip(cands_b, beta_b):
-            rows = _option_two(B, r, D, C, nxt, nu_a, nu_b, z_h, z_t, m, be_a, be_b,
-                               tol.collinear)
-            val = _per_gap_common(rows, owner, n)
-            if best is None:
-                best = rows
-            else:
-                sel = np.tile(val > best_val, _OPTION_TWO_BLOCKS)
-                best = _Rows(np.where(sel[:, None], rows.idx, best.idx),
-                             np.where(sel[:, None], rows.coef, best.coef),
-                             np.where(sel, rows.b, best.b))
-            best_val = np.maximum(best_val, val)
-    return best, owner
+    j, p = _shift(i, 1), _shift(i, -1)
+    nxt, prv = C[j], C[p]
+    e = nxt - C
+    g = np.hypot(e[:, 0], e[:, 1])
+    d = e / np.maximum(g, _TINY)[:, None]
+    lam = -_right(d)  # toward the inner side
+    common, U = _common_rows(F, C, g, nxt, prv)
+    one, one_owner, needs_two = _option_one(F, C, d, lam, g, U, np.maximum(F.D - g - F.m, 0.0))
+    gaps = np.flatnonzero(needs_two)
+    two = (_option_two(F, C, nxt, d, lam, g, gaps, _bisectors(C)) if len(gaps)
+           else _rows([], [], np.zeros(0)))
+    return _Constraints(common=common, one=one, one_owner=one_owner, two=two, two_gaps=gaps)
 
 
-def _constraints(A: Shape, B, r, D, C, tol: Tolerance) -> _Constraints:
-    """The rows of every rule for centers C (n, 2) CCW."""
-    n = len(C)
-    m = tol.disc_slack * D
-    nxt = np.roll(C, -1, axis=0)
-    hv, tv, gv = _line_terms(C, nxt, np.broadcast_to(B, (n,) + B.shape), +1)
-    one, one_owner = _option_one(B, r, C, hv, tv, gv, m)
-    two, two_owner = _option_two_best(B, r, D, C, hv, tv, m, tol)
-    return _Constraints(common=_common_rows(A, r, D, C, m, tol), one=one, one_owner=one_owner,
-                        two=two, two_owner=two_owner)
+def _options_per_gap(cons: _Constraints, n: int):
+    """The largest common radius option I and option II allow per gap (n,)
+    each: inf where the common rows imply option I, -inf where an option
+    has no rows that can hold."""
+    one = np.full(n, np.inf)
+    np.minimum.at(one, cons.one_owner, cons.one.common())
+    two = np.full(n, -np.inf)
+    if len(cons.two_gaps):
+        two[cons.two_gaps] = cons.two.common().reshape(-1, _OPTION_TWO_BLOCKS).min(1)
+    return one, two
+
+
+def _allowances(cons: _Constraints, n: int) -> np.ndarray:
+    """The largest common radius each part of the rules allows (5, n): per
+    robot rule b, per gap rule c, per robot rule d, per robot rule o, per
+    gap rule e.  Their minimum is the largest smallest radius for these
+    centers (every coefficient is ``>= 0``, so equal radii do best)."""
+    a = cons.common.common()
+    E = np.full((5, n), np.inf)
+    E[0], E[1], E[2] = a[:n], a[n:2 * n], a[2 * n:3 * n]
+    if len(a) > 3 * n:
+        pair = cons.common.idx[3 * n:, :2]
+        np.minimum.at(E[3], pair[:, 0], a[3 * n:])
+        np.minimum.at(E[3], pair[:, 1], a[3 * n:])
+    one, two = _options_per_gap(cons, n)
+    E[4] = np.maximum(one, two)
+    return E
 
 
 def _feasible(cons: _Constraints, rho) -> bool:
@@ -550,8 +729,9 @@ def _feasible(cons: _Constraints, rho) -> bool:
     n = len(rho)
     ok_one = np.ones(n, bool)
     np.logical_and.at(ok_one, cons.one_owner, cons.one.ok(rho))
-    ok_two = np.ones(n, bool)
-    np.logical_and.at(ok_two, cons.two_owner, cons.two.ok(rho))
+    ok_two = np.zeros(n, bool)
+    if len(cons.two_gaps):
+        ok_two[cons.two_gaps] = cons.two.ok(rho).reshape(-1, _OPTION_TWO_BLOCKS).all(1)
     return bool((ok_one | ok_two).all())
 
 
@@ -563,42 +743,292 @@ class _Discs(NamedTuple):
     radii: np.ndarray  # (n,)
 
 
-def _uniform_feasible(A, B, r, D, P, u, rho: float, tol: Tolerance) -> bool:
-    """Whether discs of radius ``rho`` moved out by ``rho`` along ``u`` pass."""
-    return _feasible(_constraints(A, B, r, D, P + rho * u, tol), np.full(len(P), rho))
+class _Look(NamedTuple):
+    """Centers, their allowances (:func:`_allowances`) and the largest
+    smallest radius they allow."""
+
+    centers: np.ndarray  # (n, 2)
+    allow: np.ndarray  # (5, n)
+    t: float
 
 
-def _uniform(A, B, r, D, P, tol: Tolerance, rel: float = _UNIFORM_PRECISION) -> _Discs:
+def _look(F: _Frame, C: np.ndarray) -> _Look:
+    """The allowances of centers C; a search may try degenerate centers
+    (coincident, folded): their rounding is ignored and they count as
+    allowing nothing."""
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        E = _allowances(_constraints(F, C), len(C))
+    E = np.where(np.isnan(E), -np.inf, E)
+    return _Look(C, E, float(E.min()))
+
+
+def _uniform(F: _Frame, P: np.ndarray, rel: float = _UNIFORM_PRECISION) -> _Discs:
     """The paper's uniform discs: the largest common radius ``rho`` (to the
-    relative precision ``rel``), each disc touching its robot from outside."""
+    relative precision ``rel``), each disc touching its robot from outside
+    (its center moved out by ``rho`` along the bisector).  ``rho`` is
+    feasible when the discs' centers allow it: a root of ``t(rho) - rho``,
+    bracketed by the Illinois variant of regula falsi."""
     u = _bisectors(P)
-    if not _uniform_feasible(A, B, r, D, P, u, 0.0, tol):
+
+    def excess(rho: float) -> float:
+        return _look(F, P + rho * u).t - rho
+
+    lo, f_lo = 0.0, excess(0.0)
+    if not f_lo >= 0:
         return _Discs(P.copy(), np.zeros(len(P)))
-    lo, hi = 0.0, D / 2
-    # (the gaps bound the discs: this doubling is a safeguard that does not run)
-    while _uniform_feasible(A, B, r, D, P, u, hi, tol) and hi < _UNIFORM_CAP * D:
-        lo, hi = hi, 2 * hi
+    hi = F.D / 2  # the gap rows keep every common radius below (W + 2r) / 2
+    f_hi = excess(hi)
+    while f_hi >= 0 and hi < _UNIFORM_CAP * F.D:  # a safeguard that does not run
+        lo, f_lo, hi = hi, f_hi, 2 * hi
+        f_hi = excess(hi)
+    side = 0
     for _ in range(_UNIFORM_ROUNDS):
-        mid = 0.5 * (lo + hi)
-        if _uniform_feasible(A, B, r, D, P, u, mid, tol):
-            lo = mid
-        else:
-            hi = mid
-        if hi - lo <= rel * max(lo, _UNIFORM_FLOOR * D):
+        width_ = hi - lo
+        tol = rel * max(lo, _UNIFORM_FLOOR * F.D)
+        if width_ <= tol:
             break
+        if np.isfinite(f_hi) and f_lo - f_hi > 0:
+            x = lo + width_ * f_lo / (f_lo - f_hi)
+        else:
+            x = lo + 0.5 * width_
+        x = min(max(x, lo + 0.5 * tol), hi - 0.5 * tol)  # every step shrinks the bracket
+        fx = excess(x)
+        if fx >= 0:
+            lo, f_lo = x, fx
+            if side == 1 and np.isfinite(f_hi):
+                f_hi *= 0.5  # Illinois: the end kept twice counts half
+            side = 1
+        else:
+            hi, f_hi = x, fx
+            if side == -1:
+                f_lo *= 0.5
+            side = -1
     return _Discs(P + lo * u, np.full(len(P), lo))
 
 
+def _reach(e, w, D: float) -> float:
+    """The largest ``s`` with every gap ``|e + s w|`` (n, 2) below ``D``."""
+    a, b, c = _dot(w, w), _dot(e, w), _dot(e, e) - D ** 2
+    with np.errstate(divide="ignore", invalid="ignore"):
+        root = np.where(a > 0, (-b + np.sqrt(np.maximum(b * b - a * c, 0.0))) / a, np.inf)
+    top = float(root.min())
+    return top if np.isfinite(top) else D  # no gap grows: look as far as W + 2r
+
+
+def _line_search(F: _Frame, base, dirs, top: float, best: _Look, points: int,
+                 refine: int) -> _Look:
+    """The best of ``best`` and the centers ``base + s dirs`` for ``s`` on a grid
+    over ``(0, top)``, refined by golden sections around the best grid point."""
+    if not top > 0:
+        return best
+    grid = top * np.arange(1, points + 1) / (points + 1)
+    looks = [_look(F, base + s * dirs) for s in grid]
+    k = int(np.argmax([lk.t for lk in looks]))
+    if looks[k].t > best.t:
+        best = looks[k]
+    if not refine:
+        return best
+    lo, hi = grid[max(k - 1, 0)] if k else 0.0, grid[min(k + 1, len(grid) - 1)]
+    phi = (np.sqrt(5.0) - 1) / 2
+    x1, x2 = hi - phi * (hi - lo), lo + phi * (hi - lo)
+    l1, l2 = _look(F, base + x1 * dirs), _look(F, base + x2 * dirs)
+    for _ in range(refine):
+        if l1.t >= l2.t:
+            hi, x2, l2 = x2, x1, l1
+            x1 = hi - phi * (hi - lo)
+            l1 = _look(F, base + x1 * dirs)
+        else:
+            lo, x1, l1 = x1, x2, l2
+            x2 = lo + phi * (hi - lo)
+            l2 = _look(F, base + x2 * dirs)
+    for lk in (l1, l2):
+        if lk.t > best.t:
+            best = lk
+    return best
+
+
+def _radial_scan(F: _Frame, P: np.ndarray, best: _Look, points: int = _SCAN_POINTS,
+                 refine: int = _SCAN_REFINE) -> _Look:
+    """The best of ``best`` and the centers ``P + s u`` (``u`` the outer
+    bisectors), ``s`` up to where a gap reaches ``W + 2r``."""
+    u = _bisectors(P)
+    return _line_search(F, P, u, _reach(_shift(P, 1) - P, _shift(u, 1) - u, F.D), best,
+                        points, refine)
+
+
+def _circle_scan(F: _Frame, P: np.ndarray, best: _Look) -> _Look:
+    """The best of ``best`` and the robots' directions from ``B``'s centroid
+    put on a circle as far out as the farthest robot or farther, up to where
+    a gap reaches ``W + 2r``."""
+    v = _unit(P - F.ctr)
+    R0 = float(np.hypot(*(P - F.ctr).T).max())
+    w = _shift(v, 1) - v
+    return _line_search(F, F.ctr + R0 * v, v, _reach(R0 * w, w, F.D), best, _SCAN_POINTS,
+                        _SCAN_REFINE)
+
+
+#: Robots of a finite-difference group are this far apart along the cycle: a
+#: part of the rules (its window) then depends on at most one of them.
+_GROUP_STRIDE = 4
+#: The robots each part of the rules depends on, as offsets from its index
+#: (rule b; c; d; o, its neighbours only; e with its normals' bisectors).
+_WINDOWS = ((0,), (0, 1), (-1, 0, 1), (-1, 0, 1), (-1, 0, 1, 2))
+
+
+def _groups(n: int) -> list[np.ndarray]:
+    """Robots moved together for one finite difference: ``_GROUP_STRIDE``
+    apart along the cycle (and each leftover alone)."""
+    q = _GROUP_STRIDE
+    full = q * (n // q) if n >= 2 * q else 0
+    out = [np.arange(s, full, q) for s in range(q)] if full else []
+    return out + [np.array([k]) for k in range(full, n)]
+
+
+def _responsible(group: np.ndarray, n: int) -> np.ndarray:
+    """For each part of the rules (5, n) the robot of ``group`` in its window,
+    or -1; a lone robot answers for every part."""
+    if len(group) == 1:
+        return np.full((5, n), int(group[0]))
+    member = np.zeros(n, bool)
+    member[group] = True
+    e = np.arange(n)
+    out = np.full((5, n), -1)
+    for kind, offsets in enumerate(_WINDOWS):
+        for o in offsets:
+            c = (e + o) % n
+            out[kind] = np.where(member[c], c, out[kind])
+    return out
+
+
+def _gradients(F: _Frame, base: _Look, step: float):
+    """Finite-difference slopes of every finite allowance by every center
+    coordinate it depends on: (part, variable, slope) triplets, ``part``
+    indexing the flattened (5, n) allowances and ``variable`` ``2 i + c``."""
+    n = len(base.centers)
+    parts, vars_, slopes = [], [], []
+    for group in _groups(n):
+        who = _responsible(group, n).ravel()
+        for c in (0, 1):
+            C = base.centers.copy()
+            C[group, c] += step
+            E = _look(F, C).allow.ravel()
+            with np.errstate(invalid="ignore"):
+                slope = (E - base.allow.ravel()) / step
+            keep = (who >= 0) & np.isfinite(slope) & (slope != 0)
+            parts.append(np.flatnonzero(keep))
+            vars_.append(2 * who[keep] + c)
+            slopes.append(slope[keep])
+    return np.concatenate(parts), np.concatenate(vars_), np.concatenate(slopes)
+
+
+def _ascent_step(base: _Look, grads, radius: float, scale: float):
+    """The move (n, 2) of the linearized allowances' smallest value's largest
+    increase with every coordinate moved at most ``radius``, and that
+    predicted value; None when the program fails.  Lengths enter the
+    program in units of ``scale`` (the solver's tolerances are absolute)."""
+    import scipy.sparse as sp
+    from scipy.optimize import linprog
+
+    n = len(base.centers)
+    E = base.allow.ravel() / scale
+    part, var, slope = grads
+    step = radius / scale
+    reach = np.zeros(len(E))
+    np.add.at(reach, part, np.abs(slope) * step)
+    cap = float(np.min(E + reach))  # no part rises above this
+    live = np.flatnonzero(np.isfinite(E) & (E - reach < cap))
+    row = np.full(len(E), -1)
+    row[live] = np.arange(len(live))
+    use = row[part] >= 0
+    # t - slope . move <= E  for every live part
+    M = sp.csr_matrix((np.r_[-slope[use], np.ones(len(live))],
+                       (np.r_[row[part[use]], np.arange(len(live))],
+                        np.r_[var[use], np.full(len(live), 2 * n)])),
+                      shape=(len(live), 2 * n + 1))
+    small = n <= _SIMPLEX_ROBOTS  # small programs: dense, no presolve (less overhead)
+    res = linprog(np.r_[np.zeros(2 * n), -1.0], A_ub=M.toarray() if small else M, b_ub=E[live],
+                  bounds=[(-step, step)] * (2 * n) + [(None, cap)],
+                  method="highs" if small else "highs-ipm",
+                  options={"presolve": False} if small else None)
+    if res.status != 0:
+        return None
+    return res.x[:2 * n].reshape(n, 2) * scale, float(res.x[-1]) * scale
+
+
+def _updated(grads, base: _Look, trial: _Look):
+    """The slopes after a step from ``base`` to ``trial``, corrected by what the
+    step showed (Broyden's update, on each part's own coordinates)."""
+    part, var, slope = grads
+    move = (trial.centers - base.centers).ravel()[var]
+    with np.errstate(invalid="ignore"):
+        change = trial.allow.ravel() - base.allow.ravel()
+    guess = np.zeros(len(change))
+    np.add.at(guess, part, slope * move)
+    size = np.zeros(len(change))
+    np.add.at(size, part, move * move)
+    miss = change - guess
+    ok = np.isfinite(miss[part]) & (size[part] > 0)
+    fix = np.divide(miss[part] * move, size[part], out=np.zeros(len(move)), where=ok)
+    return part, var, slope + fix
+
+
+def _ascend(F: _Frame, best: _Look, max_iterations: int, progress=None) -> _Look:
+    """Sequential linear programming on the centers: linearize every
+    allowance (finite differences, then Broyden's updates for a few
+    steps), take the move that raises the smallest most within a trust
+    region, keep it when the true smallest rises.  Stops after
+    ``max_iterations`` steps, when the trust region or the predicted gain
+    is negligible, or when ``_PATIENCE`` steps gained less than ``_SLOW``
+    together."""
+    D = F.D
+    floor = _SMALLEST_FIRST_STEP * D
+    radius = _FIRST_STEP * max(best.t, floor)
+    grads, updates, history = None, 0, []
+    for it in range(max_iterations):
+        if progress is not None:
+            progress(it, max_iterations)
+        history.append(best.t)
+        if it >= _PATIENCE and (best.t - history[it - _PATIENCE]
+                                <= _SLOW * max(abs(history[it - _PATIENCE]), floor)):
+            break
+        if grads is None:
+            grads, updates = _gradients(F, best, _FD_STEP * D), 0
+        got = _ascent_step(best, grads, radius, D)
+        if got is None:
+            break
+        move, predicted = got
+        if predicted - best.t <= _CONVERGED * max(best.t, floor):
+            break
+        trial = _look(F, best.centers + move)
+        gain, promised = trial.t - best.t, predicted - best.t
+        if gain > _BETTER * max(best.t, floor):
+            updates += 1
+            grads = _updated(grads, best, trial) if updates < _REFRESH else None
+            best = trial
+            if gain >= _GOOD_GAIN * promised:
+                radius *= _STEP_GROWTH
+        elif updates:  # the updated slopes may be what failed: measure them again
+            grads = None
+        else:
+            radius *= _STEP_DECAY
+        if radius < _SMALLEST_STEP * D:
+            break
+    if progress is not None:
+        progress(max_iterations, max_iterations)
+    return best
+
+
 def _linear_rows(cons: _Constraints, n: int):
-    """The rows the linear programs keep (per gap the option allowing the
+    """The rows the linear program keeps (per gap the option allowing the
     larger common radius) as a sparse matrix and bounds, or None when a row
     can never hold."""
     import scipy.sparse as sp
 
-    use_one = (_per_gap_common(cons.one, cons.one_owner, n)
-               >= _per_gap_common(cons.two, cons.two_owner, n))
+    one, two = _options_per_gap(cons, n)
+    use_one = one >= two
+    keep_two = np.repeat(~use_one[cons.two_gaps], _OPTION_TWO_BLOCKS)
     parts = _Rows.join([cons.common, cons.one.take(use_one[cons.one_owner]),
-                        cons.two.take(~use_one[cons.two_owner])])
+                        cons.two.take(keep_two)])
     if np.isneginf(parts.b).any():
         return None
     live = parts.idx >= 0
@@ -607,75 +1037,51 @@ def _linear_rows(cons: _Constraints, n: int):
     return M, parts.b
 
 
-def _lp(A, B, r, D, C, tol: Tolerance):
-    """Max-min then max-sum radii for fixed centers (n,), or None."""
-    import scipy.sparse as sp
+def _largest_sum(F: _Frame, C: np.ndarray, t: float):
+    """Radii (n,) for fixed centers with the smallest at least ``t`` (a hair
+    less) and the largest sum, checked against every row; None when none
+    are found.  The solver's answer is pulled back toward the equal radii
+    (which hold) until every row holds: rows are linear, so the largest
+    share of the way that keeps each row is exact."""
     from scipy.optimize import linprog
 
     n = len(C)
-    cons = _constraints(A, B, r, D, C, tol)
+    cons = _constraints(F, C)
+    floor = np.full(n, max(t * (1 - _LP_SHRINK), 0.0))
+    rho = floor
     got = _linear_rows(cons, n)
-    if got is None:
-        return None
-    M, b = got
-    # max t: variables (rho, t); rho_i >= t  <=>  t - rho_i <= 0
-    Mt = sp.hstack([M, sp.csr_matrix((len(b), 1))])
-    Et = sp.hstack([-sp.identity(n), sp.csr_matrix(np.ones((n, 1)))])
-    res = linprog(np.r_[np.zeros(n), -1.0], A_ub=sp.vstack([Mt, Et]).tocsr(),
-                  b_ub=np.r_[b, np.zeros(n)], bounds=[(0, None)] * (n + 1), method="highs")
-    if res.status != 0:
-        return None
-    t = float(res.x[-1]) * (1 - _LP_SHRINK)
-    res2 = linprog(-np.ones(n), A_ub=M, b_ub=b, bounds=[(t, None)] * n, method="highs")
-    rho = np.maximum(res2.x if res2.status == 0 else res.x[:n], 0.0)
-    # guard against solver rounding: shrink until every row holds
-    for _ in range(_ROUNDING_TRIES):
+    if got is not None:
+        M, b = got
+        res = linprog(-np.ones(n), A_ub=M, b_ub=b / F.D, bounds=[(floor[0] / F.D, None)] * n,
+                      method="highs")
+        if res.status == 0:
+            top = np.maximum(res.x * F.D, floor)
+            v0, v1 = M @ floor, M @ top
+            over = v1 > b
+            share = np.min((b[over] - v0[over]) / (v1[over] - v0[over]), initial=1.0)
+            rho = floor + max(share * (1 - _ROUNDING_SHRINK), 0.0) * (top - floor)
+    for _ in range(_ROUNDING_TRIES):  # guard against rounding
         if _feasible(cons, rho):
             return rho
-        rho = np.maximum(rho * (1 - _ROUNDING_SHRINK) - _ROUNDING_STEP * D, 0.0)
+        rho = np.maximum(rho * (1 - _ROUNDING_SHRINK) - _ROUNDING_STEP * F.D, 0.0)
     return None
 
 
-def _better(rho, score) -> bool:
-    """Whether radii beat ``score = (smallest, sum)``: a larger smallest
-    radius, or the same and a larger sum."""
-    t = float(rho.min())
-    return t > score[0] * (1 + _BETTER) or (t >= score[0] * (1 - _SAME)
-                                             and rho.sum() > score[1] * (1 + _BETTER))
-
-
-def _maximal(A, B, r, D, start: _Discs, g: np.random.Generator, max_iterations: int,
-             tol: Tolerance, progress=None) -> _Discs:
-    """Maximal discs: the linear programs on the uniform centers, then a
-    local search that moves some centers at random and keeps improvements."""
-    n = len(start.centers)
-    best_C = start.centers
-    best_rho = _lp(A, B, r, D, best_C, tol)
-    if best_rho is None or best_rho.min() < start.radii.min():
-        best_rho = start.radii
-    best_t = float(best_rho.min())
-    step = _FIRST_STEP * max(best_t, _SMALLEST_FIRST_STEP * D)
-    score = (best_t, best_rho.sum())
-    for it in range(max_iterations):
-        if progress is not None:
-            progress(it, max_iterations)
-        C = best_C.copy()
-        which = g.random(n) < max(2.0 / n, _MOVE_SHARE)
-        C[which] += g.normal(scale=step, size=(int(which.sum()), 2))
-        try:
-            rho = _lp(A, B, r, D, C, tol)
-        except ValueError:
-            rho = None
-        if rho is not None and _better(rho, score):
-            best_C, best_rho, score = C, rho, (float(rho.min()), rho.sum())
-            step *= _STEP_GROWTH
-        else:
-            step *= _STEP_DECAY
-        if step < _SMALLEST_STEP * D:
-            break
-    if progress is not None:
-        progress(max_iterations, max_iterations)
-    return _Discs(best_C, best_rho)
+def _maximal(F: _Frame, P: np.ndarray, start: _Discs, max_iterations: int,
+             progress=None) -> _Discs:
+    """Maximal discs: from the uniform discs, the best centers along the
+    bisectors, then sequential linear programming on every center; the
+    largest sum of radii for the final centers."""
+    best = _radial_scan(F, P, _look(F, start.centers))
+    if not best.t > 0:  # e.g. robots on straight runs: the bisectors keep them in line
+        best = _circle_scan(F, P, best)
+    best = _ascend(F, best, max_iterations, progress)
+    if best.t > start.radii.min():
+        rho = _largest_sum(F, best.centers, best.t)
+        if rho is not None and rho.min() >= start.radii.min():
+            return _Discs(best.centers, rho)
+    rho = _largest_sum(F, start.centers, float(start.radii.min()))
+    return start if rho is None else _Discs(start.centers, rho)
 
 
 # ----------------------------------------------------------------------------- public
@@ -694,6 +1100,38 @@ def _capture_cycle(A: Shape, P: np.ndarray, r: float, subset, tol: Tolerance):
     if not res:
         raise InfeasibleError(f"robots do not capture the object ({res.reason}: {res.detail})")
     return res, order
+
+
+def _frame(A: Shape, res, r: float, tol: Tolerance) -> _Frame:
+    """The frame of the rows for a capture check ``res`` of ``A``."""
+    if res.holes_filled:  # robots outside can never reach a hole
+        A = A.filled
+    return _Frame(A, np.asarray(res.subset, dtype=np.float64), r, float(res.width) + 2 * r, tol)
+
+
+def _passes(A: Shape, C: np.ndarray, rho: np.ndarray, r: float, subset, tol: Tolerance) -> bool:
+    """The test of :func:`is_capturing` on trusted arrays."""
+    res = check_capture(A, C, r, subset=subset, tolerance=tol, order="given")
+    if not res:
+        return False
+    if not rho.any():  # the only choice is the centers themselves
+        return True
+    if signed_area(C) < 0:
+        C, rho = C[::-1], rho[::-1]
+    F = _frame(A, res, r, tol)
+    return _feasible(_constraints(F, np.ascontiguousarray(C - F.origin)), rho)
+
+
+def _certified(A: Shape, discs: _Discs, F: _Frame, subset) -> _Discs | None:
+    """The discs of frame ``F`` in world coordinates, shrunk by a rounding
+    hair where needed, once they pass :func:`is_capturing`; None if they
+    do not."""
+    C, rho = discs.centers + F.origin, discs.radii
+    for _ in range(_ROUNDING_TRIES):
+        if _passes(A, C, rho, F.r, subset, F.tol):
+            return _Discs(C, rho)
+        rho = np.maximum(rho * (1 - _ROUNDING_SHRINK) - _ROUNDING_STEP * F.D, 0.0)
+    return None
 
 
 def capturing_discs(shape, robots, radius, *, subset=None, maximal: bool = False,
@@ -723,20 +1161,22 @@ def capturing_discs(shape, robots, radius, *, subset=None, maximal: bool = False
         The margins of the capture check and of the guarantee
         (``disc_slack``, ``disc_contact``, ``collinear``).
     rng : numpy.random.Generator, int or None
-        The local search over centers (maximal only); default 0: the same
-        discs every call.
+        Checked and accepted for compatibility: the search for maximal
+        discs is deterministic (the same discs every call, whatever ``rng``).
     max_iterations : int
-        Local-search steps (maximal only).
+        Most steps of the search over the centers (maximal only); it stops
+        earlier once four steps gained less than 0.1 %.
     progress : callable, optional
-        ``progress(done, total)`` after each local-search step (maximal
+        ``progress(done, total)`` after each step of that search (maximal
         only), for a progress bar; nothing is printed.
 
     Returns
     -------
     CapturingDiscs
         Every choice of robot centers inside the discs passes
-        :func:`~corral.capture.check_capture` (module docstring).  Radii are
-        0 where the guarantee leaves no room (e.g. collinear robots).
+        :func:`~corral.capture.check_capture` (module docstring), and the
+        discs pass :func:`is_capturing`.  Radii are 0 where the guarantee
+        leaves no room (e.g. collinear robots).
 
     Raises
     ------
@@ -760,24 +1200,28 @@ def capturing_discs(shape, robots, radius, *, subset=None, maximal: bool = False
     r = as_radius(radius)
     maximal = as_bool(maximal, "maximal")
     tol = as_tolerance(tolerance)
-    g = as_rng(rng)
+    as_rng(rng)
     max_iterations = as_int(max_iterations, "max_iterations", low=0)
     res, order = _capture_cycle(A, P, r, subset, tol)
-    if res.holes_filled:  # robots outside can never reach a hole
-        A = A.filled
     B = np.asarray(res.subset, dtype=np.float64)
-    W = float(width(B).value)
-    D = W + 2 * r
     if signed_area(P[order]) < 0:
         order = order[::-1]
-    discs = _uniform(A, B, r, D, P[order], tol)
+    F = _frame(A, res, r, tol)
+    Q = P[order] - F.origin
+    uniform = _uniform(F, Q)
+    discs = _certified(A, uniform, F, B)
+    if discs is None:  # pragma: no cover - rounding beyond the shrinking hairs
+        discs = _Discs(P[order].copy(), np.zeros(len(P)))
     if maximal:
-        discs = _maximal(A, B, r, D, discs, g, max_iterations, tol, progress)
+        big = _certified(A, _maximal(F, Q, uniform, max_iterations, progress), F, B)
+        if big is not None and big.radii.min() >= discs.radii.min():
+            discs = big
     back = np.argsort(order)  # disc k belongs to robot order[k]
     return CapturingDiscs(
         centers=np.ascontiguousarray(discs.centers[back]),
-        radii=np.ascontiguousarray(discs.radii[back]), robots=P, radius=r, subset=B, width=W,
-        maximal=maximal, strategy=None if source is None else source.strategy,
+        radii=np.ascontiguousarray(discs.radii[back]), robots=P, radius=r, subset=B,
+        width=float(res.width), maximal=maximal,
+        strategy=None if source is None else source.strategy,
         clearance=None if source is None else float(source.clearance))
 
 
@@ -786,9 +1230,10 @@ def is_capturing(shape, centers, radii, radius, *, subset=None, tolerance=None) 
 
     True when the disc centers capture the object (:func:`check_capture`,
     in the given cycle order) and the discs pass the sufficient condition
-    that :func:`capturing_discs` builds them with: then every choice of robot
-    centers inside the discs captures the object with the same subset and no
-    two robots can overlap.  False is "not proven", not "escapes".
+    that :func:`capturing_discs` builds them with (or all radii are 0: the
+    centers are then the only choice): then every choice of robot centers
+    inside the discs captures the object with the same subset and no two
+    robots can overlap.  False is "not proven", not "escapes".
 
     Parameters
     ----------
@@ -822,16 +1267,7 @@ def is_capturing(shape, centers, radii, radius, *, subset=None, tolerance=None) 
             f"radii must be {len(C)} finite numbers >= 0, one per center, got shape {rho.shape}")
     r = as_radius(radius)
     tol = as_tolerance(tolerance)
-    res = check_capture(A, C, r, subset=subset, tolerance=tol, order="given")
-    if not res:
-        return False
-    if res.holes_filled:
-        A = A.filled
-    B = np.asarray(res.subset, dtype=np.float64)
-    if signed_area(C) < 0:
-        C, rho = C[::-1], rho[::-1]
-    D = float(res.width) + 2 * r
-    return _feasible(_constraints(A, B, r, D, np.ascontiguousarray(C), tol), rho)
+    return _passes(A, C, rho, r, subset, tol)
 
 
 # ----------------------------------------------------------------------------- best cage
@@ -839,7 +1275,8 @@ def is_capturing(shape, centers, radii, radius, *, subset=None, tolerance=None) 
 
 class _Ticks:
     """``progress(done, total)`` of :func:`best_cage`: one step per candidate
-    strategy and clearance, one for the screening, one per maximal-disc step."""
+    strategy and clearance, one for the screening, one per maximal-disc step
+    (budgeted for every search; a search that stops early skips its rest)."""
 
     def __init__(self, progress, total: int):
         self.progress, self.total, self.done = progress, total, 0
@@ -869,11 +1306,22 @@ def _candidates(candidates) -> tuple:
     return cands
 
 
+def _spread_evenly(strategy: str, A: Shape) -> bool:
+    """Whether ``strategy`` puts extra robots on an even ring: the enclosing
+    circle always, the subset circle around a convex object.  The others
+    (and the subset circle around a nonconvex object, whose robots avoid
+    the parts outside its circle) insert extra robots into the widest gaps
+    among curve samples: they bunch, their discs do not grow (see the
+    benchmark), and each such formation costs a search over the samples."""
+    return strategy == "enclosing-circle" or (strategy == "subset-circle" and A.is_convex)
+
+
 def _formations(A: Shape, r: float, n, subset, tol: Tolerance, combos, max_extra_robots: int,
                 ticks: _Ticks):
     """The plain formation (or None) and every candidate formation: each
     strategy and clearance of ``combos``, with ``n`` robots or (``n=None``)
-    from the strategy's fewest to ``max_extra_robots`` more."""
+    from the strategy's fewest to ``max_extra_robots`` more where it
+    spreads them evenly (:func:`_spread_evenly`)."""
     forms, errors = [], []
     # the plain formation fixes the subset B for all (computed once)
     try:
@@ -889,14 +1337,14 @@ def _formations(A: Shape, r: float, n, subset, tol: Tolerance, combos, max_extra
         if c and not scale > 0:
             continue
         try:
-            f0 = (plain if strategy == "fewest" and plain is not None else
+            f0 = (plain if strategy == "fewest" and not c and plain is not None else
                   formation(A, r, strategy=strategy, n=n, subset=subset,
                             clearance=c * scale, tolerance=tol))
         except InfeasibleError as e:
             errors.append(f"{strategy}: {e}")
             continue
         forms.append(f0)
-        if n is None:
+        if n is None and _spread_evenly(strategy, A):
             for k in range(f0.n + 1, f0.n + max_extra_robots + 1):
                 try:
                     forms.append(formation(A, r, strategy=strategy, n=k, subset=subset,
@@ -908,36 +1356,34 @@ def _formations(A: Shape, r: float, n, subset, tol: Tolerance, combos, max_extra
     return plain, forms
 
 
-def _uniform_radius(A: Shape, r: float, f: Formation, tol: Tolerance, rel: float) -> float:
+def _screening(A: Shape, r: float, f: Formation, tol: Tolerance, maximal: bool) -> float:
+    """A quick estimate of a formation's smallest disc: its uniform radius to
+    ``_COARSE_PRECISION``; for maximal discs the best of a coarse radial
+    scan along the bisectors."""
     P = f.robots[::-1].copy() if signed_area(f.robots) < 0 else f.robots
-    B = np.asarray(f.subset, dtype=np.float64)
-    return float(_uniform(A, B, r, f.width + 2 * r, P, tol, rel=rel).radii.min())
-
-
-def _screen(A: Shape, r: float, forms: list, tol: Tolerance) -> Formation:
-    """The formation with the largest uniform radius (fewer robots on ties):
-    a coarse screening, then the best few exactly."""
-    coarse = [_uniform_radius(A, r, f, tol, _COARSE_PRECISION) for f in forms]
-    order = sorted(range(len(forms)), key=lambda k: (-coarse[k], forms[k].n))[:_SCREENED]
-    exact = {k: _uniform_radius(A, r, forms[k], tol, _UNIFORM_PRECISION) for k in order}
-    return forms[max(order, key=lambda k: (exact[k], -forms[k].n))]
+    F = _frame(A, f.capture, r, tol)
+    Q = P - F.origin
+    if maximal:  # the robots themselves and a coarse scan outward
+        return _radial_scan(F, Q, _look(F, Q), _SCREEN_POINTS, 0).t
+    return float(_uniform(F, Q, rel=_COARSE_PRECISION).radii.min())
 
 
 def best_cage(shape, radius, *, n: int | None = None, subset=None, maximal: bool = True,
               candidates=("fewest", "enclosing-circle", "subset-circle", "hull"),
-              tolerance=None, rng=0, max_iterations: int = 40, max_extra_robots: int = 4,
+              tolerance=None, rng=0, max_iterations: int = 20, max_extra_robots: int = 4,
               clearances=(0.0, 0.1, 0.25), progress=None) -> CapturingDiscs:
     """The formation with the largest smallest disc, and its capturing discs.
 
     For transport, the robots should be free to wander as far as possible.
-    Every strategy of ``candidates`` is tried with ``n`` robots, or with
-    every ``n`` from the strategy's minimum to minimum ``+ max_extra_robots``;
-    each formation gets the paper's uniform discs, screened with a coarse
-    bisection whose three best are re-solved exactly; the formation with the
-    largest uniform radius (fewer robots on ties) then gets maximal discs
-    (when ``maximal``; if the plain ``formation(shape, radius)`` has larger
-    maximal discs, those are returned, so the result is never worse than
-    the plain formation).
+    Every strategy of ``candidates`` is tried with ``n`` robots, or from the
+    strategy's minimum on, with up to ``max_extra_robots`` more where it
+    spreads them evenly (the enclosing circle; the subset circle around a
+    convex object: elsewhere extra robots bunch in the widest gaps and the
+    discs do not grow).  The formations are screened cheaply (a coarse
+    radial scan for maximal discs, a coarse uniform radius for uniform
+    ones); the best three (fewer robots on ties) and the plain
+    ``formation(shape, radius)`` get their discs, and the largest smallest
+    disc wins, so the result is never worse than the plain formation's.
 
     Parameters
     ----------
@@ -957,16 +1403,17 @@ def best_cage(shape, radius, *, n: int | None = None, subset=None, maximal: bool
         Passed to :func:`~corral.formation.formation` and
         :func:`capturing_discs`.
     rng : numpy.random.Generator, int or None
-        The maximal-disc search (each search starts from it afresh when it
-        is a seed); default 0.
+        Checked and accepted for compatibility: the searches are
+        deterministic.
     max_iterations : int
-        Local-search steps of the maximal discs.
+        Most steps of each maximal-disc search over the centers.
     max_extra_robots : int
         How many robots beyond each strategy's minimum to try (``n=None``).
     clearances : sequence of float
         Extra clearances between robots and object tried for the two circle
-        strategies, as fractions of ``W + 2r``: a circle a little farther
-        out leaves the discs room to grow toward the object.
+        strategies with uniform discs, as fractions of ``W + 2r``: a circle a
+        little farther out leaves the discs room to grow toward the object
+        (maximal discs search that offset themselves).
     progress : callable, optional
         ``progress(done, total)`` after each candidate strategy and clearance,
         the screening, and each maximal-disc step; for a progress bar.
@@ -1007,19 +1454,22 @@ def best_cage(shape, radius, *, n: int | None = None, subset=None, maximal: bool
     as_rng(rng)  # checked here; each disc search below starts from it
     max_extra_robots = as_int(max_extra_robots, "max_extra_robots", low=0)
     max_iterations = as_int(max_iterations, "max_iterations", low=0)
+    circles = ("enclosing-circle", "subset-circle")
     combos = [(st, c) for st in cands
-              for c in (clearances if st in ("enclosing-circle", "subset-circle") else (0.0,))]
-    ticks = _Ticks(progress, len(combos) + 1 + (2 * max_iterations if maximal else 0))
+              for c in (clearances if st in circles and not maximal else (0.0,))]
+    ticks = _Ticks(progress, len(combos) + 1 + ((_REFINED + 1) * max_iterations if maximal else 0))
     plain, forms = _formations(A, r, n, subset, tol, combos, max_extra_robots, ticks)
-    f = _screen(A, r, forms, tol)
+    score = [_screening(A, r, f, tol, maximal) for f in forms]
     ticks.tick()
-    out = capturing_discs(A, f, r, subset=f.subset, maximal=maximal, tolerance=tol, rng=rng,
-                          max_iterations=max_iterations, progress=ticks.step)
-    if maximal and plain is not None and f is not plain:
-        # maximal discs of the plain formation may still beat ours: keep the larger
-        alt = capturing_discs(A, plain, r, subset=plain.subset, maximal=True, tolerance=tol,
-                              rng=rng, max_iterations=max_iterations, progress=ticks.step)
-        if alt.min_radius > out.min_radius:
-            out = alt
+    order = sorted(range(len(forms)), key=lambda k: (-score[k], forms[k].n))
+    picks = [forms[k] for k in order[:_REFINED if maximal else _SCREENED]]
+    if plain is not None and not any(f is plain for f in picks):
+        picks.append(plain)  # the result is never worse than the plain formation's
+    out = None
+    for f in picks:
+        got = capturing_discs(A, f, r, subset=f.subset, maximal=maximal, tolerance=tol, rng=rng,
+                              max_iterations=max_iterations, progress=ticks.step)
+        if out is None or (got.min_radius, -len(got.robots)) > (out.min_radius, -len(out.robots)):
+            out = got
     ticks.finish()
     return out
