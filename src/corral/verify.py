@@ -167,6 +167,11 @@ _EXIT_DIRECTIONS = 256
 _INTERIOR_TRIES, _INTERIOR_BATCH = 50, 32
 #: Point-edge distance pairs evaluated per chunk of the clearance computation.
 _DISTANCE_CHUNK = 2_000_000
+#: Up to this many robots, every clearance is computed; beyond, only those of
+#: the robots that can be nearest (see :func:`_min_clearances`).
+_PRUNE_ROBOTS = 64
+#: Relative rounding allowance of that pruning's lower bounds.
+_PRUNE_SLACK = 1e-9
 #: A piece of a motion is split into at least 2 and at most this many parts a round ...
 _MAX_SPLIT = 64
 #: ... about this much more finely than the clearance bound asks.
@@ -305,24 +310,84 @@ def _clearances(A: Shape, robots: np.ndarray, r: float, poses: np.ndarray) -> np
     ``distance(center, A(q)) - r``, and minus the depth to the boundary minus
     ``r`` for a center inside the object.
     """
-    import shapely
-
-    sa, sb = A.edges
     K, n = len(poses), len(robots)
     out = np.empty((K, n))
-    step = max(1, _DISTANCE_CHUNK // max(1, n * len(sa)))
+    step = max(1, _DISTANCE_CHUNK // max(1, n * len(A.edges[0])))
     for s in range(0, K, step):
-        q = poses[s:s + step]
-        c, si = np.cos(q[:, 2]), np.sin(q[:, 2])
-        d = robots[None, :, :] - q[:, None, :2]           # (k, n, 2)
-        # into the object frame: R(-theta) d
-        px = c[:, None] * d[..., 0] + si[:, None] * d[..., 1]
-        py = -si[:, None] * d[..., 0] + c[:, None] * d[..., 1]
-        pts = np.stack([px, py], -1).reshape(-1, 2)
-        dist = point_segment_distance(pts, sa, sb).min(-1)
-        inside = shapely.contains_xy(A.geometry, pts[:, 0], pts[:, 1])
-        out[s:s + step] = (np.where(inside, -dist, dist) - r).reshape(len(q), n)
+        pts = _in_object_frame(robots, poses[s:s + step])
+        out[s:s + step] = _signed_clearance(A, pts, r).reshape(-1, n)
     return out
+
+
+def _in_object_frame(robots: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """Robot centers (k, n, 2) in the object's frame at each of the poses (k, 3)."""
+    c, si = np.cos(q[:, 2]), np.sin(q[:, 2])
+    d = robots[None, :, :] - q[:, None, :2]           # (k, n, 2)
+    # into the object frame: R(-theta) d
+    px = c[:, None] * d[..., 0] + si[:, None] * d[..., 1]
+    py = -si[:, None] * d[..., 0] + c[:, None] * d[..., 1]
+    return np.stack([px, py], -1)
+
+
+def _signed_clearance(A: Shape, pts: np.ndarray, r: float) -> np.ndarray:
+    """Signed clearance of robot discs centred at object-frame points (..., 2), flat."""
+    import shapely
+
+    pts = pts.reshape(-1, 2)
+    sa, sb = A.edges
+    dist = point_segment_distance(pts, sa, sb).min(-1)
+    inside = shapely.contains_xy(A.geometry, pts[:, 0], pts[:, 1])
+    return np.where(inside, -dist, dist) - r
+
+
+def _min_clearances(A: Shape, robots: np.ndarray, r: float,
+                    poses: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The smallest signed clearance over the robots at each pose (K,), and
+    the robot holding it (K,): the row minima of :func:`_clearances`, equal
+    to them bit for bit, computed only for the robots that can hold them.
+
+    A robot whose center lies outside the object's bounding box by ``b``
+    (in the object frame) has clearance ``>= b - r``; one inside the box has
+    clearance ``>= -h - r``, ``h`` half the box's smaller side (no point of
+    the object is deeper than that).  Each pose's minimum is at most the
+    exact clearance of the robot nearest the box, so every robot whose lower
+    bound exceeds that value is skipped: it cannot hold the minimum (a tie
+    only in value, and the first robot in index order is kept, as
+    ``argmin`` does).
+    """
+    K, n = len(poses), len(robots)
+    cmin, arg = np.empty(K), np.zeros(K, dtype=np.int64)
+    if n == 0:
+        cmin[:] = np.inf
+        return cmin, arg
+    if n <= _PRUNE_ROBOTS:
+        cl = _clearances(A, robots, r, poses)
+        arg = np.argmin(cl, axis=1)
+        return cl[np.arange(K), arg], arg
+    lo, hi = A.exterior.min(0), A.exterior.max(0)
+    depth = 0.5 * float(np.min(hi - lo))
+    scale = float(np.max(hi - lo)) + r
+    step = max(1, _DISTANCE_CHUNK // n)
+    for s in range(0, K, step):
+        pts = _in_object_frame(robots, poses[s:s + step])       # (k, n, 2)
+        gap = np.maximum(np.maximum(lo - pts, pts - hi), 0.0)
+        box = np.hypot(gap[..., 0], gap[..., 1])
+        bound = np.where(box > 0, box, -depth) - r              # lower bounds (k, n)
+        rows = np.arange(len(pts))
+        near = np.argmin(box, axis=1)
+        upper = _signed_clearance(A, pts[rows, near], r)
+        # the two bounds come from different float paths: keep a rounding's worth more
+        slack = _PRUNE_SLACK * (np.abs(upper) + scale)
+        ki, ji = np.nonzero(bound <= (upper + slack)[:, None])
+        val = _signed_clearance(A, pts[ki, ji], r)
+        best = np.full(len(pts), np.inf)
+        np.minimum.at(best, ki, val)
+        # the first robot (in index order) holding the minimum, as argmin picks
+        hit = val == best[ki]
+        first = np.full(len(pts), n, dtype=np.int64)
+        np.minimum.at(first, ki[hit], ji[hit])
+        cmin[s:s + step], arg[s:s + step] = best, first
+    return cmin, arg
 
 
 def _exits(A: Shape, robots: np.ndarray, r: float, pose: np.ndarray, margin: float) -> bool:
@@ -452,16 +517,16 @@ class _MotionCheck:
         self.worst = np.inf        # smallest sampled clearance ...
         self.worst_index = 0       # ... and the path segment holding it
 
-    def _sample(self, poses: np.ndarray, seg: np.ndarray) -> np.ndarray:
-        """Clearances (k, n) at the poses; counts them and tracks the worst."""
-        cl = _clearances(self.A, self.P, self.r, poses)
+    def _sample(self, poses: np.ndarray, seg: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The smallest clearance (k,) at each pose and the robot holding it
+        (k,); counts the poses and tracks the worst."""
+        low, who = _min_clearances(self.A, self.P, self.r, poses)
         self.samples += len(poses)
         if len(poses):
-            low = cl.min(1)
             k = int(np.argmin(low))
             if low[k] < self.worst:
                 self.worst, self.worst_index = float(low[k]), int(seg[k])
-        return cl
+        return low, who
 
     def _result(self, ok: bool, reason: str, detail: str, *, index: int | None = None,
                 bound: float = -np.inf, exits: bool = False) -> PathCheck:
@@ -474,13 +539,12 @@ class _MotionCheck:
             self.samples, self.worst = len(Q), np.inf
             return self._result(True, "ok", "no robots", bound=np.inf, exits=True)
         last = max(0, len(Q) - 2)
-        cl = self._sample(Q, np.minimum(np.arange(len(Q)), last))
-        cmin = cl.min(1)
+        cmin, who = self._sample(Q, np.minimum(np.arange(len(Q)), last))
         bad = np.flatnonzero(cmin < -self.margin)
         if bad.size:
             j = int(bad[0])
             return self._result(False, "collision",
-                                f"robot {int(np.argmin(cl[j]))} overlaps the object at pose {j} "
+                                f"robot {int(who[j])} overlaps the object at pose {j} "
                                 f"by {-cmin[j]:.6g}", index=min(j, last))
         bound = self._certify(_Pieces(Q[:-1], Q[1:], cmin[:-1], cmin[1:], np.arange(len(Q) - 1)))
         if isinstance(bound, PathCheck):
@@ -538,7 +602,7 @@ class _MotionCheck:
         inner = offs + 1 < mm
         seg = pieces.seg[reps]
         newq = nb[inner]
-        cnew = self._sample(newq, seg[inner]).min(1) if len(newq) else np.empty(0)
+        cnew = self._sample(newq, seg[inner])[0] if len(newq) else np.empty(0)
         hit = np.flatnonzero(cnew < -self.margin)
         if hit.size:
             k = int(hit[0])
@@ -1246,12 +1310,12 @@ def _check_start(A: Shape, P: np.ndarray, r: float, margin: float) -> None:
     """Raise when a robot overlaps the object at the start pose."""
     if not len(P):
         return
-    cl = _clearances(A, P, r, np.zeros((1, 3)))[0]
-    if (cl < -margin).any():
-        i = int(np.argmin(cl))
+    low, who = _min_clearances(A, P, r, np.zeros((1, 3)))
+    if low[0] < -margin:
+        i = int(who[0])
         raise InvalidParameterError(
             f"robots: robot {i} at ({P[i, 0]:.6g}, {P[i, 1]:.6g}) overlaps the object "
-            f"at the start pose by {-cl[i]:.6g} (radius {r:.6g}); the start must be free")
+            f"at the start pose by {-low[0]:.6g} (radius {r:.6g}); the start must be free")
 
 
 def _direct_escape(A: Shape, P: np.ndarray, r: float, judge: _Judge) -> _Outcome | None:
