@@ -42,6 +42,18 @@ distance of ``A`` from its reference point.
   until the verdict is decided or ``max_slices`` slices are spent
   ("unknown").
 
+* **Windows** (a shortcut, same proofs).  Before a round builds the whole
+  free space of its slices, it builds them inside a square window about the
+  start (:meth:`_Scene.free_window`: only the robots whose forbidden copy
+  meets the window, clipped to it, and of those only the ones that bound the
+  free space found, by a witness loop).  When the start's linked set there
+  stays off the window's boundary it is, component for component, the one of
+  the whole free space (:meth:`_Slicer.windowed_proof`), and the object is
+  caged; otherwise the round goes on as before.  Exact clearances prune the
+  robots the same way: at each pose only those whose bounding-box lower bound
+  does not exceed the nearest one's clearance are measured
+  (:func:`_min_clearances`).
+
 Before slicing, :func:`verify` tries the cheap escapes: the object already
 separated from the robots by a line, straight translations through the widest
 gaps between the robots, and a translation routed through the free space at
@@ -159,6 +171,11 @@ _TRANSLATION_MU = 1e-4
 _ENTRY_STEP = 1e-3
 #: Largest rotation (radians) between two poses of an escape path.
 _MAX_TURN = 0.05
+#: Half-sides of the windows about the start tried for a caging proof before
+#: the whole free space, relative to the scene scale ``rho + r``.
+_WINDOWS = (1 / 4, 1)
+#: A window's free space is first built from this many robots (the nearest).
+_WITNESS_FIRST = 32
 #: Straight escapes tried through this many of the widest gaps.
 _STRAIGHT_TRIES = 4
 #: Directions sampled by the separating-line test.
@@ -808,6 +825,57 @@ class _Scene:
         parts = parts[shapely.area(parts) > 0]
         return _Free(parts, shapely.intersects(parts, self.corner_pt))
 
+    def free_window(self, geom, theta: float, h: float) -> _Free:
+        """The free translations of :meth:`free` inside the window ``W``, the
+        square of half-side ``h`` about the start translation ``t0``; the
+        flags mark the components that come within ``mu_out`` of ``W``'s
+        boundary ("open": they may go on outside).
+
+        A component of ``free & W`` that stays off the boundary of ``W`` is a
+        component of the whole free space, exactly: nothing outside ``W``
+        joins it.  Only the robots whose forbidden copy meets ``W`` (by
+        bounding boxes) are taken, each clipped to ``W``; with many of them,
+        a witness loop takes the ones nearest ``t0`` first and adds every
+        other whose clipped copy meets the free space found so far, until
+        none does: then the others cannot remove any of it, and the result is
+        the free space of all robots.
+        """
+        import shapely
+
+        x0, y0 = self.t0 - h
+        x1, y1 = self.t0 + h
+        win = shapely.box(x0, y0, x1, y1)
+        if geom.is_empty:
+            return _Free(np.array([win], dtype=object), np.array([True]))
+        c, s = np.cos(theta), np.sin(theta)
+        Rt = np.array([[c, s], [-s, c]])
+        xy = shapely.get_coordinates(geom) @ Rt
+        lo, hi = self.P - xy.max(0), self.P - xy.min(0)       # bounds of each copy
+        sel = np.flatnonzero((lo[:, 0] <= x1) & (hi[:, 0] >= x0) & (lo[:, 1] <= y1)
+                             & (hi[:, 1] >= y0))
+        sel = sel[np.argsort(np.hypot(*(self.P[sel] - self.t0).T), kind="stable")]
+        copies = np.array([geom] * len(sel), dtype=object)
+        if len(sel):
+            copies = shapely.transform(copies, partial(_forbidden, P=self.P[sel], Rt=Rt))
+        with np.errstate(all="call", call=_geos_flags):        # as in free()
+            pieces = shapely.intersection(copies, win)
+            pieces = pieces[~shapely.is_empty(pieces)]
+            take = min(len(pieces), _WITNESS_FIRST)
+            while True:
+                free = shapely.difference(win, shapely.union_all(pieces[:take]))
+                if take == len(pieces) or free.is_empty:
+                    break
+                shapely.prepare(free)
+                rest = pieces[take:]
+                hit = shapely.intersects(free, rest)
+                if not hit.any():
+                    break
+                pieces = np.concatenate([pieces[:take], rest[hit], rest[~hit]])
+                take += int(hit.sum())
+        parts = shapely.get_parts(free)
+        parts = parts[shapely.area(parts) > 0]
+        return _Free(parts, shapely.dwithin(parts, win.exterior, self.mu_out))
+
     def to_given(self, t: np.ndarray, theta: np.ndarray) -> np.ndarray:
         """Poses (k, 3) on the given coordinates from internal translations."""
         c, s = np.cos(theta), np.sin(theta)
@@ -1001,8 +1069,9 @@ class _Slicer:
         self.sc, self.judge = sc, judge
         self.max_slices, self.rng, self.progress = max_slices, rng, progress
         self.cache: dict[tuple[int, int], _Slice] = {}
+        self.windowed: dict[tuple[int, int, float], _Slice] = {}
+        self.seen: set[tuple[int, int]] = set()     # slices computed, whole or windowed
         self.active = [(0, k) for k in range(sc.N0)]
-        self.computed = 0
         self.tried_paths = 0
         self.decided = 0.0    # shown as progress: never falls back
         self.proof: tuple | None = None   # (slices, reach) of a caged verdict
@@ -1014,6 +1083,11 @@ class _Slicer:
             outcome = self.round()
         return outcome
 
+    @property
+    def computed(self) -> int:
+        """Orientation slices computed (each counted once, whole or windowed)."""
+        return len(self.seen)
+
     def slice(self, key: tuple[int, int]) -> _Slice:
         """The slice of ``key = (level, k)``, its outer free space computed once."""
         sl = self.cache.get(key)
@@ -1022,8 +1096,52 @@ class _Slicer:
             a, b = self.sc.interval(level, k)
             outer = self.sc.free(self.sc.shapes(level).outer, 0.5 * (a + b))
             sl = self.cache[key] = _Slice(level, k, a, b, outer=outer)
-            self.computed += 1
+            self.seen.add(key)
         return sl
+
+    def window_slice(self, key: tuple[int, int], h: float) -> _Slice:
+        """The slice of ``key`` with the outer free space inside the window of
+        half-side ``h`` (:meth:`_Scene.free_window`), open components flagged
+        as unbounded."""
+        sl = self.windowed.get((*key, h))
+        if sl is None:
+            level, k = key
+            a, b = self.sc.interval(level, k)
+            outer = self.sc.free_window(self.sc.shapes(level).outer, 0.5 * (a + b), h)
+            sl = self.windowed[(*key, h)] = _Slice(level, k, a, b, outer=outer)
+            self.seen.add(key)
+        return sl
+
+    def windowed_proof(self) -> tuple | None:
+        """``(slices, reach)`` of a caging proof found inside a window about
+        the start, or None (then the whole free space decides).
+
+        Each window's outer graph treats open components as unbounded, so it
+        proves caged only when the start's linked set stays inside the
+        window, off its boundary.  That set is then the one of the whole free
+        space, component for component: each of its components is a component
+        of the whole free space (it does not reach the window's boundary),
+        the start's components near ``t0`` are the same, and a component of
+        the whole free space that meets a linked component ``D`` meets the
+        window inside ``D``, so one of its pieces there is linked, hence not
+        open, hence all of it.  The proof is the one the whole free space
+        gives, at the cost of the window.
+        """
+        L = self.sc.L
+        for rel in _WINDOWS:
+            h = rel * L
+            if h >= self.sc.R:
+                return None
+            first = [self.window_slice(key, h) for key in self.active
+                     if self.sc.interval(*key)[0] <= 0.0 <= self.sc.interval(*key)[1]
+                     or self.sc.interval(*key)[0] <= 2 * np.pi <= self.sc.interval(*key)[1]]
+            if any(s.outer_unb.all() for s in first):
+                continue          # a start slice free up to the window's edge
+            slices = [self.window_slice(key, h) for key in self.active]
+            reach = _outer_reach(self.sc, slices)
+            if reach is not None and not reach.escapes:
+                return slices, reach
+        return None
 
     def with_inner(self, sl: _Slice) -> _Slice:
         """The slice with its inner free space (computed on first need)."""
@@ -1057,18 +1175,16 @@ class _Slicer:
 
     def round(self) -> _Outcome | None:
         """One round: decide the active partition, try an escape, refine."""
+        proof = self.windowed_proof()
+        if proof is not None:
+            return self._caged(*proof)
         slices = [self.slice(key) for key in self.active]
         dec = self.decide(slices)
         if dec.status == "lost":
             return self._outcome("unknown", "lost", "the start pose was lost in the outer "
                                  "approximation (numerical trouble); no claim", slices)
         if dec.status == "caged":
-            self.proof = (slices, dec.reach)
-            return self._outcome("caged", "caged-proof", (
-                f"no component reachable from the start reaches beyond the robots in any of "
-                f"{len(self.active)} orientation intervals (finest "
-                f"{np.degrees(_finest(slices)):.3g} deg): caged, proven by the "
-                "outer approximation"), slices)
+            return self._caged(slices, dec.reach)
         refine = self._refinable(dec.primary) or self._refinable(dec.ambiguous)
         chain = _inner_chain(self.sc, slices)
         if chain is not None:
@@ -1083,6 +1199,15 @@ class _Slicer:
             return self._undecided(slices, refine)
         self._split(refine)
         return None
+
+    def _caged(self, slices, reach: _Reach) -> _Outcome:
+        """The caged verdict of a proof."""
+        self.proof = (slices, reach)
+        return self._outcome("caged", "caged-proof", (
+            f"no component reachable from the start reaches beyond the robots in any of "
+            f"{len(self.active)} orientation intervals (finest "
+            f"{np.degrees(_finest(slices)):.3g} deg): caged, proven by the "
+            "outer approximation"), slices)
 
     def _try_chain(self, slices, chain) -> _Outcome | None:
         """An escape along a chain of inner components, if its path checks."""
