@@ -89,7 +89,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ._checks import as_bool, as_int, as_radius, as_rng, as_robots, freeze, plain_fields
-from ._geometry import erode_verified, point_segment_distance, signed_area
+from ._geometry import erode_verified, point_segment_distance
 from .errors import InvalidParameterError
 from .shapes import Shape, as_shape
 from .tolerance import Tolerance, as_tolerance
@@ -665,66 +665,28 @@ def _circumscribing(d: float, quad_segs: int) -> float:
 
 
 def _grown_inside(A, s: float):
-    """A polygon that provably lies inside ``A (+) D(s)``.
-
-    The union of ``A``, its edges thickened by ``s`` on both sides and, at
-    each convex vertex, a fan inscribed in the vertex disc over the angle
-    between the outward normals of its two edges: the points within ``s`` of
-    the boundary whose nearest boundary point is inside an edge lie in that
-    edge's quad, those whose nearest point is a vertex in the normal cone of
-    a convex vertex (at a reflex vertex the cone points into ``A``).  Every
-    piece lies inside the true sum (fans: the vertex and points on its
-    circle, at the angles of a regular ``4 * _QUAD_SEGS``-gon and at the two
-    normals); the sum is missed only by the caps between the fans' chords
-    and their arcs.
-    """
+    """A polygon that provably lies inside ``A (+) D(s)``: the union of A, its
+    edges thickened by ``s`` on both sides and regular polygons inscribed in
+    the vertex discs."""
     import shapely
 
     if s <= 0:
         return A
-    rings = [(np.asarray(A.exterior.coords)[:-1], True)]
-    rings += [(np.asarray(h.coords)[:-1], False) for h in A.interiors]
+    rings = [np.asarray(A.exterior.coords)[:-1]] + [np.asarray(h.coords)[:-1] for h in A.interiors]
     pieces = [A]
-    for ring, ccw in rings:
-        if (signed_area(ring) > 0) != ccw:      # the region on the left of every edge
-            ring = ring[::-1]
-        e = np.roll(ring, -1, axis=0) - ring
+    ang = np.linspace(0.0, 2 * np.pi, 4 * _QUAD_SEGS, endpoint=False)
+    circ = s * np.c_[np.cos(ang), np.sin(ang)]
+    for ring in rings:
+        a, b = ring, np.roll(ring, -1, axis=0)
+        e = b - a
         ln = np.hypot(e[:, 0], e[:, 1])
-        ring, e, ln = ring[ln > 0], e[ln > 0], ln[ln > 0]
-        if len(ring) < 3:
-            continue
-        out = np.c_[e[:, 1], -e[:, 0]] / ln[:, None] * s     # outward normals, length s
-        a, b = ring, ring + e
-        quads = np.stack([a + out, a - out, b - out, b + out], axis=1)
+        ok = ln > 0
+        a, b, e, ln = a[ok], b[ok], e[ok], ln[ok]
+        nrm = np.c_[-e[:, 1], e[:, 0]] / ln[:, None] * s
+        quads = np.stack([a + nrm, a - nrm, b - nrm, b + nrm], axis=1)
         pieces.extend(shapely.polygons(quads))
-        pieces.extend(_vertex_fans(ring, np.roll(out, 1, axis=0), out, s))
+        pieces.extend(shapely.polygons(ring[:, None, :] + circ[None]))
     return shapely.union_all(np.array(pieces, dtype=object))
-
-
-def _vertex_fans(v: np.ndarray, n0: np.ndarray, n1: np.ndarray, s: float) -> np.ndarray:
-    """Fans at the convex vertices ``v`` (k, 2) from the outward normal ``n0``
-    of the edge in to ``n1`` of the edge out (both of length ``s``)."""
-    import shapely
-
-    turn = np.arctan2(n0[:, 0] * n1[:, 1] - n0[:, 1] * n1[:, 0], (n0 * n1).sum(1))
-    convex = turn > 0
-    v, n0, n1, turn = v[convex], n0[convex], n1[convex], turn[convex]
-    if not len(v):
-        return np.zeros(0, dtype=object)
-    step = 2 * np.pi / (4 * _QUAD_SEGS)
-    start = np.arctan2(n0[:, 1], n0[:, 0])
-    first = np.floor(start / step) + 1                      # regular angles after start
-    count = (np.ceil((start + turn) / step) - first).astype(np.int64)  # ... before the end
-    k = int(max(count.max(), 0))
-    j = np.arange(k)[None, :]
-    ang = (first[:, None] + j) * step                       # (f, k)
-    arc = s * np.stack([np.cos(ang), np.sin(ang)], -1) + v[:, None, :]
-    # shorter arcs repeat their last point (or the first normal): no new vertex
-    last = np.where((count > 0)[:, None], arc[np.arange(len(v)), np.maximum(count - 1, 0)],
-                    v + n0)
-    arc = np.where((j < count[:, None])[..., None], arc, last[:, None, :])
-    fans = np.concatenate([v[:, None], (v + n0)[:, None], arc, (v + n1)[:, None]], axis=1)
-    return shapely.polygons(fans)
 
 
 # ============================================================================ the scene
