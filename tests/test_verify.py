@@ -13,6 +13,7 @@ from hypothesis import strategies as st
 
 from corral.capture import check_capture
 from corral.errors import InvalidParameterError
+from corral.examples import glyph
 from corral.shapes import as_shape, transform_points
 from corral.tolerance import Tolerance
 from corral.verify import (
@@ -23,6 +24,7 @@ from corral.verify import (
     Verdict,
     _clearances,
     _grown_inside,
+    _min_clearances,
     _Scene,
     check_path,
     verify,
@@ -39,6 +41,8 @@ _STAR_T = np.linspace(0, 2 * np.pi, 10, endpoint=False)
 _STAR_R = np.where(np.arange(10) % 2 == 0, 1.0, 0.45)
 STAR = np.c_[_STAR_R * np.cos(_STAR_T), _STAR_R * np.sin(_STAR_T)]
 TRI = np.array([[0.0, 0.0], [1.5, 0.2], [0.4, 1.1]])
+GLYPH = glyph("B", size=3.0)                          # 235 vertices, two holes
+BAR = np.array([[-5.0, -0.2], [5.0, -0.2], [5.0, 0.2], [-5.0, 0.2]])
 
 
 def ring(n, radius, center=(0.0, 0.0), phase=0.0):
@@ -374,7 +378,7 @@ def test_outer_contains_touching_poses():
                 assert shapely.covers(shapely.union_all(parts), shapely.Point(*sc.t0))
 
 
-@pytest.mark.parametrize("shape", [L_SHAPE, STAR, FRAME], ids=["L", "star", "frame"])
+@pytest.mark.parametrize("shape", [L_SHAPE, STAR, FRAME, GLYPH], ids=["L", "star", "frame", "B"])
 @pytest.mark.parametrize("s", [0.01, 0.2, 0.7])
 def test_grown_shape_lies_inside_true_sum(shape, s):
     g = as_shape(shape).geometry
@@ -583,3 +587,81 @@ def test_caged_region_of_an_escape_is_empty():
     assert not reg and reg.reason in ("straight-escape", "translation-escape", "path-escape")
     assert reg.translations == () and reg.footprint().is_empty
     assert reg.max_translation == np.inf
+
+
+# ----------------------------------------------------------------------------- many robots
+
+
+def bar_ring(bar, n, r, open_end=False):
+    """n robots evenly spaced on the bar grown by r + 0.005 (gaps below W + 2r:
+    caged); open_end removes those beyond its right end (a gap just over W + 2r)."""
+    curve = shapely.Polygon(bar).buffer(r + 0.005, quad_segs=64).exterior
+    at = np.linspace(0.0, curve.length, n, endpoint=False)
+    P = shapely.get_coordinates(shapely.line_interpolate_point(curve, at))
+    return P[P[:, 0] < bar[:, 0].max()] if open_end else P
+
+
+@pytest.mark.parametrize("shape", [BAR, L_SHAPE, GLYPH], ids=["bar", "L", "B"])
+def test_pruned_clearance_minima_equal_the_full_matrix(shape):
+    rng = np.random.default_rng(5)
+    A = as_shape(shape)
+    P = rng.uniform(-6, 6, size=(120, 2))
+    Q = np.c_[rng.uniform(-3, 3, size=(200, 2)), rng.uniform(-4, 4, size=200)]
+    full = _clearances(A, P, 0.1, Q)
+    low, who = _min_clearances(A, P, 0.1, Q)
+    np.testing.assert_array_equal(low, full.min(1))
+    np.testing.assert_array_equal(who, full.argmin(1))
+
+
+def test_check_path_with_many_robots_names_the_robot():
+    P = bar_ring(BAR, 300, 0.02)
+    k = int(np.argmax(P[:, 1]))                       # a robot above the bar
+    res = check_path(BAR, P, 0.02, [[0, 0, 0], [0, 1.0, 0]])
+    assert res.reason == "collision" and not res
+    assert f"robot {k} " in res.detail or "inside segment 0" in res.detail
+
+
+def test_ring_of_200_robots_around_a_bar():
+    P, r = bar_ring(BAR, 200, 0.03), 0.03
+    gaps = np.hypot(*np.diff(np.r_[P, P[:1]], axis=0).T)
+    assert gaps.max() < 0.4 + 2 * r and gaps.min() >= 2 * r
+    v = verify(BAR, P, r)
+    assert (v.status, v.reason) == ("caged", "caged-proof")
+    opened = bar_ring(BAR, 200, r, open_end=True)
+    assert len(opened) < 200
+    assert_escape(BAR, opened, r, verify(BAR, opened, r))
+
+
+@pytest.mark.parametrize("name, P, r", [
+    ("rect", ring(10, 1.55), 0.05),
+    ("bar", bar_ring(BAR, 120, 0.05), 0.05),
+    ("B", ring(15, 1.75, (1.0, 1.1)), 0.1),
+], ids=["rect", "bar", "B"])
+def test_windowed_proof_is_the_whole_free_space_proof(monkeypatch, name, P, r):
+    """The caged region found inside a window equals the one of the whole
+    free space (the windows switched off)."""
+    shape = {"rect": RECT, "bar": BAR, "B": GLYPH}[name]
+    calls = []
+    window = verify_module._Slicer.windowed_proof
+    monkeypatch.setattr(verify_module._Slicer, "windowed_proof",
+                        lambda self: calls.append(window(self)) or calls[-1])
+    fast = caged_region(shape, P, r)
+    assert fast.caged and calls[-1] is not None       # the window gave the proof
+    monkeypatch.setattr(verify_module, "_WINDOWS", ())
+    whole = caged_region(shape, P, r)
+    assert whole.caged and fast.slices == whole.slices
+    np.testing.assert_array_equal(fast.intervals, whole.intervals)
+    for a, b in zip(fast.translations, whole.translations):
+        assert shapely.symmetric_difference(a, b).area <= 1e-9 * max(b.area, 1e-12)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("n", [1000, 2000])
+def test_ring_of_thousands_of_robots_around_a_long_bar(n):
+    bar = BAR * [4.0, 1.0]                            # 40 x 0.4
+    r = 0.3 * 80.0 / n
+    P = bar_ring(bar, n, r)
+    v = verify(bar, P, r)
+    assert (v.status, v.reason) == ("caged", "caged-proof")
+    opened = bar_ring(bar, n, r, open_end=True)
+    assert_escape(bar, opened, r, verify(bar, opened, r))
