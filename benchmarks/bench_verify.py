@@ -161,6 +161,18 @@ def ompl_escape(shape, robots, r, timeout):
     return None, f"none in {timeout:g}s"
 
 
+def ompl_peer(A, P, r, v, elapsed, timeout):
+    """For an escape: the path re-checked, OMPL's time as text and its ratio
+    to ``elapsed`` (None when OMPL found none, or no escape)."""
+    if v.status != "escapes":
+        return "", None
+    assert check_path(A, P, r, v.path).ok
+    o_t, how = ompl_escape(A, P, r, timeout)
+    if o_t is None:
+        return how, None
+    return f"{o_t:9.3f}", o_t / elapsed
+
+
 # ----------------------------------------------------------------------------- tables
 
 
@@ -182,16 +194,10 @@ def main(argv=None):
         v = verify(A, P, r, rng=args.seed)
         times.append(v.elapsed)
         decided += v.status != "unknown"
-        o_txt, ratio_txt = "", ""
-        if v.status == "escapes":
-            assert check_path(A, P, r, v.path).ok
-            o_t, how = ompl_escape(A, P, r, timeout)
-            if o_t is None:
-                o_txt = how
-            else:
-                o_txt = f"{o_t:9.3f}"
-                ratios.append(o_t / v.elapsed)
-                ratio_txt = f"{o_t / v.elapsed:7.1f}"
+        o_txt, ratio = ompl_peer(A, P, r, v, v.elapsed, timeout)
+        ratio_txt = "" if ratio is None else f"{ratio:7.1f}"
+        if ratio is not None:
+            ratios.append(ratio)
         rows.append((name, v))
         print(f"{name:42s} {A.n_vertices:5d} {v.status:>8s} {v.slices:6d} {v.elapsed:9.3f} "
               f"{o_txt:>9s} {ratio_txt:>7s}", flush=True)
