@@ -42,6 +42,18 @@ distance of ``A`` from its reference point.
   until the verdict is decided or ``max_slices`` slices are spent
   ("unknown").
 
+* **Windows** (a shortcut, same proofs).  Before a round builds the whole
+  free space of its slices, it builds them inside a square window about the
+  start (:meth:`_Scene.free_window`: only the robots whose forbidden copy
+  meets the window, clipped to it, and of those only the ones that bound the
+  free space found, by a witness loop).  When the start's linked set there
+  stays off the window's boundary it is, component for component, the one of
+  the whole free space (:meth:`_Slicer.windowed_proof`), and the object is
+  caged; otherwise the round goes on as before.  Exact clearances prune the
+  robots the same way: at each pose only those whose bounding-box lower bound
+  does not exceed the nearest one's clearance are measured
+  (:func:`_min_clearances`).
+
 Before slicing, :func:`verify` tries the cheap escapes: the object already
 separated from the robots by a line, straight translations through the widest
 gaps between the robots, and a translation routed through the free space at
@@ -159,6 +171,11 @@ _TRANSLATION_MU = 1e-4
 _ENTRY_STEP = 1e-3
 #: Largest rotation (radians) between two poses of an escape path.
 _MAX_TURN = 0.05
+#: Half-sides of the windows about the start tried for a caging proof before
+#: the whole free space, relative to the scene scale ``rho + r``.
+_WINDOWS = (1 / 4, 1)
+#: A window's free space is first built from this many robots (the nearest).
+_WITNESS_FIRST = 32
 #: Straight escapes tried through this many of the widest gaps.
 _STRAIGHT_TRIES = 4
 #: Directions sampled by the separating-line test.
@@ -167,6 +184,11 @@ _EXIT_DIRECTIONS = 256
 _INTERIOR_TRIES, _INTERIOR_BATCH = 50, 32
 #: Point-edge distance pairs evaluated per chunk of the clearance computation.
 _DISTANCE_CHUNK = 2_000_000
+#: Up to this many robots, every clearance is computed; beyond, only those of
+#: the robots that can be nearest (see :func:`_min_clearances`).
+_PRUNE_ROBOTS = 64
+#: Relative rounding allowance of that pruning's lower bounds.
+_PRUNE_SLACK = 1e-9
 #: A piece of a motion is split into at least 2 and at most this many parts a round ...
 _MAX_SPLIT = 64
 #: ... about this much more finely than the clearance bound asks.
@@ -305,24 +327,84 @@ def _clearances(A: Shape, robots: np.ndarray, r: float, poses: np.ndarray) -> np
     ``distance(center, A(q)) - r``, and minus the depth to the boundary minus
     ``r`` for a center inside the object.
     """
-    import shapely
-
-    sa, sb = A.edges
     K, n = len(poses), len(robots)
     out = np.empty((K, n))
-    step = max(1, _DISTANCE_CHUNK // max(1, n * len(sa)))
+    step = max(1, _DISTANCE_CHUNK // max(1, n * len(A.edges[0])))
     for s in range(0, K, step):
-        q = poses[s:s + step]
-        c, si = np.cos(q[:, 2]), np.sin(q[:, 2])
-        d = robots[None, :, :] - q[:, None, :2]           # (k, n, 2)
-        # into the object frame: R(-theta) d
-        px = c[:, None] * d[..., 0] + si[:, None] * d[..., 1]
-        py = -si[:, None] * d[..., 0] + c[:, None] * d[..., 1]
-        pts = np.stack([px, py], -1).reshape(-1, 2)
-        dist = point_segment_distance(pts, sa, sb).min(-1)
-        inside = shapely.contains_xy(A.geometry, pts[:, 0], pts[:, 1])
-        out[s:s + step] = (np.where(inside, -dist, dist) - r).reshape(len(q), n)
+        pts = _in_object_frame(robots, poses[s:s + step])
+        out[s:s + step] = _signed_clearance(A, pts, r).reshape(-1, n)
     return out
+
+
+def _in_object_frame(robots: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """Robot centers (k, n, 2) in the object's frame at each of the poses (k, 3)."""
+    c, si = np.cos(q[:, 2]), np.sin(q[:, 2])
+    d = robots[None, :, :] - q[:, None, :2]           # (k, n, 2)
+    # into the object frame: R(-theta) d
+    px = c[:, None] * d[..., 0] + si[:, None] * d[..., 1]
+    py = -si[:, None] * d[..., 0] + c[:, None] * d[..., 1]
+    return np.stack([px, py], -1)
+
+
+def _signed_clearance(A: Shape, pts: np.ndarray, r: float) -> np.ndarray:
+    """Signed clearance of robot discs centred at object-frame points (..., 2), flat."""
+    import shapely
+
+    pts = pts.reshape(-1, 2)
+    sa, sb = A.edges
+    dist = point_segment_distance(pts, sa, sb).min(-1)
+    inside = shapely.contains_xy(A.geometry, pts[:, 0], pts[:, 1])
+    return np.where(inside, -dist, dist) - r
+
+
+def _min_clearances(A: Shape, robots: np.ndarray, r: float,
+                    poses: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The smallest signed clearance over the robots at each pose (K,), and
+    the robot holding it (K,): the row minima of :func:`_clearances`, equal
+    to them bit for bit, computed only for the robots that can hold them.
+
+    A robot whose center lies outside the object's bounding box by ``b``
+    (in the object frame) has clearance ``>= b - r``; one inside the box has
+    clearance ``>= -h - r``, ``h`` half the box's smaller side (no point of
+    the object is deeper than that).  Each pose's minimum is at most the
+    exact clearance of the robot nearest the box, so every robot whose lower
+    bound exceeds that value is skipped: it cannot hold the minimum (a tie
+    only in value, and the first robot in index order is kept, as
+    ``argmin`` does).
+    """
+    K, n = len(poses), len(robots)
+    cmin, arg = np.empty(K), np.zeros(K, dtype=np.int64)
+    if n == 0:
+        cmin[:] = np.inf
+        return cmin, arg
+    if n <= _PRUNE_ROBOTS:
+        cl = _clearances(A, robots, r, poses)
+        arg = np.argmin(cl, axis=1)
+        return cl[np.arange(K), arg], arg
+    lo, hi = A.exterior.min(0), A.exterior.max(0)
+    depth = 0.5 * float(np.min(hi - lo))
+    scale = float(np.max(hi - lo)) + r
+    step = max(1, _DISTANCE_CHUNK // n)
+    for s in range(0, K, step):
+        pts = _in_object_frame(robots, poses[s:s + step])       # (k, n, 2)
+        gap = np.maximum(np.maximum(lo - pts, pts - hi), 0.0)
+        box = np.hypot(gap[..., 0], gap[..., 1])
+        bound = np.where(box > 0, box, -depth) - r              # lower bounds (k, n)
+        rows = np.arange(len(pts))
+        near = np.argmin(box, axis=1)
+        upper = _signed_clearance(A, pts[rows, near], r)
+        # the two bounds come from different float paths: keep a rounding's worth more
+        slack = _PRUNE_SLACK * (np.abs(upper) + scale)
+        ki, ji = np.nonzero(bound <= (upper + slack)[:, None])
+        val = _signed_clearance(A, pts[ki, ji], r)
+        best = np.full(len(pts), np.inf)
+        np.minimum.at(best, ki, val)
+        # the first robot (in index order) holding the minimum, as argmin picks
+        hit = val == best[ki]
+        first = np.full(len(pts), n, dtype=np.int64)
+        np.minimum.at(first, ki[hit], ji[hit])
+        cmin[s:s + step], arg[s:s + step] = best, first
+    return cmin, arg
 
 
 def _exits(A: Shape, robots: np.ndarray, r: float, pose: np.ndarray, margin: float) -> bool:
@@ -452,16 +534,16 @@ class _MotionCheck:
         self.worst = np.inf        # smallest sampled clearance ...
         self.worst_index = 0       # ... and the path segment holding it
 
-    def _sample(self, poses: np.ndarray, seg: np.ndarray) -> np.ndarray:
-        """Clearances (k, n) at the poses; counts them and tracks the worst."""
-        cl = _clearances(self.A, self.P, self.r, poses)
+    def _sample(self, poses: np.ndarray, seg: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The smallest clearance (k,) at each pose and the robot holding it
+        (k,); counts the poses and tracks the worst."""
+        low, who = _min_clearances(self.A, self.P, self.r, poses)
         self.samples += len(poses)
         if len(poses):
-            low = cl.min(1)
             k = int(np.argmin(low))
             if low[k] < self.worst:
                 self.worst, self.worst_index = float(low[k]), int(seg[k])
-        return cl
+        return low, who
 
     def _result(self, ok: bool, reason: str, detail: str, *, index: int | None = None,
                 bound: float = -np.inf, exits: bool = False) -> PathCheck:
@@ -474,13 +556,12 @@ class _MotionCheck:
             self.samples, self.worst = len(Q), np.inf
             return self._result(True, "ok", "no robots", bound=np.inf, exits=True)
         last = max(0, len(Q) - 2)
-        cl = self._sample(Q, np.minimum(np.arange(len(Q)), last))
-        cmin = cl.min(1)
+        cmin, who = self._sample(Q, np.minimum(np.arange(len(Q)), last))
         bad = np.flatnonzero(cmin < -self.margin)
         if bad.size:
             j = int(bad[0])
             return self._result(False, "collision",
-                                f"robot {int(np.argmin(cl[j]))} overlaps the object at pose {j} "
+                                f"robot {int(who[j])} overlaps the object at pose {j} "
                                 f"by {-cmin[j]:.6g}", index=min(j, last))
         bound = self._certify(_Pieces(Q[:-1], Q[1:], cmin[:-1], cmin[1:], np.arange(len(Q) - 1)))
         if isinstance(bound, PathCheck):
@@ -538,7 +619,7 @@ class _MotionCheck:
         inner = offs + 1 < mm
         seg = pieces.seg[reps]
         newq = nb[inner]
-        cnew = self._sample(newq, seg[inner]).min(1) if len(newq) else np.empty(0)
+        cnew = self._sample(newq, seg[inner])[0] if len(newq) else np.empty(0)
         hit = np.flatnonzero(cnew < -self.margin)
         if hit.size:
             k = int(hit[0])
@@ -705,6 +786,57 @@ class _Scene:
             parts = shapely.get_parts(shapely.difference(self.box, forb))
         parts = parts[shapely.area(parts) > 0]
         return _Free(parts, shapely.intersects(parts, self.corner_pt))
+
+    def free_window(self, geom, theta: float, h: float) -> _Free:
+        """The free translations of :meth:`free` inside the window ``W``, the
+        square of half-side ``h`` about the start translation ``t0``; the
+        flags mark the components that come within ``mu_out`` of ``W``'s
+        boundary ("open": they may go on outside).
+
+        A component of ``free & W`` that stays off the boundary of ``W`` is a
+        component of the whole free space, exactly: nothing outside ``W``
+        joins it.  Only the robots whose forbidden copy meets ``W`` (by
+        bounding boxes) are taken, each clipped to ``W``; with many of them,
+        a witness loop takes the ones nearest ``t0`` first and adds every
+        other whose clipped copy meets the free space found so far, until
+        none does: then the others cannot remove any of it, and the result is
+        the free space of all robots.
+        """
+        import shapely
+
+        x0, y0 = self.t0 - h
+        x1, y1 = self.t0 + h
+        win = shapely.box(x0, y0, x1, y1)
+        if geom.is_empty:
+            return _Free(np.array([win], dtype=object), np.array([True]))
+        c, s = np.cos(theta), np.sin(theta)
+        Rt = np.array([[c, s], [-s, c]])
+        xy = shapely.get_coordinates(geom) @ Rt
+        lo, hi = self.P - xy.max(0), self.P - xy.min(0)       # bounds of each copy
+        sel = np.flatnonzero((lo[:, 0] <= x1) & (hi[:, 0] >= x0) & (lo[:, 1] <= y1)
+                             & (hi[:, 1] >= y0))
+        sel = sel[np.argsort(np.hypot(*(self.P[sel] - self.t0).T), kind="stable")]
+        copies = np.array([geom] * len(sel), dtype=object)
+        if len(sel):
+            copies = shapely.transform(copies, partial(_forbidden, P=self.P[sel], Rt=Rt))
+        with np.errstate(all="call", call=_geos_flags):        # as in free()
+            pieces = shapely.intersection(copies, win)
+            pieces = pieces[~shapely.is_empty(pieces)]
+            take = min(len(pieces), _WITNESS_FIRST)
+            while True:
+                free = shapely.difference(win, shapely.union_all(pieces[:take]))
+                if take == len(pieces) or free.is_empty:
+                    break
+                shapely.prepare(free)
+                rest = pieces[take:]
+                hit = shapely.intersects(free, rest)
+                if not hit.any():
+                    break
+                pieces = np.concatenate([pieces[:take], rest[hit], rest[~hit]])
+                take += int(hit.sum())
+        parts = shapely.get_parts(free)
+        parts = parts[shapely.area(parts) > 0]
+        return _Free(parts, shapely.dwithin(parts, win.exterior, self.mu_out))
 
     def to_given(self, t: np.ndarray, theta: np.ndarray) -> np.ndarray:
         """Poses (k, 3) on the given coordinates from internal translations."""
@@ -899,8 +1031,9 @@ class _Slicer:
         self.sc, self.judge = sc, judge
         self.max_slices, self.rng, self.progress = max_slices, rng, progress
         self.cache: dict[tuple[int, int], _Slice] = {}
+        self.windowed: dict[tuple[int, int, float], _Slice] = {}
+        self.seen: set[tuple[int, int]] = set()     # slices computed, whole or windowed
         self.active = [(0, k) for k in range(sc.N0)]
-        self.computed = 0
         self.tried_paths = 0
         self.decided = 0.0    # shown as progress: never falls back
         self.proof: tuple | None = None   # (slices, reach) of a caged verdict
@@ -912,6 +1045,11 @@ class _Slicer:
             outcome = self.round()
         return outcome
 
+    @property
+    def computed(self) -> int:
+        """Orientation slices computed (each counted once, whole or windowed)."""
+        return len(self.seen)
+
     def slice(self, key: tuple[int, int]) -> _Slice:
         """The slice of ``key = (level, k)``, its outer free space computed once."""
         sl = self.cache.get(key)
@@ -920,8 +1058,52 @@ class _Slicer:
             a, b = self.sc.interval(level, k)
             outer = self.sc.free(self.sc.shapes(level).outer, 0.5 * (a + b))
             sl = self.cache[key] = _Slice(level, k, a, b, outer=outer)
-            self.computed += 1
+            self.seen.add(key)
         return sl
+
+    def window_slice(self, key: tuple[int, int], h: float) -> _Slice:
+        """The slice of ``key`` with the outer free space inside the window of
+        half-side ``h`` (:meth:`_Scene.free_window`), open components flagged
+        as unbounded."""
+        sl = self.windowed.get((*key, h))
+        if sl is None:
+            level, k = key
+            a, b = self.sc.interval(level, k)
+            outer = self.sc.free_window(self.sc.shapes(level).outer, 0.5 * (a + b), h)
+            sl = self.windowed[(*key, h)] = _Slice(level, k, a, b, outer=outer)
+            self.seen.add(key)
+        return sl
+
+    def windowed_proof(self) -> tuple | None:
+        """``(slices, reach)`` of a caging proof found inside a window about
+        the start, or None (then the whole free space decides).
+
+        Each window's outer graph treats open components as unbounded, so it
+        proves caged only when the start's linked set stays inside the
+        window, off its boundary.  That set is then the one of the whole free
+        space, component for component: each of its components is a component
+        of the whole free space (it does not reach the window's boundary),
+        the start's components near ``t0`` are the same, and a component of
+        the whole free space that meets a linked component ``D`` meets the
+        window inside ``D``, so one of its pieces there is linked, hence not
+        open, hence all of it.  The proof is the one the whole free space
+        gives, at the cost of the window.
+        """
+        L = self.sc.L
+        for rel in _WINDOWS:
+            h = rel * L
+            if h >= self.sc.R:
+                return None
+            first = [self.window_slice(key, h) for key in self.active
+                     if self.sc.interval(*key)[0] <= 0.0 <= self.sc.interval(*key)[1]
+                     or self.sc.interval(*key)[0] <= 2 * np.pi <= self.sc.interval(*key)[1]]
+            if any(s.outer_unb.all() for s in first):
+                continue          # a start slice free up to the window's edge
+            slices = [self.window_slice(key, h) for key in self.active]
+            reach = _outer_reach(self.sc, slices)
+            if reach is not None and not reach.escapes:
+                return slices, reach
+        return None
 
     def with_inner(self, sl: _Slice) -> _Slice:
         """The slice with its inner free space (computed on first need)."""
@@ -955,18 +1137,16 @@ class _Slicer:
 
     def round(self) -> _Outcome | None:
         """One round: decide the active partition, try an escape, refine."""
+        proof = self.windowed_proof()
+        if proof is not None:
+            return self._caged(*proof)
         slices = [self.slice(key) for key in self.active]
         dec = self.decide(slices)
         if dec.status == "lost":
             return self._outcome("unknown", "lost", "the start pose was lost in the outer "
                                  "approximation (numerical trouble); no claim", slices)
         if dec.status == "caged":
-            self.proof = (slices, dec.reach)
-            return self._outcome("caged", "caged-proof", (
-                f"no component reachable from the start reaches beyond the robots in any of "
-                f"{len(self.active)} orientation intervals (finest "
-                f"{np.degrees(_finest(slices)):.3g} deg): caged, proven by the "
-                "outer approximation"), slices)
+            return self._caged(slices, dec.reach)
         refine = self._refinable(dec.primary) or self._refinable(dec.ambiguous)
         chain = _inner_chain(self.sc, slices)
         if chain is not None:
@@ -981,6 +1161,15 @@ class _Slicer:
             return self._undecided(slices, refine)
         self._split(refine)
         return None
+
+    def _caged(self, slices, reach: _Reach) -> _Outcome:
+        """The caged verdict of a proof."""
+        self.proof = (slices, reach)
+        return self._outcome("caged", "caged-proof", (
+            f"no component reachable from the start reaches beyond the robots in any of "
+            f"{len(self.active)} orientation intervals (finest "
+            f"{np.degrees(_finest(slices)):.3g} deg): caged, proven by the "
+            "outer approximation"), slices)
 
     def _try_chain(self, slices, chain) -> _Outcome | None:
         """An escape along a chain of inner components, if its path checks."""
@@ -1246,12 +1435,12 @@ def _check_start(A: Shape, P: np.ndarray, r: float, margin: float) -> None:
     """Raise when a robot overlaps the object at the start pose."""
     if not len(P):
         return
-    cl = _clearances(A, P, r, np.zeros((1, 3)))[0]
-    if (cl < -margin).any():
-        i = int(np.argmin(cl))
+    low, who = _min_clearances(A, P, r, np.zeros((1, 3)))
+    if low[0] < -margin:
+        i = int(who[0])
         raise InvalidParameterError(
             f"robots: robot {i} at ({P[i, 0]:.6g}, {P[i, 1]:.6g}) overlaps the object "
-            f"at the start pose by {-cl[i]:.6g} (radius {r:.6g}); the start must be free")
+            f"at the start pose by {-low[0]:.6g} (radius {r:.6g}); the start must be free")
 
 
 def _direct_escape(A: Shape, P: np.ndarray, r: float, judge: _Judge) -> _Outcome | None:
