@@ -425,6 +425,7 @@ class CageController:
         self.lead = 1.0
         self.behind = 0.0
         self.phase = "plan"
+        self._last = None
         self._waiting = 0
         self.anchor = None
         self.carry_time = 0.0
@@ -467,16 +468,29 @@ class CageController:
         v, q_nom = self.nominal(float(t))
         d = self._diff(q_obs, q_nom)
         reach = float(np.hypot(*(v - self.center).T).max())
-        leads, below = _lead_table(math.hypot(d[0], d[1]) + reach * abs(d[2]), self.push,
-                                   min(self.lead, LEADS[0]))
+        length = math.hypot(d[0], d[1]) + reach * abs(d[2])
+        leads, below = _lead_table(length, self.push, min(self.lead, LEADS[0]))
+        if t >= float(self.plan.duration):  # at the goal: lead at most push beyond it
+            keep = (leads[:, 0] - 1.0) * length <= self.push  # (or it pushes to and fro)
+            leads, below = leads[keep], below[np.ix_(keep, keep)]
         P = transform_points(v, self._move(q_obs, d, leads[:, 0], leads[:, 2]))  # (L, n, 2)
         local, depth = self.pushed_out(_to_frame(P, q_obs))
         near = ~(below & (depth.max(-1) > self.push)[None, :]).any(1)
-        i = self._choose(local, near, enough=int(np.sum(leads[:, 0] >= 1.0)) - 1)
+        enough = int(np.sum(leads[:, 0] >= 1.0)) - 1
+        if self._last is None:
+            i = self._choose(local, near, enough)
+        else:  # no jumps: the robots in transit between two cages form no certified one
+            move = np.hypot(*(P - self._last).transpose(2, 0, 1)).max(-1)
+            i = self._choose(local, near & (move <= self.push), enough)
+            if i < 0:  # else the certified cage the robots reach with the least move
+                order = np.argsort(move, kind="stable")
+                k = self._choose(local[order], near[order])
+                i = int(order[k]) if k >= 0 else -1
         i = i if i >= 0 else len(leads) - 1
         self.lead = float(leads[i, 0])
         self.behind = (1.0 - min(1.0, self.lead)) * float(math.hypot(d[0], d[1])
                                                            + reach * abs(d[2]))
+        self._last = P[i]
         return P[i]
 
     def _first_of(self, q_obs: np.ndarray, options) -> int:
@@ -680,12 +694,18 @@ class CageController:
         :class:`ProofCache`): points, half of ``radius``, ``radius - COVER * r``
         (each proof recorded in :attr:`cache`), and, ``exact``, ``radius``.  A call
         starts at the level that last succeeded, every eighth one level below."""
+        import shapely
+
         r = float(self.plan.radius)
         levels = [0.0, 0.5 * self.radius, max(0.0, self.radius - ProofCache.COVER * r)] + \
             ([self.radius] if exact else [])
+        # robots pushed out of a notch may still sit closer than r to its other side:
+        # radii they overlap are no start at all (verify refuses them)
+        clear = float(shapely.distance(self.solid, shapely.points(local)).min())
+        levels = [rho for rho in levels if rho < clear * (1.0 - 1e-9)]
         self._calls += 1
         probe = 1 if self._calls % 8 == 0 else 0
-        for k in range(min(max(self._level - probe, 0), len(levels) - 1), len(levels)):
+        for k in range(min(max(self._level - probe, 0), max(len(levels) - 1, 0)), len(levels)):
             with np.errstate(divide="ignore", invalid="ignore"):  # degenerate unions inside
                 if verify(self.plan.shape, local, levels[k], tolerance=self.tolerance):
                     if levels[k] < self.radius:
