@@ -35,19 +35,34 @@ object's pose (plus sensing noise) at ``control_rate`` and re-anchors the
 cage on it: it places the plan's robot formation at a *cage pose* on the
 line from the observed pose toward the plan's nominal one (and beyond it, up
 to 16 times the way), as far as the robots still capture the object at its
-observed pose -- by the capture condition (:func:`corral.check_capture_batch`)
-or, for the pushing formations the condition cannot judge (a robot touching
-the convex subset with a neighbor beyond the tangent of the contact), by a
-proof of :func:`corral.verify` -- and no robot reaches deeper than one
-control step's reach into the object.  Robots that would reach into the
-object are pushed back onto its boundary for the check, so the certified
-formation is the one the robots take when they push.  The remaining sets are
-always taken relative to where the object is, so errors do not accumulate.
+observed pose -- by the capture condition (:func:`corral.check_capture_batch`,
+with the plan's subset or an erosion of it), a cached proof, or a new proof
+of :func:`corral.verify` for the pushing formations the condition cannot
+judge (a robot pressing on a flat side of the subset) -- and no robot
+reaches deeper than one control step's reach into the object.  Robots that
+would reach into the object are pushed back onto its boundary for the
+check, so the certified formation is the one the robots take when they
+push.  The remaining sets are always taken relative to where the object is,
+so errors do not accumulate.  Three rules keep this stable:
+
+* **The plan waits for the object.**  The controller runs on its own clock,
+  which stops while the certified cage is a ``push`` or more behind the
+  nominal one.
+* **No jumps.**  Between control steps no robot target moves more than
+  ``push`` unless no such cage is certified: robots in transit between two
+  distant cages form neither.
+* **A finish closes, then carries.**  With ``finish`` (e.g. ``"squeeze"``) the
+  cage closes around the pose where the plan left the object, each step only
+  when the object lies within the certified free play of the formation
+  approached (re-anchored on the object when it slips or stalls), and the
+  closed cage is then carried to the goal.  A loose transport cage cannot
+  turn the object to a precise angle; the closed one can.
 
 Every control step the robots' *actual* positions are checked against the
 object's *actual* pose in the same way (radii shrunk by the contact slop);
 a failure is recorded in :attr:`Execution.lapses`.  Sensing noise shrinks
-the controller's radii by three standard deviations.
+the controller's radii by one standard deviation, and the finish smooths
+the observed poses (:data:`SMOOTHING`).
 
 Outcomes
 --------
