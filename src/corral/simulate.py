@@ -255,6 +255,12 @@ def _to_frame(points: np.ndarray, pose: np.ndarray) -> np.ndarray:
     return np.stack([c * d[..., 0] + s * d[..., 1], -s * d[..., 0] + c * d[..., 1]], -1)
 
 
+def _check_plan(plan) -> None:
+    if not plan:
+        raise InvalidParameterError(
+            f"plan must be a successful plan, got a failed plan ({plan.reason})")
+
+
 def _as_finish(finish):
     if finish is None:
         return None
@@ -417,9 +423,7 @@ class CageController:
 
     def __init__(self, plan, *, finish=None, margin: float = 0.0, push: float | None = None,
                  proofs: int = 2, smoothing=None):
-        if not plan:
-            raise InvalidParameterError(
-                f"plan must be a successful plan, got a failed plan ({plan.reason})")
+        _check_plan(plan)
         self.plan, self.finish = plan, _as_finish(finish)
         self.margin = as_nonnegative(margin, "margin")
         self.outline = np.asarray(plan.shape.exterior)
@@ -1240,9 +1244,7 @@ def goal_squeeze(plan, **options):
     """
     from .squeeze import squeeze
 
-    if not plan:
-        raise InvalidParameterError(
-            f"plan must be a successful plan, got a failed plan ({plan.reason})")
+    _check_plan(plan)
     goal = as_pose(plan.goal)
     local = _to_frame(np.asarray(plan.robots_at(plan.duration), float), goal)
     options.setdefault("speed", float(plan.speed))
@@ -1361,9 +1363,7 @@ def simulate(
     ('arrived', (8, 2), True)
     """
     clock = time.perf_counter()
-    if not plan:
-        raise InvalidParameterError(
-            f"plan must be a successful plan, got a failed plan ({plan.reason})")
+    _check_plan(plan)
     if not float(plan.radius) > 0:
         raise InvalidParameterError("plan must have robots of radius > 0 to simulate, got "
                                     f"radius {float(plan.radius):g}")
