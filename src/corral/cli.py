@@ -878,8 +878,8 @@ def simulate_cmd(shape, goal, start, radius, n, obstacles, runs, feedback, squee
     if not plan:
         _table("simulate", _plan_rows(plan, seed))
         _exit(EXIT_NO)
-    finish = _call("squeeze", goal_squeeze, plan) if (feedback if squeeze is None
-                                                         else squeeze) else None
+    closing = feedback if squeeze is None else squeeze  # default: with feedback
+    finish = _call("squeeze", goal_squeeze, plan) if closing else None
     execs = []
     with _bar("executions") as update:
         for k in range(runs):

@@ -92,7 +92,7 @@ import numpy as np
 
 from ._checks import as_bool, as_int, as_nonnegative, as_positive, as_rng, freeze, plain_fields
 from ._geometry import nearest_on_polygon, signed_area
-from .capture import check_capture, check_capture_batch
+from .capture import check_capture_batch, resolve_subset
 from .errors import InvalidParameterError, MissingDependencyError
 from .shapes import as_pose, transform_points
 from .subsets import convex_pieces
@@ -125,14 +125,9 @@ EROSIONS = (0.01, 0.03, 0.1)
 #: sensing noise (the finish's estimate has 0.4 times the noise).
 SMOOTHING = 0.3
 
-#: Steps of the grid on which a :class:`CageController` looks for the latest
-#: finish formation it can take.
-CLOSING = 32
 #: Control steps without progress after which the finish re-anchors its cage on
 #: the observed pose (a cage pressing on an object that does not move would jam).
 STALL = 8
-REANCHOR_CLOSE = 4
-REANCHOR_CARRY = 4
 
 _OBJECT, _ROBOT, _OBSTACLE = 1, 2, 3  # collision types
 _SLOP = 1e-3          # the engine's collision slop, as a fraction of the object's size
@@ -290,8 +285,9 @@ class ProofCache:
     overlap the object: each new disc contains the old one, so the free
     placements of the object only shrink, and the component of its present
     placement stays inside the old, bounded one.  :meth:`covers` applies
-    this rule; :class:`CageController` proves at a radius ``COVER * r``
-    below its own so that a proof serves the next control steps too.
+    this rule; :class:`CageController` proves with smaller radii than its own
+    (points first, at most ``radius - COVER * r``) so that a proof serves the
+    next control steps too.
 
     Examples
     --------
@@ -347,12 +343,13 @@ class CageController:
     robot in its ICD of the observed pose, which captures by the ICD
     property.
 
-    :meth:`step` does the same on the controller's own clock, which advances
-    by the control period times the lead achieved (at most 1): when the
-    object lags behind, the plan waits for it, and the finish (e.g. a
-    :func:`corral.squeeze`) closes around the goal pose, not around wherever
-    the object happens to be.  Usable outside the simulator: feed it any
-    observed pose.
+    :meth:`step` does the same on the controller's own clock, which stops
+    while the cage is far behind the nominal one (the plan waits for the
+    object), moves no target more than ``push`` between calls unless no such
+    cage is certified, and runs the finish (e.g. a :func:`corral.squeeze`):
+    it closes around the pose where the plan left the object, then carries
+    the closed cage to the goal (see the module's Control).  Usable outside
+    the simulator: feed it any observed pose.
 
     Parameters
     ----------
@@ -373,10 +370,10 @@ class CageController:
         prove per call (``>= 0``; default 2).  The capture condition rejects
         a robot pressing on a flat side of ``B`` whose neighbors are farther
         from that side (the lines of its gaps cut ``B + D(r)`` beyond it); the
-        verifier proves such pushing cages (10-50 ms each), at radii
-        ``ProofCache.COVER * r`` smaller than the check's, and the proof then
-        covers the robot sets near it (:class:`ProofCache`), so that the next
-        control steps need no new proof.
+        verifier proves such pushing cages (0.1-0.3 s each for 9 robots around
+        the L bracket), first with point robots, and the proof then covers the
+        robot sets near it (:class:`ProofCache`), so that the next control
+        steps need no new proof.
 
     smoothing : float, optional
         The gain ``alpha`` in ``(0, 1]`` of the exponential smoothing that
@@ -399,8 +396,9 @@ class CageController:
     behind : float
         How far the cage of the last call was behind the nominal one: the
         distance of their poses, ``(1 - lead) (|dx, dy| + reach |dtheta|)``
-        (``reach``: the farthest robot from the object's origin), 0 for a
-        lead of 1 or more.
+        (``dx, dy``: the move of the object's centroid, ``reach``: the
+        farthest robot from it), 0 for a lead of 1 or more; ``inf`` while the
+        finish waits for the object.
     proved : int
         The :func:`corral.verify` calls of the last call.
     cache : ProofCache
@@ -448,6 +446,7 @@ class CageController:
         self._waiting = 0
         self.anchor = None
         self.carry_time = 0.0
+        self._held_reach = None  # the closed cage's reach from the centroid, once asked
         self.proved = 0
 
     @property
@@ -507,12 +506,11 @@ class CageController:
                 i = int(order[k]) if k >= 0 else -1
         i = i if i >= 0 else len(leads) - 1
         self.lead = float(leads[i, 0])
-        self.behind = (1.0 - min(1.0, self.lead)) * float(math.hypot(d[0], d[1])
-                                                           + reach * abs(d[2]))
+        self.behind = (1.0 - min(1.0, self.lead)) * float(length)
         self._last = P[i]
         return P[i]
 
-    def _first_of(self, q_obs: np.ndarray, options) -> int:
+    def _first_of(self, q_obs: np.ndarray, options) -> tuple[int, np.ndarray]:
         """The first of ``options`` (robots (n, 2) in the object frame, the pose they
         are placed at) that captures the object at ``q_obs`` and reaches at most
         ``push`` into it, and its targets (n, 2); ``(-1, last targets)`` when none
@@ -543,10 +541,8 @@ class CageController:
         """The cage is closed around ``anchor``: carry it from there to the goal."""
         self.anchor = np.array(anchor, float)
         self._carry, self._mu = self._diff(self.anchor, self.plan.goal), 0.0
-        d = self._carry
-        step = self._step(d, 1.0)  # the fraction per second
-        self.carry_time = 1.0 / step if step < 1.0 else 0.0
-        self.phase = "carry" if np.any(d != 0) else "done"
+        self.carry_time = self._length(self._carry) / max(float(self.plan.speed), 1e-12)
+        self.phase = "carry" if np.any(self._carry != 0) else "done"
 
     def _finish_step(self, q: np.ndarray, period: float) -> np.ndarray:
         """One control step of the finish: close the cage around the pose where the
@@ -563,7 +559,7 @@ class CageController:
             tau = min(self._tau + period, D)
             now, ahead = (np.asarray(fin.robots_at(x), float) for x in (self._tau, tau))
             i, goal = self._first_of(q, [(ahead, self.anchor), (ahead, q), (now, self.anchor),
-                                         (now, q)][:REANCHOR_CLOSE])
+                                         (now, q)])
             if i in (1, 3) or self._stalled(False):  # the object moved in the closing
                 self.anchor = q.copy()                # cage: close around where it is
             if i in (0, 1) and self.within(q, self.anchor, tau) is not False:
@@ -581,7 +577,7 @@ class CageController:
                                      (last, self._move(q, d, fresh, fresh)),
                                      (last, self._move(self.anchor, self._carry, self._mu,
                                                        self._mu)),
-                                     (last, q)][:REANCHOR_CARRY])
+                                     (last, q)])
         if i in (1, 3) or self._stalled(False):  # the object slipped in the cage: carry
             self._start_carry(q)                  # it on from where it is
             mu = fresh
@@ -607,9 +603,8 @@ class CageController:
         """The way from pose ``q_from`` to ``q_to``: the move of the object's centroid
         and the turn (wrapped to ``[-pi, pi)``), (3,)."""
         a, b = np.asarray(q_from, float), np.asarray(q_to, float)
-        d = np.r_[transform_points(self.center, b) - transform_points(self.center, a),
-                  _wrap(b[2] - a[2])]
-        return d
+        return np.r_[transform_points(self.center, b) - transform_points(self.center, a),
+                     _wrap(b[2] - a[2])]
 
     def _move(self, q, d: np.ndarray, lam, turn) -> np.ndarray:
         """Pose ``q`` moved ``lam`` of the way ``d`` (:meth:`_diff`) and turned ``turn``
@@ -623,12 +618,18 @@ class CageController:
         y = c[..., 1] - (sin * self.center[0] + cos * self.center[1])
         return np.stack([x, y, th], -1)
 
+    def _length(self, d: np.ndarray) -> float:
+        """The length of the way ``d`` (:meth:`_diff`) for the closed cage: the
+        centroid's move plus the turn times the farthest robot's reach."""
+        if self._held_reach is None:
+            last = np.asarray(self.finish.robots_at(self.finish.duration), float)
+            self._held_reach = float(np.hypot(*(last - self.center).T).max())
+        return math.hypot(d[0], d[1]) + self._held_reach * abs(d[2])
+
     def _step(self, d: np.ndarray, period: float) -> float:
         """The fraction of the way ``d`` (a pose difference) the closed cage moves
         in ``period`` at the plan's speed (1 when there is no way to go)."""
-        last = np.asarray(self.finish.robots_at(self.finish.duration), float)
-        length = math.hypot(d[0], d[1]) + float(np.hypot(*(last - self.center).T).max()) \
-            * abs(d[2])
+        length = self._length(d)
         return min(1.0, float(self.plan.speed) * period / length) if length > 0 else 1.0
 
     def _choose(self, local: np.ndarray, near: np.ndarray, enough: int = 0) -> int:
@@ -802,7 +803,6 @@ def _eroded(shape, subset) -> tuple[np.ndarray, ...]:
     """The plan's convex subset ``B`` and its erosions by :data:`EROSIONS` of its width."""
     import shapely
 
-    from .capture import resolve_subset
     from .width import width
 
     B = resolve_subset(shape, subset)
