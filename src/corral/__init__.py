@@ -4,7 +4,8 @@ The pipeline, in the order the data flows: shapes in (:mod:`corral.readers`),
 a convex subset (:func:`convex_subset`), its width (:func:`width`), the capture
 condition (:func:`check_capture`), robot placements (:func:`formation`),
 independent capturing discs (:func:`capturing_discs`) and the moving cage
-(:func:`plan_transport`); :func:`verify` judges any placement independently.
+(:func:`plan_transport`); :func:`verify` judges any placement independently,
+and :func:`batch` runs any step over a collection of shapes.
 """
 
 from . import examples, plot
@@ -22,6 +23,7 @@ from .readers import from_curve, from_implicit, read_image, read_shape, read_svg
 from .shapes import Shape, as_points, as_pose, as_shape, transform_points
 from .simulate import OUTCOMES, CageController, Execution, goal_squeeze, simulate
 from .squeeze import REASONS as SQUEEZE_REASONS
+from .study import BatchResult, batch, read_results, summarize
 from .squeeze import Squeeze, squeeze
 from .subsets import (
     METHODS,
@@ -63,6 +65,7 @@ __all__ = [
     "STATUSES",
     "STRATEGIES",
     "VERDICT_REASONS",
+    "BatchResult",
     "CageController",
     "CageDiscs",
     "CagedRegion",
@@ -89,6 +92,7 @@ __all__ = [
     "as_points",
     "as_pose",
     "as_shape",
+    "batch",
     "best_cage",
     "caged_region",
     "capturing_discs",
@@ -112,10 +116,12 @@ __all__ = [
     "plan_transport",
     "plot",
     "read_image",
+    "read_results",
     "read_shape",
     "read_svg",
     "simulate",
     "squeeze",
+    "summarize",
     "transform_points",
     "verify",
     "width",

@@ -33,6 +33,7 @@ import numpy as np
 from . import __version__
 from .errors import CorralError, InfeasibleError, InvalidParameterError
 from .formation import STRATEGIES
+from .study import TASKS
 from .subsets import METHODS
 
 __all__ = ["EXIT_BAD", "EXIT_INTERRUPTED", "EXIT_NO", "EXIT_UNDECIDED", "EXIT_YES", "cli", "main"]
@@ -937,6 +938,191 @@ def _plan_rows(plan, seed) -> list[tuple[str, str]]:
                          f"(--seed {seed})"),
              ("planning time", f"{plan.planning_time:.3f} s (OMPL {plan.ompl_time:.3f} s)")]
     return rows
+
+
+class _List(click.ParamType):
+    """A comma-separated list of values of one type (a grid axis)."""
+
+    name = "list"
+
+    def __init__(self, item: click.ParamType):
+        self.item = item
+
+    def convert(self, value, param, ctx):
+        if isinstance(value, list):
+            return value
+        parts = [v.strip() for v in str(value).split(",")]
+        if not all(parts):
+            raise _BadOption(f"{_flag(param)} must be a comma-separated list, got "
+                             f"{_shown(value)!r}", ctx)
+        return [self.item.convert(v, param, ctx) for v in parts]
+
+
+class _Assignment(click.ParamType):
+    """``KEY=VALUE``, the value JSON when it parses (numbers, lists, true), else text."""
+
+    name = "key=value"
+
+    def convert(self, value, param, ctx):
+        if isinstance(value, tuple):
+            return value
+        key, eq, text = str(value).partition("=")
+        if not eq or not key.strip() or not re.fullmatch(r"[A-Za-z_]\w*", key.strip()):
+            raise _BadOption(f"{_flag(param)} must be KEY=VALUE (VALUE JSON or text; a JSON "
+                             f"list is a grid axis), got {_shown(value)!r}", ctx)
+        try:
+            parsed = json.loads(text)
+        except ValueError:
+            parsed = text
+        return key.strip(), parsed
+
+
+def _batch_params(radius, strategy, n, method, clearance, maximal, verify, param) -> dict:
+    """The parameter grid of ``corral batch`` (only the options given)."""
+    grid = {"radius": radius, "strategy": strategy, "n": n, "method": method,
+            "clearance": clearance}
+    out = {k: v for k, v in grid.items() if v is not None}
+    if maximal:
+        out["maximal"] = True
+    if verify:
+        out["verify"] = True
+    for key, value in param:
+        if key in out:
+            raise _Failure(f"--param {key}: {key} is given twice")
+        out[key] = value
+    return out
+
+
+def _summary_rows(summary: dict) -> list[tuple[str, str]]:
+    """The summary table of a batch: counts, failures, figures per parameter group."""
+    rows = [("rows", f"{summary['rows']} ({summary['ok']} ok, {summary['failed']} failed)")]
+    for error, count in summary["failures"].items():
+        rows.append((f"failed: {error}", f"{count} (e.g. {summary['failure_examples'][error]})"))
+    secs = summary["seconds"]
+    rows.append(("wall time", f"{secs['total']:.3g} s in all, median {secs['median']:.3g} s, "
+                              f"max {secs['max']:.3g} s per row"))
+    for task, groups in summary["tasks"].items():
+        for group, fig in groups.items():
+            rows.append((f"{task} {group}", _figure_text(fig)))
+    return rows
+
+
+def _figure_text(fig: dict) -> str:
+    parts = []
+    for key, value in fig.items():
+        if key in ("rows", "seconds") or value is None:
+            continue
+        if isinstance(value, dict) and "median" in value:
+            parts.append(f"{key} {value['min']:.4g}..{value['max']:.4g} "
+                         f"(median {value['median']:.4g})")
+        elif isinstance(value, dict):
+            parts.append(f"{key} " + " ".join(f"{k}:{v}" for k, v in value.items()))
+    return f"{fig['rows']} rows; " + "; ".join(parts)
+
+
+@cli.command("batch", short_help="one pipeline step over many shapes and parameters")
+@click.argument("items", metavar="ITEMS")
+@click.option("--task", required=True, type=click.Choice(TASKS), help="the pipeline step")
+@click.option("--radius", type=_List(_Number(0.0)), metavar="R1,R2,...",
+              help="robot radii (a grid axis)")
+@click.option("--strategy", type=_List(click.Choice(STRATEGIES)), metavar="S1,S2,...",
+              help=f"formation strategies (a grid axis): {', '.join(STRATEGIES)}")
+@click.option("--n", type=_List(click.IntRange(min=1)), metavar="N1,N2,...",
+              help="numbers of robots (a grid axis)")
+@click.option("--method", type=_List(click.Choice(METHODS)), metavar="M1,M2,...",
+              help=f"subset methods (a grid axis): {', '.join(METHODS)}")
+@click.option("--clearance", type=_List(_Number(0.0)), metavar="D1,D2,...",
+              help="formation clearances (a grid axis)")
+@click.option("--maximal", is_flag=True, help="discs: maximal discs")
+@click.option("--verify", "verify_flag", is_flag=True,
+              help="formation: also run verify on each formation")
+@click.option("--param", multiple=True, type=_Assignment(), metavar="KEY=VALUE",
+              help="any other parameter of the task; VALUE is JSON (a list is a grid axis, "
+                   "except for robots, goal, start and obstacles) or text; repeatable")
+@click.option("--out", type=_OutputFile(".parquet", ".jsonl"), metavar="FILE",
+              help="results file (.parquet or .jsonl), written as rows finish")
+@click.option("--resume/--no-resume", default=True, show_default=True,
+              help="keep the rows already in --out and compute only the missing ones")
+@click.option("--retry-failed", is_flag=True, help="with --resume, compute failed rows again")
+@click.option("--workers", type=click.IntRange(min=1), metavar="N",
+              help="local worker processes (default: the cores; 1 runs in this process)")
+@click.option("--scheduler", metavar="ADDRESS",
+              help="run on the Dask cluster at ADDRESS (tcp://host:8786)")
+@_JSON
+def batch_cmd(items, task, radius, strategy, n, method, clearance, maximal, verify_flag, param,
+              out, resume, retry_failed, workers, scheduler, json_out):
+    """Run one pipeline step over every shape of ITEMS and every parameter combination.
+
+    ITEMS is 'examples' (the built-in catalogue), 'glyphs' or 'glyphs:FONT'
+    (the letters and digits of a DejaVu font), a folder of shape files, a
+    glob pattern, or a JSONL/CSV manifest (rows with 'path' or 'shape', an
+    optional 'name' and per-row parameters).  Comma lists are grid axes:
+    --radius 0.05,0.1 --strategy fewest,hull gives four rows per shape.  A
+    failing row is recorded (its error and message) and the batch goes on;
+    an interrupted batch resumes with the same command.  Prints the summary
+    table.  Exit 0 when every row succeeded, 1 when some failed, 2 bad input.
+    """
+    from .study import batch
+
+    grid = _batch_params(radius, strategy, n, method, clearance, maximal, verify_flag, param)
+    executor = None
+    if scheduler is not None:
+        if workers is not None:
+            raise _BadOption("give --workers or --scheduler, not both",
+                             click.get_current_context())
+        executor = scheduler if "://" in scheduler else f"tcp://{scheduler}"
+    elif workers == 1:
+        executor = "inline"
+    try:
+        with _bar(f"{task} rows") as update:
+            res = batch(items, task, params=grid, executor=executor, out=out, resume=resume,
+                        retry_failed=retry_failed, workers=workers, progress=update)
+    except KeyboardInterrupt:
+        if out is not None:
+            _say(f"interrupted: the finished rows are in {_shown(out)}; run the same command "
+                 "again to resume")
+        raise
+    summary = res.summary()
+    if json_out:
+        _print_json({k: v for k, v in res.to_dict().items() if k != "rows"})
+    else:
+        title = f"batch {task}: {res.computed} computed, {res.reused} resumed"
+        _table(title, _summary_rows(summary))
+    if out is not None:
+        _say(f"wrote {_shown(out)}")
+    _exit(EXIT_YES if summary["failed"] == 0 else EXIT_NO)
+
+
+@cli.command("report", short_help="the summary of a batch's results file")
+@click.argument("results", type=_INPUT)
+@click.option("--task", metavar="TASK", help="the task to draw (default: the task of most rows)")
+@_JSON
+@_PLOT
+def report_cmd(results, task, json_out, plot):
+    """Summarize a results file of 'corral batch' (.parquet or .jsonl); draw it with --plot.
+
+    Exit 0 done, 2 bad input.
+    """
+    from .errors import InvalidParameterError
+    from .study import read_results, summarize
+
+    if not results.exists():
+        raise _Failure(f"RESULTS: {_shown(results)!r} does not exist")
+    rows = read_results(results)
+    if not rows:
+        raise InvalidParameterError(f"{_shown(results)!r} holds no rows")
+    summary = summarize(rows)
+    if json_out:
+        _print_json(summary)
+    else:
+        _table(f"report of {_shown(results)}", _summary_rows(summary))
+
+    def draw():
+        from .plot import plot_summary
+
+        return plot_summary(rows, task=task)
+
+    _picture(plot, draw)
 
 
 def _demo_rows(res) -> list[tuple[str, str]]:

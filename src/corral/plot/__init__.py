@@ -15,6 +15,7 @@ One module per kind of result, every public name re-exported here:
 * :mod:`corral.plot.simulate`: a simulated execution (:func:`plot_execution`,
   :func:`animate_execution`);
 * :mod:`corral.plot.demo`: the demonstration's figure (:func:`draw_demo`);
+* :mod:`corral.plot.study`: the summary of a batch study (:func:`plot_summary`);
 * :mod:`corral.plot.figures`: the role of every drawn artist
   (:data:`ROLES`, :func:`artists`) and :func:`save`.
 
@@ -45,6 +46,7 @@ from .figures import ROLES, artists, save
 from .formation import plot_discs, plot_formation
 from .shapes import GAP_COLORS, TIGHT, plot_robots, plot_shape, plot_width
 from .simulate import animate_execution, plot_execution
+from .study import plot_summary
 from .subsets import plot_subset
 from .transport import animate_plan, plot_plan
 from .verify import animate_escape, plot_verdict
@@ -66,6 +68,7 @@ __all__ = [
     "plot_robots",
     "plot_shape",
     "plot_subset",
+    "plot_summary",
     "plot_verdict",
     "plot_width",
     "save",

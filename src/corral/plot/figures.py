@@ -12,6 +12,8 @@ from .._checks import as_choice
 __all__ = ["ROLES", "artists", "save"]
 
 ROLES = (
+    "batch-row",         # the rows of a batch study in its summary picture
+    "bound-line",        # a certified bound drawn in a summary picture
     "cycle",             # the robot cycle of a formation
     "escape-path",       # the track of the object along an escape
     "formation-curve",   # the curve a formation places its robots on
@@ -21,6 +23,7 @@ ROLES = (
     "goal-cage",         # an ICD of a plan's last set
     "goal-outline",      # the object at the goal pose
     "icd",               # an independent capturing disc
+    "median",            # the median of a group of batch rows
     "inscribed-circle",  # the inscribed circle of a convex subset
     "object",            # the object (at its start, for a plan or an escape)
     "obstacle",          # an obstacle of a plan
