@@ -16,7 +16,8 @@ from helpers import SQUARE as _SQUARE
 
 SQUARE = _SQUARE.tolist()  # written to JSON files
 L_SHAPE = [[0, 0], [2, 0], [2, 1], [1, 1], [1, 2], [0, 2]]
-COMMANDS = ["width", "check", "subset", "formation", "discs", "verify", "transport", "simulate", "demo"]
+COMMANDS = ["width", "check", "subset", "formation", "discs", "verify", "transport", "simulate",
+            "batch", "report", "demo"]
 ROBOTS_SCHEMA = 'JSON [[x, y], ...] or {"robots": [[x, y], ...]}'
 
 

@@ -36,6 +36,7 @@ from corral.plot import (  # noqa: E402
     plot_robots,
     plot_shape,
     plot_subset,
+    plot_summary,
     plot_verdict,
     plot_width,
     save,
@@ -160,7 +161,14 @@ def _drawings(plan, escape):
         ("plot_discs", lambda ax: plot_discs(CENTERED, icd, ax=ax)),
         ("plot_verdict", lambda ax: plot_verdict(CENTERED, robots, R, v, ax=ax)),
         ("plot_plan", lambda ax: plot_plan(plan, ax=ax)),
+        ("plot_summary", lambda ax: plot_summary(_BATCH_ROWS, ax=ax)),
     ]
+
+
+# rows of a formation batch, two with the verifier's verdict
+_BATCH_ROWS = [{"task": "formation", "status": "ok", "param.radius": r, "result.n": n,
+                "result.verify.status": s, "seconds": 0.1}
+               for r, n, s in ((0.1, 4, "caged"), (0.1, 5, None), (0.2, 3, "escapes"))]
 
 
 def test_every_plot_function_returns_the_axes_it_drew_on(plan, escape):

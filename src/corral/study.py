@@ -95,6 +95,7 @@ __all__ = [
     "Item",
     "batch",
     "expand",
+    "group_label",
     "load_items",
     "read_results",
     "summarize",
@@ -749,7 +750,8 @@ def _read_parquet(path: Path) -> list[dict]:
     try:
         table = pa.parquet.read_table(path)
     except (OSError, pa.ArrowException) as exc:
-        raise InvalidParameterError(f"{str(path)!r} is not a readable Parquet file: {exc}") from None
+        raise InvalidParameterError(
+            f"{str(path)!r} is not a readable Parquet file: {exc}") from None
     meta = table.schema.metadata or {}
     encoded = set(json.loads(meta.get(b"corral.json_columns", b"[]")))
     rows = table.to_pylist()
@@ -887,8 +889,8 @@ class _Pool:
             try:
                 self.client = distributed.Client(scheduler, timeout="10s")
             except OSError as exc:
-                raise InvalidParameterError(
-                    f"scheduler: cannot reach the Dask scheduler at {scheduler!r} ({exc})") from None
+                raise InvalidParameterError(f"scheduler: cannot reach the Dask scheduler at "
+                                            f"{scheduler!r} ({exc})") from None
         else:
             raise InvalidParameterError(f"scheduler must be an address 'tcp://host:port' or a "
                                         f"distributed.Client, got {type(scheduler).__name__}")
@@ -1138,8 +1140,12 @@ def _repair_tail(path: Path) -> None:
 # ----------------------------------------------------------------------------- summary
 
 
-def _group(row: Mapping) -> str:
-    """The row's scalar parameters as ``"radius=0.05 strategy=fewest"``."""
+def group_label(row: Mapping) -> str:
+    """The row's scalar parameters as ``"radius=0.05 strategy=fewest"`` (its group).
+
+    >>> group_label({"param.radius": 0.05, "param.strategy": "fewest", "param.robots": [[0, 0]]})
+    'radius=0.05 strategy=fewest'
+    """
     parts = []
     for k, v in row.items():
         if k.startswith("param.") and k[6:] not in STRUCTURED and not isinstance(v, (list, dict)):
@@ -1164,7 +1170,7 @@ def _figures(task: str, rows: list[dict]) -> dict:
     """Per-task figures of the successful rows, by parameter group."""
     groups: dict[str, list[dict]] = {}
     for r in rows:
-        groups.setdefault(_group(r), []).append(r)
+        groups.setdefault(group_label(r), []).append(r)
     out = {}
     for g, rs in groups.items():
         fig: dict = {"rows": len(rs)}

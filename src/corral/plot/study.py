@@ -57,7 +57,7 @@ def plot_summary(rows, ax=None, *, task: str | None = None):
     >>> ax.get_ylabel()
     'robots needed'
     """
-    from ..study import _group
+    from ..study import group_label
 
     rows = list(rows)
     ax = _axes(ax)
@@ -72,7 +72,7 @@ def plot_summary(rows, ax=None, *, task: str | None = None):
     else:
         groups: dict[str, list] = {}
         for r in ok:
-            groups.setdefault(_group(r), []).append(r)
+            groups.setdefault(group_label(r), []).append(r)
         names = sorted(groups)
         if task == "formation":
             _formation(ax, names, groups)
