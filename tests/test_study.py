@@ -381,3 +381,22 @@ def test_cli_failed_rows_exit_1(tmp_path):
                         + "\n")
     res = invoke("batch", manifest, "--task", "width")
     assert res.exit_code == 1 and "failed: InvalidShapeError" in res.stdout
+
+
+def test_short_rows_are_chunked_without_changing_the_table():
+    """Rows of a millisecond go to the workers in chunks; the table stays the same."""
+    import operator
+
+    items = [(f"tri{k}", [[0, 0], [1 + k, 0], [0, 1]]) for k in range(120)]
+    inline = corral.batch(items, operator.attrgetter("area"), executor="inline")
+    pooled = corral.batch(items, operator.attrgetter("area"), executor="process", workers=2)
+    assert comparable(pooled.rows) == comparable(inline.rows)
+    assert [r["result.value"] for r in pooled] == pytest.approx([(1 + k) / 2 for k in range(120)])
+    chunker = study._Chunker(2)
+    for _ in range(chunker.window):
+        chunker.record({"seconds": 0.001})
+    assert chunker.size() == study.MAX_CHUNK
+    slow = study._Chunker(2)
+    for _ in range(slow.window):
+        slow.record({"seconds": 0.5})
+    assert slow.size() == 1

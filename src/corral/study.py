@@ -73,6 +73,7 @@ import itertools
 import json
 import math
 import os
+import queue
 import statistics
 import time
 from collections import Counter
@@ -86,8 +87,10 @@ from ._checks import as_bool, as_int
 from .errors import InvalidParameterError, InvalidShapeError, MissingDependencyError
 
 __all__ = [
+    "CHUNK_SECONDS",
     "EXECUTORS",
     "INLINE_ROWS",
+    "MAX_CHUNK",
     "STRUCTURED",
     "TASKS",
     "TIMING_COLUMNS",
@@ -111,6 +114,10 @@ STRUCTURED = ("robots", "goal", "start", "obstacles")
 #: Columns that measure time: they differ from run to run (everything else does not).
 TIMING_COLUMNS = ("seconds", "result.elapsed", "result.wall_time", "result.planning_time",
                   "result.ompl_time", "result.verify.elapsed")
+#: Rows shorter than this are grouped into executor tasks of about this many seconds.
+CHUNK_SECONDS = 0.2
+#: The most rows in one executor task.
+MAX_CHUNK = 64
 #: Characters of the ``"glyphs"`` collection: the letters and digits.
 GLYPHS = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789"
 
@@ -668,6 +675,38 @@ def _run(job: _Job) -> dict:
     return row
 
 
+def _run_chunk(chunk: list[_Job]) -> list[dict]:
+    """Compute the rows of a chunk, in order (one executor task)."""
+    return [_run(job) for job in chunk]
+
+
+class _Chunker:
+    """How many rows go into one executor task.
+
+    Rows start one per task; once a few have finished, short rows are grouped
+    so that a task lasts about :data:`CHUNK_SECONDS` (the executor's cost per
+    task, a few milliseconds on a Dask cluster, is then shared by the rows of
+    a chunk).  Long rows stay one per task, so that the workers share them
+    evenly.  Chunks change where rows run, never what they give.
+    """
+
+    def __init__(self, width: int):
+        self.window = max(2 * width, 4)  # tasks in flight
+        self.seconds: list[float] = []
+
+    def record(self, row: dict) -> None:
+        self.seconds.append(float(row.get("seconds") or 0.0))
+
+    def size(self) -> int:
+        if len(self.seconds) < self.window:
+            return 1
+        typical = statistics.median(self.seconds[-64:])
+        return int(min(MAX_CHUNK, max(1, CHUNK_SECONDS // max(typical, 1e-6))))
+
+    def take(self, waiting) -> list:
+        return list(itertools.islice(waiting, self.size()))
+
+
 def _lost(job: _Job, exc: BaseException) -> dict:
     """The row of a job whose worker failed (died, lost, cancelled)."""
     from . import __version__
@@ -871,6 +910,7 @@ class _Pool:
                 f"distributed.Client, got {type(executor).__name__}")
         self.pending: dict = {}
         self.ready: list = []  # rows finished at submission (inline, or a refused submit)
+        self.finished: queue.SimpleQueue = queue.SimpleQueue()  # futures, as they finish
 
     def _dask(self, scheduler, workers: int) -> None:
         try:
@@ -899,40 +939,48 @@ class _Pool:
     def busy(self) -> bool:
         return bool(self.pending or self.ready)
 
-    def submit(self, job: _Job) -> None:
+    def submit(self, chunk: list[_Job]) -> None:
+        """Start the rows of ``chunk`` (one task on the executor)."""
         if self.kind == "inline":
-            self.ready.append((job, _run(job)))
+            self.ready.extend((job, _run(job)) for job in chunk)
             return
         try:
             if self.kind == "futures":
-                fut = self.ex.submit(_run, job)
+                fut = self.ex.submit(_run_chunk, chunk)
             else:
-                fut = self.client.submit(_run, job, key=f"corral-row-{job.key}", pure=False)
-        except Exception as exc:  # noqa: BLE001 - a broken pool fails the row, not the batch
-            self.ready.append((job, _lost(job, exc)))
+                fut = self.client.submit(_run_chunk, chunk, key=f"corral-rows-{chunk[0].key}"
+                                         f"-{len(chunk)}", pure=False)
+        except Exception as exc:  # noqa: BLE001 - a broken pool fails the rows, not the batch
+            self.ready.extend((job, _lost(job, exc)) for job in chunk)
             return
-        self.pending[fut] = job
+        self.pending[fut] = chunk
+        fut.add_done_callback(self.finished.put)
 
     def wait(self) -> list[tuple[_Job, dict]]:
         """Rows finished since the last call (at least one while any is pending)."""
         if self.ready:
             done, self.ready = self.ready, []
             return done
-        if self.kind == "futures":
-            finished, _ = cf.wait(list(self.pending), return_when=cf.FIRST_COMPLETED)
-        else:
-            import distributed
-
-            finished, _ = distributed.wait(list(self.pending), return_when="FIRST_COMPLETED")
+        finished = [self._next()]
+        while not self.finished.empty():
+            finished.append(self.finished.get())
         out = []
         for fut in finished:
-            job = self.pending.pop(fut)
+            chunk = self.pending.pop(fut)
             try:
-                out.append((job, fut.result()))
-            except Exception as exc:  # noqa: BLE001 - a lost worker fails its row only
-                out.append((job, _lost(job, exc)))
+                out.extend(zip(chunk, fut.result()))
+            except Exception as exc:  # noqa: BLE001 - a lost worker fails its rows only
+                out.extend((job, _lost(job, exc)) for job in chunk)
         out.sort(key=lambda pair: pair[0].index)
         return out
+
+    def _next(self):
+        """The next finished future (waits in short slices, so that Ctrl-C gets through)."""
+        while True:
+            try:
+                return self.finished.get(timeout=0.2)
+            except queue.Empty:
+                continue
 
     def close(self, cancel: bool = False) -> None:
         if self.kind == "futures" and cancel:
@@ -1075,24 +1123,29 @@ def batch(items, task, *, params=None, executor=None, out=None, resume: bool = T
     if progress is not None:
         progress(reused, total, "resumed" if reused else "starting")
     pool = _Pool(executor, n_workers, scheduler, len(todo))
-    window = max(2 * pool.width, 4) if pool.kind != "dask" else max(8 * pool.width, 16)
-    queue = iter(todo)
+    waiting = iter(todo)
+    chunker = _Chunker(pool.width)
     cancel = True
     try:
-        for job in itertools.islice(queue, window):
-            pool.submit(job)
+        for _ in range(chunker.window):
+            chunk = chunker.take(waiting)
+            if chunk:
+                pool.submit(chunk)
         while pool.busy:
             for job, row in pool.wait():
                 row = {**row, "index": job.index}
                 done[job.key] = row
+                chunker.record(row)
                 if journal is not None:
                     journal.write(json.dumps(row) + "\n")
                     journal.flush()
                 if progress is not None:
                     progress(len(done), total, job.item.name)
-                nxt = next(queue, None)
-                if nxt is not None:
-                    pool.submit(nxt)
+            while len(pool.pending) < chunker.window:
+                chunk = chunker.take(waiting)
+                if not chunk:
+                    break
+                pool.submit(chunk)
         cancel = False
     finally:
         pool.close(cancel=cancel)

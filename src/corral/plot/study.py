@@ -78,7 +78,13 @@ def plot_summary(rows, ax=None, *, task: str | None = None):
             _formation(ax, names, groups)
         else:
             _seconds(ax, names, groups)
-        ax.set_xticks(range(len(names)), names, rotation=30, ha="right", fontsize=8)
+        # parameters shared by every group go to the title, the rest label the groups
+        parts = [set(g.split()) for g in names]
+        common = set.intersection(*parts) if len(parts) > 1 else set()
+        labels = [" ".join(p for p in g.split() if p not in common) or g for g in names]
+        ax.set_xticks(range(len(names)), labels, rotation=30, ha="right", fontsize=8)
+        if common:
+            title += " (" + ", ".join(sorted(common)) + ")"
     ax.set_title(title, fontsize=10)
     return ax
 
