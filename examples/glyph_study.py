@@ -2,7 +2,7 @@
 
     python examples/glyph_study.py [--out DIR] [--all] [--workers N]
 
-By default a sample of five glyphs at two radii (a minute); ``--all`` runs the
+By default a sample of three glyphs at two radii (half a minute); ``--all`` runs the
 study of the README: every letter and digit of DejaVu Sans at three robot
 radii, every formation strategy, each formation checked by ``verify``, and the
 widest convex subset of every glyph against its certified bounds 2R and 3R.
@@ -25,7 +25,7 @@ args = ap.parse_args()
 if args.all:
     items, radii = "glyphs", [0.02, 0.05, 0.1]
 else:
-    items, radii = [{"name": f"glyph {c}", "shape": {"glyph": c}} for c in "ACSgx"], [0.05, 0.1]
+    items, radii = [{"name": f"glyph {c}", "shape": {"glyph": c}} for c in "ASg"], [0.05, 0.1]
 
 subsets = corral.batch(items, "subset", out=args.out / "glyph-subsets.parquet",
                        workers=args.workers)

@@ -400,3 +400,22 @@ def test_short_rows_are_chunked_without_changing_the_table():
     for _ in range(slow.window):
         slow.record({"seconds": 0.5})
     assert slow.size() == 1
+
+
+def test_ctrl_c_stops_a_pool_batch_at_once_without_traceback(tmp_path):
+    out = tmp_path / "rows.jsonl"
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "corral.cli", "batch", "glyphs", "--task", "formation",
+         "--radius", "0.02", "--verify", "--workers", "2", "--out", str(out)],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and not (out.exists() and out.read_text().count("\n")):
+        time.sleep(0.05)
+    t0 = time.monotonic()
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert time.monotonic() - t0 < 10  # the running rows are stopped, not awaited
+    assert proc.returncode == 130 and "Traceback" not in err
+    assert "run the same command again to resume" in err
+    kept = study.read_results(out)
+    assert 1 <= len(kept) < 62 and all(r["status"] == "ok" for r in kept)

@@ -894,7 +894,8 @@ class _Pool:
                 method = "fork" if "fork" in multiprocessing.get_all_start_methods() else "spawn"
                 self.kind, self.owned = "futures", True
                 self.ex = cf.ProcessPoolExecutor(
-                    max_workers=workers, mp_context=multiprocessing.get_context(method))
+                    max_workers=workers, mp_context=multiprocessing.get_context(method),
+                    initializer=_quiet_worker)
             elif executor == "dask":
                 self._dask(scheduler, workers)
             self.width = workers
@@ -990,11 +991,21 @@ class _Pool:
             self.client.cancel(list(self.pending))
         if self.owned:
             if self.kind == "futures":
+                if cancel:  # interrupted: stop the rows running now (they are not recorded)
+                    for proc in list(getattr(self.ex, "_processes", {}).values()):
+                        proc.terminate()
                 self.ex.shutdown(wait=not cancel, cancel_futures=cancel)
             else:
                 self.client.close()
                 if self.cluster is not None:
                     self.cluster.close()
+
+
+def _quiet_worker() -> None:
+    """Pool workers leave Ctrl-C to the batch (which stops them), printing nothing."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
 def _is_client(obj) -> bool:
