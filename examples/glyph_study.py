@@ -4,7 +4,9 @@
 
 By default a sample of three glyphs at two radii (half a minute); ``--all`` runs the
 study of the README: every letter and digit of DejaVu Sans at three robot
-radii, every formation strategy, each formation checked by ``verify``, and the
+radii, every formation strategy, each formation checked by ``verify`` (with a
+budget of 1500 orientation slices: a tight cage it cannot settle within it is
+``unknown``), and the
 widest convex subset of every glyph against its certified bounds 2R and 3R.
 The rows go to Parquet files in DIR as they finish: run it again after an
 interruption and only the missing rows are computed.
@@ -31,7 +33,7 @@ subsets = corral.batch(items, "subset", out=args.out / "glyph-subsets.parquet",
                        workers=args.workers)
 formations = corral.batch(items, "formation", out=args.out / "glyph-formations.parquet",
                           params={"radius": radii, "strategy": list(corral.STRATEGIES),
-                                  "verify": True},
+                                  "verify": True, "max_slices": 1500},
                           workers=args.workers)
 
 summary = formations.summary()

@@ -38,6 +38,7 @@ from .subsets import (
 )
 from .tolerance import DEFAULT_TOLERANCE, Tolerance
 from .transport import CageDiscs, PlanCheck, TransportPlan, plan_transport
+from .verified import Threshold, escape_threshold, verified_formation
 from .verify import (
     PATH_REASONS,
     REGION_REASONS,
@@ -85,6 +86,7 @@ __all__ = [
     "PlanCheck",
     "Shape",
     "Squeeze",
+    "Threshold",
     "Tolerance",
     "TransportPlan",
     "Verdict",
@@ -104,6 +106,7 @@ __all__ = [
     "convex_subset",
     "default_subset",
     "diameter_function",
+    "escape_threshold",
     "examples",
     "formation",
     "from_curve",
@@ -123,6 +126,7 @@ __all__ = [
     "squeeze",
     "summarize",
     "transform_points",
+    "verified_formation",
     "verify",
     "width",
 ]

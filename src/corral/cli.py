@@ -32,7 +32,7 @@ import numpy as np
 
 from . import __version__
 from .errors import CorralError, InfeasibleError, InvalidParameterError
-from .formation import STRATEGIES
+from .formation import STRATEGIES, VERIFIED
 from .study import TASKS
 from .subsets import METHODS
 
@@ -624,8 +624,9 @@ def subset_cmd(shape, method, seed, json_out, plot, reader):
 @click.argument("shape", type=_INPUT)
 @_RADIUS
 @click.option("--strategy", default="fewest", show_default=True,
-              type=click.Choice(STRATEGIES),
-              help="how to place the robots")
+              type=click.Choice((*STRATEGIES, VERIFIED)),
+              help="how to place the robots ('verified': fewer robots, each placement proven "
+                   "by verify)")
 @click.option("--n", type=click.IntRange(min=1), metavar="N",
               help="number of robots (default: the fewest the strategy needs)")
 @click.option("--clearance", type=_Number(0.0), default=0.0, show_default=True, metavar="D",
@@ -653,6 +654,8 @@ def formation_cmd(shape, radius, strategy, n, clearance, json_out, plot, reader)
             ("width W", f"{f.width:.6g}"),
             ("smallest gap margin", f"{f.margin:.6g}"),
             ("capture", _verdict(f.capture.reason, bool(f.capture))),
+            *([("proof", _verdict(f"verify: {f.verdict.status} ({f.verdict.reason})",
+                                  bool(f)))] if f.proof == "verify" else []),
         ])
 
     def draw():
@@ -1025,8 +1028,9 @@ def _figure_text(fig: dict) -> str:
 @click.option("--task", required=True, type=click.Choice(TASKS), help="the pipeline step")
 @click.option("--radius", type=_List(_Number(0.0)), metavar="R1,R2,...",
               help="robot radii (a grid axis)")
-@click.option("--strategy", type=_List(click.Choice(STRATEGIES)), metavar="S1,S2,...",
-              help=f"formation strategies (a grid axis): {', '.join(STRATEGIES)}")
+@click.option("--strategy", type=_List(click.Choice((*STRATEGIES, VERIFIED))),
+              metavar="S1,S2,...",
+              help=f"formation strategies (a grid axis): {', '.join((*STRATEGIES, VERIFIED))}")
 @click.option("--n", type=_List(click.IntRange(min=1)), metavar="N1,N2,...",
               help="numbers of robots (a grid axis)")
 @click.option("--method", type=_List(click.Choice(METHODS)), metavar="M1,M2,...",

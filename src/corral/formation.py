@@ -142,10 +142,14 @@ from .subsets import Circle
 from .tolerance import Tolerance, as_tolerance
 from .width import convex_hull, width
 
-__all__ = ["MAX_ROBOTS", "STRATEGIES", "Formation", "formation", "min_enclosing_circle"]
+__all__ = ["MAX_ROBOTS", "STRATEGIES", "VERIFIED", "Formation", "formation",
+           "min_enclosing_circle"]
 
-#: The placement strategies of :func:`formation`.
+#: The placement strategies of :func:`formation` whose robots pass the capture condition.
 STRATEGIES = ("enclosing-circle", "subset-circle", "hull", "fewest")
+#: The strategy on top of them: fewer robots, each placement proven by the verifier
+#: (:func:`corral.verified.verified_formation`).
+VERIFIED = "verified"
 #: The largest number of robots a formation is asked for.
 MAX_ROBOTS = 100_000
 
@@ -203,6 +207,12 @@ class Formation:
         The extra distance kept between every robot disc and ``A``.
     curve : (m, 2) float array
         The convex curve (CCW polygon) the robots were placed on.
+    proof : str
+        What the cage rests on: ``"capture-condition"`` (``capture`` holds)
+        or ``"verify"`` (``strategy="verified"`` found fewer robots than the
+        condition needs, and ``verdict`` proves them).
+    verdict : Verdict or None
+        The verifier's proof when ``proof == "verify"``.
     """
 
     robots: np.ndarray
@@ -214,11 +224,15 @@ class Formation:
     width: float
     clearance: float = 0.0
     curve: np.ndarray = field(repr=False, default=None)
+    proof: str = "capture-condition"
+    verdict: object = field(repr=False, default=None)
 
     def __post_init__(self) -> None:
         freeze(self)
 
     def __bool__(self) -> bool:
+        if self.proof == "verify":
+            return self.verdict is not None and self.verdict.status == "caged"
         return bool(self.capture)
 
     @property
@@ -244,6 +258,9 @@ class Formation:
             "robots": np.asarray(self.robots).tolist(),
             "subset": np.asarray(self.subset).tolist(),
             "capture": self.capture.to_dict(),
+            "proof": self.proof,
+            "verdict": None if self.verdict is None else {
+                k: v for k, v in self.verdict.to_dict().items() if k != "path"},
         }
 
 
@@ -1386,11 +1403,14 @@ def formation(shape, radius, *, strategy: str = "fewest", n: int | None = None,
         tell from ``A``.
     radius : float
         Robot radius ``r >= 0``.
-    strategy : {"fewest", "enclosing-circle", "subset-circle", "hull"}
+    strategy : {"fewest", "enclosing-circle", "subset-circle", "hull", "verified"}
         The placement (see the module docstring).  Each strategy has a family
         of curves (its circle or offset grown further when the gaps need it:
         consecutive robots must be ``>= 2r`` and ``< W + 2r`` apart, a narrow
-        window when ``W`` is small against ``r``).
+        window when ``W`` is small against ``r``).  ``"verified"`` starts
+        from ``"fewest"`` and removes robots while :func:`corral.verify`
+        proves the cage (:func:`corral.verified.verified_formation`; its
+        ``proof`` field says which proof the result rests on; no ``n``).
     n : int, optional
         Number of robots.  Default: the fewest the strategy finds.  With more
         than needed, the robots are spread so that the largest gap (more
@@ -1449,7 +1469,14 @@ def formation(shape, radius, *, strategy: str = "fewest", n: int | None = None,
     r = as_radius(radius)
     c = as_radius(clearance, name="clearance")
     tol: Tolerance = as_tolerance(tolerance)
-    strategy = as_choice(strategy, "strategy", STRATEGIES)
+    strategy = as_choice(strategy, "strategy", (*STRATEGIES, VERIFIED))
+    if strategy == VERIFIED:
+        if n is not None:
+            raise InvalidParameterError("n does not apply to strategy 'verified' (it looks "
+                                        "for the fewest robots the verifier proves)")
+        from .verified import verified_formation
+
+        return verified_formation(A0, r, clearance=c, subset=subset, tolerance=tol)
     if n is not None:
         n = as_int(n, "n", low=3, high=MAX_ROBOTS)
     S = _scene(A0, r, c, subset, tol)

@@ -1,0 +1,419 @@
+"""Fewer robots proven by the verifier, and how conservative the capture condition is.
+
+The capture condition (Sudsang [1]_, Lemmas 2 and 3) is sufficient, not
+necessary: it sees only a convex subset ``B`` of the object and asks every
+gap to be narrower than ``W(B) + 2r``.  :func:`corral.verify` decides the
+cage itself (a proof, or an escape path checked exactly), so it can accept
+placements the condition rejects.  Two uses of it:
+
+:func:`verified_formation` (``formation(..., strategy="verified")``)
+    Starts from the fewest-robot formation that passes the condition and
+    looks for placements with fewer robots, accepting only what ``verify``
+    proves caged.  For ``k`` robots, in this order: ``k`` robots spread
+    evenly by arc length along the object's outline grown by ``r`` and a
+    small clearance (robots move into the notches), then along its convex
+    hull grown the same way, each at :data:`PHASES` shifts along the curve;
+    then the previous placement with one robot removed.  The search goes
+    down one robot at a time and stops at the first ``k`` with no proven
+    placement (or when :data:`MAX_CANDIDATES` verifier calls are spent).
+    The result says which proof it rests on (``proof``: ``"verify"`` or
+    ``"capture-condition"`` when nothing fewer was proven) and carries the
+    verifier's verdict.  Robots never overlap the object or each other.
+
+:func:`escape_threshold`
+    Scales a formation about a centre and brackets the scale at which the
+    cage opens, both ends certified: the largest scale found that ``verify``
+    proves caged and the smallest at which it finds an escape (its path
+    re-checked exactly).  Beside it, the scale at which the capture
+    condition stops holding.  Their ratio measures, per object, how
+    conservative the sufficient condition is.  The verdict need not be
+    monotone in the scale for a nonconvex object; the bracket is the one the
+    bisection found, between two certified verdicts.
+
+References
+----------
+.. [1] A. Sudsang, "A sufficient condition for capturing an object in the
+   plane with disc-shaped robots", IEEE ICRA 2002.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from ._checks import as_int, as_positive, as_radius, as_robots, freeze
+from .errors import InvalidParameterError
+
+__all__ = ["MAX_CANDIDATES", "PHASES", "Threshold", "escape_threshold", "verified_formation"]
+
+#: Shifts along the curve (fractions of one spacing) tried for each spread.
+PHASES = (0.0, 0.5)
+#: The most verifier calls one verified formation makes.
+MAX_CANDIDATES = 40
+# robots sit this fraction of r (plus the clearance) away from the object
+_CLEAR = 0.02
+# buffer arcs of this many segments per quarter circle
+_QUAD_SEGS = 16
+
+
+def _spread(ring: np.ndarray, k: int, phase: float) -> np.ndarray:
+    """``k`` points evenly spaced by arc length along a closed ring, shifted by ``phase``."""
+    seg = np.roll(ring, -1, axis=0) - ring
+    length = np.hypot(seg[:, 0], seg[:, 1])
+    cum = np.concatenate([[0.0], np.cumsum(length)])
+    s = (np.arange(k) + phase) * cum[-1] / k
+    i = np.clip(np.searchsorted(cum, s, side="right") - 1, 0, len(ring) - 1)
+    t = (s - cum[i]) / np.where(length[i] > 0, length[i], 1.0)
+    return ring[i] + t[:, None] * seg[i]
+
+
+def _curves(A, r: float, clearance: float) -> list[tuple[str, np.ndarray]]:
+    """The outline and the hull of ``A`` (holes filled) grown so that robots clear it.
+
+    The buffer's chords cut inside its arcs by at most ``d (1 - cos(pi / (4 q)))``;
+    the distance is inflated by that, so every point of the ring is at least
+    ``r + clearance`` (and a small margin) from ``A``.
+    """
+    import shapely
+
+    d = r + clearance + _CLEAR * max(r, 1e-3 * _size(A))
+    d /= math.cos(math.pi / (4 * _QUAD_SEGS))
+    out = []
+    for name, geom in (("outline", shapely.Polygon(A.exterior)),
+                       ("hull", shapely.Polygon(A.exterior).convex_hull)):
+        g = geom.buffer(d, quad_segs=_QUAD_SEGS)
+        ring = np.asarray(g.exterior.coords)[:-1]
+        if shapely.LinearRing(ring).is_ccw is False:
+            ring = ring[::-1]
+        out.append((name, ring))
+    return out
+
+
+def _size(A) -> float:
+    x0, y0, x1, y1 = A.bounds
+    return float(math.hypot(x1 - x0, y1 - y0))
+
+
+def _apart(P: np.ndarray, r: float) -> bool:
+    """No two robot discs overlap."""
+    if len(P) < 2:
+        return True
+    d = np.hypot(*(P[:, None, :] - P[None, :, :]).transpose(2, 0, 1))
+    np.fill_diagonal(d, np.inf)
+    return bool(d.min() >= 2 * r)
+
+
+def _clear(A, P: np.ndarray, r: float) -> bool:
+    """Every robot disc lies outside the object."""
+    import shapely
+
+    inside = shapely.contains_xy(A.geometry, P[:, 0], P[:, 1])
+    dist = shapely.distance(A.geometry.boundary, shapely.points(P))
+    return bool((~inside & (dist > r)).all())
+
+
+def verified_formation(shape, radius, *, clearance: float = 0.0, max_slices: int = 1500,
+                       max_candidates: int = MAX_CANDIDATES, subset=None, tolerance=None):
+    """The fewest robots found that ``verify`` proves caged (see the module notes).
+
+    Parameters
+    ----------
+    shape : array_like, shapely.Polygon or Shape
+        The object.
+    radius : float
+        Robot radius ``r``.
+    clearance : float
+        Extra distance between the robot discs and the object.
+    max_slices : int
+        The verifier's budget per candidate: a candidate it cannot settle is
+        not accepted.
+    max_candidates : int
+        The most verifier calls.
+    subset, tolerance
+        As for :func:`corral.formation` (the starting formation).
+
+    Returns
+    -------
+    Formation
+        ``strategy="verified"``; ``proof`` is ``"verify"`` (``verdict`` is
+        the proof) when fewer robots than the fewest-robot formation were
+        proven, else ``"capture-condition"`` (the fewest-robot formation
+        itself).  ``capture`` is the capture condition's verdict on these
+        robots (often false: that is the point).  ``bool`` is true either
+        way: the placement is caged, by one proof or the other.
+
+    Examples
+    --------
+    A U-shaped bracket: the condition needs six robots around its convex
+    subset; the verifier proves two, one in the notch and one under the
+    bar (the bar cannot slip out between them).
+
+    >>> from corral.examples import u_shape
+    >>> f = verified_formation(u_shape(3.0, 2.0, 0.6), 0.2)
+    >>> from corral.formation import formation
+    >>> formation(u_shape(3.0, 2.0, 0.6), 0.2).n, f.n, f.proof, f.verdict.status
+    (6, 2, 'verify', 'caged')
+    """
+    from .capture import check_capture
+    from .formation import formation
+    from .shapes import as_shape
+    from .verify import verify
+
+    A = as_shape(shape)
+    r = as_radius(radius)
+    c = as_radius(clearance, name="clearance")
+    max_slices = as_int(max_slices, "max_slices", low=32)
+    budget = as_int(max_candidates, "max_candidates", low=0)
+    f0 = formation(A, r, strategy="fewest", clearance=c, subset=subset, tolerance=tolerance)
+    Af = A.filled
+    curves = _curves(Af, r, c)
+    best, best_v, best_curve = None, None, None
+    current = np.asarray(f0.robots)
+    calls = 0
+    for k in range(f0.n - 1, 1, -1):
+        found = None
+        candidates = [(curve, _spread(ring, k, ph)) for curve, ring in curves for ph in PHASES]
+        candidates += [(None, np.delete(current, i, axis=0)) for i in range(len(current))]
+        for curve, P in candidates:
+            if calls >= budget:
+                break
+            if not (_apart(P, r) and _clear(Af, P, r)):
+                continue
+            calls += 1
+            try:
+                v = verify(A, P, r, max_slices=max_slices, tolerance=tolerance)
+            except InvalidParameterError:  # a robot touches the object within the tolerance
+                continue
+            if v.status == "caged":
+                found = (P, v, curve)
+                break
+        if found is None:
+            break
+        current, best_v = found[0], found[1]
+        best = current
+        if found[2] is not None:
+            best_curve = dict(curves)[found[2]]
+    if best is None:
+        return replace(f0, strategy="verified")
+    cap = check_capture(A, best, r, subset=f0.subset, tolerance=tolerance)
+    return replace(f0, robots=_readonly(best), strategy="verified", capture=cap,
+                   curve=_readonly(best_curve) if best_curve is not None else f0.curve,
+                   proof="verify", verdict=best_v)
+
+
+def _readonly(a: np.ndarray) -> np.ndarray:
+    a = np.array(a, dtype=np.float64)
+    a.setflags(write=False)
+    return a
+
+
+# ----------------------------------------------------------------------------- thresholds
+
+
+@dataclass(frozen=True, eq=False)
+class Threshold:
+    """Where a scaled formation stops caging: :func:`escape_threshold`.
+
+    Attributes
+    ----------
+    caged : float
+        The largest scale found at which the cage is proven (nan if none
+        was found): by ``verify``, or by the capture condition (a proof too)
+        where the verifier cannot settle the scales beyond it.
+    caged_by : str
+        ``"verify"`` or ``"capture-condition"``: the proof at ``caged``.
+    escapes : float
+        The smallest scale found at which ``verify`` finds an escape, its path
+        checked exactly (nan if none was found).
+    condition : float
+        The largest scale found at which the capture condition holds (nan if
+        it holds at none of the scales tried).
+    condition_fails : float
+        The smallest scale found above ``condition`` at which it fails.
+    ratio : float
+        ``caged / condition``: how much further than the condition the cage
+        is proven (>= 1; nan when either is nan).
+    center : (2,) float array
+        The centre of the scaling.
+    verdicts : tuple of (float, str)
+        Every scale the verifier was asked about and its status, in order.
+    reason : str
+        ``"bracketed"`` (both ends found within ``rel_tol``), ``"unknown"``
+        (the verifier could not settle a scale inside the bracket: it stops
+        there), ``"steps"`` (the step budget ran out) or ``"no-cage"`` /
+        ``"no-escape"`` (one end was never found).
+    """
+
+    caged: float
+    escapes: float
+    condition: float
+    condition_fails: float
+    ratio: float
+    caged_by: str
+    center: np.ndarray
+    verdicts: tuple = field(repr=False)
+    reason: str
+
+    def __post_init__(self) -> None:
+        freeze(self)
+
+    def to_dict(self) -> dict:
+        """Plain-JSON form."""
+        return {"caged": self.caged, "escapes": self.escapes, "condition": self.condition,
+                "condition_fails": self.condition_fails, "ratio": self.ratio,
+                "caged_by": self.caged_by,
+                "center": np.asarray(self.center).tolist(),
+                "verdicts": [[float(s), v] for s, v in self.verdicts], "reason": self.reason}
+
+
+def _bracket(judge, lo_ok: bool, grow: float, max_steps: int):
+    """From scale 1, step by ``grow`` until the judge flips; returns (ok scale, bad scale).
+
+    ``judge(s)`` is True, False or None (undecided, or no valid scale).
+    """
+    s, ok, bad = 1.0, math.nan, math.nan
+    first = judge(s)
+    if first is True:
+        ok = s
+        for _ in range(max_steps):
+            s *= grow
+            j = judge(s)
+            if j is True:
+                ok = s
+            elif j is False:
+                return ok, s
+        return ok, bad
+    if first is False:
+        bad = s
+    for _ in range(max_steps):
+        s /= grow
+        j = judge(s)
+        if j is True:
+            return s, bad
+        if j is False:
+            bad = s
+        if j is None and s < 1e-6:
+            break
+    return ok, bad
+
+
+def escape_threshold(shape, robots, radius, *, center=None, rel_tol: float = 2e-3,
+                     max_slices: int = 2000, max_steps: int = 24, tolerance=None) -> Threshold:
+    """Bracket the scale of a formation at which the cage opens (see the module notes).
+
+    Parameters
+    ----------
+    shape : array_like, shapely.Polygon or Shape
+        The object.
+    robots : (n, 2) array_like
+        The formation at scale 1, in cycle order.
+    radius : float
+        Robot radius ``r`` (not scaled).
+    center : (2,) array_like, optional
+        Centre of the scaling; default the mean of the robots.
+    rel_tol : float
+        Stop when ``escapes / caged - 1 <= rel_tol`` (and the same for the
+        condition).
+    max_slices : int
+        The verifier's budget per scale.
+    max_steps : int
+        The most verifier calls for the bracketing and for the bisection
+        (each).
+    tolerance
+        As for :func:`corral.verify` and :func:`corral.check_capture`.
+
+    Returns
+    -------
+    Threshold
+
+    Examples
+    --------
+    Eight point robots around a unit square: the condition holds while the
+    gaps are shorter than the width, up to the ring radius ``1 / (2 sin(pi/8))``.
+    For a convex object that is the true threshold: just beyond it the
+    cage is too tight for the verifier to settle, and it finds an escape
+    within 3 %.
+
+    >>> a = np.linspace(0, 2 * np.pi, 8, endpoint=False)
+    >>> ring = np.c_[np.cos(a), np.sin(a)]
+    >>> t = escape_threshold([[-.5, -.5], [.5, -.5], [.5, .5], [-.5, .5]], ring, 0.0)
+    >>> round(t.condition, 4), round(1 / (2 * math.sin(math.pi / 8)), 4)
+    (1.3066, 1.3066)
+    >>> bool(t.condition <= t.caged < t.escapes < 1.35), t.caged_by
+    (True, 'capture-condition')
+    """
+    from .capture import check_capture
+    from .shapes import as_shape
+    from .verify import verify
+
+    A = as_shape(shape)
+    P = as_robots(robots)
+    r = as_radius(radius)
+    rel_tol = as_positive(rel_tol, "rel_tol")
+    max_slices = as_int(max_slices, "max_slices", low=32)
+    max_steps = as_int(max_steps, "max_steps", low=1)
+    c = P.mean(axis=0) if center is None else np.asarray(center, dtype=float).reshape(2)
+    if not np.isfinite(c).all():
+        raise InvalidParameterError(f"center must be two finite numbers, got {center!r}")
+    Af = A.filled
+
+    def at(s):
+        return c + s * (P - c)
+
+    verdicts = []
+
+    def by_verify(s):
+        Q = at(s)
+        if not _clear(Af, Q, r):
+            return None
+        try:
+            v = verify(A, Q, r, max_slices=max_slices, tolerance=tolerance)
+        except InvalidParameterError:
+            return None
+        verdicts.append((float(s), v.status))
+        return {"caged": True, "escapes": False}.get(v.status)
+
+    def by_condition(s):
+        Q = at(s)
+        if not _clear(Af, Q, r):
+            return None
+        return bool(check_capture(A, Q, r, tolerance=tolerance))
+
+    cond_ok, cond_bad = _bracket(by_condition, True, 1.05, 200)
+    cond_ok, cond_bad, _ = _bisect(by_condition, cond_ok, cond_bad, rel_tol * 1e-2, 80)
+    ok, bad = _bracket(by_verify, True, 1.25, max_steps)
+    caged_by = "verify"
+    if not math.isnan(cond_ok) and (math.isnan(ok) or cond_ok > ok) and (
+            math.isnan(bad) or cond_ok < bad):
+        ok, caged_by = cond_ok, "capture-condition"  # the condition is a proof too
+    ok, bad, reason = _bisect(by_verify, ok, bad, rel_tol, max_steps)
+    if caged_by == "capture-condition" and any(s == ok and v == "caged" for s, v in verdicts):
+        caged_by = "verify"
+    if math.isnan(ok):
+        reason = "no-cage"
+    elif math.isnan(bad):
+        reason = "no-escape"
+    ratio = ok / cond_ok if not (math.isnan(ok) or math.isnan(cond_ok)) else math.nan
+    return Threshold(caged=float(ok), escapes=float(bad), condition=float(cond_ok),
+                     condition_fails=float(cond_bad), ratio=float(ratio), caged_by=caged_by,
+                     center=_readonly(c), verdicts=tuple(verdicts), reason=reason)
+
+
+def _bisect(judge, ok: float, bad: float, rel_tol: float, max_steps: int):
+    """Shrink ``[ok, bad]`` (judge True at ok, False at bad) to ``rel_tol``."""
+    if math.isnan(ok) or math.isnan(bad):
+        return ok, bad, "bracketed"
+    for _ in range(max_steps):
+        if abs(bad / ok - 1) <= rel_tol:
+            return ok, bad, "bracketed"
+        m = 0.5 * (ok + bad)
+        j = judge(m)
+        if j is True:
+            ok = m
+        elif j is False:
+            bad = m
+        else:
+            return ok, bad, "unknown"
+    return ok, bad, ("bracketed" if abs(bad / ok - 1) <= rel_tol else "steps")

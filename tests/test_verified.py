@@ -1,0 +1,104 @@
+"""Fewer robots proven by the verifier; the escape threshold of a scaled formation."""
+
+import math
+
+import numpy as np
+import pytest
+import shapely
+
+import corral
+from corral import examples
+from corral.errors import InvalidParameterError
+from corral.verified import escape_threshold, verified_formation
+
+R = 0.1
+
+
+@pytest.fixture(scope="module")
+def cases():
+    shapes = {"u": examples.u_shape(3.0, 2.0, 0.6), "l": examples.l_shape(3.0, 3.0, 1.0),
+              "T": examples.glyph("T"), "square": examples.rectangle(1.0, 1.0)}
+    return {name: (s, verified_formation(s, R)) for name, s in shapes.items()}
+
+
+def test_verified_formations_are_proven_by_an_independent_verify(cases):
+    for name, (shape, f) in cases.items():
+        assert bool(f), name
+        if f.proof == "verify":
+            # a second, independent run of the verifier (another resolution) agrees
+            v = corral.verify(shape, f.robots, R, resolution=48)
+            assert v.status == "caged", (name, v.reason, v.detail)
+            assert f.verdict.status == "caged"
+        else:
+            assert f.proof == "capture-condition" and bool(f.capture)
+
+
+def test_verified_robots_clear_the_object_and_each_other(cases):
+    for name, (shape, f) in cases.items():
+        P = np.asarray(f.robots)
+        d = shapely.distance(shape.geometry, shapely.points(P))
+        assert (d > R).all(), name
+        gaps = np.hypot(*(P[:, None] - P[None]).transpose(2, 0, 1))
+        np.fill_diagonal(gaps, np.inf)
+        assert gaps.min() >= 2 * R, name
+
+
+def test_fewer_robots_than_the_condition_where_the_verifier_proves_them(cases):
+    fewest = {name: corral.formation(s, R).n for name, (s, _) in cases.items()}
+    got = {name: f.n for name, (_, f) in cases.items()}
+    assert fewest["u"] == 6 and got["u"] == 2  # one robot in the notch, one under the bar
+    assert got["l"] < fewest["l"] and got["T"] < fewest["T"]
+    assert all(got[k] <= fewest[k] for k in got)
+    u = cases["u"][1]
+    assert u.strategy == "verified" and not u.capture  # the condition alone rejects it
+
+
+def test_verified_through_formation_and_to_dict(cases):
+    shape = cases["T"][0]
+    f = corral.formation(shape, R, strategy="verified")
+    assert f.n == cases["T"][1].n and np.allclose(f.robots, cases["T"][1].robots)
+    d = f.to_dict()
+    assert d["proof"] == "verify" and d["verdict"]["status"] == "caged"
+    assert "path" not in d["verdict"]
+    plain = corral.formation(shape, R).to_dict()
+    assert plain["proof"] == "capture-condition" and plain["verdict"] is None
+    with pytest.raises(InvalidParameterError, match="n does not apply"):
+        corral.formation(shape, R, strategy="verified", n=3)
+
+
+def test_escape_threshold_of_a_square_in_a_ring_of_points():
+    """Hand-computed: 8 point robots on a circle of radius s around a unit square
+    satisfy the condition while the chord 2 s sin(pi/8) < 1."""
+    a = np.linspace(0, 2 * np.pi, 8, endpoint=False)
+    ring = np.c_[np.cos(a), np.sin(a)]
+    square = [[-0.5, -0.5], [0.5, -0.5], [0.5, 0.5], [-0.5, 0.5]]
+    t = escape_threshold(square, ring, 0.0)
+    s_star = 1 / (2 * math.sin(math.pi / 8))
+    assert t.condition == pytest.approx(s_star, rel=1e-4)
+    assert t.condition <= s_star <= t.condition_fails
+    # certified ends: caged at t.caged (a proof), an escape at t.escapes (a checked path)
+    assert t.caged >= t.condition and t.ratio >= 1
+    assert s_star <= t.escapes <= 1.05 * s_star
+    escaped = [s for s, v in t.verdicts if v == "escapes"]
+    assert min(escaped) == t.escapes
+    v = corral.verify(square, s_star * 1.03 * ring, 0.0)
+    assert v.status == "escapes" and corral.check_path(square, s_star * 1.03 * ring, 0.0, v.path)
+
+
+def test_escape_threshold_of_a_nonconvex_object_goes_beyond_the_condition():
+    """A U's fewest formation: the verifier proves the cage at larger scales than
+    the condition admits (the condition only sees the convex subset)."""
+    u = examples.u_shape(3.0, 2.0, 0.6)
+    f = corral.formation(u, R)
+    t = escape_threshold(u, f.robots, R, rel_tol=1e-2, max_slices=1500)
+    assert t.condition >= 1 and t.caged_by == "verify"
+    assert t.ratio > 1.05
+    assert corral.verify(u, t.center + t.caged * (f.robots - t.center), R).status == "caged"
+
+
+def test_escape_threshold_checks_its_arguments():
+    with pytest.raises(InvalidParameterError, match="rel_tol"):
+        escape_threshold([[0, 0], [1, 0], [0, 1]], [[2, 2], [-1, 2], [0, -1]], 0.1, rel_tol=0)
+    with pytest.raises(InvalidParameterError, match="center"):
+        escape_threshold([[0, 0], [1, 0], [0, 1]], [[2, 2], [-1, 2], [0, -1]], 0.1,
+                         center=[np.nan, 0])
