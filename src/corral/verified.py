@@ -9,13 +9,19 @@ placements the condition rejects.  Two uses of it:
 :func:`verified_formation` (``formation(..., strategy="verified")``)
     Starts from the fewest-robot formation that passes the condition and
     looks for placements with fewer robots, accepting only what ``verify``
-    proves caged.  For ``k`` robots, in this order: ``k`` robots spread
-    evenly by arc length along the object's outline grown by ``r`` and a
-    small clearance (robots move into the notches), then along its convex
-    hull grown the same way, each at :data:`PHASES` shifts along the curve;
-    then the previous placement with one robot removed.  The search goes
-    down one robot at a time and stops at the first ``k`` with no proven
-    placement (or when :data:`MAX_CANDIDATES` verifier calls are spent).
+    proves caged.  Fewest first: for ``k = 2, 3, ...`` robots, in this
+    order, ``k`` robots at the points of the object's outline (grown by
+    ``r`` and a small clearance) deepest inside its convex hull, a
+    ``1/(2k)`` share of the outline apart (robots in the notches); ``k``
+    robots spread evenly by arc length along that outline, then along the
+    hull grown the same way, each at the :data:`PHASES` shifts; the first
+    ``k`` with a proven placement wins.  Then robots are removed one at a
+    time from that placement (or from the fewest-robot formation when none
+    was found) while the verifier proves what is left.  The search is
+    bounded by work, not time: at most ``max_candidates`` verifier calls
+    and ``max_total_slices`` orientation slices in all, so the same input
+    gives the same answer (a candidate the verifier cannot settle within
+    its budget is not accepted).
     The result says which proof it rests on (``proof``: ``"verify"`` or
     ``"capture-condition"`` when nothing fewer was proven) and carries the
     verifier's verdict.  Robots never overlap the object or each other.
@@ -114,8 +120,9 @@ def _clear(A, P: np.ndarray, r: float) -> bool:
     return bool((~inside & (dist > r)).all())
 
 
-def verified_formation(shape, radius, *, clearance: float = 0.0, max_slices: int = 1500,
-                       max_candidates: int = MAX_CANDIDATES, subset=None, tolerance=None):
+def verified_formation(shape, radius, *, clearance: float = 0.0, max_slices: int = 400,
+                       max_candidates: int = MAX_CANDIDATES, max_total_slices: int = 3000,
+                       subset=None, tolerance=None):
     """The fewest robots found that ``verify`` proves caged (see the module notes).
 
     Parameters
@@ -131,6 +138,9 @@ def verified_formation(shape, radius, *, clearance: float = 0.0, max_slices: int
         not accepted.
     max_candidates : int
         The most verifier calls.
+    max_total_slices : int
+        The most orientation slices over all verifier calls (the search's
+        budget, counted in work, not in seconds: the same answer every run).
     subset, tolerance
         As for :func:`corral.formation` (the starting formation).
 
@@ -166,41 +176,97 @@ def verified_formation(shape, radius, *, clearance: float = 0.0, max_slices: int
     c = as_radius(clearance, name="clearance")
     max_slices = as_int(max_slices, "max_slices", low=32)
     budget = as_int(max_candidates, "max_candidates", low=0)
+    total = as_int(max_total_slices, "max_total_slices", low=0)
     f0 = formation(A, r, strategy="fewest", clearance=c, subset=subset, tolerance=tolerance)
     Af = A.filled
-    curves = _curves(Af, r, c)
-    best, best_v, best_curve = None, None, None
-    current = np.asarray(f0.robots)
-    calls = 0
-    for k in range(f0.n - 1, 1, -1):
-        found = None
-        candidates = [(curve, _spread(ring, k, ph)) for curve, ring in curves for ph in PHASES]
-        candidates += [(None, np.delete(current, i, axis=0)) for i in range(len(current))]
-        for curve, P in candidates:
-            if calls >= budget:
+    curves = dict(_curves(Af, r, c))
+    calls = spent = 0
+
+    def proven(P):
+        """The verifier's proof for robots P, or None (also when the budget is spent)."""
+        nonlocal calls, spent
+        if calls >= budget or spent >= total or not (_apart(P, r) and _clear(Af, P, r)):
+            return None
+        calls += 1
+        try:
+            v = verify(A, P, r, max_slices=min(max_slices, max(32, total - spent)),
+                       tolerance=tolerance)
+        except InvalidParameterError:  # a robot touches the object within the tolerance
+            return None
+        spent += v.slices
+        return v if v.status == "caged" else None
+
+    best = None  # (robots, verdict, curve name)
+    # fewest first: k robots in the notches, spread along the outline, along the hull
+    for k in range(2, f0.n):
+        for curve, P in _candidates(curves, k):
+            v = proven(P)
+            if v is not None:
+                best = (P, v, curve)
                 break
-            if not (_apart(P, r) and _clear(Af, P, r)):
-                continue
-            calls += 1
-            try:
-                v = verify(A, P, r, max_slices=max_slices, tolerance=tolerance)
-            except InvalidParameterError:  # a robot touches the object within the tolerance
-                continue
-            if v.status == "caged":
-                found = (P, v, curve)
-                break
-        if found is None:
+        if best is not None or calls >= budget or spent >= total:
             break
-        current, best_v = found[0], found[1]
-        best = current
-        if found[2] is not None:
-            best_curve = dict(curves)[found[2]]
+    # then robots removed one by one from the fewest formation (or from what was found)
+    current = np.asarray(f0.robots) if best is None else best[0]
+    while len(current) > 2 and calls < budget and spent < total:
+        step = None
+        for i in range(len(current)):
+            v = proven(np.delete(current, i, axis=0))
+            if v is not None:
+                step = (np.delete(current, i, axis=0), v, None)
+                break
+        if step is None:
+            break
+        best = (step[0], step[1], best[2] if best is not None else None)
+        current = step[0]
     if best is None:
         return replace(f0, strategy="verified")
-    cap = check_capture(A, best, r, subset=f0.subset, tolerance=tolerance)
-    return replace(f0, robots=_readonly(best), strategy="verified", capture=cap,
-                   curve=_readonly(best_curve) if best_curve is not None else f0.curve,
-                   proof="verify", verdict=best_v)
+    P, v, curve = best
+    cap = check_capture(A, P, r, subset=f0.subset, tolerance=tolerance)
+    return replace(f0, robots=_readonly(P), strategy="verified", capture=cap,
+                   curve=_readonly(curves[curve]) if curve is not None else f0.curve,
+                   proof="verify", verdict=v)
+
+
+def _candidates(curves: dict, k: int):
+    """Placements of ``k`` robots, in the order they are tried: in the notches, spread
+    along the outline, spread along the hull (each at the :data:`PHASES`)."""
+    ring = curves["outline"]
+    notch = _notches(ring, k)
+    if notch is not None:
+        yield "outline", notch
+    for name in ("outline", "hull"):
+        for ph in PHASES:
+            yield name, _spread(curves[name], k, ph)
+
+
+def _notches(ring: np.ndarray, k: int):
+    """``k`` points of the grown outline deepest inside its convex hull, apart.
+
+    Greedy: the deepest point, then the deepest point farther than a ``1 / (2k)``
+    share of the ring's length (along it) from those taken, and so on; returned
+    in ring order.  None when the ring has fewer than ``k`` pocket points.
+    """
+    import shapely
+
+    hull = shapely.Polygon(ring).convex_hull.exterior
+    depth = shapely.distance(hull, shapely.points(ring))
+    seg = np.hypot(*(np.roll(ring, -1, axis=0) - ring).T)
+    pos = np.concatenate([[0.0], np.cumsum(seg)[:-1]])
+    L = float(seg.sum())
+    scale = float(depth.max()) if len(depth) else 0.0
+    if scale <= 0:
+        return None
+    taken = []
+    free = depth > 1e-3 * scale
+    while len(taken) < k and free.any():
+        i = int(np.argmax(np.where(free, depth, -np.inf)))
+        taken.append(i)
+        along = np.abs(pos - pos[i])
+        free &= np.minimum(along, L - along) > L / (2 * k)
+    if len(taken) < k:
+        return None
+    return ring[np.sort(taken)]
 
 
 def _readonly(a: np.ndarray) -> np.ndarray:
