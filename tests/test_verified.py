@@ -72,7 +72,7 @@ def test_escape_threshold_of_a_square_in_a_ring_of_points():
     a = np.linspace(0, 2 * np.pi, 8, endpoint=False)
     ring = np.c_[np.cos(a), np.sin(a)]
     square = [[-0.5, -0.5], [0.5, -0.5], [0.5, 0.5], [-0.5, 0.5]]
-    t = escape_threshold(square, ring, 0.0)
+    t = escape_threshold(square, ring, 0.0, max_slices=800)
     s_star = 1 / (2 * math.sin(math.pi / 8))
     assert t.condition == pytest.approx(s_star, rel=1e-4)
     assert t.condition <= s_star <= t.condition_fails
@@ -86,14 +86,20 @@ def test_escape_threshold_of_a_square_in_a_ring_of_points():
 
 
 def test_escape_threshold_of_a_nonconvex_object_goes_beyond_the_condition():
-    """A U's fewest formation: the verifier proves the cage at larger scales than
+    """A T's fewest formation: the verifier proves the cage at larger scales than
     the condition admits (the condition only sees the convex subset)."""
-    u = examples.u_shape(3.0, 2.0, 0.6)
-    f = corral.formation(u, R)
-    t = escape_threshold(u, f.robots, R, rel_tol=1e-2, max_slices=1500)
+    T = examples.glyph("T")
+    f = corral.formation(T, R)
+    t = escape_threshold(T, f.robots, R, rel_tol=0.05, max_slices=300, max_steps=6)
     assert t.condition >= 1 and t.caged_by == "verify"
-    assert t.ratio > 1.05
-    assert corral.verify(u, t.center + t.caged * (f.robots - t.center), R).status == "caged"
+    assert t.ratio > 1.2 and t.caged < t.escapes
+    scaled = t.center + t.caged * (f.robots - t.center)
+    assert corral.verify(T, scaled, R, resolution=48).status == "caged"
+    assert not corral.check_capture(T, scaled, R)
+    out = t.center + t.escapes * (f.robots - t.center)
+    v = corral.verify(T, out, R)
+    assert v.status == "escapes" and corral.check_path(T, out, R, v.path)
+    assert t.to_dict()["caged_by"] == "verify" and t.reason in ("bracketed", "unknown", "steps")
 
 
 def test_escape_threshold_checks_its_arguments():

@@ -399,15 +399,16 @@ def escape_threshold(shape, robots, radius, *, center=None, rel_tol: float = 2e-
     Eight point robots around a unit square: the condition holds while the
     gaps are shorter than the width, up to the ring radius ``1 / (2 sin(pi/8))``.
     For a convex object that is the true threshold: just beyond it the
-    cage is too tight for the verifier to settle, and it finds an escape
-    within 3 %.
+    cage is too tight for the verifier to settle (with 400 slices), and it
+    finds an escape within 5 %.
 
     >>> a = np.linspace(0, 2 * np.pi, 8, endpoint=False)
     >>> ring = np.c_[np.cos(a), np.sin(a)]
-    >>> t = escape_threshold([[-.5, -.5], [.5, -.5], [.5, .5], [-.5, .5]], ring, 0.0)
+    >>> t = escape_threshold([[-.5, -.5], [.5, -.5], [.5, .5], [-.5, .5]], ring, 0.0,
+    ...                      max_slices=400)
     >>> round(t.condition, 4), round(1 / (2 * math.sin(math.pi / 8)), 4)
     (1.3066, 1.3066)
-    >>> bool(t.condition <= t.caged < t.escapes < 1.35), t.caged_by
+    >>> bool(t.condition <= t.caged < t.escapes < 1.4), t.caged_by
     (True, 'capture-condition')
     """
     from .capture import check_capture
@@ -468,18 +469,27 @@ def escape_threshold(shape, robots, radius, *, center=None, rel_tol: float = 2e-
 
 
 def _bisect(judge, ok: float, bad: float, rel_tol: float, max_steps: int):
-    """Shrink ``[ok, bad]`` (judge True at ok, False at bad) to ``rel_tol``."""
+    """Shrink ``[ok, bad]`` (judge True at ok, False at bad) to ``rel_tol``.
+
+    A scale the judge cannot settle (None) is not certified either way: the
+    search goes on below it (raising ``ok`` as far as it can be proven) and
+    ``bad`` stays the smallest certified failure; the reason is then
+    ``"unknown"``.
+    """
     if math.isnan(ok) or math.isnan(bad):
         return ok, bad, "bracketed"
+    hi = bad  # the search's upper end: bad, or the lowest unsettled scale
     for _ in range(max_steps):
-        if abs(bad / ok - 1) <= rel_tol:
-            return ok, bad, "bracketed"
-        m = 0.5 * (ok + bad)
+        if abs(hi / ok - 1) <= rel_tol:
+            break
+        m = 0.5 * (ok + hi)
         j = judge(m)
         if j is True:
             ok = m
         elif j is False:
-            bad = m
+            bad = hi = m
         else:
-            return ok, bad, "unknown"
-    return ok, bad, ("bracketed" if abs(bad / ok - 1) <= rel_tol else "steps")
+            hi = m
+    if abs(hi / ok - 1) > rel_tol:
+        return ok, bad, "steps"
+    return ok, bad, ("bracketed" if hi == bad else "unknown")
