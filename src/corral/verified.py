@@ -17,7 +17,9 @@ placements the condition rejects.  Two uses of it:
     hull grown the same way, each at the :data:`PHASES` shifts; the first
     ``k`` with a proven placement wins.  Then robots are removed one at a
     time from that placement (or from the fewest-robot formation when none
-    was found) while the verifier proves what is left.  The search is
+    was found) while the verifier proves what is left, trying first the
+    :data:`REMOVALS` robots whose neighbours are closest (the first part
+    spends at most half of the slices).  The search is
     bounded by work, not time: at most ``max_candidates`` verifier calls
     and ``max_total_slices`` orientation slices in all, so the same input
     gives the same answer (a candidate the verifier cannot settle within
@@ -52,10 +54,12 @@ import numpy as np
 from ._checks import as_int, as_positive, as_radius, as_robots, freeze
 from .errors import InvalidParameterError
 
-__all__ = ["MAX_CANDIDATES", "PHASES", "Threshold", "escape_threshold", "verified_formation"]
+__all__ = ["MAX_CANDIDATES", "PHASES", "REMOVALS", "Threshold", "escape_threshold", "verified_formation"]
 
 #: Shifts along the curve (fractions of one spacing) tried for each spread.
 PHASES = (0.0, 0.5)
+#: Robots tried for each removal (those whose neighbours are closest first).
+REMOVALS = 4
 #: The most verifier calls one verified formation makes.
 MAX_CANDIDATES = 40
 # robots sit this fraction of r (plus the clearance) away from the object
@@ -121,7 +125,7 @@ def _clear(A, P: np.ndarray, r: float) -> bool:
 
 
 def verified_formation(shape, radius, *, clearance: float = 0.0, max_slices: int = 400,
-                       max_candidates: int = MAX_CANDIDATES, max_total_slices: int = 3000,
+                       max_candidates: int = MAX_CANDIDATES, max_total_slices: int = 2000,
                        subset=None, tolerance=None):
     """The fewest robots found that ``verify`` proves caged (see the module notes).
 
@@ -182,14 +186,14 @@ def verified_formation(shape, radius, *, clearance: float = 0.0, max_slices: int
     curves = dict(_curves(Af, r, c))
     calls = spent = 0
 
-    def proven(P):
+    def proven(P, cap):
         """The verifier's proof for robots P, or None (also when the budget is spent)."""
         nonlocal calls, spent
-        if calls >= budget or spent >= total or not (_apart(P, r) and _clear(Af, P, r)):
+        if calls >= budget or spent >= cap or not (_apart(P, r) and _clear(Af, P, r)):
             return None
         calls += 1
         try:
-            v = verify(A, P, r, max_slices=min(max_slices, max(32, total - spent)),
+            v = verify(A, P, r, max_slices=min(max_slices, max(32, cap - spent)),
                        tolerance=tolerance)
         except InvalidParameterError:  # a robot touches the object within the tolerance
             return None
@@ -198,20 +202,24 @@ def verified_formation(shape, radius, *, clearance: float = 0.0, max_slices: int
 
     best = None  # (robots, verdict, curve name)
     # fewest first: k robots in the notches, spread along the outline, along the hull
+    # (half the slices at most: the other half is kept for the removals)
     for k in range(2, f0.n):
         for curve, P in _candidates(curves, k):
-            v = proven(P)
+            v = proven(P, total // 2)
             if v is not None:
                 best = (P, v, curve)
                 break
-        if best is not None or calls >= budget or spent >= total:
+        if best is not None or calls >= budget or spent >= total // 2:
             break
     # then robots removed one by one from the fewest formation (or from what was found)
     current = np.asarray(f0.robots) if best is None else best[0]
     while len(current) > 2 and calls < budget and spent < total:
         step = None
-        for i in range(len(current)):
-            v = proven(np.delete(current, i, axis=0))
+        # the robots whose neighbours are closest first: the gap their removal opens is
+        # the narrowest (at most REMOVALS tries per robot removed)
+        opened = np.hypot(*(np.roll(current, -1, axis=0) - np.roll(current, 1, axis=0)).T)
+        for i in np.argsort(opened, kind="stable")[:REMOVALS]:
+            v = proven(np.delete(current, i, axis=0), total)
             if v is not None:
                 step = (np.delete(current, i, axis=0), v, None)
                 break

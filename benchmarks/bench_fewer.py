@@ -1,0 +1,113 @@
+"""Benchmark of fewer robots: the capture condition against the verifier.
+
+For each shape (the L bracket, the horse, ``--glyphs`` DejaVu Sans glyphs and
+``--stars`` random star-shaped polygons, all scaled to a bounding-box
+diagonal of 2) and robot radii ``r`` = 0.03 and 0.06 of that diagonal:
+
+* ``cond``: robots of the fewest-robot formation that passes the capture
+  condition (:func:`corral.formation`, ``strategy="fewest"``);
+* ``verif``: robots of ``strategy="verified"`` (fewer robots while
+  :func:`corral.verify` proves the cage) and the proof it rests on;
+* ``t verif``: seconds for the verified formation (target <= 2 s for
+  shapes of <= 200 vertices);
+* ``ratio``: :func:`corral.escape_threshold` of the fewest formation, the
+  largest scale proven caged over the scale at which the condition stops
+  holding (the paper's conservativeness per object; the verifier's budget
+  300 slices per scale, bisection to 5 %), and its time.
+
+Walls and corners (obstacles in the cage) are not in this table yet.
+
+Run::
+
+    PYTHONPATH=src python benchmarks/bench_fewer.py [--glyphs 20] [--stars 4] [--no-threshold]
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+
+import numpy as np
+
+import corral
+from corral import examples
+
+GLYPHS = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789"
+
+
+def _scaled(shape, diag: float = 2.0):
+    x0, y0, x1, y1 = shape.bounds
+    k = diag / float(np.hypot(x1 - x0, y1 - y0))
+    c = np.array([(x0 + x1) / 2, (y0 + y1) / 2])
+    return corral.as_shape({"exterior": (shape.exterior - c) * k,
+                            "holes": [(h - c) * k for h in shape.holes]})
+
+
+def _star(rng, n: int = 40):
+    a = np.sort(rng.uniform(0, 2 * np.pi, n))
+    rad = rng.uniform(0.45, 1.0, n)
+    return corral.as_shape(np.c_[rad * np.cos(a), rad * np.sin(a)])
+
+
+def shapes(glyphs: int, stars: int) -> dict:
+    out = {"L bracket": examples.l_shape(), "horse": examples.horse()}
+    for c in GLYPHS[:glyphs]:
+        out[f"glyph {c}"] = examples.glyph(c)
+    rng = np.random.default_rng(0)
+    for k in range(stars):
+        out[f"star {k}"] = _star(rng)
+    return {name: _scaled(s) for name, s in out.items()}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--glyphs", type=int, default=20)
+    ap.add_argument("--stars", type=int, default=4)
+    ap.add_argument("--no-threshold", action="store_true", help="skip escape_threshold")
+    args = ap.parse_args()
+
+    print(f"{'shape':<10} {'verts':>5} {'r':>5} {'cond':>4} {'verif':>5} {'proof':<8} "
+          f"{'t verif':>7} {'ratio':>6} {'t thr':>6}")
+    times, saved, ratios = [], [], []
+    for name, s in shapes(args.glyphs, args.stars).items():
+        for rho in (0.03, 0.06):
+            r = 2.0 * rho
+            try:
+                f0 = corral.formation(s, r)
+            except corral.InfeasibleError as exc:
+                print(f"{name:<10} {s.n_vertices:>5} {r:5.2f} infeasible: {exc}")
+                continue
+            t0 = time.perf_counter()
+            fv = corral.formation(s, r, strategy="verified")
+            tv = time.perf_counter() - t0
+            times.append((s.n_vertices, tv))
+            saved.append(f0.n - fv.n)
+            ratio, tt = float("nan"), 0.0
+            if not args.no_threshold:
+                t0 = time.perf_counter()
+                th = corral.escape_threshold(s, f0.robots, r, rel_tol=0.05, max_slices=300,
+                                             max_steps=6)
+                tt = time.perf_counter() - t0
+                ratio = th.ratio
+                ratios.append(ratio)
+            proof = "verify" if fv.proof == "verify" else "cond"
+            print(f"{name:<10} {s.n_vertices:>5} {r:5.2f} {f0.n:>4} {fv.n:>5} {proof:<8} "
+                  f"{tv:7.2f} {ratio:6.3f} {tt:6.2f}")
+    small = [t for v, t in times if v <= 200]
+    print()
+    print(f"verified formations: {sum(1 for d in saved if d > 0)} of {len(saved)} use fewer "
+          f"robots than the condition (median saving {statistics.median(saved):g}, "
+          f"max {max(saved)})")
+    if small:
+        print(f"time per verified formation (<= 200 vertices): median "
+              f"{statistics.median(small):.2f} s, max {max(small):.2f} s, "
+              f"{sum(t <= 2 for t in small)} of {len(small)} within 2 s")
+    if ratios:
+        finite = [x for x in ratios if np.isfinite(x)]
+        print(f"escape threshold / condition threshold: median {statistics.median(finite):.3f}, "
+              f"range {min(finite):.3f}..{max(finite):.3f}")
+
+
+if __name__ == "__main__":
+    main()
