@@ -2,12 +2,13 @@
 
     python examples/glyph_study.py [--out DIR] [--all] [--workers N]
 
-By default a sample of three glyphs at two radii (half a minute); ``--all`` runs the
+By default a sample of three glyphs at two radii (under a minute); ``--all`` runs the
 study of the README: every letter and digit of DejaVu Sans at three robot
-radii, every formation strategy, each formation checked by ``verify`` (with a
-budget of 1500 orientation slices: a tight cage it cannot settle within it is
-``unknown``), and the
-widest convex subset of every glyph against its certified bounds 2R and 3R.
+radii, every formation strategy that passes the capture condition and the
+``verified`` one (fewer robots, proven by the verifier), each formation
+checked again by ``verify`` (a budget of 1500 orientation slices: a tight cage
+it cannot settle within it is ``unknown``), and the widest convex subset of
+every glyph against its certified bounds 2R and 3R.
 The rows go to Parquet files in DIR as they finish: run it again after an
 interruption and only the missing rows are computed.
 """
@@ -23,16 +24,18 @@ ap.add_argument("--out", type=Path, default=Path("."))
 ap.add_argument("--all", action="store_true", help="every glyph, three radii (the README study)")
 ap.add_argument("--workers", type=int, default=None)
 args = ap.parse_args()
+args.out.mkdir(parents=True, exist_ok=True)
 
 if args.all:
     items, radii = "glyphs", [0.02, 0.05, 0.1]
 else:
-    items, radii = [{"name": f"glyph {c}", "shape": {"glyph": c}} for c in "ASg"], [0.05, 0.1]
+    items, radii = [{"name": f"glyph {c}", "shape": {"glyph": c}} for c in "ALT"], [0.05, 0.1]
 
 subsets = corral.batch(items, "subset", out=args.out / "glyph-subsets.parquet",
                        workers=args.workers)
 formations = corral.batch(items, "formation", out=args.out / "glyph-formations.parquet",
-                          params={"radius": radii, "strategy": list(corral.STRATEGIES),
+                          params={"radius": radii,
+                                  "strategy": [*corral.STRATEGIES, "verified"],
                                   "verify": True, "max_slices": 1500},
                           workers=args.workers)
 
