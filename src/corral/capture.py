@@ -622,7 +622,7 @@ def _decide(A: Shape, B: np.ndarray, P: np.ndarray, r: float, tol: Tolerance, or
 
 
 def check_capture(shape, robots, radius, *, subset=None, tolerance=None,
-                  order: str = "auto") -> CaptureResult:
+                  order: str = "auto", obstacles=None) -> CaptureResult:
     """Check the sufficient capture condition for one robot cycle.
 
     Parameters
@@ -646,6 +646,10 @@ def check_capture(shape, robots, radius, *, subset=None, tolerance=None,
         (or if the robots on their convex hull capture on their own);
         ``CaptureResult.cycle`` gives the order used.  ``"given"``: the
         robots must be given in cycle order.
+    obstacles : sequence of (m, 2) array_like, optional
+        Static obstacles that take part in the cycle as barriers (walls,
+        corners): see :mod:`corral.barriers` (the rule is a reduction to this
+        one; robots in any order).
 
     Returns
     -------
@@ -675,6 +679,11 @@ def check_capture(shape, robots, radius, *, subset=None, tolerance=None,
     >>> check_capture(square, shuffled, radius=0.1, order="given").reason
     'not-simple'
     """
+    if obstacles is not None and len(obstacles):
+        from .barriers import check_capture as with_walls
+
+        return with_walls(shape, robots, radius, obstacles=obstacles, subset=subset,
+                          tolerance=tolerance)
     A = as_shape(shape)
     P = as_robots(robots)
     r = as_radius(radius)

@@ -1391,7 +1391,8 @@ def _place(S: _Scene, options: list[_Option], strategy: str, n: int | None,
 
 
 def formation(shape, radius, *, strategy: str = "fewest", n: int | None = None,
-              clearance: float = 0.0, subset=None, tolerance=None) -> Formation:
+              clearance: float = 0.0, subset=None, tolerance=None, obstacles=None,
+              pose=None) -> Formation:
     """Place robots that capture an object.
 
     Parameters
@@ -1420,6 +1421,13 @@ def formation(shape, radius, *, strategy: str = "fewest", n: int | None = None,
         family.
     clearance : float
         Extra distance between every robot disc and ``A``.
+    obstacles : sequence of (m, 2) array_like, optional
+        Static obstacles (world coordinates) that close the cage together
+        with the robots (walls, corners; :func:`corral.barriers.formation_against`):
+        the fewest robots for the object at ``pose``, in world coordinates.
+    pose : (3,) array_like, optional
+        With ``obstacles``: the object's pose among them (default the
+        identity).
     subset : (k, 2) array_like, optional
         Convex subset ``B`` of ``A`` with its holes filled.  Default: ``A``
         when convex, else :func:`corral.subsets.default_subset` of the
@@ -1465,6 +1473,18 @@ def formation(shape, radius, *, strategy: str = "fewest", n: int | None = None,
     >>> bar.n, bool(check_capture([[0, 0], [1, 0], [1, 0.001], [0, 0.001]], bar.robots, 0.1))
     (14, True)
     """
+    if obstacles is not None and len(obstacles):
+        if strategy != "fewest" or n is not None:
+            raise InvalidParameterError("with obstacles, formation places the fewest robots "
+                                        "(strategy='fewest', no n)")
+        from .barriers import formation_against
+
+        return formation_against(shape, radius, obstacles=obstacles,
+                                 pose=(0.0, 0.0, 0.0) if pose is None else pose,
+                                 clearance=clearance, subset=subset, tolerance=tolerance)
+    if pose is not None:
+        raise InvalidParameterError("pose applies only with obstacles (the object's pose "
+                                    "among them)")
     A0 = as_shape(shape)
     r = as_radius(radius)
     c = as_radius(clearance, name="clearance")

@@ -1475,7 +1475,7 @@ def _routed_translation(sc: _Scene, judge: _Judge) -> _Outcome | None:
 
 
 def verify(shape, robots, radius, *, resolution: int = 32, max_slices: int = 6000, rng=0,
-           progress=None, tolerance=None) -> Verdict:
+           progress=None, tolerance=None, obstacles=None) -> Verdict:
     """Decide whether the robots cage the object: a proof, or an escape path.
 
     Parameters
@@ -1504,6 +1504,10 @@ def verify(shape, robots, radius, *, resolution: int = 32, max_slices: int = 600
     tolerance : Tolerance or float, optional
         Contact tolerance for the start pose and :func:`check_path`, and the
         proof's safety margin (``Tolerance.proof_margin``, at least 1e-11).
+    obstacles : sequence of (m, 2) array_like, optional
+        Static obstacles, configuration-space obstacles too: a proof holds
+        with discs inside them, an escape is re-checked on the polygons
+        (:func:`corral.barriers.verify`).
 
     Returns
     -------
@@ -1534,6 +1538,12 @@ def verify(shape, robots, radius, *, resolution: int = 32, max_slices: int = 600
     >>> v.status, v.path[0].tolist(), bool(check_path(rect, loose, 0.0, v.path))
     ('escapes', [0.0, 0.0, 0.0], True)
     """
+    if obstacles is not None and len(obstacles):
+        from .barriers import verify as among_walls
+
+        return among_walls(shape, robots, radius, obstacles=obstacles, resolution=resolution,
+                           max_slices=max_slices, rng=rng, progress=progress,
+                           tolerance=tolerance)
     t_start = time.perf_counter()
     A, P, r, tol, resolution, max_slices = _inputs(shape, robots, radius, tolerance, resolution,
                                                    max_slices)

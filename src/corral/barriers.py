@@ -1,0 +1,511 @@
+"""Walls and corners in the cage: static obstacles as barriers beside the robots.
+
+An object lying against a wall or in a corner needs fewer robots: the wall is
+a barrier that costs nothing.  corral lets obstacles take part in the cage
+by a reduction to what is already proven, never by a new geometric rule.
+
+The reduction
+    Inside every obstacle ``O`` lie discs of the robots' radius ``r``
+    centred on the boundary of ``O`` eroded by ``r`` (:func:`wall_discs`):
+    such a disc is contained in ``O``.  The object can never enter an
+    obstacle, so it can never enter one of these *wall discs* either: they
+    are robots that never move.  Hence
+
+    * the capture condition with obstacles (:func:`check_capture` with
+      ``obstacles=``) is the capture condition of the cycle made of the
+      robots and the wall discs near the object (every rule of
+      :func:`corral.check_capture` as it is: gaps below ``W + 2r``, the
+      cycle surrounds ``B``, no overlaps), consecutive wall discs ``2r``
+      apart; when it holds, the object is captured by robots and walls
+      together (Lemma 2 applied to a cycle some of whose discs are walls).
+      Obstacles thinner than ``2r`` hold no wall disc and take no part: the
+      answer is then "not captured", never a wrong "captured".
+    * the verifier with obstacles (:func:`verify` with ``obstacles=``) proves
+      a cage with the wall discs as extra robots, spaced ``r / 2`` along the
+      eroded boundaries (the union of the discs is a subset of the obstacles,
+      so the free space only grows: a proof of the cage holds for the true
+      obstacles).  An escape found that way is checked again on the true
+      obstacle polygons: the whole motion (clearances at sampled poses, with
+      the certified bound between samples that :func:`corral.check_path`
+      uses) and a straight exit separated from every robot and every
+      obstacle vertex by a line; if that fails, the answer is ``"unknown"``.
+
+The object at its pose must not overlap an obstacle, and no robot disc may
+overlap one: such a scene is an error (:class:`~corral.errors.InvalidParameterError`
+naming the robot or the obstacle).
+
+:func:`formation_against` places the fewest robots that close the cage
+together with the walls: from the fewest-robot formation around the object at
+its pose (more robots when needed), robots that would overlap an obstacle are
+dropped, then robots are removed one at a time while the capture condition
+with the walls holds.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+
+from ._checks import as_radius, as_robots
+from .errors import InfeasibleError, InvalidParameterError
+
+__all__ = ["check_capture", "formation_against", "verify", "wall_discs"]
+
+# the cycle keeps wall discs within this many (W + 2r) of the farthest robot
+_REACH = 1.0
+# wall discs of the capture condition are this factor over 2r apart
+_APART = 1.0 + 1e-9
+# robots the formation adds (beyond the free-space fewest) looking for a closing cycle
+_EXTRA = 8
+
+
+def _polygons(obstacles) -> list:
+    import shapely
+
+    out = []
+    for k, o in enumerate(obstacles or ()):
+        if isinstance(o, shapely.geometry.base.BaseGeometry):
+            g = o
+        else:
+            a = np.asarray(o, dtype=float)
+            if a.ndim != 2 or a.shape[1] != 2 or len(a) < 3 or not np.isfinite(a).all():
+                raise InvalidParameterError(
+                    f"obstacles[{k}] must be a polygon: (m >= 3, 2) finite numbers")
+            g = shapely.Polygon(a)
+        if not g.is_valid or g.is_empty or g.area <= 0:
+            raise InvalidParameterError(f"obstacles[{k}] is not a valid polygon")
+        out.append(g)
+    return out
+
+
+def wall_discs(obstacles, radius, *, spacing=None) -> np.ndarray:
+    """Centres of discs of radius ``radius`` inside the obstacles, along their boundaries.
+
+    The union of the obstacles is eroded by ``radius`` and every ring of it
+    walked: a centre is kept when it lies ``spacing`` or more (a straight
+    distance) from the last one kept (default spacing ``2 radius``, so that
+    no two discs overlap; for ``radius = 0``, a hundredth of the obstacle's
+    size).  Every disc lies inside an obstacle (checked).
+
+    Parameters
+    ----------
+    obstacles : sequence of (m, 2) array_like or shapely polygons
+    radius : float
+    spacing : float, optional
+
+    Returns
+    -------
+    (k, 2) float array
+
+    Examples
+    --------
+    >>> wall = [[0, -1], [4, -1], [4, 0], [0, 0]]
+    >>> c = wall_discs([wall], 0.25)
+    >>> bool((c[:, 1] <= -0.25 + 1e-12).all()), len(c)
+    (True, 14)
+    """
+    import shapely
+
+    r = as_radius(radius)
+    polys = _polygons(obstacles)
+    if not polys:
+        return np.zeros((0, 2))
+    rings = _rings(polys, r, spacing)
+    return np.concatenate(rings) if rings else np.zeros((0, 2))
+
+
+def _scene(shape, robots, radius, obstacles, tolerance):
+    """The validated scene: shape, robots, radius, tolerance, obstacle polygons."""
+    from .shapes import as_shape
+    from .tolerance import as_tolerance
+
+    A = as_shape(shape)
+    P = as_robots(robots)
+    r = as_radius(radius)
+    tol = as_tolerance(tolerance)
+    polys = _polygons(obstacles)
+    _check_scene(A, P, r, polys, tol)
+    return A, P, r, tol, polys
+
+
+def _check_scene(A, P: np.ndarray, r: float, polys: list, tol) -> None:
+    """The object and the robots clear of every obstacle (else an error naming them)."""
+    import shapely
+
+    margin = tol.margin(max(1.0, float(np.ptp(A.exterior, axis=0).max())))
+    for k, g in enumerate(polys):
+        if shapely.intersects(A.geometry, g) and shapely.intersection(
+                A.geometry, g).area > margin ** 2:
+            raise InvalidParameterError(f"the object overlaps obstacles[{k}]")
+        if len(P):
+            d = shapely.distance(g, shapely.points(P))
+            bad = np.nonzero(d < r - margin)[0]
+            if len(bad):
+                raise InvalidParameterError(
+                    f"robot {int(bad[0])} overlaps obstacles[{k}] (its disc reaches "
+                    f"{r - float(d[bad[0]]):.3g} into it)")
+
+
+def _rings(obstacles, r: float, spacing=None) -> list[np.ndarray]:
+    """The wall discs of every ring of the eroded union, each in ring order."""
+    import shapely
+
+    union = shapely.union_all(obstacles)
+    out = []
+    for g in getattr(union, "geoms", [union]):
+        core = g.buffer(-r, quad_segs=16) if r > 0 else g
+        for part in getattr(core, "geoms", [core]):
+            if part.is_empty:
+                continue
+            for ring in (part.exterior, *part.interiors):
+                d = _ring_discs(g, ring, r, spacing)
+                if len(d):
+                    out.append(d)
+    return out
+
+
+def _ring_discs(g, ring, r: float, spacing=None) -> np.ndarray:
+    """Wall discs along one ring of ``g`` eroded by ``r``, in ring order: each kept
+    ``2r`` or more (straight distance) from the last (default), or sampled every
+    ``spacing`` along the ring (overlapping discs allowed)."""
+    import shapely
+
+    x0, y0, x1, y1 = g.bounds
+    s = 2 * r * _APART if r > 0 else 0.01 * math.hypot(x1 - x0, y1 - y0)
+    L = ring.length
+    m = max(8, int(math.ceil(16 * L / s))) if spacing is None else max(
+        3, int(math.ceil(L / spacing)))
+    xy = shapely.get_coordinates(shapely.line_interpolate_point(ring, np.arange(m) * (L / m)))
+    if r > 0:  # the erosion's chords may cut inside: keep the discs that fit
+        deep = shapely.distance(g.boundary, shapely.points(xy)) >= r * (1 - 1e-12)
+        xy = xy[deep & shapely.contains_xy(g, xy[:, 0], xy[:, 1])]
+    if spacing is not None:
+        return xy.reshape(-1, 2)
+    kept = []
+    for p in xy:
+        if not kept or math.dist(p, kept[-1]) >= s:
+            kept.append(p)
+    while len(kept) > 1 and math.dist(kept[-1], kept[0]) < s:
+        kept.pop()
+    return np.array(kept).reshape(-1, 2)
+
+
+def _angle(X: np.ndarray, c: np.ndarray) -> np.ndarray:
+    return np.mod(np.arctan2(X[:, 1] - c[1], X[:, 0] - c[0]), 2 * np.pi)
+
+
+def _cycle(A, P: np.ndarray, rings: list, D: float) -> np.ndarray:
+    """The cycle of robots and wall discs: robots by angle about the object, and
+    where two consecutive robots are ``D`` or more apart, the wall chain between them
+    (from the disc nearest the first, along its ring, to the disc nearest the second,
+    each attached by a gap below ``D``; a chain that would turn the cycle the wrong
+    way is left to the capture rule, which then says "not captured").  Without robots: a ring around the object.
+    Returns the centres in cycle order (empty when no cycle closes)."""
+    import shapely
+
+    c = np.asarray(A.geometry.centroid.coords[0])
+    if len(P) == 0:
+        for ring in rings:
+            if len(ring) >= 3 and shapely.Polygon(ring).contains(A.geometry):
+                return ring
+        return np.zeros((0, 2))
+    P = P[np.argsort(_angle(P, c), kind="stable")]
+    out = []
+    k = len(P)
+    for i in range(k):
+        a, b = P[i], P[(i + 1) % k]
+        out.append(a)
+        span = (_angle(b[None], c)[0] - _angle(a[None], c)[0]) % (2 * np.pi)
+        if k > 1 and math.dist(a, b) < D and span < np.pi:  # a gap of a cycle around c
+            continue
+        chain = _chain(a, b, rings, c, D, full=(k == 1))
+        if chain is None:
+            return np.zeros((0, 2))
+        out.extend(chain)
+    return np.array(out)
+
+
+def _hull_in_order(X: np.ndarray) -> np.ndarray:
+    """Indices of the convex-hull vertices of the points X, in the order of X."""
+    from scipy.spatial import ConvexHull, QhullError
+
+    try:
+        return np.sort(ConvexHull(X).vertices)
+    except QhullError:
+        return np.zeros(0, dtype=int)
+
+
+def _chain(a, b, rings, c, D: float, full: bool):
+    """Wall discs from near robot ``a`` to near robot ``b``, CCW about ``c``, or None."""
+    ta, tb = _angle(a[None], c)[0], _angle(b[None], c)[0]
+    span = 2 * np.pi if full else (tb - ta) % (2 * np.pi)
+    best = None
+    for ring in rings:
+        t = (_angle(ring, c) - ta) % (2 * np.pi)
+        inside = (t > 0) & (t < span)
+        da = np.hypot(*(ring - a).T)
+        db = np.hypot(*(ring - b).T)
+        sa = np.nonzero(inside & (da < D))[0]
+        sb = np.nonzero(inside & (db < D))[0]
+        if not len(sa) or not len(sb):
+            continue
+        i, j = sa[np.argmin(da[sa])], sb[np.argmin(db[sb])]  # attached nearest the robots
+        if t[i] > t[j]:
+            continue
+        for step in (1, -1):  # along the ring, the way that stays between a and b
+            idx = [i]
+            while idx[-1] != j and len(idx) <= len(ring):
+                idx.append((idx[-1] + step) % len(ring))
+            if idx[-1] == j and inside[idx].all() and np.all(np.diff(t[idx]) > -1e-12):
+                if best is None or len(idx) < len(best):
+                    best = ring[idx]
+    return best
+
+
+def check_capture(shape, robots, radius, *, obstacles, subset=None, tolerance=None):
+    """The capture condition with obstacles as barriers (see the module notes).
+
+    Parameters
+    ----------
+    shape, robots, radius, subset, tolerance
+        As for :func:`corral.check_capture` (robots in any order: the cycle
+        is ordered by angle about the object's centroid).
+    obstacles : sequence of (m, 2) array_like or shapely polygons
+        Static obstacles.
+
+    Returns
+    -------
+    CaptureResult
+        The verdict of the cycle of robots and wall discs; ``cycle`` indexes
+        that cycle, whose robots come first in the detail's count.
+
+    Examples
+    --------
+    A unit square in a corner: two walls and two robots capture it.
+
+    >>> floor = [[-1, -1], [3, -1], [3, 0], [-1, 0]]
+    >>> side = [[-1, -1], [0, -1], [0, 3], [-1, 3]]
+    >>> sq = [[0.05, 0.05], [1.05, 0.05], [1.05, 1.05], [0.05, 1.05]]
+    >>> res = check_capture(sq, [[1.55, 1.0], [1.0, 1.55]], 0.1, obstacles=[floor, side])
+    >>> bool(res), res.reason
+    (True, 'captured')
+    """
+    from .capture import check_capture as capture
+
+    A, P, r, tol, polys = _scene(shape, robots, radius, obstacles, tolerance)
+    from .capture import resolve_subset
+
+    W = _width(resolve_subset(A.filled, subset))
+    X = _cycle(A, P, _rings(polys, r), W + 2 * r) if polys else P
+    if len(X) < 3:  # no closing cycle with the walls: the robots' own verdict
+        X = P
+    res = capture(A, X, r, subset=subset, tolerance=tol, order="given")
+    if not res and res.reason == "not-convex" and len(X) > 3:
+        # fewer barriers can only free the object less: the cycle's convex-hull
+        # elements, in cycle order, are a cycle of barriers too
+        hull = _hull_in_order(X)
+        if len(hull) >= 3:
+            alt = capture(A, X[hull], r, subset=subset, tolerance=tol, order="given")
+            if alt:
+                res, X = alt, X[hull]
+    n_walls = len(X) - len(P) if X is not P else 0
+    return replace(res, detail=f"{res.detail} [cycle of {len(P)} robots and {n_walls} wall "
+                              f"discs inside {len(polys)} obstacles]")
+
+
+def _width(B: np.ndarray) -> float:
+    from .width import width
+
+    return float(width(B).value)
+
+
+def _size(A) -> float:
+    x0, y0, x1, y1 = A.bounds
+    return float(math.hypot(x1 - x0, y1 - y0))
+
+
+def formation_against(shape, radius, *, obstacles, pose=(0.0, 0.0, 0.0), clearance=0.0,
+                      subset=None, tolerance=None):
+    """The fewest robots that close the cage together with the walls (see the module notes).
+
+    Parameters
+    ----------
+    shape : array_like, shapely.Polygon or Shape
+        The object in its own coordinates.
+    radius : float
+        Robot radius.
+    obstacles : sequence of (m, 2) array_like
+        Static obstacles, in world coordinates.
+    pose : (3,) array_like
+        The object's pose ``(x, y, theta)`` among them.
+    clearance, subset, tolerance
+        As for :func:`corral.formation` (``subset`` in the object's own
+        coordinates).
+
+    Returns
+    -------
+    Formation
+        Robots in world coordinates, their capture with the walls as
+        ``capture`` (truthy), ``n_min_bound`` 0 (the free-space bound does
+        not hold against walls).
+
+    Raises
+    ------
+    InfeasibleError
+        No placement closes the cage with the walls.
+    """
+    import shapely
+
+    from .formation import formation
+    from .shapes import as_pose, as_shape, transform_points
+    from .subsets import default_subset
+    from .tolerance import as_tolerance
+
+    A0 = as_shape(shape)
+    q = as_pose(pose)
+    A = A0.moved(q)
+    r = as_radius(radius)
+    tol = as_tolerance(tolerance)
+    polys = _polygons(obstacles)
+    _check_scene(A, np.zeros((0, 2)), r, polys, tol)
+    B0 = default_subset(A0.filled).polygon if subset is None else np.asarray(subset, float)
+    B = transform_points(B0, q)
+    base = formation(A, r, clearance=clearance, subset=B, tolerance=tol)
+    union = shapely.union_all(polys)
+    best = None
+    for extra in range(0, _EXTRA + 1):
+        f = base if extra == 0 else formation(A, r, n=base.n + extra, clearance=clearance,
+                                               subset=B, tolerance=tol)
+        P = np.asarray(f.robots)
+        keep = shapely.distance(union, shapely.points(P)) >= r + clearance + tol.margin(
+            max(1.0, _size(A)))
+        P = P[keep]
+        if not check_capture(A, P, r, obstacles=polys, subset=B, tolerance=tol):
+            continue
+        P = _thin(A, P, r, polys, B, tol)
+        if best is None or len(P) < len(best):
+            best = P
+        if extra >= 2 and best is not None:
+            break
+    if best is None:
+        raise InfeasibleError("no placement of robots closes the cage with the walls (tried "
+                              f"{base.n} to {base.n + _EXTRA} robots around the object)")
+    cap = check_capture(A, best, r, obstacles=polys, subset=B, tolerance=tol)
+    return replace(base, robots=_readonly(best), capture=cap, n_min_bound=0, subset=_readonly(B))
+
+
+def _thin(A, P: np.ndarray, r: float, polys, B, tol) -> np.ndarray:
+    """Remove robots one at a time while the capture with the walls holds."""
+    i = 0
+    while i < len(P):
+        Q = np.delete(P, i, axis=0)
+        if len(Q) and check_capture(A, Q, r, obstacles=polys, subset=B, tolerance=tol):
+            P = Q
+        else:
+            i += 1
+    return P
+
+
+def _readonly(a) -> np.ndarray:
+    a = np.array(a, dtype=np.float64)
+    a.setflags(write=False)
+    return a
+
+
+# ----------------------------------------------------------------------------- verify
+
+
+def verify(shape, robots, radius, *, obstacles, resolution: int = 32, max_slices: int = 6000,
+           rng=0, progress=None, tolerance=None):
+    """:func:`corral.verify` among static obstacles (see the module notes).
+
+    Returns
+    -------
+    Verdict
+        ``"caged"`` (proven with the wall discs, a subset of the obstacles),
+        ``"escapes"`` (the path re-checked on the true obstacles and robots)
+        or ``"unknown"``.
+    """
+    from .verify import check_path
+    from .verify import verify as judge
+
+    A, P, r, tol, polys = _scene(shape, robots, radius, obstacles, tolerance)
+    spacing = 0.5 * r if r > 0 else 0.01 * _size(A)
+    walls = wall_discs(polys, r, spacing=spacing)
+    X = np.concatenate([P, walls]) if len(walls) else P
+    v = judge(A, X, r, resolution=resolution, max_slices=max_slices, rng=rng,
+              progress=progress, tolerance=tol)
+    note = f" [{len(P)} robots and {len(walls)} wall discs inside {len(polys)} obstacles]"
+    if v.status != "escapes":
+        return replace(v, detail=v.detail + note)
+    robots_ok = check_path(A, P, r, v.path, tolerance=tol, require_exit=False)
+    clear = _clear_of_obstacles(A, polys, np.asarray(v.path), tol)
+    exits = _exits_all(A, P, r, polys, np.asarray(v.path)[-1])
+    if robots_ok and clear and exits:
+        return replace(v, detail=v.detail + note + "; re-checked on the obstacle polygons")
+    why = ("touches an obstacle" if not clear else "has no straight exit past the obstacles"
+           if not exits else "fails the robots' check")
+    return replace(v, status="unknown", reason="lost", path=np.zeros((0, 3)), check=None,
+                   detail=f"the escape found with the wall discs {why} on the true obstacles; "
+                          "undecided" + note)
+
+
+def _moved(A, q) -> object:
+    return A.moved(q).geometry
+
+
+def _clear_of_obstacles(A, polys, path: np.ndarray, tol, max_samples: int = 20000) -> bool:
+    """The motion (linear in x, y, theta) never overlaps an obstacle (certified).
+
+    Between two poses no object point moves more than ``|dt| + rho |dtheta|``,
+    so the distance to a fixed set changes by at most that; pieces whose
+    bound is not positive are halved, up to ``max_samples`` poses.
+    """
+    import shapely
+
+    if not polys:
+        return True
+    union = shapely.union_all(polys)
+    rho = float(np.max(np.hypot(*A.exterior.T)))
+    margin = -tol.margin(max(1.0, _size(A)))  # touching within the tolerance is allowed
+
+    def dist(q):
+        return float(shapely.distance(_moved(A, q), union))
+
+    stack = [(path[i], path[i + 1], dist(path[i]), dist(path[i + 1]))
+             for i in range(len(path) - 1)] if len(path) > 1 else []
+    if len(path) and dist(path[0]) < margin:
+        return False
+    samples = len(path)
+    while stack:
+        a, b, da, db = stack.pop()
+        if min(da, db) < margin:
+            return False
+        move = float(np.hypot(*(b[:2] - a[:2])) + rho * abs(b[2] - a[2]))
+        if 0.5 * (da + db - move) > margin:
+            continue
+        samples += 1
+        if samples > max_samples:
+            return False
+        m = 0.5 * (a + b)
+        dm = dist(m)
+        stack += [(a, m, da, dm), (m, b, dm, db)]
+    return True
+
+
+def _exits_all(A, P: np.ndarray, r: float, polys, q: np.ndarray, directions: int = 720) -> bool:
+    """A line separates the object at ``q`` from every robot disc and every obstacle:
+    the object leaves along its normal to infinity."""
+    X = A.moved(q).exterior
+    V = np.concatenate([np.asarray(g.exterior.coords) for g in polys]) if polys else None
+    ang = np.linspace(0, 2 * np.pi, directions, endpoint=False)
+    U = np.c_[np.cos(ang), np.sin(ang)]
+    lo = (X @ U.T).min(0)
+    hi = np.full(directions, -np.inf)
+    if len(P):
+        hi = np.maximum(hi, (P @ U.T).max(0) + r)
+    if V is not None:
+        hi = np.maximum(hi, (V @ U.T).max(0))
+    return bool((lo > hi).any())

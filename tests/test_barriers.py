@@ -1,0 +1,119 @@
+"""Walls and corners in the cage: obstacles as barriers, cross-checked by the verifier."""
+
+import numpy as np
+import pytest
+import shapely
+
+import corral
+from corral import barriers
+from corral.errors import InfeasibleError, InvalidParameterError
+
+FLOOR = [[-1, -1], [3, -1], [3, 0], [-1, 0]]
+SIDE = [[-1, -1], [0, -1], [0, 3], [-1, 3]]
+UNIT = [[0, 0], [1, 0], [1, 1], [0, 1]]
+SQ = corral.as_shape(UNIT).moved((0.05, 0.05, 0.0))  # a unit square in the corner
+TWO = [[1.55, 1.0], [1.0, 1.55]]
+
+
+def test_two_robots_and_a_corner_capture_a_square():
+    res = corral.check_capture(SQ, TWO, 0.1, obstacles=[FLOOR, SIDE])
+    assert bool(res) and "2 robots and" in res.detail
+    assert not corral.check_capture(SQ, TWO, 0.1)
+    v = corral.verify(SQ, TWO, 0.1, obstacles=[FLOOR, SIDE])
+    assert v.status == "caged"
+    free = corral.verify(SQ, TWO, 0.1)
+    assert free.status == "escapes" and corral.check_path(SQ, TWO, 0.1, free.path)
+
+
+def test_wall_discs_lie_inside_their_obstacles():
+    for r in (0.05, 0.2):
+        c = barriers.wall_discs([FLOOR, SIDE], r)
+        union = shapely.union_all([shapely.Polygon(FLOOR), shapely.Polygon(SIDE)])
+        assert shapely.contains_xy(union, c[:, 0], c[:, 1]).all()
+        assert (shapely.distance(union.boundary, shapely.points(c)) >= r * (1 - 1e-9)).all()
+        d = np.hypot(*(c[:, None] - c[None]).transpose(2, 0, 1))
+        np.fill_diagonal(d, np.inf)
+        assert d.min() >= 2 * r  # the capture rule's no-overlap holds for them too
+    thin = [[0, 0], [5, 0], [5, 0.1], [0, 0.1]]
+    assert len(barriers.wall_discs([thin], 0.1)) == 0  # too thin: takes no part
+
+
+def test_a_square_in_a_corner_needs_fewer_robots_than_in_free_space():
+    f = corral.formation(UNIT, 0.1, obstacles=[FLOOR, SIDE], pose=(0.05, 0.05, 0.0))
+    free = corral.formation(UNIT, 0.1)
+    assert f.n < free.n and f.n == 2
+    union = shapely.union_all([shapely.Polygon(FLOOR), shapely.Polygon(SIDE)])
+    assert (shapely.distance(union, shapely.points(f.robots)) >= 0.1).all()
+    assert bool(f.capture)
+    assert corral.verify(SQ, f.robots, 0.1, obstacles=[FLOOR, SIDE]).status == "caged"
+    wall = [[-3, -1], [4, -1], [4, 0], [-3, 0]]
+    g = corral.formation(UNIT, 0.1, obstacles=[wall], pose=(0.0, 0.05, 0.0))
+    assert 2 < g.n < free.n
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("trials", [10])
+def test_captured_with_walls_is_never_an_escape(trials):
+    """Random convex objects near a wall or in a corner, robots of the formation
+    against the walls jittered: every 'captured' of the rule with obstacles is
+    checked by the verifier (no escape may exist)."""
+    rng = np.random.default_rng(3)
+    checked = placed = 0
+    for trial in range(trials):
+        k = rng.integers(3, 7)
+        a = np.sort(rng.uniform(0, 2 * np.pi, k))
+        body = np.c_[0.5 * np.cos(a), 0.5 * np.sin(a)] * rng.uniform(0.6, 1.2, (k, 1))
+        hull = shapely.Polygon(body).convex_hull
+        if hull.area < 0.05:
+            continue
+        obstacles = [FLOOR] if trial % 2 else [FLOOR, SIDE]
+        x0, y0, _, _ = hull.bounds
+        shape = corral.as_shape(np.asarray(hull.exterior.coords)[:-1] - [x0, y0])
+        pose = (0.5 if trial % 2 else 0.03 + 0.05 * rng.uniform(), 0.03 + 0.05 * rng.uniform(),
+                0.0)
+        try:
+            f = corral.formation(shape, 0.05, obstacles=obstacles, pose=pose)
+        except InfeasibleError:  # the rule with walls is conservative: it may find none
+            continue
+        placed += 1
+        moved = shape.moved(pose)
+        for jitter in (0.0, 0.01, 0.02):
+            P = f.robots + rng.normal(0, jitter, f.robots.shape)
+            try:
+                res = corral.check_capture(moved, P, 0.05, obstacles=obstacles)
+            except InvalidParameterError:
+                continue  # a jittered robot overlaps the object or a wall
+            if res:
+                v = corral.verify(moved, P, 0.05, obstacles=obstacles, max_slices=800)
+                assert v.status != "escapes", (trial, v.detail)
+                checked += 1
+    assert checked >= trials // 2 and placed >= trials // 2
+
+
+def test_an_escape_among_obstacles_is_checked_on_the_polygons():
+    # a corridor open on the right; robots only on the left: the square slides out
+    top = [[-2, 1.2], [6, 1.2], [6, 2], [-2, 2]]
+    bottom = [[-2, -1], [6, -1], [6, -0.2], [-2, -0.2]]
+    back = [[-2, -1], [-1, -1], [-1, 2], [-2, 2]]
+    sq = corral.as_shape(UNIT)
+    v = corral.verify(sq, [[-0.5, 0.5]], 0.1, obstacles=[top, bottom, back])
+    assert v.status == "escapes"
+    union = shapely.union_all([shapely.Polygon(o) for o in (top, bottom, back)])
+    for a, b in zip(v.path[:-1], v.path[1:]):
+        for s in np.linspace(0, 1, 20):
+            moved = sq.moved(a + s * (b - a)).geometry
+            assert shapely.intersection(moved, union).area < 1e-9
+    closed = corral.verify(sq, [[1.5, 0.5]], 0.1, obstacles=[top, bottom, back])
+    assert closed.status == "caged"
+
+
+def test_bad_scenes_are_errors():
+    with pytest.raises(InvalidParameterError, match="robot 0 overlaps obstacles"):
+        corral.check_capture(SQ, [[0.5, -0.05], [1.5, 1.5]], 0.1, obstacles=[FLOOR])
+    with pytest.raises(InvalidParameterError, match="the object overlaps obstacles"):
+        corral.check_capture(corral.as_shape(UNIT).moved((0, -0.5, 0)), TWO, 0.1,
+                             obstacles=[FLOOR])
+    with pytest.raises(InvalidParameterError, match="obstacles\\[0\\] must be a polygon"):
+        corral.check_capture(SQ, TWO, 0.1, obstacles=[[[0, 0], [1, 1]]])
+    with pytest.raises(InvalidParameterError, match="pose applies only with obstacles"):
+        corral.formation(UNIT, 0.1, pose=(1, 0, 0))
