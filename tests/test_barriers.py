@@ -117,3 +117,33 @@ def test_bad_scenes_are_errors():
         corral.check_capture(SQ, TWO, 0.1, obstacles=[[[0, 0], [1, 1]]])
     with pytest.raises(InvalidParameterError, match="pose applies only with obstacles"):
         corral.formation(UNIT, 0.1, pose=(1, 0, 0))
+
+
+def test_cli_with_obstacles(tmp_path):
+    import json
+
+    from click.testing import CliRunner
+
+    from corral.cli import cli
+
+    (tmp_path / "unit.json").write_text(json.dumps(UNIT))
+    (tmp_path / "sq.json").write_text(json.dumps(SQ.exterior.tolist()))
+    (tmp_path / "corner.json").write_text(json.dumps({"obstacles": [FLOOR, SIDE]}))
+    run = CliRunner()
+    f = run.invoke(cli, ["formation", str(tmp_path / "unit.json"), "--radius", "0.1",
+                         "--obstacles", str(tmp_path / "corner.json"), "--pose", "0.05,0.05,0",
+                         "--json"])
+    assert f.exit_code == 0, f.output
+    robots = json.loads(f.stdout)["robots"]
+    assert len(robots) == 2
+    (tmp_path / "robots.json").write_text(json.dumps(robots))
+    args = [str(tmp_path / "sq.json"), "--robots", str(tmp_path / "robots.json"), "--radius",
+            "0.1"]
+    assert run.invoke(cli, ["check", *args, "--obstacles", str(tmp_path / "corner.json")]
+                      ).exit_code == 0
+    assert run.invoke(cli, ["check", *args]).exit_code == 1
+    v = run.invoke(cli, ["verify", *args, "--obstacles", str(tmp_path / "corner.json")])
+    assert v.exit_code == 0 and "caged" in v.stdout
+    bad = run.invoke(cli, ["formation", str(tmp_path / "unit.json"), "--radius", "0.1",
+                           "--pose", "1,0,0"])
+    assert bad.exit_code == 2 and "pose applies only with obstacles" in bad.stderr

@@ -51,7 +51,7 @@ import numpy as np
 from ._checks import as_radius, as_robots
 from .errors import InfeasibleError, InvalidParameterError
 
-__all__ = ["check_capture", "formation_against", "verify", "wall_discs"]
+__all__ = ["barrier_cycle", "check_capture", "formation_against", "verify", "wall_discs"]
 
 # the cycle keeps wall discs within this many (W + 2r) of the farthest robot
 _REACH = 1.0
@@ -292,11 +292,27 @@ def check_capture(shape, robots, radius, *, obstacles, subset=None, tolerance=No
     >>> bool(res), res.reason
     (True, 'captured')
     """
-    from .capture import check_capture as capture
+    return _judge(shape, robots, radius, obstacles, subset, tolerance)[0]
 
-    A, P, r, tol, polys = _scene(shape, robots, radius, obstacles, tolerance)
+
+def barrier_cycle(shape, robots, radius, *, obstacles, subset=None, tolerance=None):
+    """The cycle :func:`check_capture` with ``obstacles`` judged: robot and wall-disc
+    centres in cycle order (``result.gaps`` and ``result.cycle`` refer to it).
+
+    >>> floor = [[-1, -1], [3, -1], [3, 0], [-1, 0]]
+    >>> sq = [[0.05, 0.05], [1.05, 0.05], [1.05, 1.05], [0.05, 1.05]]
+    >>> barrier_cycle(sq, [[1.3, 0.6], [0.6, 1.3], [-0.2, 0.6]], 0.1, obstacles=[floor]).shape
+    (11, 2)
+    """
+    return _judge(shape, robots, radius, obstacles, subset, tolerance)[1]
+
+
+def _judge(shape, robots, radius, obstacles, subset, tolerance):
+    """The verdict of the cycle with the walls, and that cycle."""
+    from .capture import check_capture as capture
     from .capture import resolve_subset
 
+    A, P, r, tol, polys = _scene(shape, robots, radius, obstacles, tolerance)
     W = _width(resolve_subset(A.filled, subset))
     X = _cycle(A, P, _rings(polys, r), W + 2 * r) if polys else P
     if len(X) < 3:  # no closing cycle with the walls: the robots' own verdict
@@ -312,7 +328,7 @@ def check_capture(shape, robots, radius, *, obstacles, subset=None, tolerance=No
                 res, X = alt, X[hull]
     n_walls = len(X) - len(P) if X is not P else 0
     return replace(res, detail=f"{res.detail} [cycle of {len(P)} robots and {n_walls} wall "
-                              f"discs inside {len(polys)} obstacles]")
+                              f"discs inside {len(polys)} obstacles]"), X
 
 
 def _width(B: np.ndarray) -> float:

@@ -548,20 +548,29 @@ def width_cmd(shape, json_out, reader):
               help=f"robot centers, {_ROBOTS_SCHEMA}, in cycle order unless they are in "
                    "convex position")
 @_RADIUS
+@click.option("--obstacles", type=_INPUT, metavar="FILE",
+              help=f"static obstacles that close the cage with the robots (walls, corners), "
+                   f"{_OBSTACLES_SCHEMA}")
 @_JSON
 @_PLOT
 @_reader_options
-def check_cmd(shape, robots, radius, json_out, plot, reader):
-    """Check the capture condition for the robots around SHAPE.
+def check_cmd(shape, robots, radius, obstacles, json_out, plot, reader):
+    """Check the capture condition for the robots around SHAPE (with --obstacles, walls
+    take part in the cycle).
 
     Exit 0 captured, 1 not captured, 2 bad input.
     """
     from .capture import check_capture
 
     P = _read_robots(robots)
+    obs = _read_obstacles(obstacles)
     obj = _read_shape(shape, reader)
     with _spinner("checking the capture condition..."):
-        res = check_capture(obj, P, radius)
+        res = check_capture(obj, P, radius, obstacles=obs)
+    if obs:  # the cycle judged: robots and wall discs
+        from .barriers import barrier_cycle
+
+        P = barrier_cycle(obj, P, radius, obstacles=obs)
     if json_out:
         _print_json(res.to_dict())
     else:
@@ -631,10 +640,16 @@ def subset_cmd(shape, method, seed, json_out, plot, reader):
               help="number of robots (default: the fewest the strategy needs)")
 @click.option("--clearance", type=_Number(0.0), default=0.0, show_default=True, metavar="D",
               help="extra distance between the robots and the object")
+@click.option("--obstacles", type=_INPUT, metavar="FILE",
+              help=f"static obstacles that close the cage with the robots (the fewest robots "
+                   f"for the object at --pose), {_OBSTACLES_SCHEMA}")
+@click.option("--pose", type=_Pose(), metavar="X,Y,THETA",
+              help="with --obstacles: the object's pose among them (default 0,0,0)")
 @_JSON
 @_PLOT
 @_reader_options
-def formation_cmd(shape, radius, strategy, n, clearance, json_out, plot, reader):
+def formation_cmd(shape, radius, strategy, n, clearance, obstacles, pose, json_out, plot,
+                  reader):
     """Robot positions that capture SHAPE (every one passes the capture check).
 
     Exit 0 found, 1 infeasible, 2 bad input.  The --json output can be given
@@ -642,15 +657,19 @@ def formation_cmd(shape, radius, strategy, n, clearance, json_out, plot, reader)
     """
     from .formation import formation
 
+    obs = _read_obstacles(obstacles)
     obj = _read_shape(shape, reader)
+    walls = {"obstacles": obs, "pose": pose} if obs else {"pose": pose}
     f = _call(f"formation ({strategy})", formation, obj, radius, strategy=strategy, n=n,
-              clearance=clearance)
+              clearance=clearance, **walls)
+    if obs:
+        obj = obj.moved((0.0, 0.0, 0.0) if pose is None else pose)
     if json_out:
         _print_json(f.to_dict())
     else:
         _table(f"formation of {_shown(shape)}", [
             ("strategy", f.strategy),
-            ("robots", f"{f.n} (lower bound {f.n_min_bound})"),
+            ("robots", f"{f.n} (lower bound {f.n_min_bound})" if f.n_min_bound else str(f.n)),
             ("width W", f"{f.width:.6g}"),
             ("smallest gap margin", f"{f.margin:.6g}"),
             ("capture", _verdict(f.capture.reason, bool(f.capture))),
@@ -659,6 +678,12 @@ def formation_cmd(shape, radius, strategy, n, clearance, json_out, plot, reader)
         ])
 
     def draw():
+        if obs:  # the cycle judged: robots and the wall discs
+            from .barriers import barrier_cycle
+            from .plot import plot_capture
+
+            return plot_capture(obj, barrier_cycle(obj, f.robots, radius, obstacles=obs),
+                                radius, f.capture)
         from .plot import plot_formation
 
         return plot_formation(obj, f)
@@ -721,11 +746,14 @@ def discs_cmd(shape, robots, radius, maximal, n, json_out, plot, reader):
               help="initial number of rotation slices")
 @click.option("--max-slices", type=int, default=6000, show_default=True, metavar="K",
               help="largest number of rotation slices before answering undecided")
+@click.option("--obstacles", type=_INPUT, metavar="FILE",
+              help=f"static obstacles (configuration-space obstacles too), {_OBSTACLES_SCHEMA}")
 @_JSON
 @_PLOT
 @_gif_option("write an animation of the escape (when the object escapes)")
 @_reader_options
-def verify_cmd(shape, robots, radius, resolution, max_slices, json_out, plot, gif, reader):
+def verify_cmd(shape, robots, radius, resolution, max_slices, obstacles, json_out, plot, gif,
+               reader):
     """Prove that the robots cage SHAPE, or find an escape path.
 
     Exit 0 caged, 1 escapes, 3 undecided, 2 bad input.
@@ -733,9 +761,10 @@ def verify_cmd(shape, robots, radius, resolution, max_slices, json_out, plot, gi
     from .verify import verify
 
     P = _read_robots(robots)
+    obs = _read_obstacles(obstacles)
     obj = _read_shape(shape, reader)
     v = _call("orientations decided", verify, obj, P, radius, resolution=resolution,
-              max_slices=max_slices)
+              max_slices=max_slices, **({"obstacles": obs} if obs else {}))
     if json_out:
         _print_json(v.to_dict())
     else:
