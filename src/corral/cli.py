@@ -986,6 +986,38 @@ def demo_cmd(out, gif, json_out):
     _exit(EXIT_YES if res.capture and res.plan else EXIT_NO)
 
 
+@cli.command("serve", short_help="the interactive playground in the browser")
+@click.argument("shape", type=_INPUT, required=False)
+@click.option("--robots", type=_INPUT, metavar="FILE",
+              help=f"robot centers, {_ROBOTS_SCHEMA} (default: the fewest-robot formation)")
+@click.option("--radius", type=_Number(0.0), metavar="R",
+              help="robot radius r >= 0 (default: a 20th of the shape's extent)")
+@click.option("--port", type=click.IntRange(0, 65535), default=8765, show_default=True,
+              help="the local port (0: a free one)")
+@click.option("--out", type=_OutputFolder(), default="corral-scene", show_default=True,
+              metavar="FOLDER", help="folder the page's export writes into")
+@click.option("--show/--no-show", default=False, show_default=True,
+              help="open the page in the default browser")
+@_reader_options
+def serve_cmd(shape, robots, radius, port, out, show, reader):
+    """Serve the playground on http://127.0.0.1:PORT/ until Ctrl-C.
+
+    SHAPE is a shape file or the name of an example (corral.examples); the
+    default is the L shape.  Exit 0 after Ctrl-C, 2 bad input.
+    """
+    from .serve import serve
+
+    obj = None
+    if shape is not None:
+        from .examples import catalogue
+
+        examples = catalogue() if not shape.exists() else {}
+        obj = examples[str(shape)] if str(shape) in examples else _read_shape(shape, reader)
+    P = None if robots is None else _read_robots(robots)
+    serve(obj, robots=P, radius=radius, port=port, out=out, show=show,
+          ready=lambda url: _say(f"corral playground at {url} (Ctrl-C to stop)"))
+
+
 def main(argv=None) -> int:
     """Run the ``corral`` command line on ``argv`` (default ``sys.argv[1:]``).
 
