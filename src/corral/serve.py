@@ -281,6 +281,7 @@ class Playground:
         self.robot_discs = p.circle("x", "y", radius=0.0, source=self.robots_src,
                                     fill_color="#fd8d3c", fill_alpha=0.35, line_color="#a63603")
         robots = p.scatter("x", "y", source=self.robots_src, size=11, color="#a63603",
+                           name="robots",
                            legend_label="robots (drag, click to add)")
         goal = p.scatter("x", "y", source=self.goal_src, size=16, marker="star",
                          color="#6a51a3")
@@ -507,16 +508,29 @@ class Playground:
         self._load(shape, name=name)
 
     def _uploaded(self, attr, old, new) -> None:
-        value = new[0] if isinstance(new, list) else new
-        filename = self.upload_input.filename
-        filename = filename[0] if isinstance(filename, list) else filename
+        # the browser sets value, filename and mime type in this order: read them
+        # once all are set (on the next tick of a server page)
+        if self.threaded:
+            self.doc.add_next_tick_callback(self._guard(self._read_upload))
+        else:
+            self._read_upload()
+
+    def _read_upload(self) -> None:
+        from bokeh.core.property.descriptors import UnsetValueError
+
+        try:  # both are unset before the first upload
+            value, filename = self.upload_input.value, self.upload_input.filename
+        except UnsetValueError:
+            return
+        value = value[0] if isinstance(value, list) else value
+        filename = (filename[0] if isinstance(filename, list) else filename) or "upload.json"
         if not value:
             return
         try:
-            content = base64.b64decode(value)
+            content = base64.b64decode(value, validate=True)
         except ValueError:
             raise InvalidParameterError(f"the upload of {filename!r} was not readable") from None
-        self.upload(filename or "upload.json", content)
+        self.upload(filename, content)
 
     def _load(self, shape, *, robots=None, radius=None, name: str) -> None:
         from .formation import formation
