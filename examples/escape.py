@@ -1,6 +1,10 @@
-"""Judge a placement: a ring of 8 point robots lets a 2 x 1 rectangle escape.
+"""
+Judge a placement
+=================
 
-    python examples/escape.py [--out DIR]
+A ring of 8 point robots lets a 2 x 1 rectangle escape.
+
+Run it with ``python examples/escape.py [--out DIR]``.
 """
 
 import argparse

@@ -1,6 +1,10 @@
-"""Capture a letter: widest convex subset of a glyph, fewest robots, capture check.
+"""
+Capture a letter
+================
 
-    python examples/glyph_capture.py [--out DIR]
+Widest convex subset of a glyph, fewest robots, capture check.
+
+Run it with ``python examples/glyph_capture.py [--out DIR]``.
 """
 
 import argparse

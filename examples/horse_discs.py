@@ -1,6 +1,10 @@
-"""Independent capturing discs around the scikit-image horse: uniform vs maximal.
+"""
+Independent capturing discs around the scikit-image horse
+=========================================================
 
-    python examples/horse_discs.py [--out DIR]
+Uniform discs (the paper's) against maximal discs of unequal radii.
+
+Run it with ``python examples/horse_discs.py [--out DIR]``.
 """
 
 import argparse

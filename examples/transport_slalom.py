@@ -1,6 +1,8 @@
-"""Carry a square through a slalom of obstacles inside a moving cage.
+"""
+Carry a square through a slalom of obstacles inside a moving cage
+=================================================================
 
-    python examples/transport_slalom.py [--out DIR]
+Run it with ``python examples/transport_slalom.py [--out DIR]``.
 """
 
 import argparse

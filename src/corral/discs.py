@@ -12,32 +12,32 @@ Let ``c_i`` and ``rho_i`` be the disc centers and radii (counter-clockwise),
 ``D = W + 2r`` and ``K = B_r = B + D(r)``.  A choice ``x_i`` in every disc
 passes every rule of :func:`corral.capture.check_capture` when:
 
-b. **No overlap**: ``distance(c_i, A) >= rho_i + r``.
-o. **Robots apart** (rule ``"robots-overlap"``):
-   ``|c_i - c_j| >= rho_i + rho_j + 2r`` for every pair
-   ``i != j`` (touching allowed): robots anywhere in their discs never
-   overlap each other.  Only pairs that the bounds of rules b, c, d leave
-   room to bind get a row (see *Solving*).
-c. **Gaps**: ``|c_i - c_{i+1}| + rho_i + rho_{i+1} < D``.
-a, d. **Convex cycle**.  The *line bound*: if a line meets the discs of
-   radii ``rho_a, rho_b`` around ``c_a, c_b`` (``g = |c_b - c_a|``), a point
-   ``y`` at distance ``h >= 0`` to one side of the line ``c_a c_b``, whose
-   foot is at ``c_a + t (c_b - c_a)``, stays strictly on that side when
-   ``h (1 - (rho_a + rho_b) / g) > |1 - t| rho_a + |t| rho_b``: the line
-   passes within ``|1 - t| rho_a + |t| rho_b`` of the foot and is tilted by
-   ``tau`` with ``sin tau <= (rho_a + rho_b) / g``, so the distance is at
-   least ``h cos tau - ...`` and ``cos tau >= 1 - sin tau``.  Applied to
-   disc ``i`` and the line through discs ``i - 1, i + 1`` (``y`` any point of
-   disc ``i``, so ``h`` is reduced by ``rho_i``), every robot is a strictly
-   convex vertex for every choice; the total turning is then continuous in
-   the choice, a multiple of ``2 pi`` and ``2 pi`` at the centers, so every
-   choice is a simple convex cycle.
-e. **Surrounding**, gap ``i`` (discs ``i, i + 1``), by either of:
+* b: **No overlap**: ``distance(c_i, A) >= rho_i + r``.
+* o: **Robots apart** (rule ``"robots-overlap"``):
+  ``|c_i - c_j| >= rho_i + rho_j + 2r`` for every pair
+  ``i != j`` (touching allowed): robots anywhere in their discs never
+  overlap each other.  Only pairs that the bounds of rules b, c, d leave
+  room to bind get a row (see *Solving*).
+* c: **Gaps**: ``|c_i - c_{i+1}| + rho_i + rho_{i+1} < D``.
+* a, d: **Convex cycle**.  The *line bound*: if a line meets the discs of
+  radii ``rho_a, rho_b`` around ``c_a, c_b`` (``g = |c_b - c_a|``), a point
+  ``y`` at distance ``h >= 0`` to one side of the line ``c_a c_b``, whose
+  foot is at ``c_a + t (c_b - c_a)``, stays strictly on that side when
+  ``h (1 - (rho_a + rho_b) / g) > |1 - t| rho_a + |t| rho_b``: the line
+  passes within ``|1 - t| rho_a + |t| rho_b`` of the foot and is tilted by
+  ``tau`` with ``sin tau <= (rho_a + rho_b) / g``, so the distance is at
+  least ``h cos tau - ...`` and ``cos tau >= 1 - sin tau``.  Applied to
+  disc ``i`` and the line through discs ``i - 1, i + 1`` (``y`` any point of
+  disc ``i``, so ``h`` is reduced by ``rho_i``), every robot is a strictly
+  convex vertex for every choice; the total turning is then continuous in
+  the choice, a multiple of ``2 pi`` and ``2 pi`` at the centers, so every
+  choice is a simple convex cycle.
+* e: **Surrounding**, gap ``i`` (discs ``i, i + 1``), by either of:
 
-   I. *Enclosed*: the line bound keeps every point of ``K`` strictly inside
-      (applied to the vertices of ``B`` with ``h`` reduced by ``r``).  Then
-      ``K`` never meets the gap line.
-   II. *Straddling*: with unit normals ``nu_i`` and support values
+  I. *Enclosed*: the line bound keeps every point of ``K`` strictly inside
+     (applied to the vertices of ``B`` with ``h`` reduced by ``r``).  Then
+     ``K`` never meets the gap line.
+  II. *Straddling*: with unit normals ``nu_i`` and support values
       ``beta_i = h_B(nu_i) + r`` (so ``K`` lies in ``H_i = {nu_i . x <=
       beta_i}``): disc ``i`` lies strictly outside ``H_i`` and disc ``i + 1``
       inside it, and vice versa; the apex ``o`` of the wedge

@@ -48,7 +48,7 @@ the true object, and says how:
 * **Implicit regions** (:func:`from_implicit`): with a Lipschitz bound ``L``
   of ``f`` a grid cell of half-diagonal ``rho`` is certainly inside when
   ``f(center) < -L rho``; the union of such cells is traced as for images
-  (certified).  Without ``L`` the marching-squares contour is eroded by one
+  (certified).  Without ``L`` the marching-squares contour [2]_ is eroded by one
   cell diagonal, which is inner *under the assumption* that the zero set is
   resolved by the grid (no feature narrower than a cell); the docstring says
   so and the result is not certified.

@@ -878,9 +878,13 @@ def make_document(doc, *, shape=None, robots=None, radius=None, out=None,
 
     Examples
     --------
-    >>> from bokeh.document import Document  # doctest: +SKIP
-    >>> page = make_document(Document(), radius=0.1)  # doctest: +SKIP
-    >>> "verdict: captured" in page.verdict_div.text  # doctest: +SKIP
+    >>> import pytest
+    >>> Document = pytest.importorskip("bokeh.document").Document
+    >>> page = make_document(Document(), radius=0.1)
+    >>> "verdict: captured" in page.verdict_div.text
+    True
+    >>> page.set_robots([[-1, -1], [4, -1], [4, 4], [-1, 4]])
+    >>> "not captured (gap-too-wide)" in page.verdict_div.text
     True
     """
     return Playground(doc, shape=shape, robots=robots, radius=radius, out=out,

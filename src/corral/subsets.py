@@ -528,7 +528,7 @@ def _angles(o: np.ndarray, u: np.ndarray, v: np.ndarray) -> np.ndarray:
 def minimum_convex_partition(shape, *, max_vertices: int = 300) -> list[np.ndarray]:
     """A minimum convex partition of a simple polygon (no Steiner points).
 
-    Dynamic program over the sub-polygons cut off by diagonals (Keil [5]_):
+    Dynamic program over the sub-polygons cut off by diagonals (Keil [1]_):
     the piece on a diagonal ``(i, j)`` is a triangle ``(i, k, j)``, possibly
     merged with the pieces across ``(i, k)`` and ``(k, j)``.  Only optimal
     sub-partitions are kept (a sub-partition with one more piece can save at
@@ -554,6 +554,11 @@ def minimum_convex_partition(shape, *, max_vertices: int = 300) -> list[np.ndarr
     ------
     InvalidParameterError
         Holes, or more than ``max_vertices`` vertices.
+
+    References
+    ----------
+    .. [1] J. M. Keil, "Decomposing a polygon into simpler components", SIAM J.
+       Comput. 14(4), 1985.
 
     Examples
     --------
