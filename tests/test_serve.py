@@ -123,7 +123,8 @@ def test_a_transport_to_the_clicked_goal_and_its_simulation(page):
     assert "transport: plan found" in page.result_div.text and page.plan
     assert page.moving_robots_src.data["x"]
     page.run_simulation()
-    assert "simulation:" in page.result_div.text
+    assert "simulation (open loop):" in page.result_div.text
+    assert "capture lapses" in page.result_div.text
 
 
 def test_an_obstacle_in_the_way_gives_a_failed_plan_with_its_reason(page):
@@ -340,6 +341,14 @@ def test_a_malformed_upload_shows_an_error_message(web):
     _wait_for(web, ".corral-message", "error:")
     text = web.inner_text(".corral-message")
     assert "bad.json" in text and "Traceback" not in text
+
+
+def test_the_export_is_linked_in_the_page(web, server):
+    web.get_by_role("button", name="export the scene (JSON + PNG)").click()
+    _wait_for(web, ".corral-export", "scene.png")
+    robots = web.request.get(server + "files/robots.json").json()["robots"]
+    assert len(robots) == len(web.evaluate(_ROBOTS_ON_SCREEN)["robots"])
+    assert web.request.get(server + "files/scene.png").body()[:4] == b"\x89PNG"
 
 
 def test_a_screenshot_shows_the_scene(web, tmp_path):

@@ -226,6 +226,7 @@ class Playground:
         from bokeh.layouts import column, row
         from bokeh.models import (
             Button,
+            CheckboxGroup,
             ColumnDataSource,
             Div,
             FileInput,
@@ -323,6 +324,8 @@ class Playground:
                                  value=0, name="goal-angle")
         self.transport_button = Button(label="transport to the goal", name="transport")
         self.simulate_button = Button(label="simulate the transport", name="simulate")
+        self.feedback_box = CheckboxGroup(labels=["simulate with feedback (slower)"],
+                                          active=[], name="feedback")
         self.clear_button = Button(label="clear robots", name="clear-robots")
         self.clear_obstacles_button = Button(label="clear obstacles", name="clear-obstacles")
         self.export_button = Button(label="export the scene (JSON + PNG)", name="export")
@@ -367,6 +370,7 @@ class Playground:
             row(self.discs_select, self.discs_button),
             self.verify_button,
             self.goal_angle, row(self.transport_button, self.simulate_button),
+            self.feedback_box,
             row(self.clear_button, self.clear_obstacles_button),
             self.export_button, self.export_div, self.result_div, help_div,
         )
@@ -462,7 +466,7 @@ class Playground:
         """The obstacle polygons drawn on the page (those of >= 3 corners)."""
         d = self.obstacles_src.data
         polys = [np.c_[np.asarray(x, float), np.asarray(y, float)]
-                 for x, y in zip(d["xs"], d["ys"])]
+                 for x, y in zip(d["xs"], d["ys"], strict=True)]
         return [q for q in polys if len(q) >= 3]
 
     @property
@@ -554,7 +558,7 @@ class Playground:
         if not (math.isfinite(r) and r >= 0):
             raise InvalidParameterError(f"radius must be a finite number >= 0, got {radius}")
         self.radius = r
-        self.shape_src.data = dict(zip(("xs", "ys"), _rings_xy(shape)))
+        self.shape_src.data = dict(zip(("xs", "ys"), _rings_xy(shape), strict=True))
         size = _extent(shape)
         end = max(_nice(size / 4) * 2, 2 * r, 1e-6)
         self.radius_slider.update(start=0.0, end=end, step=end / 200, value=r)
@@ -685,8 +689,9 @@ class Playground:
             self.discs_src.data = {"x": c[:, 0].tolist(), "y": c[:, 1].tolist(),
                                    "rho": np.asarray(d.radii, float).tolist()}
             self._result(f"capturing discs ({'maximal' if maximal else 'uniform'})", [
-                f"{len(d.radii)} discs, smallest radius {d.min_radius:.4g}: each robot may "
-                "move anywhere in its disc and the object stays captured"], True)
+                f"{len(d.radii)} discs, smallest radius {d.min_radius:.4g}: with one robot "
+                "anywhere in each disc (the discs need not hold the robots as they are now) "
+                "the object is captured"], True)
 
         self._job("capturing discs", lambda progress: capturing_discs(
             shape, P, r, maximal=maximal, progress=progress), done)
@@ -746,15 +751,20 @@ class Playground:
         plan = self.plan
         if not plan:
             raise InvalidParameterError("simulate: plan a transport first")
+        feedback = 0 in self.feedback_box.active
 
         def done(ex):
-            self._result(f"simulation: {ex.reason}", [ex.detail], bool(ex))
+            distance, angle = np.asarray(ex.final_error, float)
+            self._result(f"simulation ({'feedback' if feedback else 'open loop'}): {ex.reason}",
+                         [ex.detail, f"final error {distance:.3g} (distance), "
+                          f"{math.degrees(angle):.3g} deg; {len(ex.lapses)} capture lapses"],
+                         bool(ex))
             poses, robots = np.asarray(ex.poses), np.asarray(ex.robots)
             idx = np.linspace(0, len(poses) - 1, FRAMES).round().astype(int)
             self._trace(poses)
             self._animate([(poses[i], robots[i]) for i in idx])
 
-        self._job("simulation", lambda progress: simulate(plan), done)
+        self._job("simulation", lambda progress: simulate(plan, feedback=feedback), done)
 
     def export(self) -> dict[str, Path]:
         """Write the scene into the export folder: the CLI's JSON files and a PNG.
@@ -821,7 +831,7 @@ class Playground:
     def _show_frame(self, k: int) -> None:
         pose, robots = self._frames[k]
         moved = self.shape.moved(pose)
-        self.moving_src.data = dict(zip(("xs", "ys"), _rings_xy(moved)))
+        self.moving_src.data = dict(zip(("xs", "ys"), _rings_xy(moved), strict=True))
         if robots is None:
             self.moving_robots_src.data = {"x": [], "y": []}
         else:
