@@ -2,6 +2,7 @@
 in a real headless browser against a running ``corral serve``."""
 
 import base64
+import importlib
 import json
 import os
 import shutil
@@ -155,6 +156,23 @@ def test_an_uploaded_shape_replaces_the_object(page):
     browser_upload(page, "tri.wkt", b"POLYGON ((0 0, 4 0, 0 4, 0 0))")
     assert page.shape.area == 8.0 and "loaded tri.wkt" in page.message_div.text
     assert "verdict: captured" in verdict(page)
+
+
+def test_a_shape_without_a_formation_is_shown_without_robots(page, monkeypatch):
+    formation = importlib.import_module("corral.formation")  # corral.formation is a function
+
+    def infeasible(*args, **kwargs):
+        raise corral.InfeasibleError("no room for the robots")
+
+    monkeypatch.setattr(formation, "formation", infeasible)
+    page.upload("tri.wkt", b"POLYGON ((0 0, 4 0, 0 4, 0 0))")
+    assert page.shape.area == 8.0 and "no room for the robots" in page.message_div.text
+    assert "no robots" in verdict(page)
+
+
+def test_a_bad_radius_is_refused_by_name(tmp_path):
+    with pytest.raises(InvalidParameterError, match="radius"):
+        make_document(bokeh_document.Document(), radius=-1.0, out=tmp_path)
 
 
 def test_choosing_an_example_loads_it(page):

@@ -181,7 +181,8 @@ class Playground:
     radius : float, optional
         Robot radius; default a 20th of the object's extent, rounded.
     out : str or os.PathLike, optional
-        Folder the export writes into (default: a new temporary folder).
+        Folder the export writes into (default: a new temporary folder, made
+        at the first export).
     threaded : bool
         Run long work in a worker thread (a server page); False runs it at
         once and shows an animation's last frame (tests).
@@ -197,7 +198,7 @@ class Playground:
         self.doc = doc
         self.threaded = threaded
         self.files_url = files_url
-        self.out = Path(out) if out is not None else Path(tempfile.mkdtemp(prefix="corral-"))
+        self.out = None if out is None else Path(out)
         self._catalogue = examples.catalogue()
         self._pool = ThreadPoolExecutor(max_workers=1) if threaded else None
         self._busy = False
@@ -545,19 +546,22 @@ class Playground:
             self._reset(shape, radius)
         finally:
             self._loading = False
+        note = ""
         if robots is None:
-            robots = formation(shape, self.radius).robots
-        self.say(f"loaded {name}")
+            try:
+                robots = formation(shape, self.radius).robots
+            except CorralError as exc:  # the shape is shown all the same
+                robots, note = np.empty((0, 2)), f" (no formation: {_message(exc)})"
+        self.say(f"loaded {name}{note}")
         self.set_robots(robots)
         self.check()  # also when the robots are the same as before
 
     def _reset(self, shape, radius) -> None:
         """Show ``shape`` and fit the view and the radius slider to it."""
-        self.shape = shape
-        r = _default_radius(shape) if radius is None else float(radius)
-        if not (math.isfinite(r) and r >= 0):
-            raise InvalidParameterError(f"radius must be a finite number >= 0, got {radius}")
-        self.radius = r
+        from ._checks import as_radius
+
+        r = _default_radius(shape) if radius is None else as_radius(radius)
+        self.shape, self.radius = shape, r
         self.shape_src.data = dict(zip(("xs", "ys"), _rings_xy(shape), strict=True))
         size = _extent(shape)
         end = max(_nice(size / 4) * 2, 2 * r, 1e-6)
@@ -779,6 +783,8 @@ class Playground:
 
         from .plot import plot_capture
 
+        if self.out is None:
+            self.out = Path(tempfile.mkdtemp(prefix="corral-scene-"))
         self.out.mkdir(parents=True, exist_ok=True)
         written = {}
         for name, data in scene_files(self.shape, self.robots, self.obstacles).items():
