@@ -353,6 +353,36 @@ def test_verify_shows_its_verdict(web):
     _wait_for(web, ".corral-result", "verify: caged")
 
 
+def test_a_transport_to_a_clicked_goal_among_drawn_obstacles(web):
+    # zoom out first: a loose cage's footprint (where the object may rattle) is large
+    web.mouse.move(*web.evaluate(_ROBOTS_ON_SCREEN)["center"])
+    web.mouse.wheel(0, 400)
+    web.wait_for_timeout(300)
+    scene = web.evaluate(_ROBOTS_ON_SCREEN)
+    (x0, y0), unit = scene["center"], scene["unit"]
+
+    def at(x, y):  # page pixels of the world point (1.5 + x, 1.5 + y)
+        return x0 + x * unit, y0 - y * unit
+
+    def press(x, y):  # press and hold: the polygon tool's first and last corner
+        web.mouse.move(*at(x, y))
+        web.mouse.down()
+        web.wait_for_timeout(450)
+        web.mouse.up()
+
+    web.locator('[title^="obstacles: press and hold"]').click()
+    press(-0.5, -7)
+    web.mouse.click(*at(0.5, -7))
+    press(0, -6.5)
+    web.locator('[title="transport goal: click to place"]').click()
+    web.mouse.click(*at(3.5, 0))
+    web.get_by_role("button", name="transport to the goal").click()
+    _wait_for(web, ".corral-result", "transport: plan found", timeout=40_000)
+    xs = web.evaluate("() => Bokeh.documents[0].get_model_by_name('obstacles').data_source.data.xs")
+    assert len(xs) == 1 and len(xs[0]) == 3  # the triangle drawn, sent to the server
+    web.locator('[title="robots: click to add, drag, Backspace deletes"]').click()
+
+
 def test_a_malformed_upload_shows_an_error_message(web):
     web.locator("input[type=file]").set_input_files(
         files=[{"name": "bad.json", "mimeType": "application/json", "buffer": b"[[0, 0], [1,"}])

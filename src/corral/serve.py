@@ -268,7 +268,8 @@ class Playground:
         p.patches("xs", "ys", source=self.ghost_src, fill_alpha=0.0, line_color="#6a51a3",
                   line_dash="dashed", legend_label="goal")
         obstacles = p.patches("xs", "ys", source=self.obstacles_src, fill_color="#636363",
-                              fill_alpha=0.6, line_color="#252525", legend_label="obstacles")
+                              fill_alpha=0.6, line_color="#252525", legend_label="obstacles",
+                              name="obstacles")
         p.circle("x", "y", radius="rho", source=self.discs_src, fill_color="#fdae6b",
                  fill_alpha=0.25, line_color="#e6550d", line_dash="dashed",
                  legend_label="capturing discs")
@@ -296,8 +297,9 @@ class Playground:
         draw_goal = PointDrawTool(renderers=[goal], num_objects=1,
                                   description="transport goal: click to place")
         draw_obstacles = PolyDrawTool(renderers=[obstacles],
-                                      description="obstacles: click the corners, "
-                                                  "double-click to close")
+                                      description="obstacles: press and hold at the first "
+                                                  "corner, click the next ones, press and "
+                                                  "hold at the last")
         p.add_tools(draw_robots, draw_goal, draw_obstacles)
         p.toolbar.active_tap = draw_robots
         p.toolbar.active_drag = draw_robots
@@ -338,8 +340,9 @@ class Playground:
         help_div = Div(width=420, text=(
             "<b>Robots</b>: with the robot tool, click to add one, drag to move it, "
             "select one and press Backspace to delete it.  <b>Goal</b>: pick the star "
-            "tool and click.  <b>Obstacles</b>: pick the polygon tool, click the "
-            "corners, double-click to close."))
+            "tool and click.  <b>Obstacles</b>: pick the polygon tool, press and hold "
+            "at the first corner, click the next ones, press and hold at the last "
+            "(Esc ends a polygon too; select one and press Backspace to delete it)."))
 
         self.example_select.on_change("value", self._guard(
             lambda attr, old, new: self.load_example(new)))
