@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 
 import corral
+from corral.cli import cli as corral_cli
 from corral.cli import main as cli_main
 from helpers import make_ring
 from corral.errors import InvalidParameterError, MissingDependencyError
@@ -216,9 +217,24 @@ def test_without_bokeh_a_clear_error(monkeypatch):
         serve._bokeh()
 
 
-def test_the_cli_refuses_a_missing_shape_before_serving(tmp_path):
-    code = cli_main(["serve", str(tmp_path / "none.json"), "--port", "1"])
-    assert code == 2
+def test_the_serve_command_has_help_with_its_exit_codes():
+    from click.testing import CliRunner
+
+    res = CliRunner().invoke(corral_cli, ["serve", "-h"])
+    assert res.exit_code == 0 and res.stdout.startswith("Usage: corral serve [OPTIONS] [SHAPE]")
+    assert "Exit 0" in res.stdout and "--port" in res.stdout
+
+
+@pytest.mark.parametrize("args, message", [
+    (["none.json"], "does not exist"),
+    (["--port", "70000"], "--port"),
+    (["--radius", "-1"], "--radius must be >= 0"),
+    (["l_shape", "--robots", "none.json"], "--robots"),
+])
+def test_the_cli_refuses_bad_input_before_serving(tmp_path, monkeypatch, capsys, args, message):
+    monkeypatch.chdir(tmp_path)
+    assert cli_main(["serve", *args]) == 2
+    assert message in capsys.readouterr().err
 
 
 # ----------------------------------------------------------------------------- in a browser
