@@ -53,7 +53,8 @@ import numpy as np
 
 from .errors import CorralError, InvalidParameterError, MissingDependencyError
 
-__all__ = ["EXAMPLE", "FRAMES", "Playground", "make_document", "scene_files", "serve"]
+__all__ = ["EXAMPLE", "FRAMES", "FRAME_MS", "Playground", "UPLOAD_SUFFIXES", "make_document",
+           "scene_files", "serve"]
 
 #: The example shown when the page opens without a shape.
 EXAMPLE = "l_shape"
@@ -206,6 +207,7 @@ class Playground:
         self._frame = 0
         self._anim_cb = None
         self._loading = False
+        self._version = 0  # counts the changes of the scene (a job's result may be stale)
         self.shape = None
         self.radius = 0.0
         self.capture = None
@@ -415,7 +417,7 @@ class Playground:
             done(work(lambda *a, **k: None))
             return
         self._set_busy(True, label)
-        doc = self.doc
+        doc, version = self.doc, self._version
 
         def progress(k, total, stage=None):
             frac = float(k) / float(total) if total else 0.0
@@ -425,6 +427,9 @@ class Playground:
             self._set_busy(False)
             if error is not None:
                 self.say(_message(error), error=True)
+                return
+            if self._version != version:
+                self.say(f"the scene changed while {label} ran: ask again")
                 return
             self.say("")
             try:
@@ -565,6 +570,7 @@ class Playground:
 
         r = _default_radius(shape) if radius is None else as_radius(radius)
         self.shape, self.radius = shape, r
+        self._version += 1
         self.shape_src.data = dict(zip(("xs", "ys"), _rings_xy(shape), strict=True))
         size = _extent(shape)
         end = max(_nice(size / 4) * 2, 2 * r, 1e-6)
@@ -598,6 +604,7 @@ class Playground:
 
     def _changed(self) -> None:
         """Robots or radius moved: the live verdict, the gaps, B and W."""
+        self._version += 1
         if self._loading:
             return
         self._stop_animation()
@@ -611,6 +618,7 @@ class Playground:
         self.plan = None
 
     def _clear_plan(self) -> None:
+        self._version += 1
         self.plan = None
 
     def check(self):
@@ -821,7 +829,7 @@ class Playground:
     # ------------------------------------------------------------------ animation
 
     def _goal_moved(self) -> None:
-        self.plan = None
+        self._clear_plan()
         goal = self.goal
         if goal is None:
             self.ghost_src.data = {"xs": [], "ys": []}
