@@ -110,7 +110,7 @@ def test_verify_proves_the_formation_and_animates_an_escape(page):
     assert page.moving_src.data["xs"] and len(page.trace_src.data["x"]) > 1
 
 
-def test_a_transport_to_the_clicked_goal_and_its_simulation(page):
+def test_a_transport_to_the_clicked_goal_and_its_simulation(page, monkeypatch):
     with pytest.raises(InvalidParameterError, match="goal: pick the star tool"):
         page.run_transport()
     page.goal_angle.value = 90
@@ -124,9 +124,32 @@ def test_a_transport_to_the_clicked_goal_and_its_simulation(page):
     page.run_transport()
     assert "transport: plan found" in page.result_div.text and page.plan
     assert page.moving_robots_src.data["x"]
+    # the physics runs in the browser test (in the server's process): a simulation leaves
+    # this process in a state where a later GEOS call reports a stray divide-by-zero
+    simulate = importlib.import_module("corral.simulate")
+    plan = page.plan
+    monkeypatch.setattr(simulate, "simulate", lambda p, feedback: FakeExecution(plan, feedback))
+    page.feedback_box.active = [0]
     page.run_simulation()
-    assert "simulation (open loop):" in page.result_div.text
-    assert "capture lapses" in page.result_div.text
+    assert "simulation (feedback): arrived" in page.result_div.text
+    assert "0 capture lapses" in page.result_div.text
+    assert len(page.trace_src.data["x"]) == 5 and page.moving_src.data["xs"]
+
+
+class FakeExecution:
+    """What the page reads of an :class:`corral.Execution`: the plan's poses, as if run."""
+
+    reason, detail, lapses = "arrived", "the object came to rest", np.empty((0, 2))
+    final_error = np.zeros(2)
+
+    def __init__(self, plan, feedback):
+        assert feedback is True
+        ts = np.linspace(0, plan.duration, 5)
+        self.poses = np.array([plan.pose_at(t) for t in ts])
+        self.robots = np.array([plan.robots_at(t) for t in ts])
+
+    def __bool__(self):
+        return True
 
 
 def test_an_obstacle_in_the_way_gives_a_failed_plan_with_its_reason(page):
@@ -396,6 +419,8 @@ def test_a_transport_to_a_clicked_goal_among_drawn_obstacles(web):
     _wait_for(web, ".corral-result", "transport: plan found", timeout=40_000)
     xs = web.evaluate("() => Bokeh.documents[0].get_model_by_name('obstacles').data_source.data.xs")
     assert len(xs) == 1 and len(xs[0]) == 3  # the triangle drawn, sent to the server
+    web.get_by_role("button", name="simulate the transport").click()
+    _wait_for(web, ".corral-result", "simulation (open loop):", timeout=40_000)
     web.locator('[title="robots: click to add, drag, Backspace deletes"]').click()
 
 
