@@ -14,6 +14,7 @@ __all__ = [
     "close_pairs",
     "cross",
     "erode_verified",
+    "geos_flags_dropped",
     "nearest_on_polygon",
     "point_segment_distance",
     "signed_area",
@@ -21,6 +22,26 @@ __all__ = [
 
 #: Up to this many points, :func:`close_pairs` compares all pairs; above, a KD-tree.
 CLOSE_PAIRS_BRUTE_FORCE = 256
+
+
+def _drop_flags(kind: str, flag: int) -> None:
+    """Receives the floating-point flags a GEOS call leaves (ignored)."""
+
+
+def geos_flags_dropped():
+    """numpy's error state for a GEOS call whose floating-point flags mean nothing.
+
+    GEOS handles the IEEE special values itself, yet it can leave a flag such as
+    divide-by-zero raised (seen after a physics simulation in the same process), which
+    the next numpy ufunc would report as a warning.  In "call" mode numpy reads, and so
+    clears, the flags after each call and hands them to a no-op ("ignore" would leave
+    them set for the next, unrelated ufunc).
+
+    >>> with geos_flags_dropped():
+    ...     float(np.divide(1.0, 0.0))
+    inf
+    """
+    return np.errstate(all="call", call=_drop_flags)
 
 
 def cross(o, a, b):

@@ -16,7 +16,7 @@ from functools import cached_property
 
 import numpy as np
 
-from ._geometry import signed_area
+from ._geometry import geos_flags_dropped, signed_area
 from .errors import InvalidParameterError, InvalidShapeError
 
 __all__ = [
@@ -154,8 +154,9 @@ class Shape:
         import shapely
 
         pts = np.asarray(points, dtype=np.float64)
-        d = shapely.distance(self.geometry.boundary, shapely.points(pts))
-        inside = shapely.contains_xy(self.geometry, pts[:, 0], pts[:, 1])
+        with geos_flags_dropped():
+            d = shapely.distance(self.geometry.boundary, shapely.points(pts))
+            inside = shapely.contains_xy(self.geometry, pts[:, 0], pts[:, 1])
         return np.where(inside, -d, d)
 
     @cached_property
