@@ -89,7 +89,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ._checks import as_bool, as_int, as_radius, as_rng, as_robots, freeze, plain_fields
-from ._geometry import erode_verified, point_segment_distance
+from ._geometry import erode_verified, geos_flags_dropped, point_segment_distance
 from .errors import InvalidParameterError
 from .shapes import Shape, as_shape
 from .tolerance import Tolerance, as_tolerance
@@ -777,10 +777,9 @@ class _Scene:
         Rt = np.array([[c, s], [-s, c]])       # row vectors: xy @ Rt = (R xy^T)^T
         copies = np.array([geom] * len(self.P), dtype=object)
         # GEOS may divide by zero inside the overlay of near-degenerate pieces (at
-        # fine resolutions) and handles the IEEE infinities itself.  "call" mode makes
-        # numpy read (and so clear) the flags after each call and pass them to a
-        # no-op; "ignore" would leave them set for the next, unrelated ufunc.
-        with np.errstate(all="call", call=_geos_flags):
+        # fine resolutions) and handles the IEEE infinities itself: its flags are
+        # read and dropped, none left for the next, unrelated ufunc.
+        with geos_flags_dropped():
             forb = shapely.union_all(shapely.transform(copies,
                                                        partial(_forbidden, P=self.P, Rt=Rt)))
             parts = shapely.get_parts(shapely.difference(self.box, forb))
@@ -819,7 +818,7 @@ class _Scene:
         copies = np.array([geom] * len(sel), dtype=object)
         if len(sel):
             copies = shapely.transform(copies, partial(_forbidden, P=self.P[sel], Rt=Rt))
-        with np.errstate(all="call", call=_geos_flags):        # as in free()
+        with geos_flags_dropped():        # as in free()
             pieces = shapely.intersection(copies, win)
             pieces = pieces[~shapely.is_empty(pieces)]
             take = min(len(pieces), _WITNESS_FIRST)
@@ -844,10 +843,6 @@ class _Scene:
         rx = c * self.ref[0] - s * self.ref[1]
         ry = s * self.ref[0] + c * self.ref[1]
         return np.c_[t[:, 0] + self.shift[0] - rx, t[:, 1] + self.shift[1] - ry, theta]
-
-
-def _geos_flags(kind: str, flag: int) -> None:
-    """Receives the floating-point flags GEOS leaves after an overlay (ignored)."""
 
 
 class _Slice:
