@@ -189,7 +189,7 @@ def test_artists_finds_by_role_and_checks_the_role():
     assert len(artists(ax, "robot")) == 8 and len(artists(ax, "gap")) == 8
     assert [t.get_text() for t in artists(ax, "robot-number")] == [str(k) for k in range(8)]
     assert artists(ax, "icd") == []
-    with pytest.raises(InvalidParameterError, match="role must be one of 'cycle'"):
+    with pytest.raises(InvalidParameterError, match="role must be one of 'batch-row'"):
         artists(ax, "robots")
 
 
