@@ -1,6 +1,10 @@
-"""A batch study: how many robots does each glyph of a font need, and how wide is its subset?
+"""
+A batch study over a font
+=========================
 
-    python examples/glyph_study.py [--out DIR] [--all] [--workers N]
+How many robots does each glyph of a font need, and how wide is its convex subset?
+
+Run it with ``python examples/glyph_study.py [--out DIR] [--all] [--workers N]``.
 
 By default a sample of three glyphs at two radii (under a minute); ``--all`` runs the
 study of the README: every letter and digit of DejaVu Sans at three robot
