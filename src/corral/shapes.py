@@ -190,6 +190,31 @@ class Shape:
             return self
         return Shape(self.exterior)
 
+    def inner(self, eps: float | None = None, max_vertices: int | None = None):
+        """A polygon inside the shape with fewer vertices, computed once per
+        argument pair (:func:`corral.simplify.inner`).
+
+        >>> sq = as_shape([[0, 0], [1, 0], [1, 0.001], [2, 0], [2, 2], [0, 2]])
+        >>> sq.inner(0.01) is sq.inner(0.01), sq.inner(0.01).shape.n_vertices
+        (True, 4)
+        """
+        return self._simplified("inner", eps, max_vertices)
+
+    def outer(self, eps: float | None = None, max_vertices: int | None = None):
+        """A polygon covering the shape with fewer vertices, computed once per
+        argument pair (:func:`corral.simplify.outer`)."""
+        return self._simplified("outer", eps, max_vertices)
+
+    def _simplified(self, side: str, eps, max_vertices):
+        from .simplify import simplified
+
+        cache = self.__dict__.setdefault("_simplified_cache", {})
+        key = (side, eps, max_vertices)
+        got = cache.get(key)
+        if got is None:
+            got = cache[key] = simplified(self, side, eps, max_vertices=max_vertices)
+        return got
+
     def to_shapely(self):
         """The shape as a :class:`shapely.Polygon`."""
         return self.geometry

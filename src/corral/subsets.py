@@ -116,6 +116,8 @@ _BEST_OPTIMAL_LIMIT = 150
 _DEFAULT_MAX_EVALS = 300
 _DEFAULT_SEEDS = 3
 _DEFAULT_MAX_VERTICES = 300
+#: Vertex budget of the inner approximation the search of a big object runs on.
+_SEARCH_VERTICES = 160
 #: How many default subsets (one per shape digest) are kept in memory.
 _CACHE_SIZE = 256
 _DEFAULT_CACHE: OrderedDict[str, "ConvexSubset"] = OrderedDict()
@@ -696,13 +698,30 @@ class _Grower:
 
     @staticmethod
     def _clip(poly: np.ndarray, n: np.ndarray, off: float) -> np.ndarray:
-        """Convex polygon ∩ {x : n.x <= off} (vectorized Sutherland–Hodgman)."""
+        """Convex polygon ∩ {x : n.x <= off}.
+
+        The vertices inside form one cyclic run of a convex polygon: the run,
+        then the point where it leaves, then the point where it enters
+        (a vectorized Sutherland–Hodgman when rounding breaks the run).
+        """
         s = poly @ n - off
         ins = s <= 0
-        if ins.all():
+        m = len(poly)
+        count = int(ins.sum())
+        if count == m:
             return poly
-        if not ins.any():
+        if count == 0:
             return poly[:0]
+        first = np.flatnonzero(ins & ~np.concatenate((ins[-1:], ins[:-1])))
+        if len(first) == 1:
+            st = int(first[0])
+            en = (st + count - 1) % m  # the run's last vertex, then the way out
+            a, b = en, (en + 1) % m
+            c, d = (st - 1) % m, st
+            x_out = poly[a] + s[a] / (s[a] - s[b]) * (poly[b] - poly[a])
+            x_in = poly[c] + s[c] / (s[c] - s[d]) * (poly[d] - poly[c])
+            run = np.arange(st, st + count) % m
+            return np.concatenate((poly[run], x_out[None], x_in[None]))
         j = np.roll(np.arange(len(poly)), -1)
         cr = np.flatnonzero(ins != ins[j])
         t = s[cr] / (s[cr] - s[j[cr]])
@@ -999,6 +1018,34 @@ def _optimized(A: Shape, inr: Inradius, pieces, order, search: _Search) -> _Cand
 
 
 def _convex_subset(A: Shape, method: str, search: _Search) -> ConvexSubset:
+    """The search on the inner approximation of a big object (the object itself
+    up to :data:`~corral.simplify.PIPELINE_ABOVE` vertices), the result
+    checked against the object."""
+    import shapely
+
+    from .simplify import for_pipeline
+
+    inner = for_pipeline(A, "inner", _SEARCH_VERTICES, search.tolerance)
+    if inner.exact:
+        return _search_subset(A, method, search)
+    got = _search_subset(inner.shape, method, search)
+    poly = got.polygon
+    if not A.geometry.covers(shapely.Polygon(poly)):  # pragma: no cover - inner ⊂ A
+        poly = _certify(A, poly)
+        if poly is None:
+            return _search_subset(A, method, search)
+    # the inner polygon's largest disc lies in A; a disc of A, shrunk by the
+    # Hausdorff distance, lies in the inner polygon
+    r_hi = got.inradius_upper + inner.hausdorff
+    upper = 3.0 * r_hi
+    w = float(width(poly).value) if poly is not got.polygon else got.width
+    return ConvexSubset(
+        polygon=poly, width=w, method=got.method, bounds=(got.bounds[0], upper),
+        inradius=got.inradius, inradius_upper=r_hi, fraction=w / upper, circle=got.circle,
+        pieces=got.pieces, candidates=dict(got.candidates))
+
+
+def _search_subset(A: Shape, method: str, search: _Search) -> ConvexSubset:
     inr = inradius_bounds(A)
     if A.is_convex:
         hull = convex_hull(A.exterior)

@@ -77,6 +77,12 @@ class Tolerance:
     disc_contact : float
         Capturing discs keep robots ``disc_contact * (W + 2r)`` farther
         apart than ``2r`` (a contact: only a rounding hair).  Default ``1e-12``.
+    simplify : float
+        The simplified outlines the pipeline uses for big objects
+        (:mod:`corral.simplify`) are refined until within ``simplify`` times
+        the object's extent, or until their vertex budget is spent.  It
+        decides speed and quality only: each step stays exact on its side.
+        Default ``1e-4``.
     """
 
     rel: float = 1e-9
@@ -90,13 +96,14 @@ class Tolerance:
     formation_turn: float = 1e-6
     disc_slack: float = 1e-7
     disc_contact: float = 1e-12
+    simplify: float = 1e-4
 
     def __post_init__(self) -> None:
         from ._checks import as_nonnegative
 
         for name in ("rel", "abs", "angle", "collinear", "normal_resolution", "proof_margin",
                      "formation_slack", "formation_offset", "formation_turn", "disc_slack",
-                     "disc_contact"):
+                     "disc_contact", "simplify"):
             object.__setattr__(self, name, as_nonnegative(getattr(self, name), f"tolerance.{name}"))
 
     def margin(self, scale: float) -> float:

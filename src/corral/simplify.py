@@ -1,0 +1,368 @@
+"""Certified simplification: fewer vertices, on a known side of the object.
+
+Big outlines (an image contour, a finely flattened curve) carry far more
+vertices than any answer needs.  Each step of corral needs the object only
+from one side:
+
+* a convex subset of a subset of ``A`` is a subset of ``A``, so the subset
+  search may run on an **inner** polygon ``I ⊂ A``;
+* a caging proof for ``I ⊂ A`` is one for ``A`` (every motion free for ``A``
+  is free for ``I``), and an escape path of an **outer** polygon ``O ⊃ A``
+  is one of ``A`` (every motion free for ``O`` is free for ``A``).
+
+:func:`inner` and :func:`outer` keep a subset of the vertices of every ring
+(one-sided Douglas–Peucker): a run of vertices is replaced by the chord
+between its ends only when every vertex of the run lies on the chord's
+outer side (``inner``: outside the object, so the chord cuts material off)
+or inner side (``outer``: the chord adds material), within the current
+error.  Runs are split where they break the rule (at the vertex farthest on
+the wrong side) or, largest error first, at their farthest vertex, until
+every run is within ``eps`` or the vertex budget ``max_vertices`` is spent.
+Every chord is then checked exactly against the object (GEOS: ``covers``
+for ``inner``, no point in the object's interior for ``outer``) and split
+again where the check fails; finally the polygon is checked to be valid and
+``A.covers(I)`` (``O.covers(A)``) exactly.  When a check fails after that
+the object itself is returned (``exact=True``): the answer is always on the
+promised side.
+
+**The Hausdorff bound.**  Each removed run lies within ``e`` of its chord
+(its vertices do, and the ``e``-neighbourhood of a segment is convex), so the
+region between a run and its chord (a *lens*) lies in the ``e``-neighbourhood
+of the chord and, on the other side, every lens point is within ``e`` of the
+run (move away from the chord's line: the lens ends within ``e``).  The
+object and its approximation differ exactly by the lenses, so the
+:attr:`Simplified.hausdorff` distance (as regions and as boundaries) is at
+most the largest ``e``, widened by a rounding allowance.  Holes: with
+``inner`` they only grow (the chord's material goes into the hole), with
+``outer`` they shrink or vanish (a hole left with fewer than 3 vertices is
+filled).  A hole that ``inner`` cuts off entirely (it lies in a lens of the
+exterior) is dropped: it is outside the inner polygon anyway.
+
+Each :class:`~corral.shapes.Shape` caches its approximations
+(:meth:`Shape.inner <corral.shapes.Shape.inner>`,
+:meth:`Shape.outer <corral.shapes.Shape.outer>`), so every pipeline step
+shares them.  :data:`PIPELINE_ABOVE` is the vertex count above which the
+pipeline simplifies at all; below it every step sees the object itself.
+
+Examples
+--------
+>>> t = np.linspace(0, 2 * np.pi, 2000, endpoint=False)
+>>> rho = 1 + 0.01 * np.cos(40 * t)
+>>> wavy = np.c_[rho * np.cos(t), rho * np.sin(t)]
+>>> I, O = inner(wavy, 0.03), outer(wavy, 0.03)
+>>> I.shape.n_vertices < 100, O.shape.n_vertices < 100, I.hausdorff <= 0.03
+(True, True, True)
+>>> import shapely
+>>> A = shapely.Polygon(wavy)
+>>> bool(A.covers(I.shape.geometry)), bool(O.shape.geometry.covers(A))
+(True, True)
+"""
+
+from __future__ import annotations
+
+import heapq
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._checks import as_choice, as_int, as_nonnegative
+from .shapes import Shape, as_shape
+
+__all__ = ["PIPELINE_ABOVE", "SIDES", "Simplified", "for_pipeline", "inner", "outer",
+           "simplified"]
+
+#: The sides :func:`simplified` accepts.
+SIDES = ("inner", "outer")
+#: The pipeline (subset, capture, formation, discs, verify) works on
+#: simplified outlines only for objects with more vertices than this.
+PIPELINE_ABOVE = 400
+#: A computed distance is widened by this fraction of the object's extent
+#: before it is reported as a bound (far above the rounding of a few
+#: products of coordinates).
+_ROUNDING = 1e-12
+#: Rounds of exact chord checks (each splits the chords that failed).
+_CHECK_ROUNDS = 64
+
+
+@dataclass(frozen=True, eq=False)
+class Simplified:
+    """A polygon on a known side of an object, with its certified distance.
+
+    Attributes
+    ----------
+    shape : Shape
+        The approximation: inside the object (``side="inner"``) or covering
+        it (``side="outer"``), both checked exactly with GEOS ``covers``.
+    side : str
+        ``"inner"`` or ``"outer"``.
+    hausdorff : float
+        An upper bound on the Hausdorff distance between the approximation
+        and the object (as regions, and as boundaries).
+    n_input : int
+        The object's vertex count over all rings.
+    exact : bool
+        True when ``shape`` is the object itself (nothing to gain, or a check
+        failed and the object was kept).
+    """
+
+    shape: Shape
+    side: str
+    hausdorff: float
+    n_input: int
+    exact: bool
+
+    def __bool__(self) -> bool:
+        return True
+
+    def to_dict(self) -> dict:
+        """Plain-JSON form."""
+        return {"shape": self.shape.to_dict(), "side": self.side,
+                "hausdorff": float(self.hausdorff), "n_input": int(self.n_input),
+                "exact": bool(self.exact)}
+
+
+def inner(shape, eps: float | None = None, *, max_vertices: int | None = None) -> Simplified:
+    """A polygon inside the object with fewer vertices (see the module notes).
+
+    Parameters
+    ----------
+    shape : (n, 2) array_like, shapely.Polygon or Shape
+        The object ``A`` (holes allowed).
+    eps : float, optional
+        Refine until every removed run lies within ``eps`` of its chord.
+        ``None``: no distance goal (then ``max_vertices`` is required).
+    max_vertices : int, optional
+        Vertex budget over all rings: refinement by distance stops when it is
+        reached (splits the one-sided rule or an exact check demand still
+        happen, so a result may exceed it).
+
+    Returns
+    -------
+    Simplified
+        ``shape ⊂ A`` (exactly), ``hausdorff`` its certified distance.
+
+    Raises
+    ------
+    InvalidParameterError
+        ``eps`` negative or not a number, ``max_vertices`` below 3, or both
+        ``None``.
+
+    Examples
+    --------
+    >>> sq = [[0, 0], [1, 0], [1, 0.001], [2, 0], [2, 2], [0, 2]]
+    >>> s = inner(sq, 0.01)
+    >>> s.shape.exterior.tolist(), s.hausdorff < 0.0011
+    ([[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0]], True)
+    """
+    return simplified(shape, "inner", eps, max_vertices=max_vertices)
+
+
+def outer(shape, eps: float | None = None, *, max_vertices: int | None = None) -> Simplified:
+    """A polygon covering the object with fewer vertices (see the module notes).
+
+    Parameters are those of :func:`inner`; the result covers ``A`` exactly.
+
+    Examples
+    --------
+    >>> notch = [[0, 0], [1, 0], [1, -0.001], [2, 0], [2, 2], [0, 2]]
+    >>> s = outer(notch, 0.01)
+    >>> s.shape.exterior.tolist(), s.hausdorff < 0.0011
+    ([[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0]], True)
+    """
+    return simplified(shape, "outer", eps, max_vertices=max_vertices)
+
+
+def simplified(shape, side: str, eps: float | None = None, *,
+               max_vertices: int | None = None) -> Simplified:
+    """:func:`inner` or :func:`outer` by name (``side``).
+
+    >>> simplified([[0, 0], [1, 0], [0, 1]], "outer", 0.1).exact
+    True
+    """
+    A = as_shape(shape)
+    side = as_choice(side, "side", SIDES)
+    if eps is None and max_vertices is None:
+        from .errors import InvalidParameterError
+
+        raise InvalidParameterError("simplify needs eps or max_vertices (or both), got neither")
+    eps = np.inf if eps is None else as_nonnegative(eps, "eps")
+    budget = None if max_vertices is None else as_int(max_vertices, "max_vertices", low=3)
+    return _simplify(A, side, eps, budget)
+
+
+def for_pipeline(shape, side: str, max_vertices: int, tolerance=None) -> Simplified:
+    """The approximation a pipeline step works on, cached on the shape.
+
+    The object itself (``exact=True``) up to :data:`PIPELINE_ABOVE`
+    vertices, else ``simplified(shape, side, tolerance.simplify * extent,
+    max_vertices=max_vertices)``.
+
+    >>> for_pipeline([[0, 0], [1, 0], [0, 1]], "inner", 64).exact
+    True
+    """
+    from .tolerance import as_tolerance
+
+    A = as_shape(shape)
+    if A.n_vertices <= PIPELINE_ABOVE:
+        return _exact(A, as_choice(side, "side", SIDES))
+    x0, y0, x1, y1 = A.bounds
+    eps = as_tolerance(tolerance).simplify * max(x1 - x0, y1 - y0)
+    return A._simplified(side, eps, max_vertices)
+
+
+# ----------------------------------------------------------------------------- the work
+
+
+def _exact(A: Shape, side: str) -> Simplified:
+    return Simplified(A, side, 0.0, A.n_vertices, True)
+
+
+def _chain(ring: np.ndarray, n: int, i: int, j: int, sign: float):
+    """Run ``i -> j`` (indices mod ``n``) of ``ring``: (error, split vertex).
+
+    The error is ``inf`` when a vertex lies on the wrong side of the chord
+    (``sign * cross > 0``; the split is the farthest such vertex), else the
+    largest distance of a vertex from the chord (the split is that vertex).
+    """
+    a, b = ring[i % n], ring[j % n]
+    idx = np.arange(i + 1, j) % n
+    p = ring[idx]
+    e = b - a
+    ee = float(e @ e)
+    d = p - a
+    if ee > 0:
+        side = sign * (e[0] * d[:, 1] - e[1] * d[:, 0]) / np.sqrt(ee)
+        wrong = side > 0
+        if wrong.any():
+            k = int(np.argmax(np.where(wrong, side, -np.inf)))
+            return np.inf, i + 1 + k
+        t = np.clip((d @ e) / ee, 0.0, 1.0)
+        dist = np.hypot(d[:, 0] - t * e[0], d[:, 1] - t * e[1])
+    else:  # the ring comes back to the same point: no chord to speak of
+        return np.inf, i + 1 + int(np.argmax(np.hypot(d[:, 0], d[:, 1])))
+    k = int(np.argmax(dist))
+    return float(dist[k]), i + 1 + k
+
+
+class _Rings:
+    """The one-sided refinement of every ring of ``A`` at once."""
+
+    def __init__(self, A: Shape, side: str):
+        self.rings = [A.exterior, *A.holes]
+        # interior of A is on the left of every ring; inner drops runs on the
+        # right of their chord (sign +1 marks the left as wrong), outer the reverse
+        self.sign = 1.0 if side == "inner" else -1.0
+        self.kept = []
+        self.heap: list = []
+        for r, ring in enumerate(self.rings):
+            n = len(ring)
+            far = int(np.argmax(np.hypot(*(ring - ring[0]).T)))
+            far = min(max(far, 1), n - 1)
+            self.kept.append({0, far})
+            self.push(r, 0, far)
+            self.push(r, far, n)
+
+    def push(self, r: int, i: int, j: int) -> None:
+        if j - i < 2:
+            return
+        err, k = _chain(self.rings[r], len(self.rings[r]), i, j, self.sign)
+        heapq.heappush(self.heap, (-err, r, i, j, k))
+
+    def split(self, item) -> None:
+        _, r, i, j, k = item
+        self.kept[r].add(k % len(self.rings[r]))
+        self.push(r, i, k)
+        self.push(r, k, j)
+
+    def count(self) -> int:
+        return sum(len(k) for k in self.kept)
+
+    def refine(self, eps: float, budget: int | None) -> None:
+        """Split runs on the wrong side, then by error down to ``eps`` or the budget."""
+        while self.heap:
+            top = self.heap[0]
+            err = -top[0]
+            if err != np.inf and (err <= eps or (budget is not None and self.count() >= budget)):
+                break
+            self.split(heapq.heappop(self.heap))
+
+    def error(self) -> float:
+        """The largest error of a run still replaced by its chord."""
+        return max((-h[0] for h in self.heap), default=0.0)
+
+    def chords(self):
+        """Every run that is replaced by its chord: heap items and segments (c, 2, 2)."""
+        items = list(self.heap)
+        segs = np.array([[self.rings[r][i % len(self.rings[r])],
+                          self.rings[r][j % len(self.rings[r])]] for _, r, i, j, _ in items])
+        return items, segs.reshape(-1, 2, 2)
+
+    def ring(self, r: int) -> np.ndarray:
+        return self.rings[r][np.array(sorted(self.kept[r]), dtype=np.intp)]
+
+
+def _bad_chords(A: Shape, side: str, poly, segs: np.ndarray) -> np.ndarray:
+    """The chords next to where the polygon leaves its side of ``A`` (GEOS overlay)."""
+    import shapely
+
+    off = poly.difference(A.geometry) if side == "inner" else A.geometry.difference(poly)
+    if off.is_empty:
+        return np.zeros(len(segs), dtype=bool)
+    return shapely.intersects(off, shapely.linestrings(segs))
+
+
+def _polygon(A: Shape, rings: _Rings, side: str):
+    """The approximation as a shapely polygon (None when degenerate)."""
+    import shapely
+
+    ext = rings.ring(0)
+    if len(ext) < 3:
+        return None
+    shell = shapely.Polygon(ext)
+    holes = []
+    for r in range(1, len(rings.rings)):
+        h = rings.ring(r)
+        if len(h) < 3:
+            if side == "inner":
+                return None
+            continue  # outer: a hole that collapsed is filled
+        if side == "inner" and not shell.contains(shapely.Point(h[0])):
+            continue  # cut off by an exterior chord: outside the polygon already
+        holes.append(h)
+    return shapely.Polygon(ext, holes)
+
+
+def _checked(A: Shape, side: str, poly) -> bool:
+    """Whether ``poly`` is valid and on its side of ``A`` (exact ``covers``)."""
+    if poly is None or not poly.is_valid:
+        return False
+    return bool(A.geometry.covers(poly) if side == "inner" else poly.covers(A.geometry))
+
+
+def _simplify(A: Shape, side: str, eps: float, budget: int | None) -> Simplified:
+    if A.n_vertices <= 3 * (1 + len(A.holes)):
+        return _exact(A, side)
+    R = _Rings(A, side)
+    R.refine(eps, budget)
+    for _ in range(_CHECK_ROUNDS):
+        poly = _polygon(A, R, side)
+        if _checked(A, side, poly):
+            break
+        items, segs = R.chords()
+        bad = _bad_chords(A, side, poly, segs) if poly is not None and len(items) else None
+        if bad is None or not bad.any():
+            return _exact(A, side)
+        worse = {items[k] for k in np.flatnonzero(bad)}
+        R.heap = [h for h in R.heap if h not in worse]
+        heapq.heapify(R.heap)
+        for item in worse:
+            R.split(item)
+    else:
+        return _exact(A, side)
+    S = as_shape(poly, name=f"{side} approximation", check_simple=False)
+    if S.n_vertices >= A.n_vertices:
+        return _exact(A, side)
+    x0, y0, x1, y1 = A.bounds
+    extent = max(x1 - x0, y1 - y0)
+    bound = R.error() + _ROUNDING * extent
+    return Simplified(S, side, float(bound), A.n_vertices, False)
