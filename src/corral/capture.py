@@ -67,7 +67,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ._checks import as_choice, as_radius, as_robots, freeze
-from ._geometry import close_pairs, nearest_on_polygon, point_segment_distance
+from ._geometry import close_pairs, nearest_on_polygon
 from .errors import InvalidParameterError
 from .shapes import Shape, as_shape
 from .subsets import default_subset
@@ -102,8 +102,6 @@ _CODE = {name: k for k, name in enumerate(REASONS)}
 _PAIRWISE_VECTORIZED = 64
 #: Up to this many subset vertices, the surrounding fast path loops over them.
 _SUBSET_VERTEX_LOOP = 32
-#: Point-edge distance pairs evaluated per chunk of the overlap rule.
-_DISTANCE_CHUNK = 2_000_000
 
 
 @dataclass(frozen=True, eq=False)
@@ -448,10 +446,7 @@ class _Cycles:
 
             q = self.P[live][near]
             inside = shapely.contains_xy(A.geometry, q[:, 0], q[:, 1])
-            seg_a, seg_b = A.edges
-            parts = max(1, len(q) * len(seg_a) // _DISTANCE_CHUNK)
-            dist = np.concatenate([point_segment_distance(c, seg_a, seg_b).min(-1)
-                                   for c in np.array_split(q, parts)])
+            dist = A.boundary_distance(q)
             overlap[near] = (inside & (dist > m)) | (~inside & (dist < r - m))
         self.fail_rows(np.flatnonzero(live), overlap.any(1), np.argmax(overlap, 1),
                        "robot-overlaps-object")

@@ -356,23 +356,19 @@ class _Frame:
         self.pad = _SUPPORT_ROUNDING * float(np.hypot(E[:, 0], E[:, 1]).sum() + self.rad)
         self.A_center = self.A.exterior.mean(0)
         self.A_radius = float(np.hypot(*(self.A.exterior - self.A_center).T).max())
-        rings = (self.A.exterior, *self.A.holes)
-        self._edges = None
-        if sum(len(q) for q in rings) > _TREE_EDGES:  # nearest edges through a tree
-            ends = np.concatenate([np.stack([q, np.roll(q, -1, axis=0)], 1) for q in rings])
-            self._edges = shapely.STRtree(shapely.linestrings(ends))
-        else:
+        self._tree = self.A.n_vertices > _TREE_EDGES  # nearest edges through a tree
+        if not self._tree:
             self._boundary = self.A.geometry.boundary
 
     def signed_distance(self, P: np.ndarray) -> np.ndarray:
         """Distance of points (n, 2) to ``A``'s boundary, negative inside."""
         import shapely
 
-        pts = shapely.points(P)
-        if self._edges is None:
-            dist = shapely.distance(self._boundary, pts)
+        if self._tree:
+            dist = self.A.edge_tree.query_nearest(shapely.points(P), return_distance=True,
+                                                  all_matches=False)[1]
         else:
-            dist = self._edges.query_nearest(pts, return_distance=True, all_matches=False)[1]
+            dist = shapely.distance(self._boundary, shapely.points(P))
         inside = shapely.contains_xy(self.A.geometry, P[:, 0], P[:, 1])
         return np.where(inside, -dist, dist)
 

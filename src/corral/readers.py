@@ -911,7 +911,7 @@ def _check_pixel_size(pixel_size) -> float:
 
 
 def read_image(path_or_array, *, foreground="auto", pixel_size: float = 1.0,
-               component="largest", flip_y: bool = True) -> Shape:
+               component="largest", flip_y: bool = True, tolerance: float = 0.0) -> Shape:
     """The outline of one connected component of an image's foreground.
 
     Parameters
@@ -955,6 +955,11 @@ def read_image(path_or_array, *, foreground="auto", pixel_size: float = 1.0,
         the image height ``h * pixel_size``, the same mapping as
         :func:`read_svg`.  False: the picture's y-down coordinates,
         ``y = v``.
+    tolerance : float
+        In pixels, ``>= 0``.  0 (default): the exact outline.  Above: a
+        coarser outline with fewer vertices, still inside the exact one and
+        within ``tolerance`` pixels of it (:func:`corral.simplify.inner`,
+        checked exactly), to trade vertices for speed knowingly.
 
     Returns
     -------
@@ -964,7 +969,8 @@ def read_image(path_or_array, *, foreground="auto", pixel_size: float = 1.0,
         ``[j, j + 1] x [h - 1 - i, h - i]`` times ``pixel_size`` (y up), or
         ``[j, j + 1] x [i, i + 1]`` times ``pixel_size`` with
         ``flip_y=False``.  Pixels that touch the rest only at a corner are
-        dropped first, so the rings are simple.
+        dropped first, so the rings are simple.  With ``tolerance`` a
+        polygon inside that union (holes grown).
 
     Raises
     ------
@@ -989,13 +995,29 @@ def read_image(path_or_array, *, foreground="auto", pixel_size: float = 1.0,
     (1.0, 2.0, 4.0, 3.0)
     >>> read_image(rgba, flip_y=False).bounds
     (1.0, 1.0, 4.0, 2.0)
+
+    A staircase edge, coarser but inside:
+
+    >>> yy, xx = np.mgrid[:200, :200]
+    >>> disc = (xx - 99.5) ** 2 + (yy - 99.5) ** 2 < 90 ** 2
+    >>> exact, coarse = read_image(disc), read_image(disc, tolerance=2.0)
+    >>> exact.n_vertices, coarse.n_vertices
+    (420, 76)
+    >>> bool(exact.geometry.covers(coarse.geometry))
+    True
     """
     s = _check_pixel_size(pixel_size)
     flip = as_bool(flip_y, "flip_y")
+    tol = as_nonnegative(tolerance, "tolerance")
     img = _load_image(path_or_array)
     name = f"image {os.fspath(path_or_array)!r}" if isinstance(path_or_array, (str, os.PathLike)) else "image"
     mask = _foreground_mask(img, foreground)
-    return _mask_to_shape(mask, s, component, name, flip)
+    shape = _mask_to_shape(mask, s, component, name, flip)
+    if tol > 0:
+        from .simplify import inner
+
+        shape = inner(shape, tol * s).shape
+    return shape
 
 
 # ----------------------------------------------------------------------------- curves

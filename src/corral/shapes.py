@@ -19,7 +19,14 @@ import numpy as np
 from ._geometry import signed_area
 from .errors import InvalidParameterError, InvalidShapeError
 
+#: Above this many edges, :meth:`Shape.boundary_distance` finds the nearest
+#: edge through a tree (GEOS STRtree), below it compares every edge.
+TREE_EDGES = 400
+#: Point-edge pairs compared at once by the all-edges distance.
+_DISTANCE_CHUNK = 2_000_000
+
 __all__ = [
+    "TREE_EDGES",
     "Shape",
     "as_points",
     "as_pose",
@@ -145,6 +152,43 @@ class Shape:
         return (np.concatenate(rings),
                 np.concatenate([np.roll(x, -1, axis=0) for x in rings]))
 
+    @cached_property
+    def edge_tree(self):
+        """A GEOS STRtree of every edge (as segments), built once."""
+        import shapely
+
+        a, b = self.edges
+        return shapely.STRtree(shapely.linestrings(np.stack([a, b], axis=1)))
+
+    def boundary_distance(self, points) -> np.ndarray:
+        """Distance of points (k, 2) to the boundary (every ring).
+
+        Up to :data:`TREE_EDGES` edges every edge is measured, above it the
+        nearest edge comes from :attr:`edge_tree` (``O(log n)`` a point near
+        the boundary); both measure point-segment distances exactly up to
+        rounding.
+
+        >>> as_shape([[0, 0], [2, 0], [2, 2], [0, 2]]).boundary_distance([[1, 0.5]]).tolist()
+        [0.5]
+        """
+        from ._geometry import point_segment_distance
+
+        pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+        if not len(pts):
+            return np.zeros(0)
+        a, b = self.edges
+        if len(a) > TREE_EDGES:
+            import shapely
+
+            idx, d = self.edge_tree.query_nearest(shapely.points(pts), return_distance=True,
+                                                  all_matches=False)
+            out = np.empty(len(pts))
+            out[idx[0]] = d
+            return out
+        parts = max(1, len(pts) * len(a) // _DISTANCE_CHUNK)
+        return np.concatenate([point_segment_distance(c, a, b).min(-1)
+                               for c in np.array_split(pts, parts)])
+
     def signed_distance(self, points) -> np.ndarray:
         """Distance of points (k, 2) to the boundary, negative inside the object.
 
@@ -153,8 +197,11 @@ class Shape:
         """
         import shapely
 
-        pts = np.asarray(points, dtype=np.float64)
-        d = shapely.distance(self.geometry.boundary, shapely.points(pts))
+        pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+        if len(self.edges[0]) > TREE_EDGES:
+            d = self.boundary_distance(pts)
+        else:
+            d = shapely.distance(self.geometry.boundary, shapely.points(pts))
         inside = shapely.contains_xy(self.geometry, pts[:, 0], pts[:, 1])
         return np.where(inside, -d, d)
 
@@ -194,8 +241,8 @@ class Shape:
         """A polygon inside the shape with fewer vertices, computed once per
         argument pair (:func:`corral.simplify.inner`).
 
-        >>> sq = as_shape([[0, 0], [1, 0], [1, 0.001], [2, 0], [2, 2], [0, 2]])
-        >>> sq.inner(0.01) is sq.inner(0.01), sq.inner(0.01).shape.n_vertices
+        >>> bump = as_shape([[0, 0], [1, 0], [1, -0.001], [2, 0], [2, 2], [0, 2]])
+        >>> bump.inner(0.01) is bump.inner(0.01), bump.inner(0.01).shape.n_vertices
         (True, 4)
         """
         return self._simplified("inner", eps, max_vertices)

@@ -49,9 +49,9 @@ Examples
 >>> t = np.linspace(0, 2 * np.pi, 2000, endpoint=False)
 >>> rho = 1 + 0.01 * np.cos(40 * t)
 >>> wavy = np.c_[rho * np.cos(t), rho * np.sin(t)]
->>> I, O = inner(wavy, 0.03), outer(wavy, 0.03)
->>> I.shape.n_vertices < 100, O.shape.n_vertices < 100, I.hausdorff <= 0.03
-(True, True, True)
+>>> I, O = inner(wavy, 0.05), outer(wavy, 0.05)
+>>> I.shape.n_vertices, O.shape.n_vertices, bool(I.hausdorff <= 0.05)
+(136, 120, True)
 >>> import shapely
 >>> A = shapely.Polygon(wavy)
 >>> bool(A.covers(I.shape.geometry)), bool(O.shape.geometry.covers(A))
@@ -82,6 +82,11 @@ PIPELINE_ABOVE = 400
 _ROUNDING = 1e-12
 #: Rounds of exact chord checks (each splits the chords that failed).
 _CHECK_ROUNDS = 64
+#: The polygon of vertices let to the wrong side is moved to its side by a
+#: mitred offset (corners at most ``_MITRE`` times the distance away, else
+#: bevelled), by the distance widened by ``_OFFSET_SLACK``.
+_MITRE = 2.0
+_OFFSET_SLACK = 1e-6
 
 
 @dataclass(frozen=True, eq=False)
@@ -149,8 +154,8 @@ def inner(shape, eps: float | None = None, *, max_vertices: int | None = None) -
 
     Examples
     --------
-    >>> sq = [[0, 0], [1, 0], [1, 0.001], [2, 0], [2, 2], [0, 2]]
-    >>> s = inner(sq, 0.01)
+    >>> bump = [[0, 0], [1, 0], [1, -0.001], [2, 0], [2, 2], [0, 2]]
+    >>> s = inner(bump, 0.01)
     >>> s.shape.exterior.tolist(), s.hausdorff < 0.0011
     ([[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0]], True)
     """
@@ -164,8 +169,8 @@ def outer(shape, eps: float | None = None, *, max_vertices: int | None = None) -
 
     Examples
     --------
-    >>> notch = [[0, 0], [1, 0], [1, -0.001], [2, 0], [2, 2], [0, 2]]
-    >>> s = outer(notch, 0.01)
+    >>> dent = [[0, 0], [1, 0], [1, 0.001], [2, 0], [2, 2], [0, 2]]
+    >>> s = outer(dent, 0.01)
     >>> s.shape.exterior.tolist(), s.hausdorff < 0.0011
     ([[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0]], True)
     """
@@ -217,12 +222,14 @@ def _exact(A: Shape, side: str) -> Simplified:
     return Simplified(A, side, 0.0, A.n_vertices, True)
 
 
-def _chain(ring: np.ndarray, n: int, i: int, j: int, sign: float):
+def _chain(ring: np.ndarray, n: int, i: int, j: int, sign: float, allow: float):
     """Run ``i -> j`` (indices mod ``n``) of ``ring``: (error, split vertex).
 
-    The error is ``inf`` when a vertex lies on the wrong side of the chord
-    (``sign * cross > 0``; the split is the farthest such vertex), else the
-    largest distance of a vertex from the chord (the split is that vertex).
+    When a vertex lies on the wrong side of the chord farther than
+    ``allow``, the run must be split: the error is then ``inf``, the split
+    the farthest such vertex, and ``forced`` is True.  Else the
+    error is the largest distance of a vertex from the chord and the split
+    that vertex.  Returns ``(error, split, forced)``.
     """
     a, b = ring[i % n], ring[j % n]
     idx = np.arange(i + 1, j) % n
@@ -232,23 +239,23 @@ def _chain(ring: np.ndarray, n: int, i: int, j: int, sign: float):
     d = p - a
     if ee > 0:
         side = sign * (e[0] * d[:, 1] - e[1] * d[:, 0]) / np.sqrt(ee)
-        wrong = side > 0
+        wrong = side > allow
         if wrong.any():
-            k = int(np.argmax(np.where(wrong, side, -np.inf)))
-            return np.inf, i + 1 + k
+            return np.inf, i + 1 + int(np.argmax(side)), True
         t = np.clip((d @ e) / ee, 0.0, 1.0)
         dist = np.hypot(d[:, 0] - t * e[0], d[:, 1] - t * e[1])
     else:  # the ring comes back to the same point: no chord to speak of
-        return np.inf, i + 1 + int(np.argmax(np.hypot(d[:, 0], d[:, 1])))
+        return np.inf, i + 1 + int(np.argmax(np.hypot(d[:, 0], d[:, 1]))), True
     k = int(np.argmax(dist))
-    return float(dist[k]), i + 1 + k
+    return float(dist[k]), i + 1 + k, False
 
 
 class _Rings:
     """The one-sided refinement of every ring of ``A`` at once."""
 
-    def __init__(self, A: Shape, side: str):
+    def __init__(self, A: Shape, side: str, allow: float):
         self.rings = [A.exterior, *A.holes]
+        self.allow = allow
         # interior of A is on the left of every ring; inner drops runs on the
         # right of their chord (sign +1 marks the left as wrong), outer the reverse
         self.sign = 1.0 if side == "inner" else -1.0
@@ -265,11 +272,11 @@ class _Rings:
     def push(self, r: int, i: int, j: int) -> None:
         if j - i < 2:
             return
-        err, k = _chain(self.rings[r], len(self.rings[r]), i, j, self.sign)
-        heapq.heappush(self.heap, (-err, r, i, j, k))
+        err, k, forced = _chain(self.rings[r], len(self.rings[r]), i, j, self.sign, self.allow)
+        heapq.heappush(self.heap, (-err, r, i, j, k, forced))
 
     def split(self, item) -> None:
-        _, r, i, j, k = item
+        _, r, i, j, k, _ = item
         self.kept[r].add(k % len(self.rings[r]))
         self.push(r, i, k)
         self.push(r, k, j)
@@ -278,13 +285,37 @@ class _Rings:
         return sum(len(k) for k in self.kept)
 
     def refine(self, eps: float, budget: int | None) -> None:
-        """Split runs on the wrong side, then by error down to ``eps`` or the budget."""
+        """Split runs on the wrong side first, and by error down to ``eps`` or
+        until the budget is spent (but at least an eighth of it on errors, so
+        runs split by force do not starve the rest); then every ring gets at
+        least 3 vertices."""
+        by_error = 0
         while self.heap:
-            top = self.heap[0]
-            err = -top[0]
-            if err != np.inf and (err <= eps or (budget is not None and self.count() >= budget)):
+            err = -self.heap[0][0]
+            if err <= eps or (budget is not None and self.count() >= budget
+                              and 8 * by_error >= budget):
                 break
+            by_error += err != np.inf
             self.split(heapq.heappop(self.heap))
+        self.settle()
+
+    def settle(self) -> None:
+        """Split every run still on the wrong side; give every ring 3 vertices."""
+        while any(h[5] for h in self.heap):  # runs on the wrong side, beyond the budget
+            forced = [h for h in self.heap if h[5]]
+            self.heap = [h for h in self.heap if not h[5]]
+            heapq.heapify(self.heap)
+            for h in forced:
+                self.split(h)
+        for r in range(len(self.rings)):
+            while len(self.kept[r]) < 3:
+                mine = [h for h in self.heap if h[1] == r]
+                if not mine:
+                    break
+                worst = min(mine)
+                self.heap.remove(worst)
+                heapq.heapify(self.heap)
+                self.split(worst)
 
     def error(self) -> float:
         """The largest error of a run still replaced by its chord."""
@@ -294,7 +325,7 @@ class _Rings:
         """Every run that is replaced by its chord: heap items and segments (c, 2, 2)."""
         items = list(self.heap)
         segs = np.array([[self.rings[r][i % len(self.rings[r])],
-                          self.rings[r][j % len(self.rings[r])]] for _, r, i, j, _ in items])
+                          self.rings[r][j % len(self.rings[r])]] for _, r, i, j, _, _ in items])
         return items, segs.reshape(-1, 2, 2)
 
     def ring(self, r: int) -> np.ndarray:
@@ -305,10 +336,16 @@ def _bad_chords(A: Shape, side: str, poly, segs: np.ndarray) -> np.ndarray:
     """The chords next to where the polygon leaves its side of ``A`` (GEOS overlay)."""
     import shapely
 
-    off = poly.difference(A.geometry) if side == "inner" else A.geometry.difference(poly)
+    lines = shapely.linestrings(segs)
+    try:
+        off = poly.difference(A.geometry) if side == "inner" else A.geometry.difference(poly)
+    except shapely.errors.GEOSException:  # an invalid polygon: test every chord
+        if side == "inner":
+            return ~shapely.covers(A.geometry, lines)
+        return ~shapely.relate_pattern(A.geometry, lines, "F********")
     if off.is_empty:
         return np.zeros(len(segs), dtype=bool)
-    return shapely.intersects(off, shapely.linestrings(segs))
+    return shapely.intersects(off, lines)
 
 
 def _polygon(A: Shape, rings: _Rings, side: str):
@@ -342,27 +379,66 @@ def _checked(A: Shape, side: str, poly) -> bool:
 def _simplify(A: Shape, side: str, eps: float, budget: int | None) -> Simplified:
     if A.n_vertices <= 3 * (1 + len(A.holes)):
         return _exact(A, side)
-    R = _Rings(A, side)
+    x0, y0, x1, y1 = A.bounds
+    extent = max(x1 - x0, y1 - y0)
+    # strictly one-sided; then, for a curve that bends the wrong way (a round
+    # hole of an inner polygon), vertices up to eps on the wrong side and the
+    # polygon moved eps to its side; the one with fewer vertices
+    found = [_attempt(A, side, eps, budget, 0.0, extent)]
+    if np.isfinite(eps) and eps > 0 and (found[0] is None or budget is None
+                                         or found[0].shape.n_vertices > 2 * budget):
+        found.append(_attempt(A, side, eps, budget, eps, extent))
+    found = [f for f in found if f is not None]
+    if not found:
+        return _exact(A, side)
+    return min(found, key=lambda f: f.shape.n_vertices)
+
+
+def _offset(poly, side: str, allow: float):
+    """``poly`` moved by ``allow`` to its side with mitred corners (a mitred
+    inward offset lies inside the exact one, a mitred outward one holds it);
+    None unless one polygon is left."""
+    import shapely
+
+    d = allow * (1.0 + _OFFSET_SLACK)
+    moved = poly.buffer(-d if side == "inner" else d, join_style="mitre", mitre_limit=_MITRE)
+    return moved if isinstance(moved, shapely.Polygon) and not moved.is_empty else None
+
+
+def _attempt(A: Shape, side: str, eps: float, budget: int | None, allow: float,
+             extent: float) -> Simplified | None:
+    """One simplification letting vertices ``allow`` to the wrong side; None
+    when its checks fail."""
+    from .errors import InvalidShapeError
+
+    R = _Rings(A, side, allow)
     R.refine(eps, budget)
     for _ in range(_CHECK_ROUNDS):
         poly = _polygon(A, R, side)
+        if allow > 0:
+            poly = _offset(poly, side, allow) if poly is not None and poly.is_valid else None
+            if not _checked(A, side, poly):
+                return None
+            break
         if _checked(A, side, poly):
             break
         items, segs = R.chords()
         bad = _bad_chords(A, side, poly, segs) if poly is not None and len(items) else None
         if bad is None or not bad.any():
-            return _exact(A, side)
+            return None
         worse = {items[k] for k in np.flatnonzero(bad)}
         R.heap = [h for h in R.heap if h not in worse]
         heapq.heapify(R.heap)
         for item in worse:
             R.split(item)
+        R.settle()
     else:
-        return _exact(A, side)
-    S = as_shape(poly, name=f"{side} approximation", check_simple=False)
+        return None
+    try:
+        S = as_shape(poly, name=f"{side} approximation", check_simple=False)
+    except InvalidShapeError:
+        return None
     if S.n_vertices >= A.n_vertices:
         return _exact(A, side)
-    x0, y0, x1, y1 = A.bounds
-    extent = max(x1 - x0, y1 - y0)
-    bound = R.error() + _ROUNDING * extent
+    bound = R.error() + _MITRE * allow * (1.0 + _OFFSET_SLACK) + _ROUNDING * extent
     return Simplified(S, side, float(bound), A.n_vertices, False)

@@ -117,7 +117,7 @@ _DEFAULT_MAX_EVALS = 300
 _DEFAULT_SEEDS = 3
 _DEFAULT_MAX_VERTICES = 300
 #: Vertex budget of the inner approximation the search of a big object runs on.
-_SEARCH_VERTICES = 160
+_SEARCH_VERTICES = 256
 #: How many default subsets (one per shape digest) are kept in memory.
 _CACHE_SIZE = 256
 _DEFAULT_CACHE: OrderedDict[str, "ConvexSubset"] = OrderedDict()
@@ -786,9 +786,9 @@ class _Grower:
         nearest first) and return (convex region as (k, 2) array or None,
         completed pivots)."""
         piv = dict(piv)
+        Q = self._cut(piv)
         for _ in range(max_lines):
             self.evals += 1
-            Q = self._cut(piv)
             comp = None if Q is None else self._component(Q, c)
             if comp is None:
                 return None, piv
@@ -799,6 +799,10 @@ class _Grower:
             dist = np.hypot(*(self.pos[cand] - c).T)
             k = int(cand[int(np.argmin(dist))])
             piv[k] = self.default_t(k, c)
+            n = self._normal(k, piv[k])  # the new line is the last one _cut applies
+            Q = self._clip(Q, n, float(n @ self.pos[k]))
+            if len(Q) < 3:
+                Q = None
         return None, piv  # pragma: no cover - bounded by the reflex count
 
 

@@ -89,9 +89,10 @@ from typing import NamedTuple
 import numpy as np
 
 from ._checks import as_bool, as_int, as_radius, as_rng, as_robots, freeze, plain_fields
-from ._geometry import erode_verified, point_segment_distance
+from ._geometry import erode_verified
 from .errors import InvalidParameterError
-from .shapes import Shape, as_shape
+from .shapes import TREE_EDGES, Shape, as_shape
+from .simplify import for_pipeline
 from .tolerance import Tolerance, as_tolerance
 
 __all__ = [
@@ -184,6 +185,9 @@ _EXIT_DIRECTIONS = 256
 _INTERIOR_TRIES, _INTERIOR_BATCH = 50, 32
 #: Point-edge distance pairs evaluated per chunk of the clearance computation.
 _DISTANCE_CHUNK = 2_000_000
+#: Vertex budget of the inner and outer outlines the slices of a big object
+#: are built from (:func:`corral.simplify.for_pipeline`).
+_SLICE_VERTICES = 128
 #: Up to this many robots, every clearance is computed; beyond, only those of
 #: the robots that can be nearest (see :func:`_min_clearances`).
 _PRUNE_ROBOTS = 64
@@ -329,7 +333,7 @@ def _clearances(A: Shape, robots: np.ndarray, r: float, poses: np.ndarray) -> np
     """
     K, n = len(poses), len(robots)
     out = np.empty((K, n))
-    step = max(1, _DISTANCE_CHUNK // max(1, n * len(A.edges[0])))
+    step = max(1, _DISTANCE_CHUNK // max(1, n * min(len(A.edges[0]), TREE_EDGES)))
     for s in range(0, K, step):
         pts = _in_object_frame(robots, poses[s:s + step])
         out[s:s + step] = _signed_clearance(A, pts, r).reshape(-1, n)
@@ -351,8 +355,7 @@ def _signed_clearance(A: Shape, pts: np.ndarray, r: float) -> np.ndarray:
     import shapely
 
     pts = pts.reshape(-1, 2)
-    sa, sb = A.edges
-    dist = point_segment_distance(pts, sa, sb).min(-1)
+    dist = A.boundary_distance(pts)
     inside = shapely.contains_xy(A.geometry, pts[:, 0], pts[:, 1])
     return np.where(inside, -dist, dist) - r
 
@@ -717,14 +720,20 @@ class _Scene:
     translations relative to the robots' centroid (small coordinates, small
     rounding), inside a box ``[-R, R]^2`` whose corner is "outside"."""
 
-    def __init__(self, A: Shape, P: np.ndarray, r: float, resolution: int, tol: Tolerance):
+    def __init__(self, A: Shape, P: np.ndarray, r: float, resolution: int, tol: Tolerance,
+                 low: Shape | None = None, high: Shape | None = None):
         import shapely
 
+        low = A if low is None else low      # inside A: the caging proof's side
+        high = A if high is None else high   # covering A: the escapes' side
         self.r = r
         self.ref = 0.5 * (A.exterior.min(0) + A.exterior.max(0))
-        ext = A.exterior - self.ref
+        ext = high.exterior - self.ref       # high covers A and low: its rho bounds theirs
         self.rho = float(np.hypot(ext[:, 0], ext[:, 1]).max())
-        self.geom = shapely.Polygon(ext, [h - self.ref for h in A.holes])
+        self.geom = shapely.Polygon(low.exterior - self.ref, [h - self.ref for h in low.holes])
+        self.geom_high = (self.geom if high is low else
+                          shapely.Polygon(ext, [h - self.ref for h in high.holes]))
+        self.body = high.exterior
         self.L = self.rho + r
         self.shift = P.mean(0)
         self.P = P - self.shift
@@ -758,7 +767,7 @@ class _Scene:
             else:
                 outer = erode_verified(self.geom, -s, quad_segs=_QUAD_SEGS)
             grow = _circumscribing(self.r + eps + self.mu_in(level), _QUAD_SEGS_IN)
-            inner = self.geom.buffer(grow, quad_segs=_QUAD_SEGS_IN)
+            inner = self.geom_high.buffer(grow, quad_segs=_QUAD_SEGS_IN)
             self._shapes[level] = _Shapes(outer, inner)
         return self._shapes[level]
 
@@ -1326,7 +1335,8 @@ def _translation_escape(sc: _Scene):
     import shapely
 
     mu = _TRANSLATION_MU * sc.L
-    grown = sc.geom.buffer(_circumscribing(sc.r + mu, _QUAD_SEGS_IN), quad_segs=_QUAD_SEGS_IN)
+    grown = sc.geom_high.buffer(_circumscribing(sc.r + mu, _QUAD_SEGS_IN),
+                                quad_segs=_QUAD_SEGS_IN)
     free = sc.free(grown, 0.0)
     if not len(free.parts):
         return None
@@ -1573,7 +1583,9 @@ def _judge_scene(A: Shape, P: np.ndarray, r: float, tol: Tolerance, resolution: 
     outcome = _direct_escape(A, P, r, judge)
     if outcome is not None:
         return outcome, None
-    sc = _Scene(A, P, r, resolution, tol)
+    low = for_pipeline(A, "inner", _SLICE_VERTICES, tol)
+    high = for_pipeline(A, "outer", _SLICE_VERTICES, tol)
+    sc = _Scene(A, P, r, resolution, tol, low.shape, high.shape)
     outcome = _routed_translation(sc, judge)
     if outcome is not None:
         return outcome, None
@@ -1758,7 +1770,7 @@ def _region(A: Shape, sc: _Scene, slices, reach: _Reach, computed: int) -> Caged
     pts = np.concatenate(hulls)
     reach_t = float(np.hypot(*(pts - sc.ref).T).max())
     turn = max(_wrapped_extent(a, b) for a, b in rows)
-    parts = _RegionParts(A.exterior - sc.ref, 0.5 * rows.sum(1), np.array(eps)[order], hulls,
+    parts = _RegionParts(sc.body - sc.ref, 0.5 * rows.sum(1), np.array(eps)[order], hulls,
                          2 * sc.mu_out)
     return CagedRegion(
         caged=True, reason="caged-proof",
