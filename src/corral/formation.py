@@ -137,7 +137,7 @@ from ._checks import as_choice, as_int, as_radius, as_rng, as_robots, freeze
 from ._geometry import close_pairs, signed_area
 from .capture import CaptureResult, check_capture, resolve_subset
 from .errors import InfeasibleError, InvalidParameterError
-from .shapes import Shape, as_shape
+from .shapes import TREE_EDGES, Shape, as_shape
 from .subsets import Circle
 from .tolerance import Tolerance, as_tolerance
 from .width import convex_hull, width
@@ -347,6 +347,8 @@ def _allowed(A: Shape, X: np.ndarray, need: float) -> np.ndarray:
     """Positions whose robot disc (grown by the clearance) clears A."""
     import shapely
 
+    if A.n_vertices > TREE_EDGES:  # outside and at least need away, in one
+        return A.signed_distance(X) >= need
     inside = shapely.contains_xy(A.geometry, X[:, 0], X[:, 1])
     dist = shapely.distance(A.geometry.boundary, shapely.points(X))
     return ~inside & (dist >= need)
@@ -1166,6 +1168,11 @@ def _far(S: _Scene) -> float:
         return 0.0
     import shapely
 
+    if S.A.n_vertices > TREE_EDGES:
+        # the distance to convex B is convex: its largest value on A is at a
+        # vertex of A's hull
+        H = convex_hull(S.A.exterior)
+        return float(shapely.distance(shapely.Polygon(S.B), shapely.points(H)).max()) * _FAR_GROWTH
     return float(shapely.hausdorff_distance(shapely.Polygon(S.B), S.A.geometry)) * _FAR_GROWTH
 
 

@@ -30,9 +30,19 @@ promised side.
 region between a run and its chord (a *lens*) lies in the ``e``-neighbourhood
 of the chord and, on the other side, every lens point is within ``e`` of the
 run (move away from the chord's line: the lens ends within ``e``).  The
-object and its approximation differ exactly by the lenses, so the
-:attr:`Simplified.hausdorff` distance (as regions and as boundaries) is at
-most the largest ``e``, widened by a rounding allowance.  Holes: with
+object and its approximation differ exactly by the lenses, so their
+Hausdorff distance as regions, :attr:`Simplified.hausdorff`, is at most the
+largest ``e``, widened by a rounding allowance.
+
+**Curves that bend the wrong way.**  A round hole cannot grow through
+chords between its own vertices (they all cut into the hole), nor a convex
+exterior be covered by them.  When the one-sided polygon keeps more than
+twice the budget, a second attempt lets vertices lie up to ``eps`` on the
+wrong side and then moves the polygon by ``eps`` to its side (a mitred
+offset: an inward one lies inside the exact erosion, an outward one holds
+the exact dilation, corners move at most ``2 eps``), checked exactly the
+same way; its bound adds ``2 eps``.  An offset may close a notch narrower
+than ``2 eps``: the bound is for regions, not for boundaries.  Holes: with
 ``inner`` they only grow (the chord's material goes into the hole), with
 ``outer`` they shrink or vanish (a hole left with fewer than 3 vertices is
 filled).  A hole that ``inner`` cuts off entirely (it lies in a lens of the
@@ -102,7 +112,8 @@ class Simplified:
         ``"inner"`` or ``"outer"``.
     hausdorff : float
         An upper bound on the Hausdorff distance between the approximation
-        and the object (as regions, and as boundaries).
+        and the object as regions: every point of either lies within
+        ``hausdorff`` of the other.
     n_input : int
         The object's vertex count over all rings.
     exact : bool
@@ -190,7 +201,7 @@ def simplified(shape, side: str, eps: float | None = None, *,
         from .errors import InvalidParameterError
 
         raise InvalidParameterError("simplify needs eps or max_vertices (or both), got neither")
-    eps = np.inf if eps is None else as_nonnegative(eps, "eps")
+    eps = 0.0 if eps is None else as_nonnegative(eps, "eps")  # None: the budget decides
     budget = None if max_vertices is None else as_int(max_vertices, "max_vertices", low=3)
     return _simplify(A, side, eps, budget)
 

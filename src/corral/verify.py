@@ -3,8 +3,8 @@
 An independent judge of any placement of disc robots around an object ``A``,
 by slicing the object's configuration space ``(x, y, theta)`` into intervals
 of orientation, in the spirit of Varava et al. [2]_.  It depends only on the
-shapes, the shared geometry and validators and the tolerance policy, never on
-the capture condition [1]_ it judges.
+shapes (and their certified outlines), the shared geometry and validators and
+the tolerance policy, never on the capture condition [1]_ it judges.
 
 At a fixed orientation ``theta`` the translations at which ``A_theta`` (the
 object rotated about its reference point) meets robot ``i`` form the
@@ -53,6 +53,20 @@ distance of ``A`` from its reference point.
   robots the same way: at each pose only those whose bounding-box lower bound
   does not exceed the nearest one's clearance are measured
   (:func:`_min_clearances`).
+
+* **Big objects** (more than :data:`~corral.simplify.PIPELINE_ABOVE`
+  vertices).  The slices are built from two certified outlines
+  (:mod:`corral.simplify`): the outer approximation from an inner polygon
+  ``I ⊂ A`` and the inner approximation from an outer polygon ``O ⊃ A``.
+  Both stay valid for ``A``: ``I_theta (+) D(r - eps)`` lies inside
+  ``A_theta (+) D(r)``, and ``O_theta (+) D(r + eps)`` holds it.  So a
+  caging proof is one for ``A`` (a motion free for ``A`` is free for ``I``:
+  the component of ``A``'s free space lies in ``I``'s, which is bounded);
+  escape paths come from ``O`` (free for ``O``, so for ``A``) and are
+  checked on ``A`` itself, like the start pose and every clearance.  Where the
+  gap between ``I`` and ``O`` leaves the verdict open the outlines are made
+  finer once, then the answer is "unknown".  (A caging proof needs the
+  *inner* polygon: a superset may be caged where the object slips out.)
 
 Before slicing, :func:`verify` tries the cheap escapes: the object already
 separated from the robots by a line, straight translations through the widest
@@ -185,9 +199,10 @@ _EXIT_DIRECTIONS = 256
 _INTERIOR_TRIES, _INTERIOR_BATCH = 50, 32
 #: Point-edge distance pairs evaluated per chunk of the clearance computation.
 _DISTANCE_CHUNK = 2_000_000
-#: Vertex budget of the inner and outer outlines the slices of a big object
-#: are built from (:func:`corral.simplify.for_pipeline`).
-_SLICE_VERTICES = 128
+#: Vertex budgets of the inner and outer outlines the slices of a big object
+#: are built from (:func:`corral.simplify.for_pipeline`): the second when the
+#: first leaves the verdict unknown (their gap may hide a narrow passage).
+_SLICE_VERTICES = (128, 1024)
 #: Up to this many robots, every clearance is computed; beyond, only those of
 #: the robots that can be nearest (see :func:`_min_clearances`).
 _PRUNE_ROBOTS = 64
@@ -415,7 +430,12 @@ def _exits(A: Shape, robots: np.ndarray, r: float, pose: np.ndarray, margin: flo
     if len(robots) == 0:
         return True
     c, s = np.cos(pose[2]), np.sin(pose[2])
-    X = A.exterior @ np.array([[c, s], [-s, c]]) + pose[:2]
+    body = A.exterior
+    if len(body) > TREE_EDGES:  # the lowest projections are at vertices of the hull
+        import shapely
+
+        body = shapely.get_coordinates(A.geometry.convex_hull)[:-1]
+    X = body @ np.array([[c, s], [-s, c]]) + pose[:2]
     ang = np.linspace(0.0, 2 * np.pi, _EXIT_DIRECTIONS, endpoint=False)
     U = np.c_[np.cos(ang), np.sin(ang)]
     g = X.mean(0) - robots.mean(0)
@@ -1583,14 +1603,18 @@ def _judge_scene(A: Shape, P: np.ndarray, r: float, tol: Tolerance, resolution: 
     outcome = _direct_escape(A, P, r, judge)
     if outcome is not None:
         return outcome, None
-    low = for_pipeline(A, "inner", _SLICE_VERTICES, tol)
-    high = for_pipeline(A, "outer", _SLICE_VERTICES, tol)
-    sc = _Scene(A, P, r, resolution, tol, low.shape, high.shape)
-    outcome = _routed_translation(sc, judge)
-    if outcome is not None:
-        return outcome, None
-    slicer = _Slicer(sc, judge, max_slices=max_slices, rng=rng, progress=progress)
-    return slicer.run(), slicer
+    for budget in _SLICE_VERTICES:
+        low = for_pipeline(A, "inner", budget, tol)
+        high = for_pipeline(A, "outer", budget, tol)
+        sc = _Scene(A, P, r, resolution, tol, low.shape, high.shape)
+        outcome = _routed_translation(sc, judge)
+        if outcome is not None:
+            return outcome, None
+        slicer = _Slicer(sc, judge, max_slices=max_slices, rng=rng, progress=progress)
+        outcome = slicer.run()
+        if outcome.status != "unknown" or (low.exact and high.exact):
+            break  # decided, or nothing finer to try
+    return outcome, slicer
 
 
 # ============================================================================ the caged region
