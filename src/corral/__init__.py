@@ -7,7 +7,7 @@ independent capturing discs (:func:`capturing_discs`) and the moving cage
 (:func:`plan_transport`); :func:`verify` judges any placement independently.
 """
 
-from . import examples, plot
+from . import examples, plot, simplify
 from .capture import REASONS, CaptureResult, check_capture, check_capture_batch
 from .discs import CapturingDiscs, best_cage, capturing_discs, is_capturing
 from .errors import (
@@ -114,6 +114,7 @@ __all__ = [
     "read_image",
     "read_shape",
     "read_svg",
+    "simplify",
     "simulate",
     "squeeze",
     "transform_points",

@@ -157,7 +157,35 @@ def erode_verified(geom, d: float, *, quad_segs: int = 16, deeper: float = 2e-3,
         e = shapely.make_valid(geom.buffer(-depth * (1.0 + extra), quad_segs=quad_segs))
         if e.is_empty:
             return e
-        if geom.covers(e) and shapely.distance(e.boundary, bnd) >= d:
+        if geom.covers(e) and _lines_distance(e.boundary, bnd) >= d:
             return e
         extra *= 2.0
     return shapely.Polygon()
+
+
+#: Above this many segments, :func:`_lines_distance` goes through a tree.
+_TREE_SEGMENTS = 2000
+
+
+def _segments(lines) -> np.ndarray:
+    """The segments (k, 2, 2) of a (multi)linestring."""
+    import shapely
+
+    parts = shapely.get_parts(lines)
+    return np.concatenate([np.stack([c[:-1], c[1:]], axis=1)
+                           for c in map(shapely.get_coordinates, parts)])
+
+
+def _lines_distance(a, b) -> float:
+    """The distance between two (multi)linestrings: GEOS's, or for long ones
+    the least over ``a``'s segments of the distance to the nearest of ``b``'s
+    (a tree of ``b``'s segments): the same minimum over segment pairs."""
+    import shapely
+
+    na, nb = shapely.get_num_coordinates(a), shapely.get_num_coordinates(b)
+    if min(na, nb) <= _TREE_SEGMENTS:
+        return float(shapely.distance(a, b))
+    tree = shapely.STRtree(shapely.linestrings(_segments(b)))
+    _, dist = tree.query_nearest(shapely.linestrings(_segments(a)), return_distance=True,
+                                 all_matches=False)
+    return float(dist.min())
