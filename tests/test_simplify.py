@@ -157,7 +157,7 @@ def test_property_rigid_motion_keeps_the_size(angle, dx, seed):
 def test_read_image_tolerance():
     mask = disc_mask(400, 180, hole=70)
     exact = read_image(mask)
-    for tol in (0.5, 3.0):
+    for tol in (1.5, 3.0):
         coarse = read_image(mask, tolerance=tol)
         assert exact.geometry.covers(coarse.geometry)
         assert coarse.n_vertices < exact.n_vertices

@@ -37,11 +37,13 @@ largest ``e``, widened by a rounding allowance.
 **Curves that bend the wrong way.**  A round hole cannot grow through
 chords between its own vertices (they all cut into the hole), nor a convex
 exterior be covered by them.  When the one-sided polygon keeps more than
-twice the budget, a second attempt lets vertices lie up to ``eps`` on the
-wrong side and then moves the polygon by ``eps`` to its side (a mitred
-offset: an inward one lies inside the exact erosion, an outward one holds
-the exact dilation, corners move at most ``2 eps``), checked exactly the
-same way; its bound adds ``2 eps``.  An offset may close a notch narrower
+twice the budget (without a budget: more than half the vertices) or fails
+its checks, a second attempt refines to ``eps / 3``, lets vertices lie up to
+``eps / 3`` on the wrong side and then moves the polygon by ``eps / 3`` to
+its side (a mitred offset: an inward one lies inside the exact erosion, an
+outward one holds the exact dilation, corners move at most twice that),
+checked exactly the same way; its bound adds the offset's ``2 eps / 3``.
+The one with fewer vertices is kept.  An offset may close a notch narrower
 than ``2 eps``: the bound is for regions, not for boundaries.  Holes: with
 ``inner`` they only grow (the chord's material goes into the hole), with
 ``outer`` they shrink or vanish (a hole left with fewer than 3 vertices is
@@ -395,10 +397,13 @@ def _simplify(A: Shape, side: str, eps: float, budget: int | None) -> Simplified
     # strictly one-sided; then, for a curve that bends the wrong way (a round
     # hole of an inner polygon), vertices up to eps on the wrong side and the
     # polygon moved eps to its side; the one with fewer vertices
-    found = [_attempt(A, side, eps, budget, 0.0, extent)]
-    if np.isfinite(eps) and eps > 0 and (found[0] is None or budget is None
-                                         or found[0].shape.n_vertices > 2 * budget):
-        found.append(_attempt(A, side, eps, budget, eps, extent))
+    strict = _attempt(A, side, eps, budget, 0.0, extent)
+    limit = A.n_vertices // 2 if budget is None else 2 * budget
+    if strict is not None and strict.shape.n_vertices <= limit:
+        return strict
+    # chords within eps / 3 and an offset of eps / 3 (corners 2 eps / 3): within eps
+    third = eps / 3.0
+    found = [strict, _attempt(A, side, third, budget, third, extent) if eps > 0 else None]
     found = [f for f in found if f is not None]
     if not found:
         return _exact(A, side)
