@@ -350,9 +350,18 @@ def _bad_chords(A: Shape, side: str, poly, segs: np.ndarray) -> np.ndarray:
     import shapely
 
     lines = shapely.linestrings(segs)
+    if not poly.is_valid:  # chords that meet other than at a shared end
+        tree = shapely.STRtree(lines)
+        i, j = tree.query(lines, predicate="intersects")
+        i, j = i[i < j], j[i < j]
+        meet = ~shapely.relate_pattern(lines[i], lines[j], "FF*F*****")
+        bad = np.zeros(len(segs), dtype=bool)
+        bad[i[meet]] = bad[j[meet]] = True
+        if bad.any():
+            return bad
     try:
         off = poly.difference(A.geometry) if side == "inner" else A.geometry.difference(poly)
-    except shapely.errors.GEOSException:  # an invalid polygon: test every chord
+    except shapely.errors.GEOSException:  # still invalid: test every chord
         if side == "inner":
             return ~shapely.covers(A.geometry, lines)
         return ~shapely.relate_pattern(A.geometry, lines, "F********")
