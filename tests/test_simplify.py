@@ -246,3 +246,12 @@ def test_soundness_sweep_big(seed):
             assert v.status != "escapes"
         if v.status == "escapes":
             assert corral.check_path(A, P, r, v.path).ok
+
+
+def test_big_convex_object_is_its_own_subset():
+    t = 2 * np.pi * np.arange(20_000) / 20_000
+    ell = as_shape(np.c_[2 * np.cos(t), np.sin(t)])
+    sub = corral.convex_subset(ell)
+    assert len(sub.polygon) == 20_000
+    assert sub.width == pytest.approx(corral.width(ell).value, rel=1e-12)
+    assert sub.bounds[0] <= sub.width <= sub.bounds[1]

@@ -1034,7 +1034,9 @@ def _convex_subset(A: Shape, method: str, search: _Search) -> ConvexSubset:
         return _search_subset(A, method, search)
     got = _search_subset(inner.shape, method, search)
     poly = got.polygon
-    if not A.geometry.covers(shapely.Polygon(poly)):  # pragma: no cover - inner ⊂ A
+    if A.is_convex:  # its own widest convex subset; the inner polygon gave the bounds
+        poly = convex_hull(A.exterior)
+    elif not A.geometry.covers(shapely.Polygon(poly)):  # pragma: no cover - inner ⊂ A
         poly = _certify(A, poly)
         if poly is None:
             return _search_subset(A, method, search)
@@ -1043,10 +1045,13 @@ def _convex_subset(A: Shape, method: str, search: _Search) -> ConvexSubset:
     r_hi = got.inradius_upper + inner.hausdorff
     upper = 3.0 * r_hi
     w = float(width(poly).value) if poly is not got.polygon else got.width
+    pieces, found = got.pieces, dict(got.candidates)
+    if A.is_convex:
+        pieces, found = (poly,), {"partition": w, "optimize": w}
     return ConvexSubset(
         polygon=poly, width=w, method=got.method, bounds=(got.bounds[0], upper),
         inradius=got.inradius, inradius_upper=r_hi, fraction=w / upper, circle=got.circle,
-        pieces=got.pieces, candidates=dict(got.candidates))
+        pieces=pieces, candidates=found)
 
 
 def _search_subset(A: Shape, method: str, search: _Search) -> ConvexSubset:
