@@ -59,11 +59,11 @@ def star(n: int, rng: np.random.Generator) -> np.ndarray:
 
 
 def blob_mask(n: int, rng: np.random.Generator) -> np.ndarray:
-    """A disc of radius ``R (1 +- 4 %)`` per angular sector: each radial jump
-    between sectors is a staircase of about ``0.1 R`` vertices, so the sector
-    count follows ``n``."""
-    R = float(np.clip(2 * np.sqrt(n), 60.0, 2000.0))
-    sectors = int(max(16, n / (0.1 * R)))
+    """A disc of radius ``R (1 +- 4 %)`` per angular sector: the radial jumps
+    between sectors are staircases, some ``0.025 R`` vertices a sector, so
+    the sector count follows ``n`` (sectors of about a pixel at most)."""
+    R = float(np.clip(np.sqrt(10 * n), 60.0, 2500.0))
+    sectors = int(np.clip(n / (0.025 * R), 16, 6 * R))
     size = int(2 * R * 1.1) + 4
     yy, xx = np.mgrid[:size, :size].astype(np.float32)
     c = (size - 1) / 2

@@ -161,6 +161,8 @@ _MIN_CIRCLE_VERTICES = 12  # fewest vertices of a circle polygon
 _PARALLEL = 1e-15  # |sin| between two tangents below which they are parallel (division guard)
 _STRAIGHT = 1e-9  # tangent turning (radians) of a straight piece of a sampled curve
 _LEG_ROUNDING = 1e-12  # relative rounding ignored in the sign of a gap triangle's legs
+#: Vertex budget of the outer outline whose hull a big object's "ahull" curves follow.
+_HULL_VERTICES = 256
 _FAR_GROWTH = 1.01  # the Hausdorff distance from B to A, grown into a safe upper bound
 _FAMILY_CURVES = 9  # sampled curves of a family, spaced quadratically from tightest to farthest
 _FALLBACK_OFFSETS = (0.125, 0.25, 0.5, 1.0)  # further offsets of the fallback curves, per W + 2r
@@ -432,6 +434,15 @@ class _Scene:
     def base(self) -> float:
         """The offset of the tightest curve: ``r + clearance`` and the offset margin."""
         return self.r + self.c + self.tol.formation_offset * self.D
+
+    @cached_property
+    def hull(self) -> np.ndarray:
+        """The convex hull the ``"ahull"`` curves are offset from: of ``A``, or
+        for a big object of its certified outer outline (a superset: its
+        offsets clear ``A`` too, and every position is checked on ``A``)."""
+        from .simplify import for_pipeline
+
+        return convex_hull(for_pipeline(self.A, "outer", _HULL_VERTICES, self.tol).shape.exterior)
 
     @property
     def need(self) -> float:
@@ -1131,7 +1142,7 @@ class _Rings:
         S = self.S
         if self.kind == "hull":
             return _offset_family(S.B, S.base + _far(S))
-        return _offset_family(convex_hull(S.A.exterior), S.base)
+        return _offset_family(S.hull, S.base)
 
     def place(self, n: int) -> _Placement | None:
         if n not in self._placed:
@@ -1199,7 +1210,7 @@ def _curve_family(S: _Scene, kind: str, fallback: bool = False):
         for R in radii:
             yield _circle_curve(center, R, h)
         return
-    poly = S.B if kind == "hull" else convex_hull(ext)
+    poly = S.B if kind == "hull" else S.hull
     far = _far(S) if kind == "hull" else 0.0
     if fallback:
         for f in _FALLBACK_OFFSETS:

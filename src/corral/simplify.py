@@ -297,24 +297,29 @@ class _Rings:
     def count(self) -> int:
         return sum(len(k) for k in self.kept)
 
-    def refine(self, eps: float, budget: int | None) -> None:
+    def refine(self, eps: float, budget: int | None, cap: int | None = None) -> bool:
         """Split runs on the wrong side first, and by error down to ``eps`` or
         until the budget is spent (but at least an eighth of it on errors, so
         runs split by force do not starve the rest); then every ring gets at
-        least 3 vertices."""
+        least 3 vertices.  False (given up) once more than ``cap`` are kept."""
         by_error = 0
         while self.heap:
             err = -self.heap[0][0]
             if err <= eps or (budget is not None and self.count() >= budget
                               and 8 * by_error >= budget):
                 break
+            if cap is not None and self.count() > cap:
+                return False
             by_error += err != np.inf
             self.split(heapq.heappop(self.heap))
-        self.settle()
+        return self.settle(cap)
 
-    def settle(self) -> None:
-        """Split every run still on the wrong side; give every ring 3 vertices."""
+    def settle(self, cap: int | None = None) -> bool:
+        """Split every run still on the wrong side; give every ring 3 vertices.
+        False (given up) once more than ``cap`` are kept."""
         while any(h[5] for h in self.heap):  # runs on the wrong side, beyond the budget
+            if cap is not None and self.count() > cap:
+                return False
             forced = [h for h in self.heap if h[5]]
             self.heap = [h for h in self.heap if not h[5]]
             heapq.heapify(self.heap)
@@ -329,6 +334,7 @@ class _Rings:
                 self.heap.remove(worst)
                 heapq.heapify(self.heap)
                 self.split(worst)
+        return True
 
     def error(self) -> float:
         """The largest error of a run still replaced by its chord."""
@@ -406,9 +412,9 @@ def _simplify(A: Shape, side: str, eps: float, budget: int | None) -> Simplified
     # strictly one-sided; then, for a curve that bends the wrong way (a round
     # hole of an inner polygon), vertices up to eps on the wrong side and the
     # polygon moved eps to its side; the one with fewer vertices
-    strict = _attempt(A, side, eps, budget, 0.0, extent)
     limit = A.n_vertices // 2 if budget is None else 2 * budget
-    if strict is not None and strict.shape.n_vertices <= limit:
+    strict = _attempt(A, side, eps, budget, 0.0, extent, cap=limit)
+    if strict is not None:
         return strict
     # chords within eps / 3 and an offset of eps / 3 (corners 2 eps / 3): within eps
     third = eps / 3.0
@@ -431,13 +437,14 @@ def _offset(poly, side: str, allow: float):
 
 
 def _attempt(A: Shape, side: str, eps: float, budget: int | None, allow: float,
-             extent: float) -> Simplified | None:
+             extent: float, cap: int | None = None) -> Simplified | None:
     """One simplification letting vertices ``allow`` to the wrong side; None
-    when its checks fail."""
+    when its checks fail or it keeps more than ``cap`` vertices."""
     from .errors import InvalidShapeError
 
     R = _Rings(A, side, allow)
-    R.refine(eps, budget)
+    if not R.refine(eps, budget, cap):
+        return None
     for _ in range(_CHECK_ROUNDS):
         poly = _polygon(A, R, side)
         if allow > 0:
@@ -456,7 +463,8 @@ def _attempt(A: Shape, side: str, eps: float, budget: int | None, allow: float,
         heapq.heapify(R.heap)
         for item in worse:
             R.split(item)
-        R.settle()
+        if not R.settle(cap):
+            return None
     else:
         return None
     try:
