@@ -347,22 +347,35 @@ class _Rings:
                           self.rings[r][j % len(self.rings[r])]] for _, r, i, j, _, _ in items])
         return items, segs.reshape(-1, 2, 2)
 
+    def edges(self) -> np.ndarray:
+        """The kept edges of the object itself (consecutive kept vertices), (e, 2, 2)."""
+        out = []
+        for ring, kept in zip(self.rings, self.kept):
+            k = np.array(sorted(kept), dtype=np.intp)
+            nxt = np.roll(k, -1)
+            one = (nxt - k) % len(ring) == 1
+            out.append(np.stack([ring[k[one]], ring[nxt[one]]], axis=1))
+        return np.concatenate(out).reshape(-1, 2, 2)
+
     def ring(self, r: int) -> np.ndarray:
         return self.rings[r][np.array(sorted(self.kept[r]), dtype=np.intp)]
 
 
-def _bad_chords(A: Shape, side: str, poly, segs: np.ndarray) -> np.ndarray:
+def _bad_chords(A: Shape, side: str, poly, segs: np.ndarray, edges: np.ndarray) -> np.ndarray:
     """The chords next to where the polygon leaves its side of ``A`` (GEOS overlay)."""
     import shapely
 
     lines = shapely.linestrings(segs)
-    if not poly.is_valid:  # chords that meet other than at a shared end
-        tree = shapely.STRtree(lines)
+    if not poly.is_valid:  # chords that meet a chord or kept edge other than at a shared end
+        every = np.concatenate([lines, shapely.linestrings(edges.reshape(-1, 2, 2))])
+        tree = shapely.STRtree(every)
         i, j = tree.query(lines, predicate="intersects")
-        i, j = i[i < j], j[i < j]
-        meet = ~shapely.relate_pattern(lines[i], lines[j], "FF*F*****")
+        keep = i != j
+        i, j = i[keep], j[keep]
+        meet = ~shapely.relate_pattern(lines[i], every[j], "FF*F*****")
         bad = np.zeros(len(segs), dtype=bool)
-        bad[i[meet]] = bad[j[meet]] = True
+        bad[i[meet]] = True
+        bad[j[meet & (j < len(segs))]] = True
         if bad.any():
             return bad
     try:
@@ -455,7 +468,8 @@ def _attempt(A: Shape, side: str, eps: float, budget: int | None, allow: float,
         if _checked(A, side, poly):
             break
         items, segs = R.chords()
-        bad = _bad_chords(A, side, poly, segs) if poly is not None and len(items) else None
+        bad = (_bad_chords(A, side, poly, segs, R.edges())
+               if poly is not None and len(items) else None)
         if bad is None or not bad.any():
             return None
         worse = {items[k] for k in np.flatnonzero(bad)}
@@ -463,8 +477,7 @@ def _attempt(A: Shape, side: str, eps: float, budget: int | None, allow: float,
         heapq.heapify(R.heap)
         for item in worse:
             R.split(item)
-        if not R.settle(cap):
-            return None
+        R.settle()  # the cap bounds the refinement, not these repairs
     else:
         return None
     try:
