@@ -57,6 +57,15 @@ reaches into a region when it lies within ``margin`` of it, a width
 improves when it grows by more than ``margin``; these choices steer the
 search only, never the certificate.
 
+**Big objects.**  Above :data:`~corral.simplify.PIPELINE_ABOVE` vertices the
+search runs on a certified inner outline ``I ⊂ A`` of at most about 256
+vertices (:func:`corral.simplify.for_pipeline`; a convex subset of ``I`` is
+one of ``A``), and the polygon found is checked against ``A`` itself with an
+exact ``covers``.  The bounds stay certified for ``A``: a disc in ``I`` lies
+in ``A`` (``R_lo``), and a disc of ``A`` shrunk by the outline's Hausdorff
+bound ``h`` lies in ``I`` (so ``R_hi(A) <= R_hi(I) + h``).  A big convex
+object is its own subset.
+
 References
 ----------
 .. [1] A. Sudsang, "A sufficient condition for capturing an object in the
