@@ -30,6 +30,20 @@ Run::
         [--full-max 1000]
 
 A 2-core machine shared with other work: expect noise of some 20 % and more.
+
+Measured (seconds; read, subset, capture, formation, discs, verify)::
+
+    star   1000     0.04  2.22  0.00  0.10  0.01  0.50   W/W full 1.0003
+    star   100000   1.18  2.95  0.02  1.03  0.04  0.50
+    star   1000000 15.46  4.55  0.10  7.31  0.35  4.28
+    image  85816    0.79  2.97  0.01  0.38  0.04  0.36
+    image  396496   6.73  4.05  0.04  1.59  0.19  1.15
+    svg    71232    1.11  1.93  0.01  0.70  0.06  0.68
+    svg    705504   8.49  1.92  0.07  2.55  0.20  1.87
+
+Fitted exponents over the four sizes: 0.0-0.2 (subset), 0.3-0.9 (the
+others); the subset search costs ~2-3 s at every size (its inner outline has
+~256-570 vertices), above the 2 s asked at 10^5.
 """
 
 from __future__ import annotations
