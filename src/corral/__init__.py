@@ -8,7 +8,7 @@ independent capturing discs (:func:`capturing_discs`) and the moving cage
 and :func:`batch` runs any step over a collection of shapes.
 """
 
-from . import examples, plot
+from . import examples, plot, simplify
 from .capture import REASONS, CaptureResult, check_capture, check_capture_batch
 from .discs import CapturingDiscs, best_cage, capturing_discs, is_capturing
 from .errors import (
@@ -122,6 +122,7 @@ __all__ = [
     "read_results",
     "read_shape",
     "read_svg",
+    "simplify",
     "simulate",
     "squeeze",
     "summarize",

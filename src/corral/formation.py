@@ -137,7 +137,7 @@ from ._checks import as_choice, as_int, as_radius, as_rng, as_robots, freeze
 from ._geometry import close_pairs, signed_area
 from .capture import CaptureResult, check_capture, resolve_subset
 from .errors import InfeasibleError, InvalidParameterError
-from .shapes import Shape, as_shape
+from .shapes import TREE_EDGES, Shape, as_shape
 from .subsets import Circle
 from .tolerance import Tolerance, as_tolerance
 from .width import convex_hull, width
@@ -165,6 +165,8 @@ _MIN_CIRCLE_VERTICES = 12  # fewest vertices of a circle polygon
 _PARALLEL = 1e-15  # |sin| between two tangents below which they are parallel (division guard)
 _STRAIGHT = 1e-9  # tangent turning (radians) of a straight piece of a sampled curve
 _LEG_ROUNDING = 1e-12  # relative rounding ignored in the sign of a gap triangle's legs
+#: Vertex budget of the outer outline whose hull a big object's "ahull" curves follow.
+_HULL_VERTICES = 256
 _FAR_GROWTH = 1.01  # the Hausdorff distance from B to A, grown into a safe upper bound
 _FAMILY_CURVES = 9  # sampled curves of a family, spaced quadratically from tightest to farthest
 _FALLBACK_OFFSETS = (0.125, 0.25, 0.5, 1.0)  # further offsets of the fallback curves, per W + 2r
@@ -364,6 +366,8 @@ def _allowed(A: Shape, X: np.ndarray, need: float) -> np.ndarray:
     """Positions whose robot disc (grown by the clearance) clears A."""
     import shapely
 
+    if A.n_vertices > TREE_EDGES:  # outside and at least need away, in one
+        return A.signed_distance(X) >= need
     inside = shapely.contains_xy(A.geometry, X[:, 0], X[:, 1])
     dist = shapely.distance(A.geometry.boundary, shapely.points(X))
     return ~inside & (dist >= need)
@@ -447,6 +451,15 @@ class _Scene:
     def base(self) -> float:
         """The offset of the tightest curve: ``r + clearance`` and the offset margin."""
         return self.r + self.c + self.tol.formation_offset * self.D
+
+    @cached_property
+    def hull(self) -> np.ndarray:
+        """The convex hull the ``"ahull"`` curves are offset from: of ``A``, or
+        for a big object of its certified outer outline (a superset: its
+        offsets clear ``A`` too, and every position is checked on ``A``)."""
+        from .simplify import for_pipeline
+
+        return convex_hull(for_pipeline(self.A, "outer", _HULL_VERTICES, self.tol).shape.exterior)
 
     @property
     def need(self) -> float:
@@ -1146,7 +1159,7 @@ class _Rings:
         S = self.S
         if self.kind == "hull":
             return _offset_family(S.B, S.base + _far(S))
-        return _offset_family(convex_hull(S.A.exterior), S.base)
+        return _offset_family(S.hull, S.base)
 
     def place(self, n: int) -> _Placement | None:
         if n not in self._placed:
@@ -1183,6 +1196,11 @@ def _far(S: _Scene) -> float:
         return 0.0
     import shapely
 
+    if S.A.n_vertices > TREE_EDGES:
+        # the distance to convex B is convex: its largest value on A is at a
+        # vertex of A's hull
+        H = convex_hull(S.A.exterior)
+        return float(shapely.distance(shapely.Polygon(S.B), shapely.points(H)).max()) * _FAR_GROWTH
     return float(shapely.hausdorff_distance(shapely.Polygon(S.B), S.A.geometry)) * _FAR_GROWTH
 
 
@@ -1209,7 +1227,7 @@ def _curve_family(S: _Scene, kind: str, fallback: bool = False):
         for R in radii:
             yield _circle_curve(center, R, h)
         return
-    poly = S.B if kind == "hull" else convex_hull(ext)
+    poly = S.B if kind == "hull" else S.hull
     far = _far(S) if kind == "hull" else 0.0
     if fallback:
         for f in _FALLBACK_OFFSETS:

@@ -3,8 +3,8 @@
 An independent judge of any placement of disc robots around an object ``A``,
 by slicing the object's configuration space ``(x, y, theta)`` into intervals
 of orientation, in the spirit of Varava et al. [2]_.  It depends only on the
-shapes, the shared geometry and validators and the tolerance policy, never on
-the capture condition [1]_ it judges.
+shapes (and their certified outlines), the shared geometry and validators and
+the tolerance policy, never on the capture condition [1]_ it judges.
 
 At a fixed orientation ``theta`` the translations at which ``A_theta`` (the
 object rotated about its reference point) meets robot ``i`` form the
@@ -54,6 +54,20 @@ distance of ``A`` from its reference point.
   does not exceed the nearest one's clearance are measured
   (:func:`_min_clearances`).
 
+* **Big objects** (more than :data:`~corral.simplify.PIPELINE_ABOVE`
+  vertices).  The slices are built from two certified outlines
+  (:mod:`corral.simplify`): the outer approximation from an inner polygon
+  ``I ⊂ A`` and the inner approximation from an outer polygon ``O ⊃ A``.
+  Both stay valid for ``A``: ``I_theta (+) D(r - eps)`` lies inside
+  ``A_theta (+) D(r)``, and ``O_theta (+) D(r + eps)`` holds it.  So a
+  caging proof is one for ``A`` (a motion free for ``A`` is free for ``I``:
+  the component of ``A``'s free space lies in ``I``'s, which is bounded);
+  escape paths come from ``O`` (free for ``O``, so for ``A``) and are
+  checked on ``A`` itself, like the start pose and every clearance.  Where the
+  gap between ``I`` and ``O`` leaves the verdict open the outlines are made
+  finer once, then the answer is "unknown".  (A caging proof needs the
+  *inner* polygon: a superset may be caged where the object slips out.)
+
 Before slicing, :func:`verify` tries the cheap escapes: the object already
 separated from the robots by a line, straight translations through the widest
 gaps between the robots, and a translation routed through the free space at
@@ -89,9 +103,10 @@ from typing import NamedTuple
 import numpy as np
 
 from ._checks import as_bool, as_int, as_radius, as_rng, as_robots, freeze, plain_fields
-from ._geometry import erode_verified, geos_flags_dropped, point_segment_distance
+from ._geometry import erode_verified, geos_flags_dropped
 from .errors import InvalidParameterError
-from .shapes import Shape, as_shape
+from .shapes import TREE_EDGES, Shape, as_shape
+from .simplify import for_pipeline
 from .tolerance import Tolerance, as_tolerance
 
 __all__ = [
@@ -184,6 +199,10 @@ _EXIT_DIRECTIONS = 256
 _INTERIOR_TRIES, _INTERIOR_BATCH = 50, 32
 #: Point-edge distance pairs evaluated per chunk of the clearance computation.
 _DISTANCE_CHUNK = 2_000_000
+#: Vertex budgets of the inner and outer outlines the slices of a big object
+#: are built from (:func:`corral.simplify.for_pipeline`): the second when the
+#: first leaves the verdict unknown (their gap may hide a narrow passage).
+_SLICE_VERTICES = (128, 1024)
 #: Up to this many robots, every clearance is computed; beyond, only those of
 #: the robots that can be nearest (see :func:`_min_clearances`).
 _PRUNE_ROBOTS = 64
@@ -329,7 +348,7 @@ def _clearances(A: Shape, robots: np.ndarray, r: float, poses: np.ndarray) -> np
     """
     K, n = len(poses), len(robots)
     out = np.empty((K, n))
-    step = max(1, _DISTANCE_CHUNK // max(1, n * len(A.edges[0])))
+    step = max(1, _DISTANCE_CHUNK // max(1, n * min(len(A.edges[0]), TREE_EDGES)))
     for s in range(0, K, step):
         pts = _in_object_frame(robots, poses[s:s + step])
         out[s:s + step] = _signed_clearance(A, pts, r).reshape(-1, n)
@@ -351,8 +370,7 @@ def _signed_clearance(A: Shape, pts: np.ndarray, r: float) -> np.ndarray:
     import shapely
 
     pts = pts.reshape(-1, 2)
-    sa, sb = A.edges
-    dist = point_segment_distance(pts, sa, sb).min(-1)
+    dist = A.boundary_distance(pts)
     inside = shapely.contains_xy(A.geometry, pts[:, 0], pts[:, 1])
     return np.where(inside, -dist, dist) - r
 
@@ -412,7 +430,12 @@ def _exits(A: Shape, robots: np.ndarray, r: float, pose: np.ndarray, margin: flo
     if len(robots) == 0:
         return True
     c, s = np.cos(pose[2]), np.sin(pose[2])
-    X = A.exterior @ np.array([[c, s], [-s, c]]) + pose[:2]
+    body = A.exterior
+    if len(body) > TREE_EDGES:  # the lowest projections are at vertices of the hull
+        import shapely
+
+        body = shapely.get_coordinates(A.geometry.convex_hull)[:-1]
+    X = body @ np.array([[c, s], [-s, c]]) + pose[:2]
     ang = np.linspace(0.0, 2 * np.pi, _EXIT_DIRECTIONS, endpoint=False)
     U = np.c_[np.cos(ang), np.sin(ang)]
     g = X.mean(0) - robots.mean(0)
@@ -717,14 +740,20 @@ class _Scene:
     translations relative to the robots' centroid (small coordinates, small
     rounding), inside a box ``[-R, R]^2`` whose corner is "outside"."""
 
-    def __init__(self, A: Shape, P: np.ndarray, r: float, resolution: int, tol: Tolerance):
+    def __init__(self, A: Shape, P: np.ndarray, r: float, resolution: int, tol: Tolerance,
+                 low: Shape | None = None, high: Shape | None = None):
         import shapely
 
+        low = A if low is None else low      # inside A: the caging proof's side
+        high = A if high is None else high   # covering A: the escapes' side
         self.r = r
         self.ref = 0.5 * (A.exterior.min(0) + A.exterior.max(0))
-        ext = A.exterior - self.ref
+        ext = high.exterior - self.ref       # high covers A and low: its rho bounds theirs
         self.rho = float(np.hypot(ext[:, 0], ext[:, 1]).max())
-        self.geom = shapely.Polygon(ext, [h - self.ref for h in A.holes])
+        self.geom = shapely.Polygon(low.exterior - self.ref, [h - self.ref for h in low.holes])
+        self.geom_high = (self.geom if high is low else
+                          shapely.Polygon(ext, [h - self.ref for h in high.holes]))
+        self.body = high.exterior
         self.L = self.rho + r
         self.shift = P.mean(0)
         self.P = P - self.shift
@@ -758,7 +787,7 @@ class _Scene:
             else:
                 outer = erode_verified(self.geom, -s, quad_segs=_QUAD_SEGS)
             grow = _circumscribing(self.r + eps + self.mu_in(level), _QUAD_SEGS_IN)
-            inner = self.geom.buffer(grow, quad_segs=_QUAD_SEGS_IN)
+            inner = self.geom_high.buffer(grow, quad_segs=_QUAD_SEGS_IN)
             self._shapes[level] = _Shapes(outer, inner)
         return self._shapes[level]
 
@@ -1321,7 +1350,8 @@ def _translation_escape(sc: _Scene):
     import shapely
 
     mu = _TRANSLATION_MU * sc.L
-    grown = sc.geom.buffer(_circumscribing(sc.r + mu, _QUAD_SEGS_IN), quad_segs=_QUAD_SEGS_IN)
+    grown = sc.geom_high.buffer(_circumscribing(sc.r + mu, _QUAD_SEGS_IN),
+                                quad_segs=_QUAD_SEGS_IN)
     free = sc.free(grown, 0.0)
     if not len(free.parts):
         return None
@@ -1578,12 +1608,18 @@ def _judge_scene(A: Shape, P: np.ndarray, r: float, tol: Tolerance, resolution: 
     outcome = _direct_escape(A, P, r, judge)
     if outcome is not None:
         return outcome, None
-    sc = _Scene(A, P, r, resolution, tol)
-    outcome = _routed_translation(sc, judge)
-    if outcome is not None:
-        return outcome, None
-    slicer = _Slicer(sc, judge, max_slices=max_slices, rng=rng, progress=progress)
-    return slicer.run(), slicer
+    for budget in _SLICE_VERTICES:
+        low = for_pipeline(A, "inner", budget, tol)
+        high = for_pipeline(A, "outer", budget, tol)
+        sc = _Scene(A, P, r, resolution, tol, low.shape, high.shape)
+        outcome = _routed_translation(sc, judge)
+        if outcome is not None:
+            return outcome, None
+        slicer = _Slicer(sc, judge, max_slices=max_slices, rng=rng, progress=progress)
+        outcome = slicer.run()
+        if outcome.status != "unknown" or (low.exact and high.exact):
+            break  # decided, or nothing finer to try
+    return outcome, slicer
 
 
 # ============================================================================ the caged region
@@ -1763,7 +1799,7 @@ def _region(A: Shape, sc: _Scene, slices, reach: _Reach, computed: int) -> Caged
     pts = np.concatenate(hulls)
     reach_t = float(np.hypot(*(pts - sc.ref).T).max())
     turn = max(_wrapped_extent(a, b) for a, b in rows)
-    parts = _RegionParts(A.exterior - sc.ref, 0.5 * rows.sum(1), np.array(eps)[order], hulls,
+    parts = _RegionParts(sc.body - sc.ref, 0.5 * rows.sum(1), np.array(eps)[order], hulls,
                          2 * sc.mu_out)
     return CagedRegion(
         caged=True, reason="caged-proof",
