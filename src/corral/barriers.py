@@ -53,8 +53,6 @@ from .errors import InfeasibleError, InvalidParameterError
 
 __all__ = ["barrier_cycle", "check_capture", "formation_against", "verify", "wall_discs"]
 
-# the cycle keeps wall discs within this many (W + 2r) of the farthest robot
-_REACH = 1.0
 # wall discs of the capture condition are this factor over 2r apart
 _APART = 1.0 + 1e-9
 # robots the formation adds (beyond the free-space fewest) looking for a closing cycle
@@ -106,8 +104,6 @@ def wall_discs(obstacles, radius, *, spacing=None) -> np.ndarray:
     >>> bool((c[:, 1] <= -0.25 + 1e-12).all()), len(c)
     (True, 14)
     """
-    import shapely
-
     r = as_radius(radius)
     polys = _polygons(obstacles)
     if not polys:
