@@ -338,8 +338,6 @@ class _Frame:
     coordinates far from the origin lose no precision then)."""
 
     def __init__(self, A: Shape, B: np.ndarray, r: float, D: float, tol: Tolerance):
-        import shapely
-
         self.origin = B[0].copy()
         self.A = A.moved((-self.origin[0], -self.origin[1], 0.0))
         self.B = B - self.origin
