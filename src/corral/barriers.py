@@ -405,7 +405,7 @@ def formation_against(shape, radius, *, obstacles, pose=(0.0, 0.0, 0.0), clearan
         raise InfeasibleError("no placement of robots closes the cage with the walls (tried "
                               f"{base.n} to {base.n + _EXTRA} robots around the object)")
     cap = check_capture(A, best, r, obstacles=polys, subset=B, tolerance=tol)
-    return replace(base, robots=_readonly(best), capture=cap, n_min_bound=0, subset=_readonly(B))
+    return replace(base, robots=best, capture=cap, n_min_bound=0, subset=B)
 
 
 def _thin(A, P: np.ndarray, r: float, polys, B, tol) -> np.ndarray:
@@ -418,12 +418,6 @@ def _thin(A, P: np.ndarray, r: float, polys, B, tol) -> np.ndarray:
         else:
             i += 1
     return P
-
-
-def _readonly(a) -> np.ndarray:
-    a = np.array(a, dtype=np.float64)
-    a.setflags(write=False)
-    return a
 
 
 # ----------------------------------------------------------------------------- verify

@@ -136,15 +136,13 @@ _BULKY = {"transport": ("shape", "path", "segment_steps", "times", "disc_centers
 # ----------------------------------------------------------------------------- tasks
 
 
-def _robots_or_formation(shape, p: dict):
-    """``p["robots"]`` or the robots of the formation the parameters ask for."""
+def _robots_or_formation(shape, radius, robots, strategy="fewest", n=None, clearance=0.0):
+    """``robots``, or the robots of the formation the parameters ask for (and it)."""
     from .formation import formation
 
-    if p.get("robots") is not None:
-        return np.asarray(p.pop("robots"), dtype=float), None
-    p.pop("robots", None)
-    f = formation(shape, p["radius"], strategy=p.pop("strategy", "fewest"),
-                  n=p.pop("n", None), clearance=p.pop("clearance", 0.0))
+    if robots is not None:
+        return np.asarray(robots, dtype=float), None
+    f = formation(shape, radius, strategy=strategy, n=n, clearance=clearance)
     return f.robots, f
 
 
@@ -184,8 +182,7 @@ def _task_discs(shape, radius, robots=None, maximal=False, n=None, strategy=None
 
     if robots is None and strategy is None:
         return best_cage(shape, radius, n=n, maximal=maximal, rng=seed)
-    p = {"radius": radius, "robots": robots, "strategy": strategy or "fewest", "n": n}
-    P, _ = _robots_or_formation(shape, p)
+    P, _ = _robots_or_formation(shape, radius, robots, strategy or "fewest", n)
     return capturing_discs(shape, P, radius, maximal=maximal, rng=seed)
 
 
@@ -193,9 +190,7 @@ def _task_verify(shape, radius, robots=None, strategy="fewest", n=None, clearanc
                  resolution=32, max_slices=6000, seed=0):
     from .verify import verify
 
-    p = {"radius": radius, "robots": robots, "strategy": strategy, "n": n,
-         "clearance": clearance}
-    P, f = _robots_or_formation(shape, p)
+    P, f = _robots_or_formation(shape, radius, robots, strategy, n, clearance)
     out = verify(shape, P, radius, resolution=resolution, max_slices=max_slices,
                  rng=seed).to_dict()
     out["robots"] = np.asarray(P).tolist()

@@ -52,6 +52,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ._checks import as_int, as_positive, as_radius, as_robots, freeze
+from ._geometry import close_pairs
 from .errors import InvalidParameterError
 
 __all__ = ["MAX_CANDIDATES", "PHASES", "REMOVALS", "Threshold", "escape_threshold", "verified_formation"]
@@ -108,11 +109,7 @@ def _size(A) -> float:
 
 def _apart(P: np.ndarray, r: float) -> bool:
     """No two robot discs overlap."""
-    if len(P) < 2:
-        return True
-    d = np.hypot(*(P[:, None, :] - P[None, :, :]).transpose(2, 0, 1))
-    np.fill_diagonal(d, np.inf)
-    return bool(d.min() >= 2 * r)
+    return len(close_pairs(P, 2 * r)[0]) == 0
 
 
 def _clear(A, P: np.ndarray, r: float) -> bool:
@@ -231,8 +228,8 @@ def verified_formation(shape, radius, *, clearance: float = 0.0, max_slices: int
         return replace(f0, strategy="verified")
     P, v, curve = best
     cap = check_capture(A, P, r, subset=f0.subset, tolerance=tolerance)
-    return replace(f0, robots=_readonly(P), strategy="verified", capture=cap,
-                   curve=_readonly(curves[curve]) if curve is not None else f0.curve,
+    return replace(f0, robots=P, strategy="verified", capture=cap,
+                   curve=curves[curve] if curve is not None else f0.curve,
                    proof="verify", verdict=v)
 
 
@@ -275,12 +272,6 @@ def _notches(ring: np.ndarray, k: int):
     if len(taken) < k:
         return None
     return ring[np.sort(taken)]
-
-
-def _readonly(a: np.ndarray) -> np.ndarray:
-    a = np.array(a, dtype=np.float64)
-    a.setflags(write=False)
-    return a
 
 
 # ----------------------------------------------------------------------------- thresholds
@@ -473,7 +464,7 @@ def escape_threshold(shape, robots, radius, *, center=None, rel_tol: float = 2e-
     ratio = ok / cond_ok if not (math.isnan(ok) or math.isnan(cond_ok)) else math.nan
     return Threshold(caged=float(ok), escapes=float(bad), condition=float(cond_ok),
                      condition_fails=float(cond_bad), ratio=float(ratio), caged_by=caged_by,
-                     center=_readonly(c), verdicts=tuple(verdicts), reason=reason)
+                     center=np.array(c, dtype=float), verdicts=tuple(verdicts), reason=reason)
 
 
 def _bisect(judge, ok: float, bad: float, rel_tol: float, max_steps: int):
