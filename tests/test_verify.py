@@ -665,3 +665,38 @@ def test_ring_of_thousands_of_robots_around_a_long_bar(n):
     assert (v.status, v.reason) == ("caged", "caged-proof")
     opened = bar_ring(bar, n, r, open_end=True)
     assert_escape(bar, opened, r, verify(bar, opened, r))
+
+
+def test_dense_ring_is_proven_with_a_thinned_subset():
+    """Above ``_THIN_ABOVE`` robots the proof rests on a subset of them (the
+    detail says how many); the same ring without thinning is caged too, and
+    the open ring's escape is checked against every robot."""
+    P, r = bar_ring(BAR, 400, 0.01), 0.01
+    assert len(P) > verify_module._THIN_ABOVE
+    few = verify_module._thinned(as_shape(BAR), P)
+    assert few is not None and len(few) <= 0.5 * len(P)
+    # every dropped robot lies within the net's reach of a kept one
+    reach = verify_module._THIN_NET * width(BAR).value
+    d = np.hypot(*(P[:, None, :] - P[few][None, :, :]).transpose(2, 0, 1)).min(1)
+    assert d.max() < reach
+    v = verify(BAR, P, r)
+    assert (v.status, v.reason) == ("caged", "caged-proof")
+    assert f"proven with {len(few)} of the {len(P)} robots" in v.detail
+    opened = bar_ring(BAR, 400, r, open_end=True)
+    assert_escape(BAR, opened, r, verify(BAR, opened, r))
+
+
+def test_thinned_subset_that_escapes_falls_back_to_every_robot(monkeypatch):
+    """A subset so thin that the object slips out of it: its escapes fail the
+    check against all the robots, and the whole ring still proves the cage;
+    the progress reported never falls."""
+    P, r = bar_ring(BAR, 300, 0.01), 0.01
+    monkeypatch.setattr(verify_module, "_THIN_NET", 6.0)     # keeps a handful
+    few = verify_module._thinned(as_shape(BAR), P)
+    assert few is not None and len(few) < 20
+    assert verify(BAR, P[few], r).status == "escapes"
+    seen = []
+    v = verify(BAR, P, r, progress=lambda done, total: seen.append(done))
+    assert (v.status, v.reason) == ("caged", "caged-proof")
+    assert "proven with" not in v.detail
+    assert seen == sorted(seen) and seen[-1] == 1.0

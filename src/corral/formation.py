@@ -585,6 +585,33 @@ def _budget_starts(starts: np.ndarray, M: int, w: int, max_steps: int):
     return starts[np.linspace(0, len(starts) - 1, k).astype(int)]
 
 
+def _fewest_bound(adm: np.ndarray, starts: np.ndarray) -> float:
+    """A lower bound on the jumps of any lap from ``starts`` (inf: none closes).
+
+    Relaxation: from sample ``p`` every landing up to its farthest
+    admissible jump ``p + far(p)`` is allowed (a superset of the true jumps,
+    the separation ignored).  After ``k`` relaxed jumps from ``s`` the reach
+    is at most ``R_k``, with ``R_{k+1}`` the largest ``p + far(p)`` over
+    ``min(starts) <= p <= R_k`` (a superset again); the lap needs
+    ``R_k >= s + M``.  A true lap of ``k`` jumps is a relaxed one, so the
+    first such ``k`` bounds the exact search from below.
+    """
+    M, w = adm.shape
+    far = np.where(adm.any(1), w - np.argmax(adm[:, ::-1], axis=1), 0)
+    s0 = int(starts.min())
+    p = np.arange(s0, s0 + 2 * M + 1)
+    reach = np.maximum.accumulate(p + far[p % M])
+    R = starts.astype(np.int64)
+    for k in range(1, M + 2):
+        nxt = reach[np.minimum(R - s0, 2 * M)]
+        if (nxt >= starts + M).any():
+            return k
+        if (nxt <= R).all():
+            break
+        R = nxt
+    return math.inf
+
+
 def _fewest_exact(cv: _Curve, Dp: float, max_steps: int):
     """Fewest robots by breadth-first search over the curve samples.
 
@@ -596,7 +623,7 @@ def _fewest_exact(cv: _Curve, Dp: float, max_steps: int):
     M, w = cv.req.shape
     adm = cv.req < Dp
     starts = _starts(cv, adm)
-    if len(starts) == 0:
+    if len(starts) == 0 or _fewest_bound(adm, starts) > max_steps:
         return None
     starts = _budget_starts(starts, M, w, max_steps)
     if starts is None:

@@ -991,13 +991,17 @@ class _Footprint:
         good = np.ones(len(near), bool)
         if check.any():
             kk, ii = np.nonzero(check)
-            d = shapely.distance(self.obs, shapely.points(C[kk, ii]))
-            np.logical_and.at(good, kk, d > room[kk, ii])
-        body = self._box_distance(Qn[:, :2]) <= self.body + nn
+            # distance > room, decided by the prepared obstacles (dwithin: <=)
+            far = ~shapely.dwithin(self.obs, shapely.points(C[kk, ii]), room[kk, ii])
+            np.logical_and.at(good, kk, far)
+        body = good & (self._box_distance(Qn[:, :2]) <= self.body + nn)
+        if body.any():  # the object's circumscribed disc clear: the object is
+            kb = np.flatnonzero(body)
+            body[kb] = shapely.dwithin(self.obs, shapely.points(Qn[kb, :2]), self.body + nn[kb])
         if body.any():
-            kb = np.flatnonzero(body & good)
+            kb = np.flatnonzero(body)
             rings = transform_points(self.exterior, Qn[kb])
-            good[kb] &= shapely.distance(self.obs, shapely.polygons(rings)) > nn[kb]
+            good[kb] &= ~shapely.dwithin(self.obs, shapely.polygons(rings), nn[kb])
         ok[near] = good
         return ok
 

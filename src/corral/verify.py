@@ -103,7 +103,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ._checks import as_bool, as_int, as_radius, as_rng, as_robots, freeze, plain_fields
-from ._geometry import erode_verified, geos_flags_dropped
+from ._geometry import close_pairs, erode_verified, geos_flags_dropped
 from .errors import InvalidParameterError
 from .shapes import TREE_EDGES, Shape, as_shape
 from .simplify import for_pipeline
@@ -203,6 +203,16 @@ _DISTANCE_CHUNK = 2_000_000
 #: are built from (:func:`corral.simplify.for_pipeline`): the second when the
 #: first leaves the verdict unknown (their gap may hide a narrow passage).
 _SLICE_VERTICES = (128, 1024)
+#: More robots than this: a caging proof is first sought with a thinned subset
+#: of them (:func:`_thinned`; fewer robots only enlarge the free space) ...
+_THIN_ABOVE = 128
+#: ... a greedy net: every dropped robot lies within this fraction of the
+#: width of the object's convex hull from a kept one ...
+_THIN_NET = 0.8
+#: ... worth a run only when it keeps at most this share of the robots ...
+_THIN_KEEP = 0.5
+#: ... and that run may compute at most this many slices per first-pass interval.
+_THIN_SLICES = 4
 #: Up to this many robots, every clearance is computed; beyond, only those of
 #: the robots that can be nearest (see :func:`_min_clearances`).
 _PRUNE_ROBOTS = 64
@@ -1485,18 +1495,21 @@ def _direct_escape(A: Shape, P: np.ndarray, r: float, judge: _Judge) -> _Outcome
     return None
 
 
-def _routed_translation(sc: _Scene, judge: _Judge) -> _Outcome | None:
-    """An escape by translation at the start orientation, routed through the free space."""
+def _routed_translation(sc: _Scene, judge: _Judge, found: bool = False):
+    """An escape by translation at the start orientation, routed through the
+    free space, or None; with ``found``, also whether a path was built
+    (checked or not)."""
     path = _translation_escape(sc)
     if path is None:
-        return None
+        return (None, False) if found else None
     chk = judge.check(path, _SAMPLES_TRANSLATION)
     if not chk.ok:
-        return None
-    return _Outcome("escapes", "translation-escape",
+        return (None, True) if found else None
+    out = _Outcome("escapes", "translation-escape",
                     f"escape by translation, path of {len(path)} poses checked exactly "
                     f"(certified clearance >= {chk.bound:.3g})", path=path, check=chk,
                     slices=1, intervals=1)
+    return (out, True) if found else out
 
 
 def verify(shape, robots, radius, *, resolution: int = 32, max_slices: int = 6000, rng=0,
@@ -1602,24 +1615,110 @@ def _inputs(shape, robots, radius, tolerance, resolution, max_slices):
 
 def _judge_scene(A: Shape, P: np.ndarray, r: float, tol: Tolerance, resolution: int,
                  max_slices: int, rng, progress):
-    """The verdict's outcome, and the slicer when one ran (None: a cheap escape)."""
+    """The verdict's outcome, and the slicer when one ran (None: a cheap escape).
+
+    With many robots a thinned subset (:func:`_thinned`) is tried first, on
+    a share of the slice budget: its proof is one for all the robots (each
+    robot removed only adds free space), its escapes are checked against
+    all of them (the judge holds every robot); anything else falls back to
+    the whole set.
+    """
     judge = _Judge(A, P, r, tol)
     _check_start(A, P, r, judge.margin)
     outcome = _direct_escape(A, P, r, judge)
     if outcome is not None:
         return outcome, None
-    for budget in _SLICE_VERTICES:
-        low = for_pipeline(A, "inner", budget, tol)
-        high = for_pipeline(A, "outer", budget, tol)
-        sc = _Scene(A, P, r, resolution, tol, low.shape, high.shape)
+    progress = _Rising(progress) if progress is not None else None
+    spent = 0
+    few = _thinned(A, P)
+    if few is not None:
+        # an escape by translation: the subset's, checked against every robot;
+        # when it fails that check, the whole set's (none for the subset: none)
+        few_scene = _scene_at(A, P[few], r, resolution, tol, _SLICE_VERTICES[0])[0]
+        outcome, found = _routed_translation(few_scene, judge, found=True)
+        if outcome is None and found:
+            outcome = _routed_translation(
+                _scene_at(A, P, r, resolution, tol, _SLICE_VERTICES[0])[0], judge)
+        if outcome is not None:
+            return outcome, None
+        budget = min(max_slices, _THIN_SLICES * resolution)
+        outcome, slicer = _sliced(A, P[few], r, tol, resolution, budget, rng, progress, judge)
+        if outcome.status != "unknown":
+            if outcome.status == "caged":
+                outcome = outcome._replace(detail=outcome.detail + (
+                    f" (proven with {len(few)} of the {len(P)} robots: the others only "
+                    "remove free space)"))
+            return outcome, slicer
+        spent = outcome.slices
+    outcome, slicer = _sliced(A, P, r, tol, resolution, max_slices, rng, progress, judge)
+    return outcome._replace(slices=outcome.slices + spent), slicer
+
+
+def _scene_at(A: Shape, P: np.ndarray, r: float, resolution: int, tol: Tolerance,
+              vertices: int):
+    """The scene of robots ``P`` with the certified outlines of ``vertices``,
+    and whether both outlines are the object's own."""
+    low = for_pipeline(A, "inner", vertices, tol)
+    high = for_pipeline(A, "outer", vertices, tol)
+    return _Scene(A, P, r, resolution, tol, low.shape, high.shape), low.exact and high.exact
+
+
+def _sliced(A: Shape, P: np.ndarray, r: float, tol: Tolerance, resolution: int,
+            max_slices: int, rng, progress, judge: _Judge):
+    """The slicer's outcome for robots ``P`` (escapes checked by ``judge``)."""
+    slicer = None
+    for vertices in _SLICE_VERTICES:
+        sc, exact = _scene_at(A, P, r, resolution, tol, vertices)
         outcome = _routed_translation(sc, judge)
         if outcome is not None:
             return outcome, None
         slicer = _Slicer(sc, judge, max_slices=max_slices, rng=rng, progress=progress)
         outcome = slicer.run()
-        if outcome.status != "unknown" or (low.exact and high.exact):
+        if outcome.status != "unknown" or exact:
             break  # decided, or nothing finer to try
     return outcome, slicer
+
+
+def _thinned(A: Shape, P: np.ndarray) -> np.ndarray | None:
+    """Indices of a thinned subset of many robots, or None.
+
+    A greedy net in the given order: a robot is kept unless a kept one lies
+    within ``_THIN_NET`` times the width of the object's hull.  Any subset
+    is sound for a proof; this one is meant to keep the cage (gaps of a
+    dense ring grow to about that distance), and is used only when it drops
+    at least half of the robots.
+    """
+    if len(P) <= _THIN_ABOVE:
+        return None
+    from .width import width
+
+    i, j, _ = close_pairs(P, _THIN_NET * float(width(A.exterior).value))
+    first = np.r_[i, j]
+    other = np.r_[j, i]
+    order = np.argsort(first, kind="stable")
+    other = other[order]
+    starts = np.searchsorted(first[order], np.arange(len(P) + 1))
+    covered = np.zeros(len(P), dtype=bool)
+    keep = []
+    for k in range(len(P)):
+        if not covered[k]:
+            keep.append(k)
+            covered[other[starts[k]:starts[k + 1]]] = True
+    if len(keep) > _THIN_KEEP * len(P):
+        return None
+    return np.asarray(keep)
+
+
+class _Rising:
+    """A progress callback that never reports less than it did (the thinned
+    attempt and the full run each start from nothing)."""
+
+    def __init__(self, progress):
+        self.progress, self.done = progress, 0.0
+
+    def __call__(self, done, total) -> None:
+        self.done = max(self.done, float(done))
+        self.progress(self.done, total)
 
 
 # ============================================================================ the caged region

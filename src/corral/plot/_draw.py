@@ -223,18 +223,45 @@ def check_animation(frames, fps, progress) -> tuple[int, float]:
     return frames, fps
 
 
-def write_gif(fig, draw, frames: int, path_out, fps: float, progress) -> str:
+def write_gif(fig, draw, frames: int, path_out, fps: float, progress, moving=None) -> str:
     """Render ``draw(i)`` for ``i < frames`` into a GIF at ``path_out``; returns the path.
 
     ``progress(done, frames)`` is called after each frame is rendered.
+    ``moving``: the artists ``draw`` changes (all others stay as they are),
+    or None.  With them, the still part of the figure is rendered once and
+    each frame draws only the moving artists over it (blitting), in zorder.
     """
-    from matplotlib.animation import PillowWriter
+    if moving is None:
+        from matplotlib.animation import PillowWriter
 
-    writer = PillowWriter(fps=fps)
-    with writer.saving(fig, str(path_out), dpi=fig.dpi):
-        for i in range(frames):
-            draw(i)
-            writer.grab_frame()
-            if progress is not None:
-                progress(i + 1, frames)
+        writer = PillowWriter(fps=fps)
+        with writer.saving(fig, str(path_out), dpi=fig.dpi):
+            for i in range(frames):
+                draw(i)
+                writer.grab_frame()
+                if progress is not None:
+                    progress(i + 1, frames)
+        return str(path_out)
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from PIL import Image
+
+    canvas = FigureCanvasAgg(fig)
+    moving = sorted(moving, key=lambda a: a.get_zorder())
+    for a in moving:
+        a.set_animated(True)
+    canvas.draw()                            # the still part: animated artists are skipped
+    still = canvas.copy_from_bbox(fig.bbox)
+    images = []
+    for i in range(frames):
+        draw(i)
+        canvas.restore_region(still)
+        for a in moving:
+            fig.draw_artist(a)
+        w, h = canvas.get_width_height()
+        images.append(Image.frombuffer("RGBA", (w, h), bytes(canvas.buffer_rgba()), "raw",
+                                       "RGBA", 0, 1))
+        if progress is not None:
+            progress(i + 1, frames)
+    images[0].save(str(path_out), save_all=True, append_images=images[1:],
+                   duration=int(1000 / fps), loop=0)
     return str(path_out)

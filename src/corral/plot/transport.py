@@ -246,4 +246,5 @@ def animate_plan(plan, path_out, *, frames: int = 80, fps: float = 15, progress=
     frames, fps = check_animation(frames, fps, progress)
     require_pillow()
     movie = _PlanMovie(plan, frames)
-    return write_gif(movie.fig, movie.draw, frames, path_out, fps, progress)
+    return write_gif(movie.fig, movie.draw, frames, path_out, fps, progress,
+                     moving=[movie.object, *movie.discs, *movie.robots, movie.ax.title])
