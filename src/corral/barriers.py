@@ -19,7 +19,11 @@ The reduction
       apart; when it holds, the object is captured by robots and walls
       together (Lemma 2 applied to a cycle some of whose discs are walls).
       Obstacles thinner than ``2r`` hold no wall disc and take no part: the
-      answer is then "not captured", never a wrong "captured".
+      answer is then "not captured", never a wrong "captured".  When a gap
+      between a robot and a wall disc fails the surrounding rule, that wall
+      disc is dropped (the robot then meets the next one) and the cycle
+      judged again: a sub-cycle of barriers that captures proves the
+      capture, since fewer barriers can only free the object less.
     * the verifier with obstacles (:func:`verify` with ``obstacles=``) proves
       a cage with the wall discs as extra robots, spaced ``r / 2`` along the
       eroded boundaries (the union of the discs is a subset of the obstacles,
@@ -29,6 +33,44 @@ The reduction
       the certified bound between samples that :func:`corral.check_path`
       uses) and a straight exit separated from every robot and every
       obstacle vertex by a line; if that fails, the answer is ``"unknown"``.
+
+Capturing discs with walls
+    :func:`corral.capturing_discs` with ``obstacles=`` (computed in
+    :mod:`corral.barrier_discs`) gives each robot a disc in which it may move
+    independently while the capture with the walls holds.  *Rule*: take the
+    cycle of robots and wall discs judged captured above; the wall discs are
+    robots whose disc has radius 0; the rows of the guarantee of
+    :mod:`corral.discs` (no overlap with the object, robots apart, gaps,
+    strict convexity, surrounding) are required for every vertex, pair and
+    gap that a robot takes part in; a vertex, pair or gap made of wall discs
+    only needs nothing more; and every robot disc keeps the robot clear of
+    the obstacles: ``rho <= distance(c, obstacles) - r``.  *Proof*: a rule
+    of :func:`corral.check_capture` about wall discs only (a gap, its
+    surrounding, a turn, a distance) depends on fixed points and the fixed
+    ``B`` alone, so it holds for every choice because it holds at the
+    centers; the rows hold every other rule for every choice, exactly as in
+    :mod:`corral.discs`.  Convexity: every vertex with a robot among it and
+    its neighbours turns strictly convexly for every choice, a vertex of
+    three wall discs turns by a fixed angle in ``[0, pi)``, so the total
+    turning is continuous in the choice, a multiple of ``2 pi`` and ``2 pi``
+    at the centers: every choice is a convex cycle that passes every rule,
+    so the robots and the wall discs (inside the obstacles) capture the
+    object (the reduction above).  A robot left out of the judged cycle
+    keeps radius 0 and the others keep ``2r`` from it.
+
+Sliding along a wall
+    :func:`corral.plan_transport` with ``discs=`` such a result (planned by
+    :func:`corral.barrier_discs.plan_slide`) carries the cage by a
+    translation along one straight wall.  In the object's frame the robots'
+    discs and the wall discs of the cycle are fixed, so the guarantee above
+    holds at every pose where every wall disc still lies inside the
+    obstacles; the slide requires the wall discs on one line, the motion
+    parallel to it, and each wall disc's swept segment at distance ``>= r``
+    from the free space (inside the obstacles), the robots' discs grown by
+    ``r`` and the object clear of the obstacles along their swept paths.
+    A rotation, a motion off the wall or a cage closed by two walls (a
+    corner) cannot slide: :class:`~corral.errors.InvalidParameterError`
+    naming ``goal`` or ``discs``.
 
 The object at its pose must not overlap an obstacle, and no robot disc may
 overlap one: such a scene is an error (:class:`~corral.errors.InvalidParameterError`
@@ -314,6 +356,8 @@ def _judge(shape, robots, radius, obstacles, subset, tolerance):
     if len(X) < 3:  # no closing cycle with the walls: the robots' own verdict
         X = P
     res = capture(A, X, r, subset=subset, tolerance=tol, order="given")
+    if not res and X is not P:
+        res, X = _repaired(A, P, X, r, subset, tol, res)
     if not res and res.reason == "not-convex" and len(X) > 3:
         # fewer barriers can only free the object less: the cycle's convex-hull
         # elements, in cycle order, are a cycle of barriers too
@@ -325,6 +369,27 @@ def _judge(shape, robots, radius, obstacles, subset, tolerance):
     n_walls = len(X) - len(P) if X is not P else 0
     return replace(res, detail=f"{res.detail} [cycle of {len(P)} robots and {n_walls} wall "
                               f"discs inside {len(polys)} obstacles]"), X
+
+
+def _repaired(A, P: np.ndarray, X: np.ndarray, r: float, subset, tol, res):
+    """The cycle with the wall discs dropped that end a gap at a robot and fail
+    the surrounding rule there, one at a time, while that helps; a sub-cycle of
+    barriers that captures proves the capture (fewer barriers free the object
+    less).  Returns the last verdict and its cycle, or ``res`` and ``X``."""
+    from .capture import check_capture as capture
+
+    first = (res, X)
+    robot = np.array([(P == x).all(1).any() for x in X])
+    while not res and res.reason == "not-surrounding" and res.index is not None \
+            and len(X) > 3:
+        k = int(res.index)
+        a, b = k, (k + 1) % len(X)
+        if robot[a] == robot[b]:
+            break
+        drop = b if robot[a] else a
+        X, robot = np.delete(X, drop, axis=0), np.delete(robot, drop)
+        res = capture(A, X, r, subset=subset, tolerance=tol, order="given")
+    return (res, X) if res else first
 
 
 def _width(B: np.ndarray) -> float:

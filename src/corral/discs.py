@@ -1130,7 +1130,7 @@ def _certified(A: Shape, discs: _Discs, F: _Frame, subset) -> _Discs | None:
 
 def capturing_discs(shape, robots, radius, *, subset=None, maximal: bool = False,
                     tolerance=None, rng=0, max_iterations: int = 100,
-                    progress=None) -> CapturingDiscs:
+                    progress=None, obstacles=None, pose=None) -> CapturingDiscs:
     """Independent capturing discs for a formation.
 
     Parameters
@@ -1163,6 +1163,14 @@ def capturing_discs(shape, robots, radius, *, subset=None, maximal: bool = False
     progress : callable, optional
         ``progress(done, total)`` after each step of that search (maximal
         only), for a progress bar; nothing is printed.
+    obstacles : sequence of (m, 2) array_like, optional
+        Static obstacles (world coordinates) that close the cage together
+        with the robots: the discs of
+        :func:`corral.barrier_discs.capturing_discs` (a ``WallDiscs``;
+        ``shape`` and ``subset`` in the object's own coordinates, placed at
+        ``pose``; uniform discs only).
+    pose : (3,) array_like, optional
+        With ``obstacles``: the object's pose among them.
 
     Returns
     -------
@@ -1186,6 +1194,14 @@ def capturing_discs(shape, robots, radius, *, subset=None, maximal: bool = False
     >>> round(icd.min_radius, 4), icd.contains(icd.centers), icd.strategy
     (0.0869, True, None)
     """
+    if obstacles is not None and len(obstacles):
+        from .barrier_discs import capturing_discs as with_walls
+
+        return with_walls(shape, robots, radius, obstacles=obstacles, pose=pose,
+                          subset=subset, maximal=maximal, tolerance=tolerance)
+    if pose is not None:
+        raise InvalidParameterError("pose applies only with obstacles (the object's pose "
+                                    "among them)")
     A = as_shape(shape)
     source = robots if isinstance(robots, Formation) else None
     P = as_robots(robots.robots if source is not None else robots)

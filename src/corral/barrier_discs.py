@@ -1,0 +1,355 @@
+"""Capturing discs and the wall slide for cages closed by walls.
+
+The rule and its proof are in :mod:`corral.barriers` ("Capturing discs with
+walls", "Sliding along a wall"); this module computes them.
+
+:func:`capturing_discs` reads the rows of the disc guarantee of
+:mod:`corral.discs` (``_frame``, ``_constraints``: rules b, c, d, o, e for
+fixed centers, every coefficient ``>= 0``) for the cycle of robots and wall
+discs, with the radii of the wall discs fixed at 0, and takes the largest
+common robot radius they allow itself: the public uniform discs cannot take
+a per-disc cap of 0, and their rule d would refuse the collinear wall discs
+of a straight wall.  :func:`plan_slide` carries such a cage along one
+straight wall.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ._checks import as_bool, as_radius, as_robots
+from .errors import InfeasibleError, InvalidParameterError
+
+__all__ = ["WallDiscs", "capturing_discs"]
+
+# relative shrink of the largest radius the rows allow, before it is certified
+_HAIR = 1e-9
+# bisection rounds of the radius of discs moved out along the bisectors
+_ROUNDS = 48
+# wall discs of a slide are collinear when their distance to the fitted line is
+# below this fraction of W + 2r ...
+_STRAIGHT = 1e-9
+# ... and the slide runs along that line when its direction's sine is below this
+_PARALLEL = 1e-9
+
+
+@dataclass(frozen=True, eq=False)
+class WallDiscs:
+    """Capturing discs of a cage closed by robots and walls (:func:`capturing_discs`).
+
+    Every choice of robot centers inside the discs, together with the fixed
+    wall discs, passes :func:`corral.check_capture` in the recorded cycle
+    order, and no robot inside its disc overlaps an obstacle, the object or
+    another robot.  ``bool(discs)`` is always true.  Arrays are read-only.
+
+    Attributes
+    ----------
+    centers : (n, 2) float array
+        Disc centers of the robots (world coordinates), in the order given.
+    radii : (n,) float array
+        Disc radii (``>= 0``).
+    robots : (n, 2) float array
+        The robots the discs were built from.
+    radius : float
+        The robot radius ``r`` (also the radius of the wall discs).
+    subset : (k, 2) float array
+        The convex subset ``B`` (world coordinates).
+    shape : Shape
+        The object at its pose (world coordinates).
+    width : float
+        ``W``, the width of ``B``.
+    walls : (m, 2) float array
+        Centers of the wall discs of the cycle (inside the obstacles; they
+        never move: radius 0 as capturing discs).
+    cycle : (n' + m,) int array
+        The cycle, counter-clockwise, as indices into ``[centers; walls]``
+        (robot ``i`` is ``i``, wall disc ``j`` is ``n + j``).  Robots left
+        out of it (inside the hull of the cycle) have radius 0.
+    obstacles : tuple of (k, 2) float arrays
+        The obstacles, world coordinates.
+    pose : (3,) float array
+        The object's pose among them.
+    maximal : bool
+        Always False (uniform discs).
+    strategy, clearance
+        As for :class:`corral.CapturingDiscs` (from a Formation), else None.
+    """
+
+    centers: np.ndarray
+    radii: np.ndarray
+    robots: np.ndarray
+    radius: float
+    subset: np.ndarray = field(repr=False)
+    shape: object = field(default=None, repr=False)
+    width: float = 0.0
+    walls: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+    cycle: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
+    obstacles: tuple = field(default=(), repr=False)
+    pose: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    maximal: bool = False
+    strategy: str | None = None
+    clearance: float | None = None
+
+    def __post_init__(self) -> None:
+        from ._checks import freeze
+
+        freeze(self)
+
+    def __bool__(self) -> bool:
+        return True
+
+    @property
+    def min_radius(self) -> float:
+        """The smallest robot disc radius."""
+        return float(self.radii.min()) if len(self.radii) else 0.0
+
+    def contains(self, positions):
+        """Whether robot centers (n, 2) or (k, n, 2) lie in their discs."""
+        from .discs import CapturingDiscs
+
+        return CapturingDiscs.contains(self, positions)
+
+    def sample(self, k: int, rng=0) -> np.ndarray:
+        """``k`` random robot choices, uniform in the discs: (k, n, 2)."""
+        from .discs import CapturingDiscs
+
+        return CapturingDiscs.sample(self, k, rng)
+
+    def full_cycle(self, positions) -> np.ndarray:
+        """The cycle's centers for robot centers ``positions`` (n, 2) or (k, n, 2):
+        the robots there and the wall discs fixed, in cycle order."""
+        P = np.asarray(positions, dtype=np.float64)
+        if P.shape[-2:] != self.centers.shape or P.ndim not in (2, 3):
+            raise InvalidParameterError(
+                f"positions must have shape ({len(self.centers)}, 2) or "
+                f"(k, {len(self.centers)}, 2), got {P.shape}")
+        W = np.broadcast_to(self.walls, P.shape[:-2] + self.walls.shape)
+        return np.concatenate([P, W], axis=-2)[..., self.cycle, :]
+
+    def captures(self, positions, tolerance=None):
+        """:func:`corral.check_capture` of the cycle (robots at ``positions``,
+        the wall discs fixed), in cycle order: a bool, or (k,) bools."""
+        from .capture import check_capture_batch
+
+        X = self.full_cycle(positions)
+        out = check_capture_batch(self.shape, X.reshape(-1, *X.shape[-2:]), self.radius,
+                                  subset=self.subset, tolerance=tolerance, order="given")
+        return bool(out[0]) if X.ndim == 2 else out
+
+    def to_dict(self) -> dict:
+        """Plain-JSON form (with the walls, the cycle, the obstacles and the pose)."""
+        return {
+            "maximal": False,
+            "strategy": self.strategy,
+            "clearance": None if self.clearance is None else float(self.clearance),
+            "radius": float(self.radius),
+            "shape": self.shape.to_dict(),
+            "width": float(self.width),
+            "min_radius": self.min_radius,
+            "centers": self.centers.tolist(),
+            "radii": self.radii.tolist(),
+            "robots": np.asarray(self.robots).tolist(),
+            "subset": np.asarray(self.subset).tolist(),
+            "walls": self.walls.tolist(),
+            "cycle": self.cycle.tolist(),
+            "obstacles": [np.asarray(o).tolist() for o in self.obstacles],
+            "pose": self.pose.tolist(),
+        }
+
+
+# ----------------------------------------------------------------------------- discs
+
+
+def _allowed_rows(R, mobile: np.ndarray) -> np.ndarray:
+    """The largest common robot radius each row of ``R`` allows when the wall
+    discs keep radius 0: ``b / (sum of the robots' coefficients)``; a row with
+    no robot among its discs is fixed, checked by the capture of the centers
+    (inf); a row whose robot coefficients are 0 holds or fails as ``0 <= b``."""
+    used = R.idx >= 0
+    part = used & mobile[np.maximum(R.idx, 0)]
+    s = np.where(part, R.coef, 0.0).sum(1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        a = np.where(s > 0, R.b / np.where(s > 0, s, 1.0), np.where(R.b >= 0, np.inf, -np.inf))
+    return np.where(part.any(1), a, np.inf)
+
+
+class _Cycle:
+    """The cycle of robots and wall discs, counter-clockwise, and what bounds
+    its robots' common disc radius besides the rows: the obstacles and the
+    robots left out of the cycle."""
+
+    def __init__(self, A, X, mobile, extra, r, union, F):
+        self.A, self.X, self.mobile, self.extra, self.r = A, X, mobile, extra, r
+        self.union, self.F = union, F
+        self.contact = F.tol.disc_contact * F.D
+
+    def allowance(self, C: np.ndarray) -> float:
+        """The largest common radius of the robots' discs about C (the cycle's
+        centers, world coordinates; walls as in ``X``)."""
+        import shapely
+
+        from .discs import _OPTION_TWO_BLOCKS, _constraints
+
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            cons = _constraints(self.F, np.ascontiguousarray(C - self.F.origin))
+            n = len(C)
+            common = _allowed_rows(cons.common, self.mobile)
+            one = np.full(n, np.inf)
+            np.minimum.at(one, cons.one_owner, _allowed_rows(cons.one, self.mobile))
+            two = np.full(n, -np.inf)
+            if len(cons.two_gaps):
+                two[cons.two_gaps] = _allowed_rows(cons.two, self.mobile).reshape(
+                    -1, _OPTION_TWO_BLOCKS).min(1)
+        t = min(float(common.min(initial=np.inf)), float(np.maximum(one, two).min()))
+        M = C[self.mobile]
+        walls = shapely.distance(self.union, shapely.points(M)) - self.r - self.contact
+        t = min(t, float(walls.min(initial=np.inf)))
+        if len(self.extra):
+            d = np.hypot(*(M[:, None] - self.extra[None]).transpose(2, 0, 1))
+            t = min(t, float((d - 2 * self.r - self.contact).min()))
+        return -np.inf if np.isnan(t) else t
+
+    def moved(self, t: float) -> np.ndarray:
+        """The centers with every robot moved out by ``t`` along its bisector."""
+        from .discs import _bisectors
+
+        u = _bisectors(self.X)
+        return self.X + t * u * self.mobile[:, None]
+
+
+def _largest(cyc: _Cycle) -> tuple[np.ndarray, float]:
+    """Disc centers and the common robot radius: discs about the robots, or
+    (Sudsang's uniform discs) touching them from outside, whichever is larger."""
+    best_C, best_t = cyc.X, cyc.allowance(cyc.X)
+    D = cyc.F.D
+    lo, hi = 0.0, 0.5 * D  # the gap rows keep every common radius below (W + 2r) / 2
+    if cyc.allowance(cyc.moved(hi)) >= hi:
+        lo = hi
+    for _ in range(_ROUNDS):
+        if hi - lo <= 1e-7 * max(lo, 1e-6 * D):
+            break
+        mid = 0.5 * (lo + hi)
+        if cyc.allowance(cyc.moved(mid)) >= mid:
+            lo = mid
+        else:
+            hi = mid
+    if lo > best_t:
+        best_C, best_t = cyc.moved(lo), lo
+    return best_C, best_t
+
+
+def capturing_discs(shape, robots, radius, *, obstacles, pose=None, subset=None,
+                    maximal: bool = False, tolerance=None) -> WallDiscs:
+    """Independent capturing discs of robots that capture an object together with walls.
+
+    See :mod:`corral.barriers` ("Capturing discs with walls") for the rule
+    and its proof: the wall discs of the cycle are robots with discs of
+    radius 0, the guarantee of :mod:`corral.discs` holds for every part of
+    the cycle that a robot takes part in, and every disc keeps its robot
+    clear of the obstacles.
+
+    Parameters
+    ----------
+    shape : array_like, shapely.Polygon or Shape
+        The object in its own coordinates (placed at ``pose``).
+    robots : (n, 2) array_like or Formation
+        Robot centers, world coordinates (any order); a Formation (e.g. of
+        :func:`corral.formation` with ``obstacles``) also gives its subset,
+        strategy and clearance.
+    radius : float
+        Robot radius ``r``.
+    obstacles : sequence of (m, 2) array_like or shapely polygons
+        Static obstacles, world coordinates.
+    pose : (3,) array_like, optional
+        The object's pose among them (default ``(0, 0, 0)``: ``shape`` is in
+        world coordinates).
+    subset : (k, 2) array_like, optional
+        Convex subset ``B``, in the object's own coordinates (a Formation's
+        subset is already in world coordinates).
+    maximal : bool
+        Must be False: only uniform discs exist with walls.
+    tolerance : Tolerance or float, optional
+
+    Returns
+    -------
+    WallDiscs
+
+    Raises
+    ------
+    InfeasibleError
+        The robots and walls do not capture the object.
+    InvalidParameterError
+        A bad argument (the message names it), a robot or the object
+        overlapping an obstacle, or ``maximal=True``.
+
+    Examples
+    --------
+    >>> floor = [[-1, -1], [3, -1], [3, 0], [-1, 0]]
+    >>> side = [[-1, -1], [0, -1], [0, 3], [-1, 3]]
+    >>> sq = [[0, 0], [1, 0], [1, 1], [0, 1]]
+    >>> d = capturing_discs(sq, [[1.55, 1.0], [1.0, 1.55]], 0.1, obstacles=[floor, side],
+    ...                     pose=(0.05, 0.05, 0.0))
+    >>> len(d.walls) > 0, d.min_radius > 0.01, bool(d.captures(d.centers))
+    (True, True, True)
+    """
+    import shapely
+
+    from ._geometry import signed_area
+    from .barriers import _judge, _polygons
+    from .capture import check_capture
+    from .discs import _frame
+    from .formation import Formation
+    from .shapes import as_pose, as_shape, transform_points
+    from .tolerance import as_tolerance
+
+    if as_bool(maximal, "maximal"):
+        raise InvalidParameterError("maximal must be False with obstacles: only uniform discs "
+                                    "are computed for a cage closed by walls")
+    q = as_pose((0.0, 0.0, 0.0) if pose is None else pose)
+    A = as_shape(shape).moved(q)
+    source = robots if isinstance(robots, Formation) else None
+    P = as_robots(source.robots if source is not None else robots)
+    if subset is not None:
+        B = transform_points(np.asarray(subset, dtype=np.float64), q)
+    else:
+        B = None if source is None else np.asarray(source.subset, dtype=np.float64)
+    r = as_radius(radius)
+    tol = as_tolerance(tolerance)
+    polys = _polygons(obstacles)
+    if not polys:
+        raise InvalidParameterError("obstacles must hold at least one polygon "
+                                    "(without walls use corral.capturing_discs)")
+    res, X = _judge(A, P, r, polys, B, tol)
+    if not res:
+        raise InfeasibleError("the robots and walls do not capture the object "
+                              f"({res.reason}: {res.detail})")
+    n = len(P)
+    kind = np.array([int(np.flatnonzero((P == x).all(1))[0]) if (P == x).all(1).any() else -1
+                     for x in X], dtype=np.int64)
+    walls = X[kind < 0]
+    cycle = np.where(kind >= 0, kind, n + np.cumsum(kind < 0) - 1)
+    if signed_area(X) < 0:
+        X, kind, cycle = X[::-1], kind[::-1], cycle[::-1]
+    cap = check_capture(A, X, r, subset=B, tolerance=tol, order="given")
+    if not cap:  # pragma: no cover - the cycle was judged so
+        raise InfeasibleError(f"the cycle of robots and walls does not capture ({cap.reason})")
+    mobile = kind >= 0
+    extra = P[np.setdiff1d(np.arange(n), kind[mobile])]
+    cyc = _Cycle(A, np.ascontiguousarray(X), mobile, extra, r, shapely.union_all(polys),
+                 _frame(A, cap, r, tol))
+    C, t = _largest(cyc)
+    rho = max(t * (1 - _HAIR), 0.0)
+    if rho == 0.0 or not check_capture(A, C, r, subset=B, tolerance=tol, order="given"):
+        C, rho = X, max(cyc.allowance(X) * (1 - _HAIR), 0.0)
+    centers, radii = P.copy(), np.zeros(n)
+    centers[kind[mobile]] = C[mobile]
+    radii[kind[mobile]] = rho
+    return WallDiscs(centers=centers, radii=radii, robots=P, radius=r,
+                     subset=np.asarray(cap.subset, dtype=np.float64), shape=A,
+                     width=float(cap.width), walls=np.ascontiguousarray(walls),
+                     cycle=np.ascontiguousarray(cycle), obstacles=tuple(
+                         np.asarray(g.exterior.coords)[:-1] for g in polys),
+                     pose=q, strategy=None if source is None else source.strategy,
+                     clearance=None if source is None else float(source.clearance))

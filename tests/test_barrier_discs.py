@@ -1,0 +1,171 @@
+"""Capturing discs of cages closed by walls, and the slide along a wall.
+
+Every robot choice inside the discs (corners of the disc product and random
+samples) must keep the capture with the walls, by the recorded cycle and by
+the independent check_capture(obstacles=), be cross-checked by the verifier
+on a few samples, and keep the robots clear of the obstacles.
+"""
+
+import itertools
+import json
+
+import numpy as np
+import pytest
+import shapely
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import corral
+from corral import barrier_discs
+from corral.errors import InfeasibleError, InvalidParameterError
+
+R = 0.1
+FLOOR = [[-1, -1], [3, -1], [3, 0], [-1, 0]]
+SIDE = [[-1, -1], [0, -1], [0, 3], [-1, 3]]
+LONG = [[-3, -1], [8, -1], [8, 0], [-3, 0]]
+UNIT = [[0, 0], [1, 0], [1, 1], [0, 1]]
+CORNER_POSE = (0.05, 0.05, 0.0)
+WALL_POSE = (0.0, 0.05, 0.0)
+
+
+def _corners(d, k=6):
+    """Every combination of k points on each robot's disc boundary (a rounding hair
+    inside): (k^n, n, 2)."""
+    a = 2 * np.pi * np.arange(k) / k
+    ring = np.c_[np.cos(a), np.sin(a)]
+    out = [d.centers + (1 - 1e-12) * d.radii[:, None] * ring[list(pick)]
+           for pick in itertools.product(range(k), repeat=len(d.centers))]
+    return np.array(out)
+
+
+def _check_choices(d, obstacles, choices, verify_some=0):
+    """Every choice captures with the walls (cycle and independent check), keeps
+    the robots off the obstacles and the object; the verifier finds no escape
+    from ``verify_some`` of them (about 5 s each)."""
+    union = shapely.union_all([shapely.Polygon(o) for o in obstacles])
+    assert d.contains(choices).all()
+    assert d.captures(choices).all()
+    for P in choices:
+        assert corral.check_capture(d.shape, P, d.radius, obstacles=obstacles), P
+    clear = shapely.distance(union, shapely.points(choices.reshape(-1, 2)))
+    assert clear.min() >= d.radius * (1 - 1e-9)
+    body = shapely.distance(d.shape.geometry, shapely.points(choices.reshape(-1, 2)))
+    assert body.min() >= d.radius * (1 - 1e-9)
+    for P in choices[:verify_some]:
+        v = corral.verify(d.shape, P, d.radius, obstacles=obstacles, max_slices=800)
+        assert v.status == "caged", v.detail  # never "escapes"; here proven
+
+
+def _corner():
+    return corral.capturing_discs(UNIT, [[1.55, 1.0], [1.0, 1.55]], R, obstacles=[FLOOR, SIDE],
+                                  pose=CORNER_POSE), [FLOOR, SIDE]
+
+
+def _wall():
+    f = corral.formation(UNIT, R, obstacles=[LONG], pose=WALL_POSE)
+    return corral.capturing_discs(UNIT, f, R, obstacles=[LONG], pose=WALL_POSE), [LONG]
+
+
+def _hexagon():
+    a = 2 * np.pi * np.arange(6) / 6 + 0.3
+    hexagon = 0.5 * np.c_[np.cos(a), np.sin(a)]
+    hexagon -= hexagon.min(0)  # in the corner's quadrant
+    f = corral.formation(hexagon, R, obstacles=[FLOOR, SIDE], pose=CORNER_POSE)
+    return corral.capturing_discs(hexagon, f, R, obstacles=[FLOOR, SIDE],
+                                  pose=CORNER_POSE), [FLOOR, SIDE]
+
+
+def test_two_robots_in_a_corner_get_discs_that_keep_the_capture():
+    d, _ = _corner()
+    assert isinstance(d, barrier_discs.WallDiscs) and len(d.walls) > 0
+    assert d.min_radius > 0.05  # the gap to the wall leaves 0.095
+    choices = np.concatenate([_corners(d, 8), d.sample(200, rng=1)])
+    _check_choices(d, [FLOOR, SIDE], choices)
+    # twice the radius breaks the guarantee: some corner choice no longer captures
+    big = barrier_discs.WallDiscs(**{**d.__dict__, "radii": 2 * np.asarray(d.radii)})
+    assert not big.captures(_corners(big, 8)).all()
+
+
+def test_a_square_against_a_wall():
+    d, _ = _wall()
+    assert len(d.radii) == 3 and d.min_radius > 0.01
+    choices = np.concatenate([_corners(d, 6), d.sample(100, rng=2)])
+    _check_choices(d, [LONG], choices)
+
+
+def test_a_convex_object_in_a_right_angle_corner():
+    d, _ = _hexagon()
+    assert d.min_radius > 0
+    choices = np.concatenate([_corners(d, 6), d.sample(100, rng=3)])
+    _check_choices(d, [FLOOR, SIDE], choices)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("scene", [_corner, _wall, _hexagon])
+def test_the_verifier_finds_no_escape_from_choices_in_the_discs(scene):
+    """Two choices per scene (a corner of the disc product, a random one)."""
+    d, obstacles = scene()
+    choices = np.concatenate([_corners(d, 4)[-1:], d.sample(1, rng=5)])
+    _check_choices(d, obstacles, choices, verify_some=2)
+
+
+def test_wall_discs_lie_inside_the_obstacles_and_to_dict_records_them():
+    d = corral.capturing_discs(UNIT, [[1.55, 1.0], [1.0, 1.55]], R, obstacles=[FLOOR, SIDE],
+                               pose=CORNER_POSE)
+    union = shapely.union_all([shapely.Polygon(FLOOR), shapely.Polygon(SIDE)])
+    assert shapely.contains_xy(union, *d.walls.T).all()
+    assert (shapely.distance(union.boundary, shapely.points(d.walls)) >= R * (1 - 1e-9)).all()
+    out = json.loads(json.dumps(d.to_dict()))
+    assert {"walls", "cycle", "obstacles", "pose", "shape"} <= set(out)
+    assert sorted(out["cycle"]) == list(range(2 + len(d.walls)))
+    X = d.full_cycle(d.centers)
+    assert bool(corral.check_capture(d.shape, X, R, order="given"))
+
+
+def test_bad_input_is_an_error_naming_the_argument():
+    robots = [[1.55, 1.0], [1.0, 1.55]]
+    with pytest.raises(InvalidParameterError, match="maximal"):
+        corral.capturing_discs(UNIT, robots, R, obstacles=[FLOOR, SIDE], pose=CORNER_POSE,
+                               maximal=True)
+    with pytest.raises(InvalidParameterError, match="pose applies only with obstacles"):
+        corral.capturing_discs(UNIT, robots, R, pose=CORNER_POSE)
+    with pytest.raises(InvalidParameterError, match=r"obstacles\[0\] must be a polygon"):
+        corral.capturing_discs(UNIT, robots, R, obstacles=[[[0, 0], [1, 1]]],
+                               pose=CORNER_POSE)
+    with pytest.raises(InvalidParameterError, match="robot 0 overlaps obstacles"):
+        corral.capturing_discs(UNIT, [[0.5, -0.02], [1.5, 1.5]], R, obstacles=[FLOOR],
+                               pose=CORNER_POSE)
+    with pytest.raises(InfeasibleError, match="do not capture"):
+        corral.capturing_discs(UNIT, robots, R, obstacles=[FLOOR], pose=CORNER_POSE)
+
+
+@settings(max_examples=8, deadline=None)
+@given(angle=st.floats(0, 2 * np.pi), k=st.integers(3, 7), seed=st.integers(0, 2**16))
+def test_random_walls_and_convex_objects(angle, k, seed):
+    """A random convex object beside a wall at a random angle: when the formation
+    against it closes, every sampled choice in the discs keeps the capture."""
+    rng = np.random.default_rng(seed)
+    t = np.sort(rng.uniform(0, 2 * np.pi, k))
+    body = np.c_[0.5 * np.cos(t), 0.5 * np.sin(t)] * rng.uniform(0.6, 1.2, (k, 1))
+    hull = shapely.Polygon(body).convex_hull
+    if hull.area < 0.05:
+        return
+    shape = np.asarray(hull.exterior.coords)[:-1]
+    c, s = np.cos(angle), np.sin(angle)
+    Rm = np.array([[c, -s], [s, c]])
+    # the wall below the object's lowest point, turned by `angle` about the origin
+    low = shape[:, 1].min() - 0.04
+    wall = np.array([[-4, low - 1], [4, low - 1], [4, low], [-4, low]]) @ Rm.T
+    pose = (0.0, 0.0, angle)
+    try:
+        f = corral.formation(shape, 0.05, obstacles=[wall], pose=pose)
+    except InfeasibleError:
+        return
+    d = corral.capturing_discs(shape, f, 0.05, obstacles=[wall], pose=pose)
+    choices = np.concatenate([d.centers[None], d.sample(30, rng=seed)])
+    assert d.captures(choices).all()
+    union = shapely.Polygon(wall)
+    assert shapely.distance(union, shapely.points(choices.reshape(-1, 2))).min() >= 0.05 * (
+        1 - 1e-9)
+    for P in choices[:6]:
+        assert corral.check_capture(d.shape, P, 0.05, obstacles=[wall])
