@@ -169,3 +169,67 @@ def test_random_walls_and_convex_objects(angle, k, seed):
         1 - 1e-9)
     for P in choices[:6]:
         assert corral.check_capture(d.shape, P, 0.05, obstacles=[wall])
+
+
+# ----------------------------------------------------------------------------- the slide
+
+
+def _tilted(angle):
+    """The long wall and the square against it, both turned by ``angle``."""
+    c, s = np.cos(angle), np.sin(angle)
+    Rm = np.array([[c, -s], [s, c]])
+    wall = np.asarray(LONG, float) @ Rm.T
+    pose = (*(Rm @ WALL_POSE[:2]), angle)
+    f = corral.formation(UNIT, R, obstacles=[wall], pose=pose)
+    d = corral.capturing_discs(UNIT, f, R, obstacles=[wall], pose=pose)
+    return d, wall, np.array(pose), Rm
+
+
+@pytest.mark.parametrize("angle", [0.0, 0.7])
+def test_a_square_slides_along_a_wall(angle):
+    d, wall, start, Rm = _tilted(angle)
+    goal = start + np.r_[Rm @ [2.0, 0.0], 0.0]
+    plan = corral.plan_transport(UNIT, goal, R, discs=d, start=start)
+    assert plan and plan.reason == "ok" and len(plan.walls) == len(d.walls)
+    check = plan.validate(samples=20)
+    assert check, check.detail
+    # independently: robots at sampled times capture with the walls at the pose in
+    # force, and stay off the wall
+    union = shapely.Polygon(wall)
+    for t in np.linspace(0, plan.duration, 9):
+        P = plan.robots_at(t)
+        A = plan.shape.moved(plan.pose_at(t))
+        assert corral.check_capture(A, P, R, obstacles=[wall])
+        assert shapely.distance(union, shapely.points(P)).min() >= R
+    assert np.allclose(plan.set_pose(plan.steps - 1), goal)
+    out = json.loads(json.dumps(plan.to_dict()))
+    assert len(out["walls"]) == len(d.walls) and out["wall_cycle"] == d.cycle.tolist()
+
+
+def test_a_slide_past_the_wall_end_fails_and_validate_catches_moved_walls():
+    d, wall, start, _ = _tilted(0.0)
+    off = corral.plan_transport(UNIT, (7.5, 0.05, 0.0), R, discs=d, start=start)
+    assert not off and off.reason == "no-path" and "leave the obstacles" in off.detail
+    plan = corral.plan_transport(UNIT, (1.0, 0.05, 0.0), R, discs=d, start=start)
+    assert plan
+    from dataclasses import replace
+
+    lifted = replace(plan, walls=np.asarray(plan.walls) + [0.0, 0.3])  # out of the wall
+    assert lifted.validate().reason == "discs-not-capturing"
+
+
+def test_what_cannot_slide_is_an_error_naming_the_argument():
+    d, wall, start, _ = _tilted(0.0)
+    with pytest.raises(InvalidParameterError, match="goal must keep the start's orientation"):
+        corral.plan_transport(UNIT, (1.0, 0.05, 0.3), R, discs=d, start=start)
+    with pytest.raises(InvalidParameterError, match="goal must lie along the wall"):
+        corral.plan_transport(UNIT, (1.0, 0.5, 0.0), R, discs=d, start=start)
+    with pytest.raises(InvalidParameterError, match="start must be the pose"):
+        corral.plan_transport(UNIT, (1.0, 0.05, 0.0), R, discs=d, start=(0.5, 0.05, 0.0))
+    with pytest.raises(InvalidParameterError, match="jam_free"):
+        corral.plan_transport(UNIT, (1.0, 0.05, 0.0), R, discs=d, start=start, jam_free=True)
+    with pytest.raises(InvalidParameterError, match="n must match"):
+        corral.plan_transport(UNIT, (1.0, 0.05, 0.0), R, discs=d, start=start, n=5)
+    corner, _ = _corner()
+    with pytest.raises(InvalidParameterError, match="discs: .*corner"):
+        corral.plan_transport(UNIT, (1.0, 0.05, 0.0), R, discs=corner, start=CORNER_POSE)

@@ -22,7 +22,7 @@ import numpy as np
 from ._checks import as_bool, as_radius, as_robots
 from .errors import InfeasibleError, InvalidParameterError
 
-__all__ = ["WallDiscs", "capturing_discs"]
+__all__ = ["WallDiscs", "capturing_discs", "plan_slide", "slide_captures"]
 
 # relative shrink of the largest radius the rows allow, before it is certified
 _HAIR = 1e-9
@@ -353,3 +353,303 @@ def capturing_discs(shape, robots, radius, *, obstacles, pose=None, subset=None,
                          np.asarray(g.exterior.coords)[:-1] for g in polys),
                      pose=q, strategy=None if source is None else source.strategy,
                      clearance=None if source is None else float(source.clearance))
+
+
+# ----------------------------------------------------------------------------- slide
+
+
+def _wall_line(walls: np.ndarray, D: float) -> np.ndarray:
+    """The unit direction of the straight wall the wall discs lie on, or an
+    error naming ``discs`` when they do not lie on one line."""
+    if len(walls) < 2:
+        raise InvalidParameterError(
+            f"discs: the cage has {len(walls)} wall disc(s); a slide needs a cage closed by "
+            "one straight wall (two wall discs or more)")
+    c = walls.mean(0)
+    _, _, vt = np.linalg.svd(walls - c)
+    u = vt[0]
+    off = np.abs((walls - c) @ np.array([-u[1], u[0]]))
+    if off.max() > _STRAIGHT * D:
+        raise InvalidParameterError(
+            "discs: the cage is closed by wall discs that are not on one straight wall (a "
+            f"corner? they lie up to {off.max():.3g} off their line): it cannot slide")
+    return u
+
+
+def _swept_clear(union, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Distance of the segments a[i] -> b[i] (k, 2) to ``union``: (k,)."""
+    import shapely
+
+    segs = shapely.linestrings(np.stack([a, b], 1))
+    return shapely.distance(union, segs)
+
+
+def _walls_inside(union, walls: np.ndarray, delta: np.ndarray, r: float) -> np.ndarray:
+    """Which wall discs stay inside ``union`` while their centers move by
+    ``delta``: the swept segment inside it, ``r`` or more from its boundary."""
+    import shapely
+
+    segs = shapely.linestrings(np.stack([walls, walls + delta], 1))
+    deep = shapely.distance(union.boundary, segs) >= r * (1 - 1e-12)
+    return deep & shapely.contains(union, segs)
+
+
+def _object_swept(A, delta: np.ndarray):
+    """The region the polygon ``A`` (world) sweeps under the translation ``delta``."""
+    import shapely
+
+    X = A.exterior
+    Y = np.roll(X, -1, axis=0)
+    quads = [shapely.Polygon(np.array([p, q, q + delta, p + delta])).convex_hull
+             for p, q in zip(X, Y)]
+    return shapely.union_all([A.geometry, shapely.Polygon(X + delta), *quads])
+
+
+def _step_failure(plan, tol):
+    """The first ICD set (index, why) at which the capture with the walls fails,
+    checked at the set's pose with the robots at both ends of its step, by
+    :func:`corral.check_capture` with the plan's obstacles; or None."""
+    from .barriers import check_capture as with_walls
+
+    obstacles = list(plan.obstacles)
+    for k in range(plan.steps):
+        q = plan.set_pose(k)
+        A = plan.shape.moved(q)
+        for P in plan._waypoints(np.array([k, k + 1])):
+            res = with_walls(A, P, plan.radius, obstacles=obstacles,
+                             subset=_moved_points(plan.subset, q), tolerance=tol)
+            if not res:
+                return k, f"{res.reason}: {res.detail}"
+    return None
+
+
+def _moved_points(X, q):
+    from .shapes import transform_points
+
+    return transform_points(np.asarray(X, dtype=np.float64), q)
+
+
+def _own_subset(A0, sub: np.ndarray) -> np.ndarray:
+    """The subset in the object's own coordinates: the default subset of ``A0``
+    itself when ``sub`` is that one moved back (rounding would put it a hair
+    outside the object), else ``sub``."""
+    from .capture import resolve_subset
+
+    own = np.asarray(resolve_subset(A0.filled, None), dtype=np.float64)
+    size = max(1.0, float(np.abs(A0.exterior).max()))
+    if own.shape == sub.shape:
+        gap = np.hypot(*(own[:, None] - sub[None]).transpose(2, 0, 1)).min(0)
+        if gap.max() <= _STRAIGHT * size:  # the same vertices (maybe from another one)
+            return own
+    return sub
+
+
+def slide_captures(plan, k: int, rng, tol) -> bool:
+    """:meth:`corral.TransportPlan.validate`'s capture check of a slide: ``k``
+    random robot choices inside the discs (half on their boundaries) and the
+    centers pass :func:`corral.check_capture` in the cycle with the fixed wall
+    discs; every wall disc stays inside the obstacles along the path; and the
+    robots at every step boundary capture with the walls at every set's pose
+    (:func:`corral.check_capture` with ``obstacles``)."""
+    import shapely
+
+    from .capture import check_capture_batch
+
+    n = len(plan.disc_radii)
+    ang = rng.uniform(0, 2 * np.pi, (k, n))
+    rad = plan.disc_radii * np.sqrt(rng.uniform(0, 1, (k, n)))
+    rad[: k // 2] = plan.disc_radii
+    P = plan.disc_centers + np.stack([rad * np.cos(ang), rad * np.sin(ang)], -1)
+    P = np.concatenate([plan.disc_centers[None], P])
+    W = np.broadcast_to(plan.walls, (len(P), *plan.walls.shape))
+    X = np.concatenate([P, W], axis=1)[:, plan.wall_cycle]
+    if not check_capture_batch(plan.shape, X, plan.radius, subset=plan.subset, tolerance=tol,
+                               order="given").all():
+        return False
+    union = shapely.union_all([shapely.Polygon(o) for o in plan.obstacles])
+    for a, b in zip(plan.path[:-1], plan.path[1:]):
+        if a[2] != b[2]:
+            return False  # a slide never turns
+        w = _moved_points(plan.walls, a)
+        if not _walls_inside(union, w, b[:2] - a[:2], plan.radius).all():
+            return False
+    return _step_failure(plan, tol) is None
+
+
+def plan_slide(shape, goal, radius, *, discs, n=None, start=(0.0, 0.0, 0.0), obstacles=(),
+               speed: float = 1.0, subset=None, clearance: float = 0.0, tolerance=None,
+               progress=None, jam_free=None):
+    """Carry a cage closed by a straight wall to ``goal`` by sliding along the wall.
+
+    :func:`corral.plan_transport` calls this when ``discs`` is a
+    :class:`WallDiscs`.  The object translates from ``start`` (the pose the
+    discs were built at) to ``goal`` along the wall; the robots' discs and
+    the wall discs of the cycle move with it (see :mod:`corral.barriers`,
+    "Sliding along a wall").  Checked before the plan is returned: every
+    wall disc stays inside the obstacles over the whole translation, the
+    robots' discs grown by ``r`` and the object stay farther than
+    ``clearance`` from the obstacles along their swept paths, and at every
+    ICD set the robots at both ends of its step capture the object with the
+    walls (:func:`corral.check_capture` with ``obstacles``).
+    :meth:`corral.TransportPlan.validate` checks it all again.
+
+    Parameters
+    ----------
+    shape, goal, radius, start, speed, clearance, tolerance, progress
+        As for :func:`corral.plan_transport`.
+    discs : WallDiscs
+        The cage, from :func:`corral.capturing_discs` with ``obstacles``.
+    n : int, optional
+        Must match the robots of ``discs``.
+    obstacles : sequence of (k, 2) polygons
+        Default the obstacles of ``discs``.
+    subset : None
+        The discs carry their subset.
+    jam_free : None or False
+        Jam-free plans are not available with walls.
+
+    Returns
+    -------
+    TransportPlan
+        Falsy with reason ``"no-path"`` when a wall disc would leave the
+        obstacles or the cage footprint meet them, ``"discs-do-not-capture"``
+        when a step fails the capture with the walls, ``"path-too-long"``
+        beyond :data:`corral.transport.MAX_STEPS` sets.
+
+    Raises
+    ------
+    InvalidParameterError
+        ``goal`` turns or leaves the wall's direction, ``start`` is not
+        ``discs.pose``, ``discs`` is not closed by one straight wall, or
+        ``n``, ``subset``, ``jam_free``, ``shape``, ``radius`` disagree with
+        the discs.
+
+    Examples
+    --------
+    >>> import corral
+    >>> wall = [[-3, -1], [8, -1], [8, 0], [-3, 0]]
+    >>> sq = [[0, 0], [1, 0], [1, 1], [0, 1]]
+    >>> f = corral.formation(sq, 0.1, obstacles=[wall], pose=(0, 0.05, 0))
+    >>> d = corral.capturing_discs(sq, f, 0.1, obstacles=[wall], pose=(0, 0.05, 0))
+    >>> plan = corral.plan_transport(sq, (2.0, 0.05, 0.0), 0.1, discs=d, start=(0, 0.05, 0))
+    >>> bool(plan), bool(plan.validate())
+    (True, True)
+    """
+    import time
+
+    import shapely
+
+    from . import transport as tp
+    from ._checks import as_int, as_nonnegative, as_positive
+    from .shapes import as_pose, as_shape, transform_points
+    from .tolerance import as_tolerance
+
+    clock = time.perf_counter()
+    if not isinstance(discs, WallDiscs):
+        raise InvalidParameterError(f"discs must be a WallDiscs, got {type(discs).__name__}")
+    A0 = as_shape(shape)
+    r = as_radius(radius)
+    tol = as_tolerance(tolerance)
+    q_s, q_g = as_pose(start, name="start"), as_pose(goal, name="goal")
+    speed = as_positive(speed, "speed")
+    clearance = as_nonnegative(clearance, "clearance")
+    if progress is not None and not callable(progress):
+        raise InvalidParameterError(f"progress must be callable, got {progress!r}")
+    if n is not None and as_int(n, "n", low=1) != len(discs.radii):
+        raise InvalidParameterError(f"n must match the {len(discs.radii)} discs given, got {n}")
+    if subset is not None:
+        raise InvalidParameterError("subset must be None with a WallDiscs: the discs carry "
+                                    "the subset they capture through")
+    if jam_free:
+        raise InvalidParameterError("jam_free is not available for a cage closed by walls "
+                                    "(the rattle region is proven with robots only)")
+    if r != discs.radius:
+        raise InvalidParameterError(f"radius must be the discs' robot radius {discs.radius:g}, "
+                                    f"got {r:g}")
+    scale = max(1.0, float(np.abs(q_s[:2]).max()), float(np.abs(q_g[:2]).max()))
+    margin = tol.margin(scale)
+    if not (np.abs(q_s[:2] - discs.pose[:2]).max() <= margin
+            and abs(tp._wrap(q_s[2] - discs.pose[2])) <= tol.angle):
+        raise InvalidParameterError(
+            f"start must be the pose the discs were built at, discs.pose = "
+            f"{discs.pose.tolist()}, got {q_s.tolist()}")
+    if np.abs(A0.moved(q_s).exterior - discs.shape.exterior).max(initial=0.0) > margin \
+            or A0.n_vertices != discs.shape.n_vertices:
+        raise InvalidParameterError("shape must be the object the discs were built for")
+    if abs(tp._wrap(q_g[2] - q_s[2])) > tol.angle:
+        raise InvalidParameterError(
+            f"goal must keep the start's orientation {q_s[2]:.6g}: a cage closed by a wall "
+            f"only slides along it (got {q_g[2]:.6g})")
+    D = discs.width + 2 * r
+    obs = tp._as_obstacles(obstacles if obstacles is not None and len(obstacles)
+                           else discs.obstacles)
+    union = shapely.union_all([shapely.Polygon(o) for o in obs])
+    u = _wall_line(discs.walls, D)
+    delta = q_g[:2] - q_s[:2]
+    shift = float(np.hypot(*delta))
+    if shift > 0 and abs(float(u[0] * delta[1] - u[1] * delta[0])) > _PARALLEL * shift:
+        raise InvalidParameterError(
+            f"goal must lie along the wall from the start (direction ({u[0]:.6g}, "
+            f"{u[1]:.6g})): a cage closed by a wall only slides along it")
+    goal_ = np.array([q_g[0], q_g[1], q_s[2]])
+    path = np.array([q_s, goal_])
+    back = (-q_s[0], -q_s[1], 0.0)  # world -> object coordinates (then unturned)
+    turn = (0.0, 0.0, -q_s[2])
+    centers = transform_points(transform_points(discs.centers, back), turn)
+    walls = transform_points(transform_points(discs.walls, back), turn)
+    sub = _own_subset(A0, transform_points(transform_points(discs.subset, back), turn))
+    rho = np.array(discs.radii, dtype=np.float64)
+
+    def fail(reason, detail):
+        return tp.TransportPlan(
+            success=False, reason=reason, detail=detail, shape=A0, radius=r, start=q_s,
+            goal=q_g, path=np.empty((0, 3)), segment_steps=np.empty(0, np.int64),
+            times=np.empty(0), disc_centers=centers, disc_radii=rho, subset=sub,
+            goal_error=np.array([np.inf, np.inf]), obstacles=obs, clearance=clearance,
+            speed=speed, tolerance=tol, planner_seed=0, planner_iterations=0,
+            planning_time=time.perf_counter() - clock, ompl_time=0.0, walls=walls,
+            wall_cycle=np.array(discs.cycle))
+
+    inside = _walls_inside(union, discs.walls, delta, r)
+    if not inside.all():
+        k = int(np.flatnonzero(~inside)[0])
+        return fail("no-path", f"wall disc {k} of the cage would leave the obstacles on the "
+                               "way: the wall ends before the goal")
+    room = _swept_clear(union, discs.centers, discs.centers + delta) - rho - r
+    if not room.min() > clearance:
+        k = int(np.argmin(room))
+        return fail("no-path", f"disc {k} grown by r comes {room[k]:.6g} from the obstacles "
+                               f"on the way (clearance {clearance:.6g} required)")
+    body = float(shapely.distance(union, _object_swept(discs.shape, delta)))
+    if not body > clearance:
+        return fail("no-path", f"the object comes {body:.6g} from the obstacles on the way "
+                               f"(clearance {clearance:.6g} required)")
+    if shift > 0 and not rho.min() > 0:
+        return fail("no-path", f"disc {int(np.argmin(rho))} has radius 0: the cage cannot "
+                               "move (consecutive ICD sets would not overlap)")
+    steps = tp._segment_steps(path, centers, rho)
+    if not float(steps.sum()) + 1 <= tp.MAX_STEPS:
+        return fail("path-too-long", f"the slide needs {float(steps.sum()) + 1:.4g} ICD "
+                                     f"sets, more than MAX_STEPS = {tp.MAX_STEPS}")
+    steps = steps.astype(np.int64)
+    report = (lambda done, total: progress(done, total, tp._BUILDING)) if progress else (
+        lambda done, total: None)
+    times = tp._schedule(path, steps, centers, speed, report)
+    plan = tp.TransportPlan(
+        success=True, reason="ok",
+        detail=(f"{int(steps.sum()) + 1} ICD sets of {len(rho)} discs and {len(walls)} wall "
+                f"discs slide the object {shift:.6g} along the wall in time "
+                f"{float(times[-1]):.6g}"),
+        shape=A0, radius=r, start=q_s, goal=q_g, path=path, segment_steps=steps, times=times,
+        disc_centers=centers, disc_radii=rho, subset=sub,
+        goal_error=np.array(tp._pose_error(path[-1], q_g)), obstacles=obs,
+        clearance=clearance, speed=speed, tolerance=tol, planner_seed=0,
+        planner_iterations=0, planning_time=0.0, ompl_time=0.0, walls=walls,
+        wall_cycle=np.array(discs.cycle))
+    failed = _step_failure(plan, tol)
+    if failed is not None:
+        return fail("discs-do-not-capture", f"at ICD set {failed[0]} the robots and walls do "
+                                            f"not capture the object ({failed[1]})")
+    from dataclasses import replace
+
+    return replace(plan, planning_time=time.perf_counter() - clock)

@@ -302,6 +302,12 @@ class TransportPlan:
     min_rattle_clearance : float
         Smallest distance of the rattle region from the obstacles over the
         whole motion (inf without obstacles, nan when not jam-free).
+    walls : (m, 2) float array
+        For a cage closed by walls (:func:`corral.barrier_discs.plan_slide`):
+        the wall discs of its cycle in object coordinates, radius ``r``,
+        fixed in the cage (empty otherwise).
+    wall_cycle : (n + m,) int array
+        That cycle, as indices into ``[disc_centers; walls]`` (empty otherwise).
     """
 
     success: bool
@@ -330,6 +336,8 @@ class TransportPlan:
     rattle: np.ndarray = field(default_factory=lambda: np.empty((0, 2)), repr=False)
     rattle_radius: float = 0.0
     min_rattle_clearance: float = float("nan")
+    walls: np.ndarray = field(default_factory=lambda: np.empty((0, 2)), repr=False)
+    wall_cycle: np.ndarray = field(default_factory=lambda: np.empty(0, np.int64), repr=False)
 
     def __post_init__(self) -> None:
         freeze(self)
@@ -658,6 +666,10 @@ class TransportPlan:
     def _discs_capture(self, k: int, rng: np.random.Generator, tol: Tolerance) -> bool:
         """Whether ``k`` random robot choices inside the discs (half of them on
         the disc boundaries), and the centers, all capture the object."""
+        if len(self.walls):  # a cage closed by walls: its cycle, and every step
+            from .barrier_discs import slide_captures
+
+            return slide_captures(self, k, rng, tol)
         n = len(self.disc_radii)
         ang = rng.uniform(0, 2 * np.pi, (k, n))
         rad = self.disc_radii * np.sqrt(rng.uniform(0, 1, (k, n)))
@@ -698,6 +710,8 @@ class TransportPlan:
             "rattle": self.rattle.tolist(),
             "rattle_radius": float(self.rattle_radius),
             "min_rattle_clearance": float(self.min_rattle_clearance),
+            "walls": self.walls.tolist(),
+            "wall_cycle": self.wall_cycle.tolist(),
         }
 
 
@@ -1556,8 +1570,11 @@ def plan_transport(
         default the one the cage was built with (a
         :class:`~corral.discs.CapturingDiscs` carries it), else as in
         :func:`corral.check_capture`.
-    discs : (centers (n, 2), radii (n,)) or CapturingDiscs, optional
-        ICDs in object coordinates, radii ``>= 0``; default
+    discs : (centers (n, 2), radii (n,)), CapturingDiscs or WallDiscs, optional
+        ICDs in object coordinates, radii ``>= 0``; a
+        :class:`~corral.barrier_discs.WallDiscs` (a cage closed by walls,
+        from :func:`corral.capturing_discs` with ``obstacles``) is carried
+        by :func:`corral.barrier_discs.plan_slide` along its wall; default
         :func:`corral.best_cage`, the formation whose maximal ICDs are
         largest.  Given discs are checked before planning: their centers
         must pass :func:`corral.check_capture` and the discs corral's exact
@@ -1660,6 +1677,12 @@ def plan_transport(
     >>> bool(far), far.reason
     (False, 'path-too-long')
     """
+    if getattr(discs, "walls", None) is not None:
+        from .barrier_discs import plan_slide
+
+        return plan_slide(shape, goal, radius, discs=discs, n=n, start=start,
+                          obstacles=obstacles, speed=speed, subset=subset, clearance=clearance,
+                          tolerance=tolerance, progress=progress, jam_free=jam_free)
     clock = time.perf_counter()
     req = _request(shape, goal, radius, n=n, start=start, obstacles=obstacles, speed=speed,
                    subset=subset, discs=discs, clearance=clearance,
