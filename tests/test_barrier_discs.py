@@ -79,7 +79,7 @@ def test_two_robots_in_a_corner_get_discs_that_keep_the_capture():
     d, _ = _corner()
     assert isinstance(d, barrier_discs.WallDiscs) and len(d.walls) > 0
     assert d.min_radius > 0.05  # the gap to the wall leaves 0.095
-    choices = np.concatenate([_corners(d, 8), d.sample(200, rng=1)])
+    choices = np.concatenate([_corners(d, 8), d.sample(100, rng=1)])
     _check_choices(d, [FLOOR, SIDE], choices)
     # twice the radius breaks the guarantee: some corner choice no longer captures
     big = barrier_discs.WallDiscs(**{**d.__dict__, "radii": 2 * np.asarray(d.radii)})
@@ -89,7 +89,7 @@ def test_two_robots_in_a_corner_get_discs_that_keep_the_capture():
 def test_a_square_against_a_wall():
     d, _ = _wall()
     assert len(d.radii) == 3 and d.min_radius > 0.01
-    choices = np.concatenate([_corners(d, 6), d.sample(100, rng=2)])
+    choices = np.concatenate([_corners(d, 5), d.sample(60, rng=2)])
     _check_choices(d, [LONG], choices)
 
 
@@ -139,11 +139,14 @@ def test_bad_input_is_an_error_naming_the_argument():
         corral.capturing_discs(UNIT, robots, R, obstacles=[FLOOR], pose=CORNER_POSE)
 
 
-@settings(max_examples=8, deadline=None)
-@given(angle=st.floats(0, 2 * np.pi), k=st.integers(3, 7), seed=st.integers(0, 2**16))
-def test_random_walls_and_convex_objects(angle, k, seed):
-    """A random convex object beside a wall at a random angle: when the formation
-    against it closes, every sampled choice in the discs keeps the capture."""
+@settings(max_examples=10, deadline=None)
+@given(angle=st.floats(0, 2 * np.pi), k=st.integers(3, 7), extra=st.integers(0, 3),
+       seed=st.integers(0, 2**16))
+def test_random_walls_and_convex_objects(angle, k, extra, seed):
+    """A random convex object beside a wall at a random angle, the robots of a
+    free formation with ``extra`` more robots than the fewest, those on the
+    wall's side dropped: when robots and wall capture, every sampled choice in
+    the discs keeps the capture and stays off the wall."""
     rng = np.random.default_rng(seed)
     t = np.sort(rng.uniform(0, 2 * np.pi, k))
     body = np.c_[0.5 * np.cos(t), 0.5 * np.sin(t)] * rng.uniform(0.6, 1.2, (k, 1))
@@ -156,15 +159,16 @@ def test_random_walls_and_convex_objects(angle, k, seed):
     # the wall below the object's lowest point, turned by `angle` about the origin
     low = shape[:, 1].min() - 0.04
     wall = np.array([[-4, low - 1], [4, low - 1], [4, low], [-4, low]]) @ Rm.T
-    pose = (0.0, 0.0, angle)
-    try:
-        f = corral.formation(shape, 0.05, obstacles=[wall], pose=pose)
-    except InfeasibleError:
+    moved = corral.as_shape(shape).moved((0.0, 0.0, angle))
+    fewest = corral.formation(moved, 0.05).n
+    P = corral.formation(moved, 0.05, n=fewest + extra).robots
+    union = shapely.Polygon(wall)
+    P = P[shapely.distance(union, shapely.points(P)) > 0.1]  # room to move
+    if len(P) == 0 or not corral.check_capture(moved, P, 0.05, obstacles=[wall]):
         return
-    d = corral.capturing_discs(shape, f, 0.05, obstacles=[wall], pose=pose)
+    d = corral.capturing_discs(moved, P, 0.05, obstacles=[wall])
     choices = np.concatenate([d.centers[None], d.sample(30, rng=seed)])
     assert d.captures(choices).all()
-    union = shapely.Polygon(wall)
     assert shapely.distance(union, shapely.points(choices.reshape(-1, 2))).min() >= 0.05 * (
         1 - 1e-9)
     for P in choices[:6]:

@@ -9,6 +9,7 @@ and :func:`batch` runs any step over a collection of shapes.
 """
 
 from . import examples, plot, simplify
+from .barrier_discs import WallDiscs
 from .capture import REASONS, CaptureResult, check_capture, check_capture_batch
 from .discs import CapturingDiscs, best_cage, capturing_discs, is_capturing
 from .errors import (
@@ -90,6 +91,7 @@ __all__ = [
     "Tolerance",
     "TransportPlan",
     "Verdict",
+    "WallDiscs",
     "Width",
     "as_points",
     "as_pose",

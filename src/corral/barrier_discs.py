@@ -26,8 +26,12 @@ __all__ = ["WallDiscs", "capturing_discs", "plan_slide", "slide_captures"]
 
 # relative shrink of the largest radius the rows allow, before it is certified
 _HAIR = 1e-9
-# bisection rounds of the radius of discs moved out along the bisectors
+# bisection of the radius of discs moved out along the bisectors: at most this many
+# rounds, stopping at this relative precision (at least this fraction of W + 2r)
 _ROUNDS = 48
+_PRECISION, _FLOOR = 1e-7, 1e-6
+# a wall disc's center this fraction of r short of r from the free space is a rounding hair
+_DEEP = 1e-12
 # wall discs of a slide are collinear when their distance to the fitted line is
 # below this fraction of W + 2r ...
 _STRAIGHT = 1e-9
@@ -228,7 +232,7 @@ def _largest(cyc: _Cycle) -> tuple[np.ndarray, float]:
     if cyc.allowance(cyc.moved(hi)) >= hi:
         lo = hi
     for _ in range(_ROUNDS):
-        if hi - lo <= 1e-7 * max(lo, 1e-6 * D):
+        if hi - lo <= _PRECISION * max(lo, _FLOOR * D):
             break
         mid = 0.5 * (lo + hi)
         if cyc.allowance(cyc.moved(mid)) >= mid:
@@ -390,7 +394,7 @@ def _walls_inside(union, walls: np.ndarray, delta: np.ndarray, r: float) -> np.n
     import shapely
 
     segs = shapely.linestrings(np.stack([walls, walls + delta], 1))
-    deep = shapely.distance(union.boundary, segs) >= r * (1 - 1e-12)
+    deep = shapely.distance(union.boundary, segs) >= r * (1 - _DEEP)
     return deep & shapely.contains(union, segs)
 
 
