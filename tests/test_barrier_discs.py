@@ -222,18 +222,34 @@ def test_a_slide_past_the_wall_end_fails_and_validate_catches_moved_walls():
     assert lifted.validate().reason == "discs-not-capturing"
 
 
+def test_off_the_wall_and_out_of_a_corner_there_is_no_slide():
+    d, wall, start, _ = _tilted(0.0)
+    up = corral.plan_transport(UNIT, (1.0, 0.5, 0.0), R, discs=d, start=start)
+    assert not up and up.reason == "no-path" and "leave the obstacles" in up.detail
+    corner, _ = _corner()
+    for goal in ((1.0, 0.05, 0.0), (0.05, 1.0, 0.0)):
+        out = corral.plan_transport(UNIT, goal, R, discs=corner, start=CORNER_POSE)
+        assert not out and out.reason == "no-path" and "leave the obstacles" in out.detail
+
+
+def test_a_square_slides_along_a_corridor():
+    floor = [[-3, -1], [8, -1], [8, 0], [-3, 0]]
+    ceiling = [[-3, 1.1], [8, 1.1], [8, 2], [-3, 2]]
+    robots = [[-0.2, 0.55], [1.2, 0.55]]
+    d = corral.capturing_discs(UNIT, robots, R, obstacles=[floor, ceiling], pose=WALL_POSE)
+    assert d.min_radius > 0.01 and len(d.walls) > 0
+    _check_choices(d, [floor, ceiling], np.concatenate([_corners(d, 6), d.sample(40)]))
+    plan = corral.plan_transport(UNIT, (1.0, 0.05, 0.0), R, discs=d, start=WALL_POSE)
+    assert plan and plan.validate(samples=10)
+
+
 def test_what_cannot_slide_is_an_error_naming_the_argument():
     d, wall, start, _ = _tilted(0.0)
     with pytest.raises(InvalidParameterError, match="goal must keep the start's orientation"):
         corral.plan_transport(UNIT, (1.0, 0.05, 0.3), R, discs=d, start=start)
-    with pytest.raises(InvalidParameterError, match="goal must lie along the wall"):
-        corral.plan_transport(UNIT, (1.0, 0.5, 0.0), R, discs=d, start=start)
     with pytest.raises(InvalidParameterError, match="start must be the pose"):
         corral.plan_transport(UNIT, (1.0, 0.05, 0.0), R, discs=d, start=(0.5, 0.05, 0.0))
     with pytest.raises(InvalidParameterError, match="jam_free"):
         corral.plan_transport(UNIT, (1.0, 0.05, 0.0), R, discs=d, start=start, jam_free=True)
     with pytest.raises(InvalidParameterError, match="n must match"):
         corral.plan_transport(UNIT, (1.0, 0.05, 0.0), R, discs=d, start=start, n=5)
-    corner, _ = _corner()
-    with pytest.raises(InvalidParameterError, match="discs: .*corner"):
-        corral.plan_transport(UNIT, (1.0, 0.05, 0.0), R, discs=corner, start=CORNER_POSE)

@@ -32,11 +32,8 @@ _ROUNDS = 48
 _PRECISION, _FLOOR = 1e-7, 1e-6
 # a wall disc's center this fraction of r short of r from the free space is a rounding hair
 _DEEP = 1e-12
-# wall discs of a slide are collinear when their distance to the fitted line is
-# below this fraction of W + 2r ...
-_STRAIGHT = 1e-9
-# ... and the slide runs along that line when its direction's sine is below this
-_PARALLEL = 1e-9
+# two subsets are the same when their vertices agree within this fraction of the size
+_SAME = 1e-9
 
 
 @dataclass(frozen=True, eq=False)
@@ -362,24 +359,6 @@ def capturing_discs(shape, robots, radius, *, obstacles, pose=None, subset=None,
 # ----------------------------------------------------------------------------- slide
 
 
-def _wall_line(walls: np.ndarray, D: float) -> np.ndarray:
-    """The unit direction of the straight wall the wall discs lie on, or an
-    error naming ``discs`` when they do not lie on one line."""
-    if len(walls) < 2:
-        raise InvalidParameterError(
-            f"discs: the cage has {len(walls)} wall disc(s); a slide needs a cage closed by "
-            "one straight wall (two wall discs or more)")
-    c = walls.mean(0)
-    _, _, vt = np.linalg.svd(walls - c)
-    u = vt[0]
-    off = np.abs((walls - c) @ np.array([-u[1], u[0]]))
-    if off.max() > _STRAIGHT * D:
-        raise InvalidParameterError(
-            "discs: the cage is closed by wall discs that are not on one straight wall (a "
-            f"corner? they lie up to {off.max():.3g} off their line): it cannot slide")
-    return u
-
-
 def _swept_clear(union, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Distance of the segments a[i] -> b[i] (k, 2) to ``union``: (k,)."""
     import shapely
@@ -443,7 +422,7 @@ def _own_subset(A0, sub: np.ndarray) -> np.ndarray:
     size = max(1.0, float(np.abs(A0.exterior).max()))
     if own.shape == sub.shape:
         gap = np.hypot(*(own[:, None] - sub[None]).transpose(2, 0, 1)).min(0)
-        if gap.max() <= _STRAIGHT * size:  # the same vertices (maybe from another one)
+        if gap.max() <= _SAME * size:  # the same vertices (maybe from another one)
             return own
     return sub
 
@@ -483,14 +462,16 @@ def slide_captures(plan, k: int, rng, tol) -> bool:
 def plan_slide(shape, goal, radius, *, discs, n=None, start=(0.0, 0.0, 0.0), obstacles=(),
                speed: float = 1.0, subset=None, clearance: float = 0.0, tolerance=None,
                progress=None, jam_free=None):
-    """Carry a cage closed by a straight wall to ``goal`` by sliding along the wall.
+    """Carry a cage closed by walls to ``goal`` by sliding along them.
 
     :func:`corral.plan_transport` calls this when ``discs`` is a
     :class:`WallDiscs`.  The object translates from ``start`` (the pose the
-    discs were built at) to ``goal`` along the wall; the robots' discs and
-    the wall discs of the cycle move with it (see :mod:`corral.barriers`,
+    discs were built at) to ``goal`` on a straight segment; the robots' discs
+    and the wall discs of the cycle move with it (see :mod:`corral.barriers`,
     "Sliding along a wall").  Checked before the plan is returned: every
-    wall disc stays inside the obstacles over the whole translation, the
+    wall disc stays inside the obstacles over the whole translation (so the
+    goal lies along a straight wall, or a corridor, and the walls last
+    that far; in a corner any translation fails this), the
     robots' discs grown by ``r`` and the object stay farther than
     ``clearance`` from the obstacles along their swept paths, and at every
     ICD set the robots at both ends of its step capture the object with the
@@ -516,17 +497,17 @@ def plan_slide(shape, goal, radius, *, discs, n=None, start=(0.0, 0.0, 0.0), obs
     -------
     TransportPlan
         Falsy with reason ``"no-path"`` when a wall disc would leave the
-        obstacles or the cage footprint meet them, ``"discs-do-not-capture"``
+        obstacles (the goal off the wall, past its end, out of a corner) or
+        the cage footprint meet them, ``"discs-do-not-capture"``
         when a step fails the capture with the walls, ``"path-too-long"``
         beyond :data:`corral.transport.MAX_STEPS` sets.
 
     Raises
     ------
     InvalidParameterError
-        ``goal`` turns or leaves the wall's direction, ``start`` is not
-        ``discs.pose``, ``discs`` is not closed by one straight wall, or
-        ``n``, ``subset``, ``jam_free``, ``shape``, ``radius`` disagree with
-        the discs.
+        ``goal`` turns (a cage closed by walls only translates), ``start``
+        is not ``discs.pose``, or ``n``, ``subset``, ``jam_free``,
+        ``shape``, ``radius`` disagree with the discs.
 
     Examples
     --------
@@ -582,19 +563,13 @@ def plan_slide(shape, goal, radius, *, discs, n=None, start=(0.0, 0.0, 0.0), obs
         raise InvalidParameterError("shape must be the object the discs were built for")
     if abs(tp._wrap(q_g[2] - q_s[2])) > tol.angle:
         raise InvalidParameterError(
-            f"goal must keep the start's orientation {q_s[2]:.6g}: a cage closed by a wall "
-            f"only slides along it (got {q_g[2]:.6g})")
-    D = discs.width + 2 * r
+            f"goal must keep the start's orientation {q_s[2]:.6g}: a cage closed by walls "
+            f"only translates (got {q_g[2]:.6g})")
     obs = tp._as_obstacles(obstacles if obstacles is not None and len(obstacles)
                            else discs.obstacles)
     union = shapely.union_all([shapely.Polygon(o) for o in obs])
-    u = _wall_line(discs.walls, D)
     delta = q_g[:2] - q_s[:2]
     shift = float(np.hypot(*delta))
-    if shift > 0 and abs(float(u[0] * delta[1] - u[1] * delta[0])) > _PARALLEL * shift:
-        raise InvalidParameterError(
-            f"goal must lie along the wall from the start (direction ({u[0]:.6g}, "
-            f"{u[1]:.6g})): a cage closed by a wall only slides along it")
     goal_ = np.array([q_g[0], q_g[1], q_s[2]])
     path = np.array([q_s, goal_])
     back = (-q_s[0], -q_s[1], 0.0)  # world -> object coordinates (then unturned)
@@ -618,7 +593,9 @@ def plan_slide(shape, goal, radius, *, discs, n=None, start=(0.0, 0.0, 0.0), obs
     if not inside.all():
         k = int(np.flatnonzero(~inside)[0])
         return fail("no-path", f"wall disc {k} of the cage would leave the obstacles on the "
-                               "way: the wall ends before the goal")
+                               "way: a cage closed by walls slides only where its wall discs "
+                               "stay inside them (along a straight wall or a corridor, "
+                               "while it lasts)")
     room = _swept_clear(union, discs.centers, discs.centers + delta) - rho - r
     if not room.min() > clearance:
         k = int(np.argmin(room))

@@ -20,10 +20,11 @@ The reduction
       together (Lemma 2 applied to a cycle some of whose discs are walls).
       Obstacles thinner than ``2r`` hold no wall disc and take no part: the
       answer is then "not captured", never a wrong "captured".  When a gap
-      between a robot and a wall disc fails the surrounding rule, that wall
-      disc is dropped (the robot then meets the next one) and the cycle
-      judged again: a sub-cycle of barriers that captures proves the
-      capture, since fewer barriers can only free the object less.
+      between a robot and a wall disc fails the surrounding rule, or the
+      cycle turns the wrong way next to a wall disc, that wall disc is
+      dropped (the robot then meets the next one) and the cycle judged
+      again: a sub-cycle of barriers that captures proves the capture,
+      since fewer barriers can only free the object less.
     * the verifier with obstacles (:func:`verify` with ``obstacles=``) proves
       a cage with the wall discs as extra robots, spaced ``r / 2`` along the
       eroded boundaries (the union of the discs is a subset of the obstacles,
@@ -61,16 +62,18 @@ Capturing discs with walls
 Sliding along a wall
     :func:`corral.plan_transport` with ``discs=`` such a result (planned by
     :func:`corral.barrier_discs.plan_slide`) carries the cage by a
-    translation along one straight wall.  In the object's frame the robots'
-    discs and the wall discs of the cycle are fixed, so the guarantee above
-    holds at every pose where every wall disc still lies inside the
-    obstacles; the slide requires the wall discs on one line, the motion
-    parallel to it, and each wall disc's swept segment at distance ``>= r``
-    from the free space (inside the obstacles), the robots' discs grown by
-    ``r`` and the object clear of the obstacles along their swept paths.
-    A rotation, a motion off the wall or a cage closed by two walls (a
-    corner) cannot slide: :class:`~corral.errors.InvalidParameterError`
-    naming ``goal`` or ``discs``.
+    translation.  In the object's frame the robots' discs and the wall
+    discs of the cycle are fixed, so the guarantee above holds at every
+    pose where every wall disc still lies inside the obstacles: the slide
+    requires each wall disc's swept segment inside the obstacles and at
+    distance ``>= r`` from their boundary (so the motion runs along a
+    straight wall or a corridor, as far as the walls last; out of a corner
+    it fails at once), and the robots' discs grown by ``r`` and the object
+    clear of the obstacles along their swept paths; else the plan fails
+    with reason ``"no-path"``.  At every ICD set the robots at both ends of
+    its step are judged again by :func:`check_capture` with the obstacles
+    (an independent, conservative check).  A rotation is refused
+    (:class:`~corral.errors.InvalidParameterError` naming ``goal``).
 
 The object at its pose must not overlap an obstacle, and no robot disc may
 overlap one: such a scene is an error (:class:`~corral.errors.InvalidParameterError`
@@ -85,6 +88,7 @@ with the walls holds.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import replace
 
@@ -99,6 +103,10 @@ __all__ = ["barrier_cycle", "check_capture", "formation_against", "verify", "wal
 _APART = 1.0 + 1e-9
 # robots the formation adds (beyond the free-space fewest) looking for a closing cycle
 _EXTRA = 8
+# obstacle sets whose wall discs are kept (see _rings)
+_RING_CACHE = 8
+# failed rules of the cycle with the walls that dropping a wall disc may repair
+_REPAIRED = ("not-surrounding", "not-convex")
 
 
 def _polygons(obstacles) -> list:
@@ -187,7 +195,24 @@ def _check_scene(A, P: np.ndarray, r: float, polys: list, tol) -> None:
 
 
 def _rings(obstacles, r: float, spacing=None) -> list[np.ndarray]:
-    """The wall discs of every ring of the eroded union, each in ring order."""
+    """The wall discs of every ring of the eroded union, each in ring order
+    (read-only arrays, cached for the last few obstacle sets: every check of
+    a cage sliding among the same obstacles erodes them only once)."""
+    return list(_cached_rings(tuple(g.wkb for g in obstacles), float(r),
+                              None if spacing is None else float(spacing)))
+
+
+@functools.lru_cache(maxsize=_RING_CACHE)
+def _cached_rings(wkbs: tuple, r: float, spacing) -> tuple:
+    import shapely
+
+    out = _eroded_rings([shapely.from_wkb(w) for w in wkbs], r, spacing)
+    for a in out:
+        a.setflags(write=False)
+    return tuple(out)
+
+
+def _eroded_rings(obstacles, r: float, spacing=None) -> list[np.ndarray]:
     import shapely
 
     union = shapely.union_all(obstacles)
@@ -372,23 +397,37 @@ def _judge(shape, robots, radius, obstacles, subset, tolerance):
 
 
 def _repaired(A, P: np.ndarray, X: np.ndarray, r: float, subset, tol, res):
-    """The cycle with the wall discs dropped that end a gap at a robot and fail
-    the surrounding rule there, one at a time, while that helps; a sub-cycle of
-    barriers that captures proves the capture (fewer barriers free the object
-    less).  Returns the last verdict and its cycle, or ``res`` and ``X``."""
+    """The cycle with wall discs dropped, one at a time, where it fails the
+    surrounding rule at a gap between a robot and a wall disc, or turns the
+    wrong way at a vertex next to a wall disc: a sub-cycle of barriers that
+    captures proves the capture (fewer barriers free the object less).  Of
+    the wall discs that the failed rule names, the first whose removal
+    captures is taken, else the first that leaves no gap too wide.  Returns
+    the verdict and its cycle, or ``res`` and ``X`` when none captures."""
     from .capture import check_capture as capture
 
     first = (res, X)
     robot = np.array([(P == x).all(1).any() for x in X])
-    while not res and res.reason == "not-surrounding" and res.index is not None \
-            and len(X) > 3:
-        k = int(res.index)
-        a, b = k, (k + 1) % len(X)
-        if robot[a] == robot[b]:
+    while not res and res.reason in _REPAIRED and res.index is not None and len(X) > 3:
+        k, m = int(res.index), len(X)
+        if res.reason == "not-surrounding":  # gap k: X[k] -> X[k + 1]
+            named = [k, (k + 1) % m] if robot[k] != robot[(k + 1) % m] else []
+        else:  # vertex k and its neighbours
+            named = [(k - 1) % m, k, (k + 1) % m]
+        tried = []
+        for i in dict.fromkeys(named):
+            if robot[i]:
+                continue
+            Y = np.delete(X, i, axis=0)
+            alt = capture(A, Y, r, subset=subset, tolerance=tol, order="given")
+            tried.append((alt, Y, i))
+            if alt:
+                break
+        good = [t for t in tried if t[0] or t[0].reason != "gap-too-wide"]
+        if not good:
             break
-        drop = b if robot[a] else a
-        X, robot = np.delete(X, drop, axis=0), np.delete(robot, drop)
-        res = capture(A, X, r, subset=subset, tolerance=tol, order="given")
+        res, X, i = next((t for t in good if t[0]), good[0])
+        robot = np.delete(robot, i)
     return (res, X) if res else first
 
 
