@@ -1574,7 +1574,8 @@ def plan_transport(
         ICDs in object coordinates, radii ``>= 0``; a
         :class:`~corral.barrier_discs.WallDiscs` (a cage closed by walls,
         from :func:`corral.capturing_discs` with ``obstacles``) is carried
-        by :func:`corral.barrier_discs.plan_slide` along its wall; default
+        by :func:`corral.barrier_discs.plan_slide` along its wall (a
+        translation; the planner's options do not apply); default
         :func:`corral.best_cage`, the formation whose maximal ICDs are
         largest.  Given discs are checked before planning: their centers
         must pass :func:`corral.check_capture` and the discs corral's exact
