@@ -19,7 +19,12 @@ The reduction
       apart; when it holds, the object is captured by robots and walls
       together (Lemma 2 applied to a cycle some of whose discs are walls).
       Obstacles thinner than ``2r`` hold no wall disc and take no part: the
-      answer is then "not captured", never a wrong "captured".
+      answer is then "not captured", never a wrong "captured".  When a gap
+      between a robot and a wall disc fails the surrounding rule, or the
+      cycle turns the wrong way next to a wall disc, that wall disc is
+      dropped (the robot then meets the next one) and the cycle judged
+      again: a sub-cycle of barriers that captures proves the capture,
+      since fewer barriers can only free the object less.
     * the verifier with obstacles (:func:`verify` with ``obstacles=``) proves
       a cage with the wall discs as extra robots, spaced ``r / 2`` along the
       eroded boundaries (the union of the discs is a subset of the obstacles,
@@ -29,6 +34,46 @@ The reduction
       the certified bound between samples that :func:`corral.check_path`
       uses) and a straight exit separated from every robot and every
       obstacle vertex by a line; if that fails, the answer is ``"unknown"``.
+
+Capturing discs with walls
+    :func:`corral.capturing_discs` with ``obstacles=`` (computed in
+    :mod:`corral.barrier_discs`) gives each robot a disc in which it may move
+    independently while the capture with the walls holds.  *Rule*: take the
+    cycle of robots and wall discs judged captured above; the wall discs are
+    robots whose disc has radius 0; the rows of the guarantee of
+    :mod:`corral.discs` (no overlap with the object, robots apart, gaps,
+    strict convexity, surrounding) are required for every vertex, pair and
+    gap that a robot takes part in; a vertex, pair or gap made of wall discs
+    only needs nothing more; and every robot disc keeps the robot clear of
+    the obstacles: ``rho <= distance(c, obstacles) - r``.  *Proof*: a rule
+    of :func:`corral.check_capture` about wall discs only (a gap, its
+    surrounding, a turn, a distance) depends on fixed points and the fixed
+    ``B`` alone, so it holds for every choice because it holds at the
+    centers; the rows hold every other rule for every choice, exactly as in
+    :mod:`corral.discs`.  Convexity: every vertex with a robot among it and
+    its neighbours turns strictly convexly for every choice, a vertex of
+    three wall discs turns by a fixed angle in ``[0, pi)``, so the total
+    turning is continuous in the choice, a multiple of ``2 pi`` and ``2 pi``
+    at the centers: every choice is a convex cycle that passes every rule,
+    so the robots and the wall discs (inside the obstacles) capture the
+    object (the reduction above).  A robot left out of the judged cycle
+    keeps radius 0 and the others keep ``2r`` from it.
+
+Sliding along a wall
+    :func:`corral.plan_transport` with ``discs=`` such a result (planned by
+    :func:`corral.barrier_discs.plan_slide`) carries the cage by a
+    translation.  In the object's frame the robots' discs and the wall
+    discs of the cycle are fixed, so the guarantee above holds at every
+    pose where every wall disc still lies inside the obstacles: the slide
+    requires each wall disc's swept segment inside the obstacles and at
+    distance ``>= r`` from their boundary (so the motion runs along a
+    straight wall or a corridor, as far as the walls last; out of a corner
+    it fails at once), and the robots' discs grown by ``r`` and the object
+    clear of the obstacles along their swept paths; else the plan fails
+    with reason ``"no-path"``.  At every ICD set the robots at both ends of
+    its step are judged again by :func:`check_capture` with the obstacles
+    (an independent, conservative check).  A rotation is refused
+    (:class:`~corral.errors.InvalidParameterError` naming ``goal``).
 
 The object at its pose must not overlap an obstacle, and no robot disc may
 overlap one: such a scene is an error (:class:`~corral.errors.InvalidParameterError`
@@ -43,6 +88,7 @@ with the walls holds.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import replace
 
@@ -57,6 +103,10 @@ __all__ = ["barrier_cycle", "check_capture", "formation_against", "verify", "wal
 _APART = 1.0 + 1e-9
 # robots the formation adds (beyond the free-space fewest) looking for a closing cycle
 _EXTRA = 8
+# obstacle sets whose wall discs are kept (see _rings)
+_RING_CACHE = 8
+# failed rules of the cycle with the walls that dropping a wall disc may repair
+_REPAIRED = ("not-surrounding", "not-convex")
 
 
 def _polygons(obstacles) -> list:
@@ -145,7 +195,24 @@ def _check_scene(A, P: np.ndarray, r: float, polys: list, tol) -> None:
 
 
 def _rings(obstacles, r: float, spacing=None) -> list[np.ndarray]:
-    """The wall discs of every ring of the eroded union, each in ring order."""
+    """The wall discs of every ring of the eroded union, each in ring order
+    (read-only arrays, cached for the last few obstacle sets: every check of
+    a cage sliding among the same obstacles erodes them only once)."""
+    return list(_cached_rings(tuple(g.wkb for g in obstacles), float(r),
+                              None if spacing is None else float(spacing)))
+
+
+@functools.lru_cache(maxsize=_RING_CACHE)
+def _cached_rings(wkbs: tuple, r: float, spacing) -> tuple:
+    import shapely
+
+    out = _eroded_rings([shapely.from_wkb(w) for w in wkbs], r, spacing)
+    for a in out:
+        a.setflags(write=False)
+    return tuple(out)
+
+
+def _eroded_rings(obstacles, r: float, spacing=None) -> list[np.ndarray]:
     import shapely
 
     union = shapely.union_all(obstacles)
@@ -314,6 +381,8 @@ def _judge(shape, robots, radius, obstacles, subset, tolerance):
     if len(X) < 3:  # no closing cycle with the walls: the robots' own verdict
         X = P
     res = capture(A, X, r, subset=subset, tolerance=tol, order="given")
+    if not res and X is not P:
+        res, X = _repaired(A, P, X, r, subset, tol, res)
     if not res and res.reason == "not-convex" and len(X) > 3:
         # fewer barriers can only free the object less: the cycle's convex-hull
         # elements, in cycle order, are a cycle of barriers too
@@ -325,6 +394,41 @@ def _judge(shape, robots, radius, obstacles, subset, tolerance):
     n_walls = len(X) - len(P) if X is not P else 0
     return replace(res, detail=f"{res.detail} [cycle of {len(P)} robots and {n_walls} wall "
                               f"discs inside {len(polys)} obstacles]"), X
+
+
+def _repaired(A, P: np.ndarray, X: np.ndarray, r: float, subset, tol, res):
+    """The cycle with wall discs dropped, one at a time, where it fails the
+    surrounding rule at a gap between a robot and a wall disc, or turns the
+    wrong way at a vertex next to a wall disc: a sub-cycle of barriers that
+    captures proves the capture (fewer barriers free the object less).  Of
+    the wall discs that the failed rule names, the first whose removal
+    captures is taken, else the first that leaves no gap too wide.  Returns
+    the verdict and its cycle, or ``res`` and ``X`` when none captures."""
+    from .capture import check_capture as capture
+
+    first = (res, X)
+    robot = np.array([(P == x).all(1).any() for x in X])
+    while not res and res.reason in _REPAIRED and res.index is not None and len(X) > 3:
+        k, m = int(res.index), len(X)
+        if res.reason == "not-surrounding":  # gap k: X[k] -> X[k + 1]
+            named = [k, (k + 1) % m] if robot[k] != robot[(k + 1) % m] else []
+        else:  # vertex k and its neighbours
+            named = [(k - 1) % m, k, (k + 1) % m]
+        tried = []
+        for i in dict.fromkeys(named):
+            if robot[i]:
+                continue
+            Y = np.delete(X, i, axis=0)
+            alt = capture(A, Y, r, subset=subset, tolerance=tol, order="given")
+            tried.append((alt, Y, i))
+            if alt:
+                break
+        good = [t for t in tried if t[0] or t[0].reason != "gap-too-wide"]
+        if not good:
+            break
+        res, X, i = next((t for t in good if t[0]), good[0])
+        robot = np.delete(robot, i)
+    return (res, X) if res else first
 
 
 def _width(B: np.ndarray) -> float:
