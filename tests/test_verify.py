@@ -449,14 +449,29 @@ def test_check_path_without_robots_is_free():
 
 
 def test_check_path_undecided_when_samples_run_out():
-    """A motion that grazes a robot needs many samples: with few, no claim."""
-    robots = [[1.0, 0.5 + 0.2 + 1e-4]]
-    path = [[0, 0, 0], [2, 0, 0]]
+    """A turning motion that grazes a robot needs many samples: with few, no claim."""
+    robots = [[1.0, 0.5 + 0.2 + 2e-3]]
+    path = [[0, 0, 0], [2, 0, 1e-3]]
     res = check_path(SQ, robots, 0.2, path, require_exit=False, max_samples=20)
     assert not res and res.reason == "undecided" and res.bound == -np.inf
     assert "within 20 samples" in res.detail and res.samples <= 20
     full = check_path(SQ, robots, 0.2, path, require_exit=False)
-    assert full.ok and 0 < full.bound <= 1e-4 and full.samples > 20
+    assert full.ok and 0 < full.bound <= 2e-3 and full.samples > 20
+
+
+def test_check_path_grazing_translation_is_exact():
+    """A pure translation is certified by the robots' exact paths in the
+    object's frame: two samples, the bound equal to the true clearance."""
+    robots = [[1.0, 0.5 + 0.2 + 1e-4], [1.5, -0.5 - 0.2 - 3e-4]]
+    path = [[0, 0, 0], [1.0, 0, 0], [2, 0, 0]]
+    res = check_path(SQ, robots, 0.2, path, require_exit=False)
+    assert res.ok and res.samples == 3
+    assert res.bound == pytest.approx(1e-4, abs=1e-12) and res.bound <= res.clearance
+    hit = check_path(SQ, [[1.0, 0.5 + 0.2 - 1e-4]], 0.2, path, require_exit=False)
+    assert not hit and hit.reason == "collision"
+    # a point robot whose path crosses the object: distance zero is no clearance
+    point = check_path(SQ, [[0.0, 0.0]], 0.0, [[-2, 0, 0], [2, 0, 0]], require_exit=False)
+    assert not point and point.reason == "collision"
 
 
 def test_check_path_finds_collision_between_samples():

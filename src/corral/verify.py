@@ -227,6 +227,10 @@ _MAX_SAMPLES = 400_000
 _SAMPLES_SEPARATED = 1000
 _SAMPLES_STRAIGHT = 3000
 _SAMPLES_TRANSLATION = 100_000
+#: Point-edge pairs (robots x path vertices x object edges) up to which the
+#: clearance of a stretch of pure translation is computed exactly, on the
+#: robots' paths in the object's frame (:meth:`_MotionCheck._translations`).
+_SWEPT_BUDGET = 5e7
 
 
 # ============================================================================ results
@@ -610,11 +614,15 @@ class _MotionCheck:
     def _certify(self, pieces: _Pieces) -> float | PathCheck:
         """The certified clearance bound over all pieces, or the failed check."""
         bound = self.worst
+        first = True
         while len(pieces.qa):
             dt = np.hypot(pieces.qb[:, 0] - pieces.qa[:, 0], pieces.qb[:, 1] - pieces.qa[:, 1])
             d = dt + self.rho0 * np.abs(pieces.qb[:, 2] - pieces.qa[:, 2])
             ca, cb = pieces.ca, pieces.cb
             lb = np.maximum(0.5 * (ca + cb - d), np.maximum(ca, cb) - d)
+            if first and not (lb >= -self.margin).all():
+                lb = np.maximum(lb, self._translations(pieces, lb < -self.margin))
+            first = False
             good = lb >= -self.margin
             if good.any():
                 bound = min(bound, float(lb[good].min()))
@@ -631,6 +639,45 @@ class _MotionCheck:
             if isinstance(pieces, PathCheck):
                 return pieces
         return bound
+
+    def _translations(self, pieces: _Pieces, open_: np.ndarray) -> np.ndarray:
+        """Exact clearances (p,) over the open pieces that translate without
+        turning, ``-inf`` elsewhere.
+
+        A run of such pieces, each starting where the last ended, at one
+        angle ``theta``, moves every robot center along a polyline in the
+        object's frame (``R(-theta)(p - t)`` is affine in ``t``); the smallest
+        distance of those polylines to the object (GEOS, exact up to
+        rounding), less ``r``, is the smallest clearance over the whole run.
+        A polyline that meets the object (distance zero, however deep it
+        goes) and runs too big for :data:`_SWEPT_BUDGET` are left to the
+        subdivision.
+        """
+        import shapely
+
+        p = len(pieces.qa)
+        out = np.full(p, -np.inf)
+        flat = open_ & (pieces.qa[:, 2] == pieces.qb[:, 2])
+        joined = flat[:-1] & flat[1:] & (pieces.qb[:-1] == pieces.qa[1:]).all(1)
+        edges = self.A.n_vertices
+        k = 0
+        while k < p:
+            if not flat[k]:
+                k += 1
+                continue
+            e = k
+            while e + 1 < p and joined[e]:
+                e += 1
+            T = np.r_[pieces.qa[k:e + 1, :2], pieces.qb[e:e + 1, :2]]
+            if float(len(self.P)) * len(T) * edges <= _SWEPT_BUDGET:
+                th = float(pieces.qa[k, 2])
+                q = np.c_[T, np.full(len(T), th)]
+                rel = np.swapaxes(_in_object_frame(self.P, q), 0, 1)    # (n, m, 2)
+                d = float(shapely.distance(self.A.geometry, shapely.linestrings(rel)).min())
+                if d > 0:  # zero: a center path meets the object (depth unknown)
+                    out[k:e + 1] = d - self.r
+            k = e + 1
+        return out
 
     @staticmethod
     def _parts(pieces: _Pieces, d: np.ndarray) -> np.ndarray:
