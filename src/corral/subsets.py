@@ -165,6 +165,9 @@ _MAX_LINES = 400
 #: no move improves, until below ``_STEP_LAST``.
 _STEP_FIRST = 0.25
 _STEP_LAST = 2e-3
+#: The cuts of the box by the first lines of a region are kept (a trie over
+#: the lines in order) up to this many, then forgotten all at once.
+_CUT_CACHE = 20_000
 
 
 class Inradius(NamedTuple):
@@ -693,6 +696,9 @@ class _Grower:
         # within this distance a reflex vertex reaches a region, a line touches it
         self.reach = tolerance.margin(self.scale)
         self.evals = 0
+        # the trie of _cut: line (k, t) -> (the cut so far, its children)
+        self._cuts: dict = {}
+        self._cut_count = 0
 
     def default_t(self, k: int, c: np.ndarray) -> float:
         """Line parameter whose normal is closest to the direction c -> vertex."""
@@ -745,12 +751,25 @@ class _Grower:
         return pts[np.argsort(keys, kind="stable")]
 
     def _cut(self, piv: dict[int, float]) -> np.ndarray | None:
-        """The box cut by the half-planes of ``piv``; None when nothing is left."""
-        Q = self.box
+        """The box cut by the half-planes of ``piv``, in their order; None when
+        nothing is left.
+
+        The local search changes one line at a time, so the cuts by the lines
+        before it are looked up (the same clips in the same order: the same
+        polygon as clipping anew).
+        """
+        if self._cut_count > _CUT_CACHE:
+            self._cuts, self._cut_count = {}, 0
+        Q, level = self.box, self._cuts
         for k, t in piv.items():
-            n = self._normal(k, t)
-            Q = self._clip(Q, n, float(n @ self.pos[k]))
-            if len(Q) < 3:
+            node = level.get((k, t))
+            if node is None:
+                n = self._normal(k, t)
+                Q = self._clip(Q, n, float(n @ self.pos[k]))
+                node = level[(k, t)] = (Q if len(Q) >= 3 else None, {})
+                self._cut_count += 1
+            Q, level = node
+            if Q is None:
                 return None
         return Q
 
