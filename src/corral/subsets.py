@@ -843,14 +843,19 @@ def _local_search(g: _Grower, c: np.ndarray, rng: np.random.Generator, max_evals
                   start=None):
     """Seeded coordinate search on the supporting-line parameters, from the
     region grown around ``c`` (``start``: that region and its lines, when
-    already grown)."""
+    already grown).
+
+    A move is tried only when the box cut by its lines is wider than the
+    best region: every region it grows is a convex subset of that cut, so
+    no wider (one evaluation is counted for the cut).
+    """
     poly, piv = g.region(c, {}) if start is None else start
     if poly is None:
         return None
     best_w, best_poly = _quick_width(poly), poly
     step = _STEP_FIRST
-    start = g.evals
-    while step > _STEP_LAST and g.evals - start < max_evals:
+    first = g.evals
+    while step > _STEP_LAST and g.evals - first < max_evals:
         improved = False
         keys = list(piv)
         rng.shuffle(keys)
@@ -861,7 +866,12 @@ def _local_search(g: _Grower, c: np.ndarray, rng: np.random.Generator, max_evals
                 t = float(np.clip(piv[k] + sgn * step, 0.0, 1.0))
                 if t == piv[k]:
                     continue
-                p2, piv2 = g.region(c, {**piv, k: t})
+                trial = {**piv, k: t}
+                Q = g._cut(trial)
+                if Q is None or not g.tolerance.less(best_w, _quick_width(Q), scale=best_w):
+                    g.evals += 1
+                    continue
+                p2, piv2 = g.region(c, trial)
                 if p2 is None:
                     continue
                 w2 = _quick_width(p2)
@@ -869,7 +879,7 @@ def _local_search(g: _Grower, c: np.ndarray, rng: np.random.Generator, max_evals
                     best_w, best_poly, piv = w2, p2, piv2
                     improved = True
                     break
-            if g.evals - start >= max_evals:
+            if g.evals - first >= max_evals:
                 break
         if not improved:
             step /= 2
