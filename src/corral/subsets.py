@@ -839,17 +839,14 @@ class _Grower:
         return None, piv  # pragma: no cover - bounded by the reflex count
 
 
-def _local_search(g: _Grower, c: np.ndarray, rng: np.random.Generator, max_evals: int,
-                  start=None):
-    """Seeded coordinate search on the supporting-line parameters, from the
-    region grown around ``c`` (``start``: that region and its lines, when
-    already grown).
+def _local_search(g: _Grower, c: np.ndarray, rng: np.random.Generator, max_evals: int):
+    """Seeded coordinate search on the supporting-line parameters.
 
     A move is tried only when the box cut by its lines is wider than the
     best region: every region it grows is a convex subset of that cut, so
     no wider (one evaluation is counted for the cut).
     """
-    poly, piv = g.region(c, {}) if start is None else start
+    poly, piv = g.region(c, {})
     if poly is None:
         return None
     best_w, best_poly = _quick_width(poly), poly
@@ -1050,35 +1047,17 @@ def _widest_piece(A: Shape, pieces) -> tuple[_Candidate | None, np.ndarray]:
     return None, order  # pragma: no cover - pieces of A are inside A
 
 
-def _covers_point(poly: np.ndarray, c: np.ndarray) -> bool:
-    """Whether the convex polygon ``poly`` (k, 2), of either orientation,
-    holds ``c`` (on its boundary counts)."""
-    turn = cross(poly, np.roll(poly, -1, axis=0), c[None])
-    return bool((turn >= 0).all() or (turn <= 0).all())
-
-
 def _optimized(A: Shape, inr: Inradius, pieces, order, search: _Search) -> _Candidate | None:
     """The widest certified region grown from the inscribed centre and the
-    centres of the widest pieces, each improved by the local search.
-
-    A seed inside the region grown from an earlier seed is skipped: the
-    widest piece's centre is often next to the inscribed centre, and its
-    search would grow the same lines and repeat the earlier one.
-    """
+    centres of the widest pieces, each improved by the local search."""
     g = _Grower(A, search.tolerance)
     seed_points = [inr.center]
     for k in order[:search.seeds]:
         seed_points.append(inradius_bounds(as_shape(pieces[k]), rel=_SEED_REL,
                                            max_cells=_SEED_MAX_CELLS).center)
-    best, starts = None, []
+    best = None
     for c in seed_points:
-        c = np.asarray(c, dtype=np.float64)
-        if any(_covers_point(region, c) for region in starts):
-            continue  # it would repeat the search from that region
-        start = g.region(c, {})
-        if start[0] is not None:
-            starts.append(start[0])
-        poly = _local_search(g, c, search.rng, search.max_evals, start)
+        poly = _local_search(g, np.asarray(c, dtype=np.float64), search.rng, search.max_evals)
         cand = _candidate(None if poly is None else _certify(A, poly))
         if cand is not None and (best is None or cand.width > best.width):
             best = cand
