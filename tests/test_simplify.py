@@ -190,6 +190,23 @@ def test_subset_of_a_big_object_is_inside_it_and_wide(stars):
     assert sub.width == pytest.approx(corral.convex_subset(small).width, rel=0.03)
 
 
+def test_subset_of_a_big_star_is_as_wide_as_the_full_search():
+    """The default search (on the inner outline) against the same search on
+    the 2000-vertex outline itself: inside the object, within 1 %."""
+    from corral import subsets
+
+    A = as_shape(random_star(2000, seed=0))
+    sub = corral.convex_subset(A)
+    assert A.geometry.covers(shapely.Polygon(sub.polygon))
+    search = subsets._Search(np.random.default_rng(0), subsets._DEFAULT_MAX_EVALS,
+                             subsets._DEFAULT_SEEDS, subsets._DEFAULT_MAX_VERTICES,
+                             corral.DEFAULT_TOLERANCE)
+    full = subsets._search_subset(A, "best", search)
+    assert A.geometry.covers(shapely.Polygon(full.polygon))
+    assert sub.width >= 0.99 * full.width
+    assert full.width <= sub.bounds[1] and sub.width <= full.bounds[1]
+
+
 @pytest.mark.parametrize("ratio", [0.8, 1.6])
 def test_verdicts_agree_across_resolutions(stars, ratio):
     big, small = stars

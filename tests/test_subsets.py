@@ -21,9 +21,11 @@ from corral.subsets import (
     convex_subset,
     default_subset,
     inradius_bounds,
+    _Grower,
+    _quick_width,
     minimum_convex_partition,
 )
-from corral.tolerance import Tolerance
+from corral.tolerance import DEFAULT_TOLERANCE, Tolerance
 
 CAT = ex.catalogue()
 NONCONVEX = [k for k, s in CAT.items() if not s.is_convex]
@@ -254,6 +256,66 @@ def test_method_names_the_winning_candidate():
     assert res.width == res.candidates["partition"] >= res.candidates["optimize"]
     L = convex_subset(CAT["l_shape"], "optimize", rng=0)
     assert L.method == "optimize" and L.width > L.candidates["partition"]
+
+
+def _cut_fresh(g, piv):
+    """``_Grower._cut`` without its trie: the box clipped by every line anew."""
+    Q = g.box
+    for k, t in piv.items():
+        n = g._normal(k, t)
+        Q = g._clip(Q, n, float(n @ g.pos[k]))
+        if len(Q) < 3:
+            return None
+    return Q
+
+
+def _random_lines(g, rng, count):
+    """``count`` supporting lines at distinct reflex vertices, random angles."""
+    ks = rng.choice(len(g.pos), size=min(count, len(g.pos)), replace=False)
+    return {int(k): float(t) for k, t in zip(ks, rng.uniform(0, 1, len(ks)))}
+
+
+@pytest.mark.parametrize("name", ["gear", "horse", "glyph_R"])
+def test_cut_lookup_is_the_fresh_clip(name):
+    """The trie of cuts gives, bit for bit, the box clipped anew line by line."""
+    A = CAT[name]
+    g = _Grower(A, DEFAULT_TOLERANCE)
+    _, grown = g.region(inradius_bounds(A).center, {})  # the lines the search starts from
+    rng = np.random.default_rng(3)
+    seen = 0
+    for _ in range(40):
+        piv = {**grown, **_random_lines(g, rng, 2)}
+        g._cut(piv)
+        k = list(piv)[len(piv) // 2]  # one line in the middle moves: the first ones are looked up
+        moved = {**piv, k: float(rng.uniform())}
+        got, fresh = g._cut(moved), _cut_fresh(g, moved)
+        assert (got is None) == (fresh is None)
+        if got is not None:
+            np.testing.assert_array_equal(got, fresh)
+            seen += 1
+    assert seen >= 10
+
+
+@pytest.mark.parametrize("name", ["star", "gear", "horse", "glyph_B"])
+def test_no_region_is_wider_than_its_cut(name):
+    """The local search skips a move whose cut is no wider than the best region:
+    sound because the region grown in a cut never exceeds the cut's width."""
+    A = CAT[name]
+    g = _Grower(A, DEFAULT_TOLERANCE)
+    c = inradius_bounds(A).center
+    rng = np.random.default_rng(4)
+    checked = 0
+    for _ in range(60):
+        piv = _random_lines(g, rng, int(rng.integers(0, 5)))
+        Q = g._cut(piv)
+        poly, _ = g.region(c, piv)
+        if Q is None or poly is None:
+            continue
+        w_cut, w_region = _quick_width(Q), _quick_width(poly)
+        assert w_region <= w_cut * (1 + 1e-9)
+        assert shapely.Polygon(Q).buffer(1e-9 * w_cut).covers(shapely.Polygon(poly))
+        checked += 1
+    assert checked >= 10
 
 
 def test_tolerance_is_passed_to_the_search():
