@@ -27,7 +27,7 @@ time against ``n`` per step (least squares in log-log over the sizes run).
 Run::
 
     PYTHONPATH=src python benchmarks/bench_big.py [--sizes 1e3,1e4,1e5] [--families star]
-        [--full-max 1000]
+        [--full-max 2e4]
 
 A 2-core machine shared with other work: expect noise of some 20 % and more.
 
@@ -64,6 +64,8 @@ STEPS = ("read", "subset", "capture", "formation", "discs", "verify")
 #: Targets: seconds per step at 10^5 and 10^6 vertices, and the exponent.
 TARGETS = {10**5: 2.0, 10**6: 20.0}
 TARGET_EXPONENT = 1.2
+#: The full outline is searched too (for ``W/W full``) up to this many vertices.
+FULL_MAX = 2e4
 
 
 def star(n: int, rng: np.random.Generator) -> np.ndarray:
@@ -173,8 +175,9 @@ def main() -> None:
     ap.add_argument("--sizes", default="1e3,1e4,1e5,1e6",
                     help="comma-separated vertex counts (default 1e3,1e4,1e5,1e6)")
     ap.add_argument("--families", default=",".join(FAMILIES))
-    ap.add_argument("--full-max", type=float, default=1e3,
-                    help="search the full outline too up to this many vertices (default 1e3)")
+    ap.add_argument("--full-max", type=float, default=FULL_MAX,
+                    help="search the full outline too up to this many vertices "
+                         f"(default {FULL_MAX:.0e}: the 10^4 rows, some 40 s for the star)")
     ap.add_argument("--seed", type=int, default=0)
     args = ap.parse_args()
     sizes = [int(float(s)) for s in args.sizes.split(",")]

@@ -313,6 +313,12 @@ def test_no_region_is_wider_than_its_cut(name):
             continue
         w_cut, w_region = _quick_width(Q), _quick_width(poly)
         assert w_region <= w_cut * (1 + 1e-9)
+        if piv:  # as the search cuts it: the other lines first, the moved one last
+            k = list(piv)[0]
+            n = g._normal(k, piv[k])
+            last = g._clip(_cut_fresh(g, {j: u for j, u in piv.items() if j != k}), n,
+                           float(n @ g.pos[k]))
+            assert _quick_width(last) == pytest.approx(w_cut, rel=1e-9)
         assert shapely.Polygon(Q).buffer(1e-9 * w_cut).covers(shapely.Polygon(poly))
         checked += 1
     assert checked >= 10

@@ -21,7 +21,10 @@ find the widest subset.  :func:`convex_subset` offers:
     nearest first; the region is the component of ``A ∩ (half-planes)``
     around the seed, which is convex once no reflex vertex is left inside.
     The angles of the supporting lines are then improved by a seeded local
-    search that keeps every polygon convex and inside ``A``.
+    search that keeps every polygon convex and inside ``A``; a move is
+    evaluated only when the box cut by its lines is wider than the best
+    region so far (every region grown in that cut is a convex subset of it,
+    so no wider), which spares most overlays with ``A``.
 ``"best"``
     The widest of the above (``"optimize"`` already contains the
     partition pieces; ``"optimal-partition"`` is included for polygons
@@ -844,7 +847,8 @@ def _local_search(g: _Grower, c: np.ndarray, rng: np.random.Generator, max_evals
 
     A move is tried only when the box cut by its lines is wider than the
     best region: every region it grows is a convex subset of that cut, so
-    no wider (one evaluation is counted for the cut).
+    no wider (one evaluation is counted for the cut).  The cut is that of
+    the other lines (kept until a move succeeds) clipped by the moved one.
     """
     poly, piv = g.region(c, {})
     if poly is None:
@@ -852,6 +856,7 @@ def _local_search(g: _Grower, c: np.ndarray, rng: np.random.Generator, max_evals
     best_w, best_poly = _quick_width(poly), poly
     step = _STEP_FIRST
     first = g.evals
+    others: dict[int, np.ndarray | None] = {}  # line -> the cut of the other lines of piv
     while step > _STEP_LAST and g.evals - first < max_evals:
         improved = False
         keys = list(piv)
@@ -859,21 +864,27 @@ def _local_search(g: _Grower, c: np.ndarray, rng: np.random.Generator, max_evals
         for k in keys:
             if k not in piv:
                 continue
+            if k not in others:
+                others[k] = g._cut({j: u for j, u in piv.items() if j != k})
             for sgn in (1.0, -1.0):
                 t = float(np.clip(piv[k] + sgn * step, 0.0, 1.0))
                 if t == piv[k]:
                     continue
-                trial = {**piv, k: t}
-                Q = g._cut(trial)
-                if Q is None or not g.tolerance.less(best_w, _quick_width(Q), scale=best_w):
+                Q = others[k]
+                if Q is not None:
+                    n = g._normal(k, t)
+                    Q = g._clip(Q, n, float(n @ g.pos[k]))
+                if Q is None or len(Q) < 3 or not g.tolerance.less(best_w, _quick_width(Q),
+                                                                   scale=best_w):
                     g.evals += 1
                     continue
-                p2, piv2 = g.region(c, trial)
+                p2, piv2 = g.region(c, {**piv, k: t})
                 if p2 is None:
                     continue
                 w2 = _quick_width(p2)
                 if g.tolerance.less(best_w, w2, scale=best_w):
                     best_w, best_poly, piv = w2, p2, piv2
+                    others = {}
                     improved = True
                     break
             if g.evals - first >= max_evals:
