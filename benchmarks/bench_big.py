@@ -21,7 +21,8 @@ peer, measured in the same run: GEOS's ``simplify`` (Douglas–Peucker,
 topology preserving, no side guaranteed) to the same Hausdorff distance as
 our certified inner outline (``inner s``).  ``W full`` is the width of the
 subset searched on the full outline (no simplification) where ``n <=
---full-max``, ``W/W full`` the ratio.  The last lines fit the exponent of
+--full-max`` (default ``FULL_MAX``, which covers the 10^4 rows),
+``W/W full`` the ratio.  The last lines fit the exponent of
 time against ``n`` per step (least squares in log-log over the sizes run).
 
 Run::
@@ -31,19 +32,32 @@ Run::
 
 A 2-core machine shared with other work: expect noise of some 20 % and more.
 
-Measured (seconds; read, subset, capture, formation, discs, verify)::
+Measured (seconds; read, subset, capture, formation, discs, verify; one run
+of the default sizes and ``--full-max``)::
 
-    star   1000     0.04  2.22  0.00  0.10  0.01  0.50   W/W full 1.0003
-    star   100000   1.18  2.95  0.02  1.03  0.04  0.50
-    star   1000000 15.46  4.55  0.10  7.31  0.35  4.28
-    image  85816    0.79  2.97  0.01  0.38  0.04  0.36
-    image  396496   6.73  4.05  0.04  1.59  0.19  1.15
-    svg    71232    1.11  1.93  0.01  0.70  0.06  0.68
-    svg    705504   8.49  1.92  0.07  2.55  0.20  1.87
+    star   1000     0.04  0.50  0.00  0.09  0.01  0.39   W/W full 1.0001
+    star   10000    0.08  0.69  0.01  0.28  0.02  0.24   W/W full 0.9991
+    star   100000   0.92  0.79  0.01  0.84  0.04  0.41
+    star   1000000 12.86  2.86  0.09  6.86  0.28  3.57
+    image  1298     0.12  0.52  0.00  0.09  0.01  0.11   W/W full 1.0077
+    image  9724     0.04  0.61  0.00  0.48  0.01  0.14   W/W full 1.0030
+    image  85816    0.59  0.54  0.01  0.27  0.03  0.29
+    image  396496   6.98  1.52  0.05  1.83  0.22  1.29
+    svg    1464     0.02  0.49  0.00  0.12  0.01  0.29   W/W full 1.0009
+    svg    7800     0.11  0.57  0.00  0.27  0.01  0.49   W/W full 0.9998
+    svg    71232    1.34  0.75  0.01  0.88  0.06  0.90
+    svg    705504  10.22  1.70  0.09  3.37  0.27  2.74
 
-Fitted exponents over the four sizes: 0.0-0.2 (subset), 0.3-0.9 (the
-others); the subset search costs ~2-3 s at every size (its inner outline has
-~256-570 vertices), above the 2 s asked at 10^5.
+Fitted exponents over the four sizes: 0.15-0.23 (subset), 0.31-1.02 (the
+others).  The subset search costs 0.5-0.8 s at 10^3-10^5 vertices in this
+run (0.25-0.8 s in a quieter one, up to 1.1 s at 10^5 on a busier machine),
+down from 1.9-3.0 s: the local search evaluates a move only when the cut by
+its lines is wider than the best region (most moves are not), which spares
+most overlays with the inner outline; the widths are those of before.  At
+10^6 the subset's cost is mostly the inner outline itself (``inner s``).
+``W full`` at 10^4 (the default ``--full-max``) is the full search on the
+outline of 7800-10^4 vertices itself (1-30 s; the same widths as the search
+before the change, which took 3-75 s).
 """
 
 from __future__ import annotations
