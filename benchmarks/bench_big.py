@@ -53,8 +53,9 @@ others).  The subset search costs 0.5-0.8 s at 10^3-10^5 vertices in this
 run (0.25-0.8 s in a quieter one, up to 1.1 s at 10^5 on a busier machine),
 down from 1.9-3.0 s: the local search evaluates a move only when the cut by
 its lines is wider than the best region (most moves are not), which spares
-most overlays with the inner outline; the widths are those of before.  At
-10^6 the subset's cost is mostly the inner outline itself (``inner s``).
+most overlays with the inner outline; the widths are those of before (the
+10^3 star: +0.01 %).  At 10^6 the subset's cost is mostly the inner outline
+itself (``inner s``).
 ``W full`` at 10^4 (the default ``--full-max``) is the full search on the
 outline of 7800-10^4 vertices itself (1-30 s; the same widths as the search
 before the change, which took 3-75 s).
