@@ -21,7 +21,10 @@ find the widest subset.  :func:`convex_subset` offers:
     nearest first; the region is the component of ``A ∩ (half-planes)``
     around the seed, which is convex once no reflex vertex is left inside.
     The angles of the supporting lines are then improved by a seeded local
-    search that keeps every polygon convex and inside ``A``.
+    search that keeps every polygon convex and inside ``A``; a move is
+    evaluated only when the box cut by its lines is wider than the best
+    region so far (every region grown in that cut is a convex subset of it,
+    so no wider), which spares most overlays with ``A``.
 ``"best"``
     The widest of the above (``"optimize"`` already contains the
     partition pieces; ``"optimal-partition"`` is included for polygons
@@ -165,6 +168,9 @@ _MAX_LINES = 400
 #: no move improves, until below ``_STEP_LAST``.
 _STEP_FIRST = 0.25
 _STEP_LAST = 2e-3
+#: The cuts of the box by the first lines of a region are kept (a trie over
+#: the lines in order) up to this many, then forgotten all at once.
+_CUT_CACHE = 20_000
 
 
 class Inradius(NamedTuple):
@@ -693,6 +699,9 @@ class _Grower:
         # within this distance a reflex vertex reaches a region, a line touches it
         self.reach = tolerance.margin(self.scale)
         self.evals = 0
+        # the trie of _cut: line (k, t) -> (the cut so far, its children)
+        self._cuts: dict = {}
+        self._cut_count = 0
 
     def default_t(self, k: int, c: np.ndarray) -> float:
         """Line parameter whose normal is closest to the direction c -> vertex."""
@@ -745,12 +754,25 @@ class _Grower:
         return pts[np.argsort(keys, kind="stable")]
 
     def _cut(self, piv: dict[int, float]) -> np.ndarray | None:
-        """The box cut by the half-planes of ``piv``; None when nothing is left."""
-        Q = self.box
+        """The box cut by the half-planes of ``piv``, in their order; None when
+        nothing is left.
+
+        The local search changes one line at a time, so the cuts by the lines
+        before it are looked up (the same clips in the same order: the same
+        polygon as clipping anew).
+        """
+        if self._cut_count > _CUT_CACHE:
+            self._cuts, self._cut_count = {}, 0
+        Q, level = self.box, self._cuts
         for k, t in piv.items():
-            n = self._normal(k, t)
-            Q = self._clip(Q, n, float(n @ self.pos[k]))
-            if len(Q) < 3:
+            node = level.get((k, t))
+            if node is None:
+                n = self._normal(k, t)
+                Q = self._clip(Q, n, float(n @ self.pos[k]))
+                node = level[(k, t)] = (Q if len(Q) >= 3 else None, {})
+                self._cut_count += 1
+            Q, level = node
+            if Q is None:
                 return None
         return Q
 
@@ -821,23 +843,40 @@ class _Grower:
 
 
 def _local_search(g: _Grower, c: np.ndarray, rng: np.random.Generator, max_evals: int):
-    """Seeded coordinate search on the supporting-line parameters."""
+    """Seeded coordinate search on the supporting-line parameters.
+
+    A move is tried only when the box cut by its lines is wider than the
+    best region: every region it grows is a convex subset of that cut, so
+    no wider (one evaluation is counted for the cut).  The cut is that of
+    the other lines (kept until a move succeeds) clipped by the moved one.
+    """
     poly, piv = g.region(c, {})
     if poly is None:
         return None
     best_w, best_poly = _quick_width(poly), poly
     step = _STEP_FIRST
-    start = g.evals
-    while step > _STEP_LAST and g.evals - start < max_evals:
+    first = g.evals
+    others: dict[int, np.ndarray | None] = {}  # line -> the cut of the other lines of piv
+    while step > _STEP_LAST and g.evals - first < max_evals:
         improved = False
         keys = list(piv)
         rng.shuffle(keys)
         for k in keys:
             if k not in piv:
                 continue
+            if k not in others:
+                others[k] = g._cut({j: u for j, u in piv.items() if j != k})
             for sgn in (1.0, -1.0):
                 t = float(np.clip(piv[k] + sgn * step, 0.0, 1.0))
                 if t == piv[k]:
+                    continue
+                Q = others[k]
+                if Q is not None:
+                    n = g._normal(k, t)
+                    Q = g._clip(Q, n, float(n @ g.pos[k]))
+                if Q is None or len(Q) < 3 or not g.tolerance.less(best_w, _quick_width(Q),
+                                                                   scale=best_w):
+                    g.evals += 1
                     continue
                 p2, piv2 = g.region(c, {**piv, k: t})
                 if p2 is None:
@@ -845,9 +884,10 @@ def _local_search(g: _Grower, c: np.ndarray, rng: np.random.Generator, max_evals
                 w2 = _quick_width(p2)
                 if g.tolerance.less(best_w, w2, scale=best_w):
                     best_w, best_poly, piv = w2, p2, piv2
+                    others = {}
                     improved = True
                     break
-            if g.evals - start >= max_evals:
+            if g.evals - first >= max_evals:
                 break
         if not improved:
             step /= 2
