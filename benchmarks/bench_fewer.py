@@ -15,7 +15,11 @@ diagonal of 2) and robot radii ``r`` = 0.03 and 0.06 of that diagonal:
   holding (the paper's conservativeness per object; the verifier's budget
   300 slices per scale, bisection to 5 %), and its time.
 
-Walls and corners (obstacles in the cage) are not in this table yet.
+* ``wall`` / ``corner``: robots of ``formation(shape, r, obstacles=...)``
+  with the object resting ``0.005`` above a long wall (a box under it), and
+  in the corner of that wall and a second one ``0.005`` left of it (the
+  walls close the cage beside the robots, :mod:`corral.barriers`); ``-``
+  where no placement closing the cage with the walls was found.
 
 Run::
 
@@ -60,6 +64,27 @@ def shapes(glyphs: int, stars: int) -> dict:
     return {name: _scaled(s) for name, s in out.items()}
 
 
+#: Gap between the object and the walls of the wall and corner scenes.
+GAP = 0.005
+
+
+def walls(s) -> tuple[list, list]:
+    """The wall under the object and the corner of that wall and one on its left."""
+    x0, y0, x1, y1 = s.bounds
+    floor = [[-10.0, y0 - GAP - 2.0], [10.0, y0 - GAP - 2.0], [10.0, y0 - GAP], [-10.0, y0 - GAP]]
+    side = [[x0 - GAP - 2.0, y0 - GAP - 2.0], [x0 - GAP, y0 - GAP - 2.0], [x0 - GAP, 10.0],
+            [x0 - GAP - 2.0, 10.0]]
+    return [floor], [floor, side]
+
+
+def against(s, r: float, obstacles) -> str:
+    """Robots of the formation closed by the walls, or "-"."""
+    try:
+        return str(corral.formation(s, r, obstacles=obstacles).n)
+    except corral.InfeasibleError:
+        return "-"
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--glyphs", type=int, default=20)
@@ -68,8 +93,8 @@ def main() -> None:
     args = ap.parse_args()
 
     print(f"{'shape':<10} {'verts':>5} {'r':>5} {'cond':>4} {'verif':>5} {'proof':<8} "
-          f"{'t verif':>7} {'ratio':>6} {'t thr':>6}")
-    times, saved, ratios = [], [], []
+          f"{'t verif':>7} {'wall':>5} {'corner':>6} {'ratio':>6} {'t thr':>6}")
+    times, saved, ratios, fewer_wall, fewer_corner = [], [], [], [], []
     for name, s in shapes(args.glyphs, args.stars).items():
         for rho in (0.03, 0.06):
             r = 2.0 * rho
@@ -92,8 +117,13 @@ def main() -> None:
                 ratio = th.ratio
                 ratios.append(ratio)
             proof = "verify" if fv.proof == "verify" else "cond"
+            wall, corner = (against(s, r, obs) for obs in walls(s))
+            fewer_wall.append(wall != "-" and int(wall) < f0.n)
+            fewer_corner.append(corner != "-" and int(corner) < f0.n)
             print(f"{name:<10} {s.n_vertices:>5} {r:5.2f} {f0.n:>4} {fv.n:>5} {proof:<8} "
-                  f"{tv:7.2f} {ratio:6.3f} {tt:6.2f}")
+                  f"{tv:7.2f} {wall:>5} {corner:>6} {ratio:6.3f} {tt:6.2f}", flush=True)
+    print(f"against a wall: fewer robots than in free space on {sum(fewer_wall)} of "
+          f"{len(fewer_wall)}; in a corner: on {sum(fewer_corner)} of {len(fewer_corner)}")
     small = [t for v, t in times if v <= 200]
     print()
     print(f"verified formations: {sum(1 for d in saved if d > 0)} of {len(saved)} use fewer "

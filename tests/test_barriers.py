@@ -147,3 +147,17 @@ def test_cli_with_obstacles(tmp_path):
     bad = run.invoke(cli, ["formation", str(tmp_path / "unit.json"), "--radius", "0.1",
                            "--pose", "1,0,0"])
     assert bad.exit_code == 2 and "pose applies only with obstacles" in bad.stderr
+
+
+@pytest.mark.parametrize("pose", [(0.0, 0.0, 0.0), (0.3, 5.0, 0.7)])
+def test_formation_against_a_wall_for_a_nonconvex_object(pose):
+    """The horse's default subset is resolved as the capture condition does
+    (its hull), placed at the pose: the formation closes the cage with the
+    wall, and the capture condition with the wall holds for it."""
+    horse = corral.examples.horse()
+    y = float(horse.moved(pose).exterior[:, 1].min()) - 0.01
+    wall = [[[-20, y - 2], [20, y - 2], [20, y], [-20, y]]]
+    f = corral.formation(horse, 0.03, obstacles=wall, pose=pose)
+    assert f.n >= 1
+    placed = horse.moved(pose)
+    assert corral.check_capture(placed, f.robots, 0.03, obstacles=wall)

@@ -474,10 +474,11 @@ def formation_against(shape, radius, *, obstacles, pose=(0.0, 0.0, 0.0), clearan
     """
     import shapely
 
+    from .capture import resolve_subset
     from .formation import formation
     from .shapes import as_pose, as_shape, transform_points
-    from .subsets import default_subset
     from .tolerance import as_tolerance
+    from .width import convex_hull
 
     A0 = as_shape(shape)
     q = as_pose(pose)
@@ -486,8 +487,8 @@ def formation_against(shape, radius, *, obstacles, pose=(0.0, 0.0, 0.0), clearan
     tol = as_tolerance(tolerance)
     polys = _polygons(obstacles)
     _check_scene(A, np.zeros((0, 2)), r, polys, tol)
-    B0 = default_subset(A0.filled).polygon if subset is None else np.asarray(subset, float)
-    B = transform_points(B0, q)
+    # B as the capture condition resolves it (the hull of the default subset), placed
+    B = convex_hull(transform_points(resolve_subset(A0.filled, subset), q))
     base = formation(A, r, clearance=clearance, subset=B, tolerance=tol)
     union = shapely.union_all(polys)
     best = None
