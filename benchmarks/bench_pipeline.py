@@ -27,6 +27,18 @@ Every result is checked: cages by :func:`corral.is_capturing`, plans by
 Run::
 
     PYTHONPATH=src python benchmarks/bench_pipeline.py [--quick]
+
+Measured (CPU seconds; another job on the machine, so wall times ran up to
+2x; before -> now, target)::
+
+    best_cage, 7 shapes, warm        2-5      -> 0.43-0.82 (median 0.55)  0.3
+    best_cage, cold (subset too)     2-5      -> 0.57-1.65                0.3
+    transport, square, slalom of 10  -        -> 0.76                     1
+    transport, glyph R, 3 obstacles  4.4-5.2  -> 2.05
+    transport, 4 objects x 3 scenes  5-17     -> 0.51-3.92 (median 1.25)
+    maximal discs, 1000 robots       29 / 320 -> 0.55 / 0.59              2
+    verify, 2000 robots (bar ring)   133      -> 1.59 caged, 1.25 escapes 2
+    corral demo (whole process)      13       -> 6.6                      5
 """
 
 from __future__ import annotations
