@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ._checks import as_bool, as_radius, as_robots
+from .discs import CapturingDiscs
 from .errors import InfeasibleError, InvalidParameterError
 
 __all__ = ["WallDiscs", "capturing_discs", "plan_slide", "slide_captures"]
@@ -37,7 +38,7 @@ _SAME = 1e-9
 
 
 @dataclass(frozen=True, eq=False)
-class WallDiscs:
+class WallDiscs(CapturingDiscs):
     """Capturing discs of a cage closed by robots and walls (:func:`capturing_discs`).
 
     Every choice of robot centers inside the discs, together with the fixed
@@ -78,45 +79,11 @@ class WallDiscs:
         As for :class:`corral.CapturingDiscs` (from a Formation), else None.
     """
 
-    centers: np.ndarray
-    radii: np.ndarray
-    robots: np.ndarray
-    radius: float
-    subset: np.ndarray = field(repr=False)
     shape: object = field(default=None, repr=False)
-    width: float = 0.0
     walls: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
     cycle: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
     obstacles: tuple = field(default=(), repr=False)
     pose: np.ndarray = field(default_factory=lambda: np.zeros(3))
-    maximal: bool = False
-    strategy: str | None = None
-    clearance: float | None = None
-
-    def __post_init__(self) -> None:
-        from ._checks import freeze
-
-        freeze(self)
-
-    def __bool__(self) -> bool:
-        return True
-
-    @property
-    def min_radius(self) -> float:
-        """The smallest robot disc radius."""
-        return float(self.radii.min()) if len(self.radii) else 0.0
-
-    def contains(self, positions):
-        """Whether robot centers (n, 2) or (k, n, 2) lie in their discs."""
-        from .discs import CapturingDiscs
-
-        return CapturingDiscs.contains(self, positions)
-
-    def sample(self, k: int, rng=0) -> np.ndarray:
-        """``k`` random robot choices, uniform in the discs: (k, n, 2)."""
-        from .discs import CapturingDiscs
-
-        return CapturingDiscs.sample(self, k, rng)
 
     def full_cycle(self, positions) -> np.ndarray:
         """The cycle's centers for robot centers ``positions`` (n, 2) or (k, n, 2):
@@ -141,23 +108,10 @@ class WallDiscs:
 
     def to_dict(self) -> dict:
         """Plain-JSON form (with the walls, the cycle, the obstacles and the pose)."""
-        return {
-            "maximal": False,
-            "strategy": self.strategy,
-            "clearance": None if self.clearance is None else float(self.clearance),
-            "radius": float(self.radius),
-            "shape": self.shape.to_dict(),
-            "width": float(self.width),
-            "min_radius": self.min_radius,
-            "centers": self.centers.tolist(),
-            "radii": self.radii.tolist(),
-            "robots": np.asarray(self.robots).tolist(),
-            "subset": np.asarray(self.subset).tolist(),
-            "walls": self.walls.tolist(),
-            "cycle": self.cycle.tolist(),
-            "obstacles": [np.asarray(o).tolist() for o in self.obstacles],
-            "pose": self.pose.tolist(),
-        }
+        return {**super().to_dict(), "shape": self.shape.to_dict(),
+                "walls": self.walls.tolist(), "cycle": self.cycle.tolist(),
+                "obstacles": [np.asarray(o).tolist() for o in self.obstacles],
+                "pose": self.pose.tolist()}
 
 
 # ----------------------------------------------------------------------------- discs
@@ -438,12 +392,7 @@ def slide_captures(plan, k: int, rng, tol) -> bool:
 
     from .capture import check_capture_batch
 
-    n = len(plan.disc_radii)
-    ang = rng.uniform(0, 2 * np.pi, (k, n))
-    rad = plan.disc_radii * np.sqrt(rng.uniform(0, 1, (k, n)))
-    rad[: k // 2] = plan.disc_radii
-    P = plan.disc_centers + np.stack([rad * np.cos(ang), rad * np.sin(ang)], -1)
-    P = np.concatenate([plan.disc_centers[None], P])
+    P = plan._disc_choices(k, rng)
     W = np.broadcast_to(plan.walls, (len(P), *plan.walls.shape))
     X = np.concatenate([P, W], axis=1)[:, plan.wall_cycle]
     if not check_capture_batch(plan.shape, X, plan.radius, subset=plan.subset, tolerance=tol,

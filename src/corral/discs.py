@@ -247,8 +247,8 @@ class CapturingDiscs:
 
     @property
     def min_radius(self) -> float:
-        """The smallest disc radius."""
-        return float(self.radii.min())
+        """The smallest disc radius (0 without discs)."""
+        return float(self.radii.min()) if len(self.radii) else 0.0
 
     def contains(self, positions):
         """Whether robot centers lie in their discs.

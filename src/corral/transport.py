@@ -663,6 +663,16 @@ class TransportPlan:
         C = self._centers(self.set_index_at(ts))
         return float((np.hypot(*(P - C).transpose(2, 0, 1)) - self.disc_radii).max())
 
+    def _disc_choices(self, k: int, rng: np.random.Generator) -> np.ndarray:
+        """The centers and ``k`` random robot choices inside the discs, half
+        of them on the disc boundaries: (k + 1, n, 2)."""
+        n = len(self.disc_radii)
+        ang = rng.uniform(0, 2 * np.pi, (k, n))
+        rad = self.disc_radii * np.sqrt(rng.uniform(0, 1, (k, n)))
+        rad[: k // 2] = self.disc_radii
+        P = self.disc_centers + np.stack([rad * np.cos(ang), rad * np.sin(ang)], -1)
+        return np.concatenate([self.disc_centers[None], P])
+
     def _discs_capture(self, k: int, rng: np.random.Generator, tol: Tolerance) -> bool:
         """Whether ``k`` random robot choices inside the discs (half of them on
         the disc boundaries), and the centers, all capture the object."""
@@ -670,14 +680,8 @@ class TransportPlan:
             from .barrier_discs import slide_captures
 
             return slide_captures(self, k, rng, tol)
-        n = len(self.disc_radii)
-        ang = rng.uniform(0, 2 * np.pi, (k, n))
-        rad = self.disc_radii * np.sqrt(rng.uniform(0, 1, (k, n)))
-        rad[: k // 2] = self.disc_radii
-        P = self.disc_centers + np.stack([rad * np.cos(ang), rad * np.sin(ang)], -1)
-        P = np.concatenate([self.disc_centers[None], P])
-        return bool(check_capture_batch(self.shape, P, self.radius, subset=self.subset,
-                                        tolerance=tol).all())
+        return bool(check_capture_batch(self.shape, self._disc_choices(k, rng), self.radius,
+                                        subset=self.subset, tolerance=tol).all())
 
     def to_dict(self) -> dict:
         """Plain-JSON form: every field (the poses follow from ``path`` and
