@@ -55,7 +55,8 @@ from ._checks import as_int, as_positive, as_radius, as_robots, freeze
 from ._geometry import close_pairs
 from .errors import InvalidParameterError
 
-__all__ = ["MAX_CANDIDATES", "PHASES", "REMOVALS", "Threshold", "escape_threshold", "verified_formation"]
+__all__ = ["CANDIDATE_SLICES", "MAX_CANDIDATES", "PHASES", "REMOVALS", "RETRY_SLICES",
+           "Threshold", "escape_threshold", "verified_formation"]
 
 #: Shifts along the curve (fractions of one spacing) tried for each spread.
 PHASES = (0.0, 0.5)
@@ -63,6 +64,14 @@ PHASES = (0.0, 0.5)
 REMOVALS = 4
 #: The most verifier calls one verified formation makes.
 MAX_CANDIDATES = 40
+#: The verifier's slices per candidate of a verified formation: a tight
+#: candidate it cannot settle is dropped early, leaving the search's budget
+#: to other placements (fewer robots and less time than 400 on the glyphs
+#: of ``bench_fewer.py``).
+CANDIDATE_SLICES = 150
+#: ... and the slices of the second try of each placement of fewer robots it
+#: could not settle, once the search is done (fewest robots first).
+RETRY_SLICES = 400
 # robots sit this fraction of r (plus the clearance) away from the object
 _CLEAR = 0.02
 # buffer arcs of this many segments per quarter circle
@@ -121,7 +130,8 @@ def _clear(A, P: np.ndarray, r: float) -> bool:
     return bool((~inside & (dist > r)).all())
 
 
-def verified_formation(shape, radius, *, clearance: float = 0.0, max_slices: int = 400,
+def verified_formation(shape, radius, *, clearance: float = 0.0,
+                       max_slices: int = CANDIDATE_SLICES,
                        max_candidates: int = MAX_CANDIDATES, max_total_slices: int = 2000,
                        subset=None, tolerance=None):
     """The fewest robots found that ``verify`` proves caged (see the module notes).
@@ -136,7 +146,8 @@ def verified_formation(shape, radius, *, clearance: float = 0.0, max_slices: int
         Extra distance between the robot discs and the object.
     max_slices : int
         The verifier's budget per candidate: a candidate it cannot settle is
-        not accepted.
+        not accepted (those of fewer robots than found get a second try
+        with :data:`RETRY_SLICES` at the end, while the budget lasts).
     max_candidates : int
         The most verifier calls.
     max_total_slices : int
@@ -182,48 +193,66 @@ def verified_formation(shape, radius, *, clearance: float = 0.0, max_slices: int
     Af = A.filled
     curves = dict(_curves(Af, r, c))
     calls = spent = 0
+    undecided = []  # (robots, curve) the verifier ran out of slices on
 
-    def proven(P, cap):
-        """The verifier's proof for robots P, or None (also when the budget is spent)."""
+    def proven(P, cap, curve=None, slices=None):
+        """The verifier's proof for robots P, or None (also when the budget is
+        spent); ``slices``: a retry with that many slices."""
         nonlocal calls, spent
         if calls >= budget or spent >= cap or not (_apart(P, r) and _clear(Af, P, r)):
             return None
         calls += 1
         try:
-            v = verify(A, P, r, max_slices=min(max_slices, max(32, cap - spent)),
+            v = verify(A, P, r, max_slices=min(slices or max_slices, max(32, cap - spent)),
                        tolerance=tolerance)
         except InvalidParameterError:  # a robot touches the object within the tolerance
             return None
         spent += v.slices
+        if slices is None and v.reason == "budget-spent":
+            undecided.append((P, curve))
         return v if v.status == "caged" else None
+
+    def removals(best):
+        """Robots removed one by one from ``best`` (or the fewest formation)
+        while the verifier proves the rest."""
+        current = np.asarray(f0.robots) if best is None else best[0]
+        while len(current) > 2 and calls < budget and spent < total:
+            step = None
+            # the robots whose neighbours are closest first: the gap their removal opens
+            # is the narrowest (at most REMOVALS tries per robot removed)
+            opened = np.hypot(*(np.roll(current, -1, axis=0) - np.roll(current, 1, axis=0)).T)
+            for i in np.argsort(opened, kind="stable")[:REMOVALS]:
+                v = proven(np.delete(current, i, axis=0), total)
+                if v is not None:
+                    step = (np.delete(current, i, axis=0), v)
+                    break
+            if step is None:
+                break
+            best = (step[0], step[1], best[2] if best is not None else None)
+            current = step[0]
+        return best
 
     best = None  # (robots, verdict, curve name)
     # fewest first: k robots in the notches, spread along the outline, along the hull
     # (half the slices at most: the other half is kept for the removals)
     for k in range(2, f0.n):
         for curve, P in _candidates(curves, k):
-            v = proven(P, total // 2)
+            v = proven(P, total // 2, curve)
             if v is not None:
                 best = (P, v, curve)
                 break
         if best is not None or calls >= budget or spent >= total // 2:
             break
     # then robots removed one by one from the fewest formation (or from what was found)
-    current = np.asarray(f0.robots) if best is None else best[0]
-    while len(current) > 2 and calls < budget and spent < total:
-        step = None
-        # the robots whose neighbours are closest first: the gap their removal opens is
-        # the narrowest (at most REMOVALS tries per robot removed)
-        opened = np.hypot(*(np.roll(current, -1, axis=0) - np.roll(current, 1, axis=0)).T)
-        for i in np.argsort(opened, kind="stable")[:REMOVALS]:
-            v = proven(np.delete(current, i, axis=0), total)
-            if v is not None:
-                step = (np.delete(current, i, axis=0), v, None)
-                break
-        if step is None:
-            break
-        best = (step[0], step[1], best[2] if best is not None else None)
-        current = step[0]
+    best = removals(best)
+    # the placements of fewer robots the verifier could not settle, fewest first,
+    # again with RETRY_SLICES each while the budget lasts
+    for P, curve in sorted(undecided, key=lambda t: len(t[0])):
+        if len(P) >= (f0.n if best is None else len(best[0])):
+            continue
+        v = proven(P, total, curve, slices=RETRY_SLICES)
+        if v is not None:
+            best = removals((P, v, curve))
     if best is None:
         return replace(f0, strategy="verified")
     P, v, curve = best
