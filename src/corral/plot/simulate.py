@@ -180,4 +180,4 @@ def animate_execution(execution, path_out, *, frames: int = 60, fps: float = 15,
     frame = _Frame(ax, run)
     add_key(ax, frame.keys, fontsize="x-small")
     return write_gif(fig, lambda i: frame.show(int(records[i])), len(records), path_out, fps,
-                     progress)
+                     progress, moving=[frame.object, *frame.discs, *frame.robots, ax.title])

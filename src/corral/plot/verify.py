@@ -212,4 +212,5 @@ def animate_escape(shape, robots, radius, verdict, path_out, *, fps: float = 20,
     frames, fps = check_animation(frames, fps, progress)
     require_pillow()
     movie = _EscapeMovie(_Scene(shape, robots, radius), np.asarray(verdict.path, float), frames)
-    return write_gif(movie.fig, movie.draw, frames, path_out, fps, progress)
+    return write_gif(movie.fig, movie.draw, frames, path_out, fps, progress,
+                     moving=[movie.patch, movie.ax.title])
