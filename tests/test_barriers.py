@@ -161,3 +161,39 @@ def test_formation_against_a_wall_for_a_nonconvex_object(pose):
     assert f.n >= 1
     placed = horse.moved(pose)
     assert corral.check_capture(placed, f.robots, 0.03, obstacles=wall)
+
+
+def _glyph_on_a_floor(char: str):
+    """The glyph scaled to a bounding-box diagonal of 2, resting 0.005 above a long floor."""
+    g = corral.examples.glyph(char)
+    x0, y0, x1, y1 = g.bounds
+    k = 2.0 / np.hypot(x1 - x0, y1 - y0)
+    shape = corral.as_shape((g.exterior - [(x0 + x1) / 2, (y0 + y1) / 2]) * k)
+    y = shape.bounds[1] - 0.005
+    return shape, [[[-10, y - 2], [10, y - 2], [10, y], [-10, y]]]
+
+
+def test_no_closing_placement_is_an_error_naming_the_robots_tried():
+    """The C on a floor at r = 0.12: no placement of the robots that fit
+    around it closes the cage with the wall (the error says so, not that a
+    robot count could not be placed)."""
+    shape, floor = _glyph_on_a_floor("C")
+    with pytest.raises(InfeasibleError, match=r"closes the cage with the walls \(tried \d+ to"):
+        corral.formation(shape, 0.12, obstacles=floor)
+
+
+def test_a_glyph_on_a_floor_needs_fewer_robots():
+    shape, floor = _glyph_on_a_floor("S")
+    f = corral.formation(shape, 0.06, obstacles=floor)
+    assert f.n < corral.formation(shape, 0.06).n
+    assert corral.check_capture(shape, f.robots, 0.06, obstacles=floor)
+    wall = shapely.Polygon(floor[0])
+    assert (shapely.distance(wall, shapely.points(f.robots)) >= 0.06).all()
+    assert (shapely.distance(shape.geometry, shapely.points(f.robots)) >= 0.06).all()
+
+
+@pytest.mark.slow
+def test_a_glyph_on_a_floor_is_proven_by_the_verifier():
+    shape, floor = _glyph_on_a_floor("S")
+    f = corral.formation(shape, 0.12, obstacles=floor)
+    assert corral.verify(shape, f.robots, 0.12, obstacles=floor).status == "caged"

@@ -491,10 +491,15 @@ def formation_against(shape, radius, *, obstacles, pose=(0.0, 0.0, 0.0), clearan
     B = convex_hull(transform_points(resolve_subset(A0.filled, subset), q))
     base = formation(A, r, clearance=clearance, subset=B, tolerance=tol)
     union = shapely.union_all(polys)
-    best = None
+    best, tried = None, base.n
     for extra in range(0, _EXTRA + 1):
-        f = base if extra == 0 else formation(A, r, n=base.n + extra, clearance=clearance,
-                                               subset=B, tolerance=tol)
+        tried = base.n + extra
+        try:
+            f = base if extra == 0 else formation(A, r, n=base.n + extra, clearance=clearance,
+                                                   subset=B, tolerance=tol)
+        except InfeasibleError:
+            tried -= 1
+            break  # no more robots fit around the object
         P = np.asarray(f.robots)
         keep = shapely.distance(union, shapely.points(P)) >= r + clearance + tol.margin(
             max(1.0, _size(A)))
@@ -508,7 +513,7 @@ def formation_against(shape, radius, *, obstacles, pose=(0.0, 0.0, 0.0), clearan
             break
     if best is None:
         raise InfeasibleError("no placement of robots closes the cage with the walls (tried "
-                              f"{base.n} to {base.n + _EXTRA} robots around the object)")
+                              f"{base.n} to {tried} robots around the object)")
     cap = check_capture(A, best, r, obstacles=polys, subset=B, tolerance=tol)
     return replace(base, robots=best, capture=cap, n_min_bound=0, subset=B)
 
