@@ -658,6 +658,7 @@ def test_windowed_proof_is_the_whole_free_space_proof(monkeypatch, name, P, r):
     shape = {"rect": RECT, "bar": BAR, "B": GLYPH}[name]
     calls = []
     window = verify_module._Slicer.windowed_proof
+    monkeypatch.setattr(verify_module, "_WITNESS_FIRST", 0)   # windows in every round
     monkeypatch.setattr(verify_module._Slicer, "windowed_proof",
                         lambda self: calls.append(window(self)) or calls[-1])
     fast = caged_region(shape, P, r)
@@ -680,6 +681,22 @@ def test_ring_of_thousands_of_robots_around_a_long_bar(n):
     assert (v.status, v.reason) == ("caged", "caged-proof")
     opened = bar_ring(bar, n, r, open_end=True)
     assert_escape(bar, opened, r, verify(bar, opened, r))
+
+
+def test_windows_after_the_first_round_only_with_many_robots(monkeypatch):
+    """With few robots a round past the first goes straight to the whole free
+    space (same verdict, same slices as with windows in every round)."""
+    P, r = ring(10, 1.55), 0.05
+    tried = []
+    window = verify_module._Slicer.windowed_proof
+    monkeypatch.setattr(verify_module._Slicer, "windowed_proof",
+                        lambda self: tried.append(self.rounds) or window(self))
+    v = verify(RECT, P, r)
+    assert v.status == "caged" and tried == [0]
+    monkeypatch.setattr(verify_module, "_WITNESS_FIRST", 0)
+    tried.clear()
+    w = verify(RECT, P, r)
+    assert (w.status, w.slices) == (v.status, v.slices) and len(tried) > 1
 
 
 def test_dense_ring_is_proven_with_a_thinned_subset():

@@ -1116,6 +1116,7 @@ class _Slicer:
         self.seen: set[tuple[int, int]] = set()     # slices computed, whole or windowed
         self.active = [(0, k) for k in range(sc.N0)]
         self.tried_paths = 0
+        self.rounds = 0       # rounds that went past the windows
         self.decided = 0.0    # shown as progress: never falls back
         self.proof: tuple | None = None   # (slices, reach) of a caged verdict
 
@@ -1217,10 +1218,17 @@ class _Slicer:
         return {i for i in ids if self.active[i][0] < _MAX_LEVEL}
 
     def round(self) -> _Outcome | None:
-        """One round: decide the active partition, try an escape, refine."""
-        proof = self.windowed_proof()
-        if proof is not None:
-            return self._caged(*proof)
+        """One round: decide the active partition, try an escape, refine.
+
+        The windows are tried in the first round, and in every round when
+        there are more robots than the witness loop starts from (with few
+        robots a window that failed once tends to fail again: the free
+        space it clips is the whole free space's work again)."""
+        if not self.rounds or len(self.sc.P) > _WITNESS_FIRST:
+            proof = self.windowed_proof()
+            if proof is not None:
+                return self._caged(*proof)
+        self.rounds += 1
         slices = [self.slice(key) for key in self.active]
         dec = self.decide(slices)
         if dec.status == "lost":
