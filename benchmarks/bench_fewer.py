@@ -24,6 +24,13 @@ diagonal of 2) and robot radii ``r`` = 0.03 and 0.06 of that diagonal:
 Run::
 
     PYTHONPATH=src python benchmarks/bench_fewer.py [--glyphs 20] [--stars 4] [--no-threshold]
+
+Measured (the defaults; another job on the 2-core machine)::
+
+    against a wall: fewer robots than in free space on 25 of 52; in a corner: on 35 of 52
+    verified formations: 35 of 52 use fewer robots than the condition (median saving 2, max 11)
+    time per verified formation (<= 200 vertices): median 0.42 s, max 28.58 s, 36 of 48 within 2 s
+    escape threshold / condition threshold: median 1.062, range 1.000..2.062
 """
 
 from __future__ import annotations
