@@ -658,3 +658,26 @@ def test_rattle_unbounded_for_point_robots():
     assert not plan and plan.reason == "rattle-unbounded" and "core" in plan.detail
     assert plan_transport(SQUARE, (4.0, 0.0, 0.0), 0.0, discs=CAGE,
                           obstacles=[box(9, 9, 10, 10)], jam_free=False)
+
+
+def test_object_clearance_in_its_own_frame_equals_the_placed_object():
+    """The footprint's object test with the obstacles brought into the object's
+    frame decides as the object placed among the obstacles does."""
+    import shapely
+
+    from corral.transport import _Footprint
+
+    L = np.array([[0, 0], [2, 0], [2, 0.8], [0.8, 0.8], [0.8, 2], [0, 2]], float) - 1.0
+    many = np.c_[np.cos(np.linspace(0, 2 * np.pi, 40, endpoint=False)),
+                 np.sin(np.linspace(0, 2 * np.pi, 40, endpoint=False))] * 1.2
+    obstacles = [np.array([[2.0, -1], [3, -1], [3, 1], [2, 1]]),
+                 np.array([[-1.0, 2.2], [1, 2.2], [1, 3], [-1, 3]])]
+    gen = np.random.default_rng(3)
+    Q = np.c_[gen.uniform(-1.5, 1.5, (400, 2)), gen.uniform(-np.pi, np.pi, 400)]
+    need = gen.uniform(0.0, 0.5, 400)
+    union = shapely.union_all([shapely.Polygon(o) for o in obstacles])
+    for body in (L, many):  # 6 vertices (placed among the obstacles), 40 (their frame)
+        fp = _Footprint(body, np.zeros((1, 2)), np.zeros(1), 0.1, obstacles)
+        placed = shapely.dwithin(union, shapely.polygons(transform_points(body, Q)), need)
+        np.testing.assert_array_equal(fp._body_near(Q, need), placed)
+        assert 50 < placed.sum() < 350

@@ -963,6 +963,8 @@ class _Footprint:
     a vectorized validity test that skips poses far from every obstacle."""
 
     def __init__(self, exterior, centers, radii, r, obstacles):
+        import shapely
+
         self.exterior, self.centers, self.radii, self.r = exterior, centers, radii, r
         self.obs = _obstacle_union(obstacles)
         self.boxes = np.array([np.r_[o.min(0), o.max(0)] for o in obstacles])  # (m, 4)
@@ -974,6 +976,10 @@ class _Footprint:
         self.lever = max(float(np.hypot(*centers.T).max()), self.body)
         # the discs' reach: the scale of the planner's margin and default bounds
         self.reach = float(np.hypot(*centers.T).max() + radii.max() + r)
+        # for the object's distance in its own frame: the obstacles, the object prepared
+        self.rings = [np.asarray(o, dtype=np.float64) for o in obstacles]
+        self.shape = shapely.Polygon(exterior)
+        shapely.prepare(self.shape)
 
     def clearance(self, poses) -> np.ndarray:
         """Exact clearance of the footprint at poses (k, 3): (k,)."""
@@ -1018,10 +1024,28 @@ class _Footprint:
             body[kb] = shapely.dwithin(self.obs, shapely.points(Qn[kb, :2]), self.body + nn[kb])
         if body.any():
             kb = np.flatnonzero(body)
-            rings = transform_points(self.exterior, Qn[kb])
-            good[kb] &= ~shapely.dwithin(self.obs, shapely.polygons(rings), nn[kb])
+            good[kb] &= ~self._body_near(Qn[kb], nn[kb])
         ok[near] = good
         return ok
+
+    def _body_near(self, Q: np.ndarray, need: np.ndarray) -> np.ndarray:
+        """Whether the object at poses Q (k, 3) comes within ``need`` (k,) of
+        an obstacle: the object placed among the prepared obstacles, or (when
+        the obstacles have fewer vertices) the obstacles brought into the
+        object's frame, beside the prepared object (distances do not change
+        under a rigid motion)."""
+        import shapely
+
+        if sum(len(o) for o in self.rings) >= len(self.exterior):
+            return shapely.dwithin(self.obs, shapely.polygons(
+                transform_points(self.exterior, Q)), need)
+        c, s = np.cos(Q[:, 2]), np.sin(Q[:, 2])
+        back = np.c_[-(c * Q[:, 0] + s * Q[:, 1]), s * Q[:, 0] - c * Q[:, 1], -Q[:, 2]]
+        near = np.zeros(len(Q), bool)
+        for ring in self.rings:
+            near |= shapely.dwithin(self.shape, shapely.polygons(transform_points(ring, back)),
+                                    need)
+        return near
 
 
 class _RampedValidity:
