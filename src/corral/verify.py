@@ -1550,21 +1550,20 @@ def _direct_escape(A: Shape, P: np.ndarray, r: float, judge: _Judge) -> _Outcome
     return None
 
 
-def _routed_translation(sc: _Scene, judge: _Judge, found: bool = False):
+def _routed_translation(sc: _Scene, judge: _Judge) -> tuple[_Outcome | None, bool]:
     """An escape by translation at the start orientation, routed through the
-    free space, or None; with ``found``, also whether a path was built
-    (checked or not)."""
+    free space (or None), and whether a path was built (checked or not)."""
     path = _translation_escape(sc)
     if path is None:
-        return (None, False) if found else None
+        return None, False
     chk = judge.check(path, _SAMPLES_TRANSLATION)
     if not chk.ok:
-        return (None, True) if found else None
+        return None, True
     out = _Outcome("escapes", "translation-escape",
                     f"escape by translation, path of {len(path)} poses checked exactly "
                     f"(certified clearance >= {chk.bound:.3g})", path=path, check=chk,
                     slices=1, intervals=1)
-    return (out, True) if found else out
+    return out, True
 
 
 def verify(shape, robots, radius, *, resolution: int = 32, max_slices: int = 6000, rng=0,
@@ -1690,9 +1689,9 @@ def _judge_scene(A: Shape, P: np.ndarray, r: float, tol: Tolerance, resolution: 
         # an escape by translation: the subset's, checked against every robot;
         # when it fails that check, the whole set's (none for the subset: none)
         few_scene = _scene_at(A, P[few], r, resolution, tol, _SLICE_VERTICES[0])[0]
-        outcome, found = _routed_translation(few_scene, judge, found=True)
+        outcome, found = _routed_translation(few_scene, judge)
         if outcome is None and found:
-            outcome = _routed_translation(
+            outcome, _ = _routed_translation(
                 _scene_at(A, P, r, resolution, tol, _SLICE_VERTICES[0])[0], judge)
         if outcome is not None:
             return outcome, None
@@ -1724,7 +1723,7 @@ def _sliced(A: Shape, P: np.ndarray, r: float, tol: Tolerance, resolution: int,
     slicer = None
     for vertices in _SLICE_VERTICES:
         sc, exact = _scene_at(A, P, r, resolution, tol, vertices)
-        outcome = _routed_translation(sc, judge)
+        outcome, _ = _routed_translation(sc, judge)
         if outcome is not None:
             return outcome, None
         slicer = _Slicer(sc, judge, max_slices=max_slices, rng=rng, progress=progress)
