@@ -49,13 +49,19 @@ so errors do not accumulate.  Three rules keep this stable:
   which stops while the certified cage is a ``push`` or more behind the
   nominal one.
 * **No jumps.**  Between control steps no robot target moves more than
-  ``push`` unless no such cage is certified: robots in transit between two
-  distant cages form neither.
+  ``push`` (what a robot covers in a control step at its top speed) unless
+  no such cage is certified: robots in transit between two distant cages
+  form neither, and robots that lag far behind their targets push the object
+  around.  The finish obeys the same rule.
 * **A finish closes, then carries.**  With ``finish`` (e.g. ``"squeeze"``) the
-  cage closes around the pose where the plan left the object, each step only
+  cage closes around the object: the closing cage starts where the plan's
+  last cage stands (which may be far from the object: a loose cage holds it
+  anywhere in its free play) and is first brought to the object's observed
+  pose, no target faster than ``push`` a step; it then closes, each step only
   when the object lies within the certified free play of the formation
-  approached (re-anchored on the object when it slips or stalls), and the
-  closed cage is then carried to the goal.  A loose transport cage cannot
+  approached (the cage following the object by at most :data:`TRACK`
+  ``push`` a step), and the closed cage is carried to the goal (moved
+  toward the object when it slips or stalls).  A loose transport cage cannot
   turn the object to a precise angle; the closed one can.
 
 Every control step the robots' *actual* positions are checked against the
@@ -125,9 +131,15 @@ EROSIONS = (0.01, 0.03, 0.1)
 #: sensing noise (the finish's estimate has 0.4 times the noise).
 SMOOTHING = 0.3
 
-#: Control steps without progress after which the finish re-anchors its cage on
+#: Control steps without progress after which the finish moves its cage toward
 #: the observed pose (a cage pressing on an object that does not move would jam).
 STALL = 8
+
+#: The most a finish's cage pose moves toward the observed pose per control
+#: step, as a fraction of ``push`` (the robots' targets move at most ``push``
+#: a step, which the robots follow at their top speed: the rest is left to
+#: the closing or the carrying).
+TRACK = 0.5
 
 _OBJECT, _ROBOT, _OBSTACLE = 1, 2, 3  # collision types
 _SLOP = 1e-3          # the engine's collision slop, as a fraction of the object's size
@@ -347,9 +359,9 @@ class CageController:
     while the cage is far behind the nominal one (the plan waits for the
     object), moves no target more than ``push`` between calls unless no such
     cage is certified, and runs the finish (e.g. a :func:`corral.squeeze`):
-    it closes around the pose where the plan left the object, then carries
-    the closed cage to the goal (see the module's Control).  Usable outside
-    the simulator: feed it any observed pose.
+    it brings the plan's last cage to the object, closes it there, then
+    carries the closed cage to the goal (see the module's Control).  Usable
+    outside the simulator: feed it any observed pose.
 
     Parameters
     ----------
@@ -443,6 +455,7 @@ class CageController:
         self.behind = 0.0
         self.phase = "plan"
         self._last = None
+        self._cage = None  # the last cage pose of targets() and its ICD set's pose
         self._waiting = 0
         self.anchor = None
         self.carry_time = 0.0
@@ -491,7 +504,8 @@ class CageController:
         if t >= float(self.plan.duration):  # at the goal: lead at most push beyond it
             keep = (leads[:, 0] - 1.0) * length <= self.push  # (or it pushes to and fro)
             leads, below = leads[keep], below[np.ix_(keep, keep)]
-        P = transform_points(v, self._move(q_obs, d, leads[:, 0], leads[:, 2]))  # (L, n, 2)
+        poses = self._move(q_obs, d, leads[:, 0], leads[:, 2])
+        P = transform_points(v, poses)  # (L, n, 2)
         local, depth = self.pushed_out(_to_frame(P, q_obs))
         near = ~(below & (depth.max(-1) > self.push)[None, :]).any(1)
         enough = int(np.sum(leads[:, 0] >= 1.0)) - 1
@@ -508,20 +522,55 @@ class CageController:
         self.lead = float(leads[i, 0])
         self.behind = (1.0 - min(1.0, self.lead)) * float(length)
         self._last = P[i]
+        self._cage = (poses[i], q_nom)
         return P[i]
 
     def _first_of(self, q_obs: np.ndarray, options) -> tuple[int, np.ndarray]:
         """The first of ``options`` (robots (n, 2) in the object frame, the pose they
-        are placed at) that captures the object at ``q_obs`` and reaches at most
-        ``push`` into it, and its targets (n, 2); ``(-1, last targets)`` when none
-        does."""
+        are placed at) that captures the object at ``q_obs``, reaches at most
+        ``push`` into it and moves no target more than ``push`` from the last
+        ones (no jumps; else the certified one with the least move), and its
+        targets (n, 2); ``(-1, last targets)`` when none is certified."""
         P = np.stack([transform_points(v, pose) for v, pose in options])
         local, depth = self.pushed_out(_to_frame(P, q_obs))
-        i = self._choose(local, depth.max(-1) <= self.push)
-        self.lead, self.behind = (1.0, 0.0) if i == 0 else (0.0, np.inf)
+        near = depth.max(-1) <= self.push
+        if self._last is None:
+            i = self._choose(local, near)
+        else:
+            move = np.hypot(*(P - self._last).transpose(2, 0, 1)).max(-1)
+            i = self._choose(local, near & (move <= self.push * (1.0 + 1e-9)))
+            if i < 0:
+                order = np.argsort(move, kind="stable")
+                k = self._choose(local[order], near[order])
+                i = int(order[k]) if k >= 0 else -1
         if i >= 0:
             self._last = P[i]
         return i, self._last
+
+    def _toward(self, pose, q_obs: np.ndarray, robots: np.ndarray, share: float = TRACK
+                ) -> tuple[np.ndarray, bool]:
+        """``pose`` moved toward ``q_obs`` (the centroid's move and the turn of
+        :meth:`_diff`, in proportion) so that none of ``robots`` (n, 2, placed at
+        ``pose``) moves more than ``share * push``: a cage the robots can follow
+        in one control step; and whether it reached ``q_obs``."""
+        d = self._diff(pose, q_obs)
+        reach = float(np.hypot(*(robots - self.center).T).max())
+        length = math.hypot(d[0], d[1]) + reach * abs(d[2])
+        if length <= share * self.push:
+            return np.array(q_obs, float), True
+        f = share * self.push / length
+        return self._move(pose, d, f, f), False
+
+    def _plan_cage(self) -> np.ndarray:
+        """The pose at which the finish's first robots (goal frame) stand where the
+        plan's last targets do: the last cage pose of :meth:`targets` with the
+        goal's frame in place of its ICD set's (the goal itself before any)."""
+        g = np.asarray(self.plan.goal, float)
+        if self._cage is None:
+            return g.copy()
+        c, s = self._cage
+        xy = transform_points(_to_frame(g[:2], s), c)
+        return np.r_[xy, c[2] - s[2] + g[2]]
 
     def within(self, pose, anchor, tau: float):
         """Whether ``pose`` lies within the finish's certified free play about
@@ -545,59 +594,84 @@ class CageController:
         self.phase = "carry" if np.any(self._carry != 0) else "done"
 
     def _finish_step(self, q: np.ndarray, period: float) -> np.ndarray:
-        """One control step of the finish: close the cage around the pose where the
-        object was when the plan ended (the anchor), then carry the closed cage
-        from the anchor to the goal; each step goes ahead only when the cage
-        ahead captures the object at the observed pose and the object lies within
-        the free play of the formation approached."""
+        """One control step of the finish: close the cage around the object (its
+        anchor starts where the plan's last cage stands), then carry the closed
+        cage to the goal.  Each step the cage pose either stays or moves toward
+        the observed pose by at most :data:`TRACK` ``push`` (:meth:`_toward`;
+        first when the object is outside the certified free play of the
+        formation approached, or after :data:`STALL` steps without progress),
+        and the cage goes ahead only when the cage ahead captures the object at
+        the observed pose, no target moves more than ``push``, and the object
+        lies within that free play."""
         fin, g = self.finish, np.asarray(self.plan.goal, float)
         if self.phase == "plan":
-            self.phase, self.anchor, self._tau, self._mu = "close", q.copy(), 0.0, 0.0
-            self._last = self.open_loop(float(self.plan.duration))
+            self.phase, self.anchor, self._tau, self._mu = "close", self._plan_cage(), 0.0, 0.0
+            if self._last is None:
+                self._last = transform_points(np.asarray(fin.robots_at(0.0), float), self.anchor)
         T, D = float(self.plan.duration), fin.duration
         if self.phase == "close":
             tau = min(self._tau + period, D)
             now, ahead = (np.asarray(fin.robots_at(x), float) for x in (self._tau, tau))
-            i, goal = self._first_of(q, [(ahead, self.anchor), (ahead, q), (now, self.anchor),
-                                         (now, q)])
-            if i in (1, 3) or self._stalled(False):  # the object moved in the closing
-                self.anchor = q.copy()                # cage: close around where it is
-            if i in (0, 1) and self.within(q, self.anchor, tau) is not False:
+            toward, there = self._toward(self.anchor, q, now)
+            if there:  # the cage is around the object: close it there
+                options = [(ahead, toward), (ahead, self.anchor), (now, toward),
+                           (now, self.anchor)]
+            else:      # first bring the cage to the object, as fast as the robots follow
+                options = [(now, self._toward(self.anchor, q, now, 1.0)[0]), (now, toward),
+                           (now, self.anchor)]
+            i, goal = self._first_of(q, options)
+            if i >= 0:
+                self.anchor = np.array(options[i][1], float)
+            went = there and i in (0, 1) and self.within(q, self.anchor, tau) is not False
+            self._progress(went)
+            if went:
                 self._tau = tau
-                self._stalled(True)
                 if tau >= D:
                     self._start_carry(self.anchor)
             self.clock = T + self._tau
             return goal
         last = np.asarray(fin.robots_at(D), float)
-        mu = min(self._mu + self._step(self._carry, period), 1.0)
-        d = self._diff(q, g)
+        cage = self._move(self.anchor, self._carry, self._mu, self._mu)
+        toward, _ = self._toward(cage, q, last)
+        d = self._diff(toward, g)
         fresh = self._step(d, period)
-        i, goal = self._first_of(q, [(last, self._move(self.anchor, self._carry, mu, mu)),
-                                     (last, self._move(q, d, fresh, fresh)),
-                                     (last, self._move(self.anchor, self._carry, self._mu,
-                                                       self._mu)),
-                                     (last, q)])
-        if i in (1, 3) or self._stalled(False):  # the object slipped in the cage: carry
-            self._start_carry(q)                  # it on from where it is
+        mu = min(self._mu + self._step(self._carry, period), 1.0)
+        # (pose, on the carry's line, ahead): on along the line, or from toward the object
+        line = [(self._move(self.anchor, self._carry, mu, mu), True, True), (cage, True, False)]
+        track = [(self._move(toward, d, fresh, fresh), False, True),
+                 (self._toward(cage, q, last, 1.0)[0], False, False)]
+        first, second = self._order(self.within(q, cage, D), line, track)
+        options = [first[0], second[0], first[1], second[1]]
+        i, goal = self._first_of(q, [(last, o[0]) for o in options])
+        if i < 0:
+            self._progress(False)
+            return goal
+        pose, on_line, ahead = options[i]
+        if not on_line:  # the object slipped in the cage: carry it on from toward it
+            self._start_carry(toward if ahead else pose)
             mu = fresh
-        if i in (0, 1) and self.within(q, self._move(self.anchor, self._carry, mu, mu),
-                                       D) is not False:
+        went = ahead and self.within(q, pose, D) is not False
+        self._progress(went)
+        if went:
             self._mu = mu
-            self._stalled(True)
             if mu >= 1.0:
                 self.phase = "done"
+        elif not on_line:
+            self._mu = 0.0
         self.clock = T + D + self._mu * self.carry_time
         return goal
 
-    def _stalled(self, went: bool) -> bool:
-        """Count the finish's steps without progress; True (and restart the count)
-        after :data:`STALL` of them."""
+    def _order(self, held, stay, move) -> tuple:
+        """The finish's two choices, the preferred first: ``stay`` (the cage where it
+        is) while the object lies within the free play about it (``held`` not
+        False) and the finish makes progress, else ``move`` (toward the object)."""
+        return (move, stay) if held is False or self._waiting >= STALL else (stay, move)
+
+    def _progress(self, went: bool) -> None:
+        """Count the finish's control steps without progress (:data:`STALL`); the
+        lead is 1 while the finish goes ahead, else 0 (and :attr:`behind` inf)."""
         self._waiting = 0 if went else self._waiting + 1
-        if self._waiting >= STALL:
-            self._waiting = 0
-            return True
-        return False
+        self.lead, self.behind = (1.0, 0.0) if went else (0.0, np.inf)
 
     def _diff(self, q_from, q_to) -> np.ndarray:
         """The way from pose ``q_from`` to ``q_to``: the move of the object's centroid
@@ -1141,6 +1215,8 @@ class _Run:
         self.jam = 0.0
         self.check = CageController(plan, finish=controller.finish,
                                     margin=_PENETRATION * s.slop)
+        # the robots start at the plan's first positions: no jump from there either
+        controller._last = controller.open_loop(0.0)
         self.check.cache = controller.cache  # the controller's proofs serve the check too
 
     def run(self) -> tuple[str, str]:
