@@ -319,3 +319,55 @@ def test_proof_cache_covers_by_containment():
     from corral import verify
 
     assert verify(SQUARE, X, 0.05) and verify(SQUARE, moved, 0.1)
+
+
+def test_the_finish_brings_the_cage_to_the_object_without_jumps(l_plans):
+    """The plan leaves the object turned in its loose last cage: the finish brings
+    the cage to the object first, no target faster than ``push`` a control step
+    (it used to jump there by the cage's reach times the turn, and the robots
+    in transit spun the object), then closes around it."""
+    from corral.simulate import _to_frame
+
+    plan, closing = l_plans[0]
+    ctl = CageController(plan, finish=closing)
+    c = np.asarray(plan.shape.geometry.centroid.coords[0])
+    g = np.asarray(plan.goal, float)
+    last = np.asarray(plan.robots_at(plan.duration), float)
+
+    def turned(a):  # the goal pose turned by a about the object's centroid
+        pivot = transform_points(c, g)
+        rot = np.array([[np.cos(a), -np.sin(a)], [np.sin(a), np.cos(a)]])
+        xy = pivot + rot @ (g[:2] - pivot)
+        return np.r_[xy, g[2] + a]
+
+    # the farthest turn at which the last cage still captures the object
+    off = next(turned(a) for a in (-0.8, -0.6, -0.4, -0.2)
+               if ctl.first_certified(_to_frame(last, turned(a))[None]) == 0)
+    while ctl.phase == "plan":  # the object goes as planned ...
+        targets = ctl.step(plan.pose_at(min(ctl.clock, plan.duration)), 0.05)
+    moves = []
+    for _ in range(40):  # ... and lies turned in the last cage when the finish starts
+        new = ctl.step(off, 0.05)
+        moves.append(float(np.hypot(*(new - targets).T).max()))
+        targets = new
+    assert max(moves) <= ctl.push * (1 + 1e-9)
+    assert np.allclose(ctl.anchor, off)          # the cage reached the object
+    assert ctl.clock > plan.duration + 0.5       # and closed around it
+
+
+@pytest.mark.slow
+def test_bench_free_scene_seed_0_has_no_lapses_and_arrives():
+    """benchmarks/bench_simulate.py's L bracket in free space, run 0 of fb+squeeze:
+    the plan leaves the object turned about 52 degrees in its loose cage; the
+    finish's jump to it used to spin the object (165 lapses in the carry, a
+    timeout 0.9 from the goal)."""
+    from corral import examples
+
+    shape = as_shape(examples.l_shape().exterior - 1.0)  # centered on its circumscribed disc
+    plan = plan_transport(shape, (7.677568512451402, 1.0, 0.5), R, rng=0)
+    run = simulate(plan, rng=0, feedback=True, finish="squeeze", sensing_noise=0.01,
+                   disturbances=0.5)
+    assert len(run.lapses) == 0
+    assert run.reason == "arrived", run.detail
+    size = 2 * 2 ** 0.5
+    assert run.final_error[0] <= 0.02 * size and run.final_error[1] <= np.radians(2.0)

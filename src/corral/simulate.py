@@ -413,6 +413,12 @@ class CageController:
         finish waits for the object.
     proved : int
         The :func:`corral.verify` calls of the last call.
+    phase : str
+        ``"plan"``, then with a finish ``"close"``, ``"carry"`` and ``"done"``.
+    anchor : (3,) float array or None
+        The finish's cage pose: where the closing formations stand (while
+        closing; it starts where the plan's last cage stands), where the carry
+        of the closed cage started (while carrying).
     cache : ProofCache
         The proofs found so far.
 
