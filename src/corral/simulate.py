@@ -376,7 +376,9 @@ class CageController:
         this deep, and smaller robots only capture less.
     push : float, optional
         How deep (``>= 0``) a target may reach into the observed object
-        (the drive's push); default a 20 Hz step at twice the plan's speed.
+        (the drive's push), and how far a target may move between calls
+        unless no such cage is certified; default a 20 Hz step at twice the
+        plan's speed (the simulator's robots' top speed).
     proofs : int
         Candidates beyond the best certified one that :func:`corral.verify` may
         prove per call (``>= 0``; default 2).  The capture condition rejects
@@ -1221,8 +1223,6 @@ class _Run:
         self.jam = 0.0
         self.check = CageController(plan, finish=controller.finish,
                                     margin=_PENETRATION * s.slop)
-        # the robots start at the plan's first positions: no jump from there either
-        controller._last = controller.open_loop(0.0)
         self.check.cache = controller.cache  # the controller's proofs serve the check too
 
     def run(self) -> tuple[str, str]:
