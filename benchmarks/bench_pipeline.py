@@ -28,17 +28,22 @@ Run::
 
     PYTHONPATH=src python benchmarks/bench_pipeline.py [--quick]
 
-Measured (CPU seconds; another job on the machine, so wall times ran up to
-2x; before -> now, target)::
+Measured (CPU seconds, two runs: the machine's speed varied about 2x between
+them, CPU time included; before -> now, target)::
 
-    best_cage, 7 shapes, warm        2-5      -> 0.43-0.82 (median 0.55)  0.3
-    best_cage, cold (subset too)     2-5      -> 0.57-1.65                0.3
-    transport, square, slalom of 10  -        -> 0.76                     1
-    transport, glyph R, 3 obstacles  4.4-5.2  -> 2.05
-    transport, 4 objects x 3 scenes  5-17     -> 0.51-3.92 (median 1.25)
-    maximal discs, 1000 robots       29 / 320 -> 0.55 / 0.59              2
-    verify, 2000 robots (bar ring)   133      -> 1.59 caged, 1.25 escapes 2
-    corral demo (whole process)      13       -> 6.6                      5
+    best_cage, 7 shapes, warm        2-5      -> 0.32-0.55 | 0.53-0.77       0.3
+    best_cage, cold (subset too)     2-5      -> 0.40-1.24 | 0.68-1.88       0.3
+    transport, square, slalom of 10  -        -> 0.60 | 1.06                 1
+    transport, glyph R, 3 obstacles  4.4-5.2  -> 1.58 | 3.19
+    transport, 4 objects x 3 scenes  5-17     -> median 0.92 | 1.59, max 3.45 | 5.74
+    maximal discs, 1000 robots       29 / 320 -> 0.38 / 0.51 | 0.56 / 0.72  2
+    verify, 2000 robots (bar ring)   133      -> caged 1.31 | 2.04, escapes 1.07 | 1.71   2
+    corral demo (whole process)      13       -> 5.45 | 7.91                 5
+
+Against the code before this work in the same run (interleaved, two rounds):
+best_cage warm L 0.77 -> 0.65, horse 0.78 -> 0.55, glyph G 1.14 -> 0.64;
+the slalom 1.38 -> 1.02; the demo's pipeline 3.4 -> 2.3; verify of 1000
+robots around the bar 6.1 -> 1.8 (caged), 2.05 -> 0.75 (escapes).
 """
 
 from __future__ import annotations
