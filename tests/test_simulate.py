@@ -326,7 +326,7 @@ def test_the_finish_brings_the_cage_to_the_object_without_jumps(l_plans):
     the cage to the object first, no target faster than ``push`` a control step
     (it used to jump there by the cage's reach times the turn, and the robots
     in transit spun the object), then closes around it."""
-    from corral.simulate import _to_frame
+    from corral.shapes import to_frame
 
     plan, closing = l_plans[0]
     ctl = CageController(plan, finish=closing)
@@ -342,7 +342,7 @@ def test_the_finish_brings_the_cage_to_the_object_without_jumps(l_plans):
 
     # the farthest turn at which the last cage still captures the object
     off = next(turned(a) for a in (-0.8, -0.6, -0.4, -0.2)
-               if ctl.first_certified(_to_frame(last, turned(a))[None]) == 0)
+               if ctl.first_certified(to_frame(last, turned(a))[None]) == 0)
     while ctl.phase == "plan":  # the object goes as planned ...
         targets = ctl.step(plan.pose_at(min(ctl.clock, plan.duration)), 0.05)
     moves = []

@@ -32,6 +32,7 @@ __all__ = [
     "as_pose",
     "as_shape",
     "signed_area",
+    "to_frame",
     "transform_points",
 ]
 
@@ -461,3 +462,24 @@ def transform_points(points: np.ndarray, pose) -> np.ndarray:
         x, y = q[0], q[1]
     px, py = p[..., 0], p[..., 1]
     return np.stack([c * px - s * py + x, s * px + c * py + y], axis=-1)
+
+
+def to_frame(points: np.ndarray, pose) -> np.ndarray:
+    """World points (..., 2) in the frame of ``pose``: ``R(-theta) (p - (x, y))``,
+    the inverse of :func:`transform_points`.
+
+    Several poses (k, 3) against points (n, 2) give (k, n, 2).
+
+    >>> to_frame(np.array([[0.0, 1.0]]), (0.0, 0.0, np.pi / 2)).round(12).tolist()
+    [[1.0, 0.0]]
+    """
+    q = np.asarray(pose, dtype=np.float64)
+    p = np.asarray(points, dtype=np.float64)
+    c, s = np.cos(q[..., 2]), np.sin(q[..., 2])
+    if q.ndim == 2:
+        c, s = c[:, None], s[:, None]
+        x, y = q[:, 0, None], q[:, 1, None]
+    else:
+        x, y = q[0], q[1]
+    dx, dy = p[..., 0] - x, p[..., 1] - y
+    return np.stack([c * dx + s * dy, -s * dx + c * dy], axis=-1)

@@ -100,7 +100,7 @@ from ._checks import as_bool, as_int, as_nonnegative, as_positive, as_rng, freez
 from ._geometry import nearest_on_polygon, signed_area
 from .capture import check_capture_batch, resolve_subset
 from .errors import InvalidParameterError, MissingDependencyError
-from .shapes import as_pose, transform_points
+from .shapes import as_pose, to_frame, transform_points
 from .subsets import convex_pieces
 from .tolerance import as_tolerance
 from .verify import verify
@@ -253,13 +253,6 @@ class Execution:
 
 def _wrap(a):
     return (np.asarray(a) + np.pi) % (2 * np.pi) - np.pi
-
-
-def _to_frame(points: np.ndarray, pose: np.ndarray) -> np.ndarray:
-    """World points (..., 2) in the frame of ``pose``: ``R(-theta) (p - (x, y))``."""
-    c, s = math.cos(pose[2]), math.sin(pose[2])
-    d = points - pose[:2]
-    return np.stack([c * d[..., 0] + s * d[..., 1], -s * d[..., 0] + c * d[..., 1]], -1)
 
 
 def _check_plan(plan) -> None:
@@ -494,7 +487,7 @@ class CageController:
             tau = min(t - T, self.finish.duration)
             return np.asarray(self.finish.robots_at(tau), float), np.asarray(plan.goal, float)
         q = plan.set_pose(plan.set_index_at(t))
-        return _to_frame(plan.robots_at(t), q), q
+        return to_frame(plan.robots_at(t), q), q
 
     def open_loop(self, t: float) -> np.ndarray:
         """The plan's robots (n, 2) at time ``t`` (and ``finish``'s after it)."""
@@ -514,7 +507,7 @@ class CageController:
             leads, below = leads[keep], below[np.ix_(keep, keep)]
         poses = self._move(q_obs, d, leads[:, 0], leads[:, 2])
         P = transform_points(v, poses)  # (L, n, 2)
-        local, depth = self.pushed_out(_to_frame(P, q_obs))
+        local, depth = self.pushed_out(to_frame(P, q_obs))
         near = ~(below & (depth.max(-1) > self.push)[None, :]).any(1)
         enough = int(np.sum(leads[:, 0] >= 1.0)) - 1
         if self._last is None:
@@ -540,7 +533,7 @@ class CageController:
         ones (no jumps; else the certified one with the least move), and its
         targets (n, 2); ``(-1, last targets)`` when none is certified."""
         P = np.stack([transform_points(v, pose) for v, pose in options])
-        local, depth = self.pushed_out(_to_frame(P, q_obs))
+        local, depth = self.pushed_out(to_frame(P, q_obs))
         near = depth.max(-1) <= self.push
         if self._last is None:
             i = self._choose(local, near)
@@ -577,7 +570,7 @@ class CageController:
         if self._cage is None:
             return g.copy()
         c, s = self._cage
-        xy = transform_points(_to_frame(g[:2], s), c)
+        xy = transform_points(to_frame(g[:2], s), c)
         return np.r_[xy, c[2] - s[2] + g[2]]
 
     def within(self, pose, anchor, tau: float):
@@ -841,7 +834,7 @@ class CageController:
         ``radius``): by the capture condition with ``B`` or an erosion of it, or else
         by a proof of :func:`corral.verify` (robots reaching deeper than ``margin``
         into the object do not capture)."""
-        local = _to_frame(np.asarray(robots, float), as_pose(pose))
+        local = to_frame(np.asarray(robots, float), as_pose(pose))
         if self.first_certified(local[None]) == 0:
             return True
         _, depth = self.pushed_out(local)
@@ -1328,7 +1321,7 @@ def goal_squeeze(plan, **options):
 
     _check_plan(plan)
     goal = as_pose(plan.goal)
-    local = _to_frame(np.asarray(plan.robots_at(plan.duration), float), goal)
+    local = to_frame(np.asarray(plan.robots_at(plan.duration), float), goal)
     options.setdefault("speed", float(plan.speed))
     return squeeze(plan.shape, local, float(plan.radius), **options)
 

@@ -72,7 +72,7 @@ from ._geometry import close_pairs, signed_area
 from .capture import check_capture, check_capture_batch
 from .discs import best_cage, is_capturing
 from .errors import InfeasibleError, InvalidParameterError, MissingDependencyError
-from .shapes import Shape, as_pose, as_shape, transform_points
+from .shapes import Shape, as_pose, as_shape, to_frame, transform_points
 from .tolerance import Tolerance, as_tolerance
 from .verify import caged_region
 from .width import width
@@ -1039,12 +1039,9 @@ class _Footprint:
         if sum(len(o) for o in self.rings) >= len(self.exterior):
             return shapely.dwithin(self.obs, shapely.polygons(
                 transform_points(self.exterior, Q)), need)
-        c, s = np.cos(Q[:, 2]), np.sin(Q[:, 2])
-        back = np.c_[-(c * Q[:, 0] + s * Q[:, 1]), s * Q[:, 0] - c * Q[:, 1], -Q[:, 2]]
         near = np.zeros(len(Q), bool)
         for ring in self.rings:
-            near |= shapely.dwithin(self.shape, shapely.polygons(transform_points(ring, back)),
-                                    need)
+            near |= shapely.dwithin(self.shape, shapely.polygons(to_frame(ring, Q)), need)
         return near
 
 

@@ -105,7 +105,7 @@ import numpy as np
 from ._checks import as_bool, as_int, as_radius, as_rng, as_robots, freeze, plain_fields
 from ._geometry import close_pairs, erode_verified, geos_flags_dropped
 from .errors import InvalidParameterError
-from .shapes import TREE_EDGES, Shape, as_shape
+from .shapes import TREE_EDGES, Shape, as_shape, to_frame
 from .simplify import for_pipeline
 from .tolerance import Tolerance, as_tolerance
 
@@ -364,19 +364,9 @@ def _clearances(A: Shape, robots: np.ndarray, r: float, poses: np.ndarray) -> np
     out = np.empty((K, n))
     step = max(1, _DISTANCE_CHUNK // max(1, n * min(len(A.edges[0]), TREE_EDGES)))
     for s in range(0, K, step):
-        pts = _in_object_frame(robots, poses[s:s + step])
+        pts = to_frame(robots, poses[s:s + step])
         out[s:s + step] = _signed_clearance(A, pts, r).reshape(-1, n)
     return out
-
-
-def _in_object_frame(robots: np.ndarray, q: np.ndarray) -> np.ndarray:
-    """Robot centers (k, n, 2) in the object's frame at each of the poses (k, 3)."""
-    c, si = np.cos(q[:, 2]), np.sin(q[:, 2])
-    d = robots[None, :, :] - q[:, None, :2]           # (k, n, 2)
-    # into the object frame: R(-theta) d
-    px = c[:, None] * d[..., 0] + si[:, None] * d[..., 1]
-    py = -si[:, None] * d[..., 0] + c[:, None] * d[..., 1]
-    return np.stack([px, py], -1)
 
 
 def _signed_clearance(A: Shape, pts: np.ndarray, r: float) -> np.ndarray:
@@ -418,7 +408,7 @@ def _min_clearances(A: Shape, robots: np.ndarray, r: float,
     scale = float(np.max(hi - lo)) + r
     step = max(1, _DISTANCE_CHUNK // n)
     for s in range(0, K, step):
-        pts = _in_object_frame(robots, poses[s:s + step])       # (k, n, 2)
+        pts = to_frame(robots, poses[s:s + step])       # (k, n, 2)
         gap = np.maximum(np.maximum(lo - pts, pts - hi), 0.0)
         box = np.hypot(gap[..., 0], gap[..., 1])
         bound = np.where(box > 0, box, -depth) - r              # lower bounds (k, n)
@@ -672,7 +662,7 @@ class _MotionCheck:
             if float(len(self.P)) * len(T) * edges <= _SWEPT_BUDGET:
                 th = float(pieces.qa[k, 2])
                 q = np.c_[T, np.full(len(T), th)]
-                rel = np.swapaxes(_in_object_frame(self.P, q), 0, 1)    # (n, m, 2)
+                rel = np.swapaxes(to_frame(self.P, q), 0, 1)    # (n, m, 2)
                 d = float(shapely.distance(self.A.geometry, shapely.linestrings(rel)).min())
                 if d > 0:  # zero: a center path meets the object (depth unknown)
                     out[k:e + 1] = d - self.r
