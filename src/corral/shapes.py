@@ -444,6 +444,17 @@ def as_pose(pose, *, name: str = "pose") -> np.ndarray:
     return q
 
 
+def _pose_terms(points, pose):
+    """The points as floats and ``cos theta, sin theta, x, y`` of one pose or
+    several (k, 3), shaped to broadcast against the points (n, 2)."""
+    q = np.asarray(pose, dtype=np.float64)
+    p = np.asarray(points, dtype=np.float64)
+    c, s = np.cos(q[..., 2]), np.sin(q[..., 2])
+    if q.ndim == 2:
+        return p, c[:, None], s[:, None], q[:, 0, None], q[:, 1, None]
+    return p, c, s, q[0], q[1]
+
+
 def transform_points(points: np.ndarray, pose) -> np.ndarray:
     """Apply ``world = R(theta) @ p + (x, y)`` to points (..., 2).
 
@@ -452,14 +463,7 @@ def transform_points(points: np.ndarray, pose) -> np.ndarray:
     >>> transform_points(np.array([[1.0, 0.0]]), (0.0, 0.0, np.pi / 2)).round(12).tolist()
     [[0.0, 1.0]]
     """
-    q = np.asarray(pose, dtype=np.float64)
-    p = np.asarray(points, dtype=np.float64)
-    c, s = np.cos(q[..., 2]), np.sin(q[..., 2])
-    if q.ndim == 2:
-        c, s = c[:, None], s[:, None]
-        x, y = q[:, 0, None], q[:, 1, None]
-    else:
-        x, y = q[0], q[1]
+    p, c, s, x, y = _pose_terms(points, pose)
     px, py = p[..., 0], p[..., 1]
     return np.stack([c * px - s * py + x, s * px + c * py + y], axis=-1)
 
@@ -473,13 +477,6 @@ def to_frame(points: np.ndarray, pose) -> np.ndarray:
     >>> to_frame(np.array([[0.0, 1.0]]), (0.0, 0.0, np.pi / 2)).round(12).tolist()
     [[1.0, 0.0]]
     """
-    q = np.asarray(pose, dtype=np.float64)
-    p = np.asarray(points, dtype=np.float64)
-    c, s = np.cos(q[..., 2]), np.sin(q[..., 2])
-    if q.ndim == 2:
-        c, s = c[:, None], s[:, None]
-        x, y = q[:, 0, None], q[:, 1, None]
-    else:
-        x, y = q[0], q[1]
+    p, c, s, x, y = _pose_terms(points, pose)
     dx, dy = p[..., 0] - x, p[..., 1] - y
     return np.stack([c * dx + s * dy, -s * dx + c * dy], axis=-1)
