@@ -222,9 +222,10 @@ def verified_formation(shape, radius, *, clearance: float = 0.0,
             # is the narrowest (at most REMOVALS tries per robot removed)
             opened = np.hypot(*(np.roll(current, -1, axis=0) - np.roll(current, 1, axis=0)).T)
             for i in np.argsort(opened, kind="stable")[:REMOVALS]:
-                v = proven(np.delete(current, i, axis=0), total)
+                fewer = np.delete(current, i, axis=0)
+                v = proven(fewer, total)
                 if v is not None:
-                    step = (np.delete(current, i, axis=0), v)
+                    step = (fewer, v)
                     break
             if step is None:
                 break

@@ -1694,7 +1694,8 @@ def _judge_scene(A: Shape, P: np.ndarray, r: float, tol: Tolerance, resolution: 
                     "remove free space)"))
             return outcome, slicer
         spent = outcome.slices
-    outcome, slicer = _sliced(A, P, r, tol, resolution, max_slices, rng, progress, judge)
+    outcome, slicer = _sliced(A, P, r, tol, resolution, max_slices, rng, progress, judge,
+                              translated=few is not None)
     return outcome._replace(slices=outcome.slices + spent), slicer
 
 
@@ -1708,14 +1709,17 @@ def _scene_at(A: Shape, P: np.ndarray, r: float, resolution: int, tol: Tolerance
 
 
 def _sliced(A: Shape, P: np.ndarray, r: float, tol: Tolerance, resolution: int,
-            max_slices: int, rng, progress, judge: _Judge):
-    """The slicer's outcome for robots ``P`` (escapes checked by ``judge``)."""
+            max_slices: int, rng, progress, judge: _Judge, translated: bool = False):
+    """The slicer's outcome for robots ``P`` (escapes checked by ``judge``);
+    ``translated``: the translation escape at the first outlines was tried
+    already (by the thinned attempt)."""
     slicer = None
-    for vertices in _SLICE_VERTICES:
+    for k, vertices in enumerate(_SLICE_VERTICES):
         sc, exact = _scene_at(A, P, r, resolution, tol, vertices)
-        outcome, _ = _routed_translation(sc, judge)
-        if outcome is not None:
-            return outcome, None
+        if not (translated and k == 0):
+            outcome, _ = _routed_translation(sc, judge)
+            if outcome is not None:
+                return outcome, None
         slicer = _Slicer(sc, judge, max_slices=max_slices, rng=rng, progress=progress)
         outcome = slicer.run()
         if outcome.status != "unknown" or exact:
