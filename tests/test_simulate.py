@@ -371,3 +371,29 @@ def test_bench_free_scene_seed_0_has_no_lapses_and_arrives():
     assert run.reason == "arrived", run.detail
     size = 2 * 2 ** 0.5
     assert run.final_error[0] <= 0.02 * size and run.final_error[1] <= np.radians(2.0)
+
+
+def test_no_jump_when_the_object_turns_past_half_a_turn(l_plans):
+    """The object about half a turn off the plan's cage: the wrapped turn toward
+    the nominal cage flips sign as the object turns on, and every led cage with
+    it (the robots jumped by the lead's turn times the cage's reach, 1.9 here,
+    and the cage was open while they crossed).  The controller keeps the side it
+    led on and unwinds its lead: no target moves much more than ``push`` a call
+    (the object's own turn comes on top of the unwinding, and the nearest
+    certified cage may lie a little beyond ``push``)."""
+    plan = l_plans[0][0]
+    ctl = CageController(plan)
+    t = 1.0
+    q = np.asarray(plan.pose_at(t), float)
+    turns = [np.pi - 0.3] * 30 + list(np.pi - 0.3 + 0.01 * np.arange(1, 60))
+    last = None
+    for k, turn in enumerate(turns):  # the cage leads the turn, then the object turns on
+        seen = q + [0.0, 0.0, turn]
+        got = ctl.targets(t, seen)
+        if k == 29:
+            assert ctl._turn_lead * abs(ctl._turn) * 2.0 > ctl.push  # a lead worth a jump
+        if k > 1:
+            assert np.hypot(*(got - last).T).max() <= 1.5 * ctl.push
+        last = got
+    assert abs(ctl._turn) > np.pi  # on the side it led on, past half a turn
+    assert ctl.captures(last, seen)

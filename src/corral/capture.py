@@ -249,10 +249,8 @@ def resolve_subset(shape: Shape, subset) -> np.ndarray:
         raise InvalidParameterError("subset must lie inside the object (Lemma 3)")
     hull = convex_hull(b.exterior)
     if key is not None:
-        if len(_RESOLVED) >= _RESOLVED_SIZE:
-            _RESOLVED.pop(next(iter(_RESOLVED)))
         hull.flags.writeable = False
-        _RESOLVED[key] = hull
+        _remember(_RESOLVED, key, hull, _RESOLVED_SIZE)
     return hull
 
 
@@ -356,9 +354,41 @@ def _gap_fails(B, r, q0, d, nu, g, m, tol, scale) -> np.ndarray:
 
 def _local(A: Shape, B: np.ndarray, P: np.ndarray):
     """Move the scene so B's first vertex is the origin: products of
-    coordinates far from the origin (1e9 offsets) lose no precision then."""
+    coordinates far from the origin (1e9 offsets) lose no precision then.
+    The moved object is kept per (object, offset): a controller loop checks
+    the same scene again and again, and the moved shape's geometry (and its
+    prepared predicates) is built once."""
     o = B[0].copy()
-    return A.moved((-o[0], -o[1], 0.0)), B - o, P - o
+    key = (A.digest, o.tobytes())
+    J = _MOVED.get(key)
+    if J is None:
+        J = A.moved((-o[0], -o[1], 0.0))
+        _remember(_MOVED, key, J, _MOVED_SIZE)
+    return J, B - o, P - o
+
+
+def _subset_width(B: np.ndarray) -> float:
+    """The width of the convex subset ``B`` (local coordinates), once per array."""
+    key = (B.shape, B.tobytes())
+    W = _WIDTHS.get(key)
+    if W is None:
+        W = float(width(B).value)
+        _remember(_WIDTHS, key, W)
+    return W
+
+
+def _remember(cache: dict, key, value, size: int = 256) -> None:
+    """Store ``value`` in one of the small caches, dropping the oldest entry when full."""
+    if len(cache) >= size:
+        cache.pop(next(iter(cache)))
+    cache[key] = value
+
+
+#: Moved objects and subset widths of :func:`_local` and :func:`_subset_width` (few
+#: moved objects: each may be a big outline with its geometry).
+_MOVED: dict = {}
+_MOVED_SIZE = 8
+_WIDTHS: dict = {}
 
 
 def _shifted(Z: np.ndarray, s: int) -> np.ndarray:
@@ -378,7 +408,7 @@ class _Cycles:
     def __init__(self, A: Shape, B: np.ndarray, P: np.ndarray, r: float, tol: Tolerance):
         self.A, self.B, self.P, self.r, self.tol = A, B, P, r, tol
         self.k, self.n = P.shape[:2]
-        self.W = float(width(B).value)
+        self.W = _subset_width(B)
         self.scale = self.W + 2 * r
         self.m = tol.margin(self.scale)
         self.code = np.zeros(self.k, dtype=np.int8)
@@ -572,7 +602,7 @@ def _hull_cycle_captures(A: Shape, B: np.ndarray, P: np.ndarray, r: float, tol: 
     if idx is None:
         return None
     if r > 0 and len(P) > 1:
-        m = tol.margin(float(width(B).value) + 2 * r)
+        m = tol.margin(_subset_width(B) + 2 * r)
         d = np.hypot(*(P[:, None] - P[None]).transpose(2, 0, 1))
         np.fill_diagonal(d, np.inf)
         if (d < 2 * r - m).any():

@@ -451,6 +451,9 @@ class CageController:
         self.estimate = None
         self.cache = ProofCache()
         self._level = self._calls = 0
+        self._certifier = 0  # the subset of the last capture certified by captures()
+        self._turn = None  # the last turn of targets() toward the nominal cage ...
+        self._turn_lead = 0.0  # ... and the share of it its cage led the object by
         self.clock = 0.0
         self.lead = 1.0
         self.behind = 0.0
@@ -500,15 +503,17 @@ class CageController:
         v, q_nom = self.nominal(float(t))
         d = self._diff(q_obs, q_nom)
         reach = float(np.hypot(*(v - self.center).T).max())
+        d[2], most = self._unflipped(d[2], reach)
         length = math.hypot(d[0], d[1]) + reach * abs(d[2])
-        leads, below = _lead_table(length, self.push, min(self.lead, LEADS[0]))
+        leads = _lead_table(length, self.push, min(self.lead, LEADS[0]))
+        if np.isfinite(most):  # unwinding the turn's lead (always keeps the turn 0)
+            leads = leads[leads[:, 2] * abs(d[2]) <= most]
         if t >= float(self.plan.duration):  # at the goal: lead at most push beyond it
-            keep = (leads[:, 0] - 1.0) * length <= self.push  # (or it pushes to and fro)
-            leads, below = leads[keep], below[np.ix_(keep, keep)]
+            leads = leads[(leads[:, 0] - 1.0) * length <= self.push]  # (or it pushes to and fro)
         poses = self._move(q_obs, d, leads[:, 0], leads[:, 2])
         P = transform_points(v, poses)  # (L, n, 2)
         local, depth = self.pushed_out(to_frame(P, q_obs))
-        near = ~(below & (depth.max(-1) > self.push)[None, :]).any(1)
+        near = _clear_ways(leads, depth.max(-1) > self.push)
         enough = int(np.sum(leads[:, 0] >= 1.0)) - 1
         if self._last is None:
             i = self._choose(local, near, enough)
@@ -521,10 +526,29 @@ class CageController:
                 i = int(order[k]) if k >= 0 else -1
         i = i if i >= 0 else len(leads) - 1
         self.lead = float(leads[i, 0])
+        self._turn_lead = float(leads[i, 2])
         self.behind = (1.0 - min(1.0, self.lead)) * float(length)
         self._last = P[i]
         self._cage = (poses[i], q_nom)
         return P[i]
+
+    def _unflipped(self, turn: float, reach: float) -> tuple[float, float]:
+        """The turn toward the nominal cage, and the most the next cage may lead the
+        object's turn by (radians; inf: no limit).
+
+        With the object about half a turn off the nominal cage, the wrapped turn
+        flips sign between calls, and with it every led cage: each robot would
+        jump by up to the lead's turn times ``reach``.  When it flips while the
+        last cage led the turn by more than ``push`` at ``reach``, the turn stays
+        on the last side and the lead unwinds, ``push`` at ``reach`` a call, until
+        the switch to the short way costs no jump."""
+        last, led = self._turn, self._turn_lead * abs(self._turn or 0.0)
+        step = TRACK * self.push / max(reach, 1e-300)
+        if last is not None and abs(turn - last) > math.pi and led > step:
+            self._turn = turn + math.copysign(2 * math.pi, last - turn)
+            return self._turn, led - step
+        self._turn = turn
+        return turn, math.inf
 
     def _first_of(self, q_obs: np.ndarray, options) -> tuple[int, np.ndarray]:
         """The first of ``options`` (robots (n, 2) in the object frame, the pose they
@@ -835,8 +859,13 @@ class CageController:
         by a proof of :func:`corral.verify` (robots reaching deeper than ``margin``
         into the object do not capture)."""
         local = to_frame(np.asarray(robots, float), as_pose(pose))
-        if self.first_certified(local[None]) == 0:
-            return True
+        k = len(self.subsets)
+        for j in range(k):  # B and its erosions, the one that certified last first
+            sub = self.subsets[(self._certifier + j) % k]
+            if check_capture_batch(self.plan.shape, local[None], self.radius, subset=sub,
+                                   tolerance=self.tolerance)[0]:
+                self._certifier = (self._certifier + j) % k
+                return True
         _, depth = self.pushed_out(local)
         if not depth.max() <= self.margin:
             return False
@@ -844,27 +873,44 @@ class CageController:
             or self._proves(local, exact=True)
 
 
-def _lead_table(distance: float, push: float, around: float = 0.0
-                ) -> tuple[np.ndarray, np.ndarray]:
+_LEADS = np.unique(np.array(LEADS))
+_FINE_STEPS = np.arange(-16, 33)
+_TURNS = np.array([2.0, 1.0, 0.0])
+
+
+def _lead_table(distance: float, push: float, around: float = 0.0) -> np.ndarray:
     """The candidate cage poses of :meth:`CageController.targets`, best first: rows
     ``(lambda, lambda, turn)`` multiplying the pose difference (the turn led by at
     most 2, 1 or 0 times), for the ``lambda`` of :data:`LEADS`, those that move
     the cage ``j push / 4`` (``j = 1 ... 32``) along a difference of length
     ``distance``, and those ``j push / 4`` (``j = -16 ... 32``) from the lead
-    ``around`` (the last one: the cage moves on from where it was); and which
-    candidates lie on the way to each (same turn rule, smaller ``lambda``)."""
-    values = set(LEADS)
+    ``around`` (the last one: the cage moves on from where it was); (k, 3)."""
+    values = _LEADS
     if distance > 0:
-        fine = 0.25 * push * np.arange(-16, 33) / distance
-        values |= {float(v) for v in np.r_[fine[fine > 0], around + fine] if 0 <= v <= LEADS[0]}
-    turns = {(lam, lam, min(lam, t)) for lam in values for t in (2.0, 1.0, 0.0)}
-    leads = np.array(sorted(turns, key=lambda c: (-c[0], -c[2])))
+        fine = 0.25 * push * _FINE_STEPS / distance
+        more = np.r_[fine[fine > 0], around + fine]
+        values = np.unique(np.r_[values, more[(more >= 0) & (more <= LEADS[0])]])
+    lam = np.repeat(values[::-1], 3)  # larger lambda first, then larger turn
+    turn = np.minimum(lam, np.tile(_TURNS, len(values)))
+    # each (lambda, turn) once: min(lambda, 1) is min(lambda, 2) for lambda <= 1,
+    # and 0 is min(lambda, 1) for lambda = 0
+    once = np.tile(_TURNS, len(values)) == 2.0
+    once |= turn < np.r_[np.inf, turn[:-1]]
+    lam, turn = lam[once], turn[once]
+    return np.stack([lam, lam, turn], -1)
+
+
+def _clear_ways(leads: np.ndarray, deep: np.ndarray) -> np.ndarray:
+    """For each candidate of :func:`_lead_table`, whether none of the candidates on
+    its way is ``deep`` (k,) bool.  On the straight way to ``(l, l, min(l, t))``
+    lie ``(l', l', l')`` for ``l' <= min(l, t)`` and ``(l', l', t)`` beyond (the
+    candidate itself included)."""
     lam, turn = leads[:, 0], leads[:, 2]
-    # on the straight way to (l, l, min(l, t)) lie (l', l', l') for l' <= min(l, t)
-    # and (l', l', t) beyond
-    same = (turn[None, :] == turn[:, None]) | ((turn[None, :] == lam[None, :])
-                                               & (lam[None, :] <= turn[:, None]))
-    return leads, same & (lam[None, :] <= lam[:, None])
+    kinds, kind = np.unique(turn, return_inverse=True)
+    shallowest = np.full(len(kinds), np.inf)  # the smallest deep lambda per turn
+    np.minimum.at(shallowest, kind[deep], lam[deep])
+    straight = lam[deep & (turn == lam)].min(initial=np.inf)
+    return ~((shallowest[kind] <= lam) | (straight <= turn))
 
 
 def _as_smoothing(value) -> float:
