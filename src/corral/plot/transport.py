@@ -118,13 +118,13 @@ def plot_plan(plan, ax=None, *, ghosts: int = 12):
         return _plot_failure(plan, ax)
     entries = _draw_obstacles(ax, plan)
     T = float(plan.duration)
-    for t in np.linspace(0.0, T, ghosts):
-        ax.add_patch(shape_patch(plan.shape, plan.pose_at(t), fc=OBJECT["facecolor"],
+    for pose in plan.pose_at(np.linspace(0.0, T, ghosts)):
+        ax.add_patch(shape_patch(plan.shape, pose, fc=OBJECT["facecolor"],
                                  ec=OBJECT["edgecolor"], alpha=0.35, lw=0.6, gid="ghost"))
     entries.append((patch_key(fc=OBJECT["facecolor"], ec=OBJECT["edgecolor"], alpha=0.35),
                     "object along the path"))
     entries += _draw_cages(ax, plan)
-    tracks = np.array([plan.robots_at(t) for t in np.linspace(0.0, T, _TRACK_SAMPLES)])
+    tracks = plan.robots_at(np.linspace(0.0, T, _TRACK_SAMPLES))   # (samples, n, 2)
     for i in range(tracks.shape[1]):
         ax.plot(tracks[:, i, 0], tracks[:, i, 1], lw=0.6, color=_TRACK, alpha=0.7, gid="track")
     entries.append((line_key(lw=0.6, color=_TRACK), "robot tracks (robot centers)"))
@@ -139,11 +139,13 @@ def plot_plan(plan, ax=None, *, ghosts: int = 12):
 def _scene_limits(plan, frames: int) -> tuple[np.ndarray, np.ndarray]:
     """Fixed limits of a plan's GIF: every sampled cage and object outline, the goal's too."""
     sample = np.linspace(0.0, float(plan.duration), max(frames, _FRAME_SAMPLES))
-    poses = np.array([plan.pose_at(t) for t in sample] + [np.asarray(plan.goal, float)])
+    poses = np.vstack([plan.pose_at(sample), np.asarray(plan.goal, float)])
     outline = transform_points(plan.shape.exterior, poses).reshape(-1, 2)
-    cages = [plan.discs_at(t) for t in sample]
-    lo = np.min([c.min(0) - rho.max() for c, rho in cages] + [outline.min(0)], axis=0)
-    hi = np.max([c.max(0) + rho.max() for c, rho in cages] + [outline.max(0)], axis=0)
+    centers, radii = plan.discs_at(sample)          # (samples, n, 2), (n,)
+    centers = centers.reshape(-1, 2)
+    rho = float(radii.max())
+    lo = np.minimum(centers.min(0) - rho, outline.min(0))
+    hi = np.maximum(centers.max(0) + rho, outline.max(0))
     pad = 0.05 * float((hi - lo).max()) + 2 * float(plan.radius)
     return lo - pad, hi + pad
 
@@ -159,7 +161,11 @@ class _PlanMovie:
         from matplotlib.patches import Circle
 
         self.plan, self.frames = plan, frames
-        self.times = np.linspace(0.0, float(plan.duration), frames)
+        self.times = t = np.linspace(0.0, float(plan.duration), frames)
+        # every frame's state, queried once for all the times
+        self.poses, self.robot_centers = plan.pose_at(t), plan.robots_at(t)
+        self.disc_centers, radii = plan.discs_at(t)
+        self.set_index = plan.set_index_at(t)
         lo, hi = _scene_limits(plan, frames)
         # an 8 in wide figure: 4.8 in of axes, its height following the scene's
         # aspect, 0.4 in above and below for the title and the ticks
@@ -171,17 +177,16 @@ class _PlanMovie:
         ax.set_ylim(lo[1], hi[1])
         obstacle_keys = _draw_obstacles(ax, plan)
         goal_keys = _draw_goal(ax, plan)
-        self.object = ax.add_patch(shape_patch(plan.shape, plan.pose_at(0.0),
+        self.object = ax.add_patch(shape_patch(plan.shape, self.poses[0],
                                                fc=OBJECT["facecolor"], ec=OBJECT["edgecolor"],
                                                zorder=2, gid="object"))
-        centers, radii = plan.discs_at(0.0)
         self.discs = [ax.add_patch(Circle(c, rho, facecolor=_START, alpha=0.2, zorder=3,
                                           gid="icd"))
-                      for c, rho in zip(centers, radii)]
+                      for c, rho in zip(self.disc_centers[0], radii)]
         r_draw = max(float(plan.radius), _GIF_DOT * float((hi - lo).max()))
         self.robots = [ax.add_patch(Circle(p, r_draw, facecolor=ROBOT["facecolor"],
                                            edgecolor=ROBOT["edgecolor"], zorder=4, gid="robot"))
-                       for p in plan.robots_at(0.0)]
+                       for p in self.robot_centers[0]]
         add_key(ax, [(patch_key(fc=OBJECT["facecolor"], ec=OBJECT["edgecolor"]),
                       "object (pose of the step)"),
                      (disc_key(_START, _START, 0.3), "current ICDs"),
@@ -193,13 +198,12 @@ class _PlanMovie:
     def draw(self, i: int) -> None:
         """Show frame ``i``: object, ICDs and robots at ``t_i``; time and step as the title."""
         plan, t = self.plan, float(self.times[i])
-        self.object.set_path(shape_path(plan.shape, plan.pose_at(t)))
-        centers, radii = plan.discs_at(t)
-        for d, c, rho in zip(self.discs, centers, radii):
-            d.center, d.radius = c, rho
-        for rb, p in zip(self.robots, plan.robots_at(t)):
+        self.object.set_path(shape_path(plan.shape, self.poses[i]))
+        for d, c in zip(self.discs, self.disc_centers[i]):   # the radii stay
+            d.center = c
+        for rb, p in zip(self.robots, self.robot_centers[i]):
             rb.center = p
-        k = int(plan.set_index_at(t))
+        k = int(self.set_index[i])
         self.ax.set_title(f"t = {t:.2f} s, step {k + 1}/{plan.steps}  "
                           f"(frame {i + 1}/{self.frames})", fontsize=10)
 
