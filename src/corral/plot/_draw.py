@@ -3,13 +3,14 @@
 Axes, object patches at a pose, the object and width marks that several
 pictures share (each returns its legend entry, so that a picture builds its
 legend once), legend proxies and the one legend per axes that every picture
-function adds to, the checks of animation options and the GIF writer.  matplotlib is imported
-inside the functions; nothing here changes the backend.
+function adds to, the checks of animation options and the GIF writer.  matplotlib and
+Pillow are imported inside the functions; nothing here changes the backend.
 """
 
 from __future__ import annotations
 
 import weakref
+from typing import NamedTuple
 
 import numpy as np
 
@@ -223,13 +224,121 @@ def check_animation(frames, fps, progress) -> tuple[int, float]:
     return frames, fps
 
 
+# Horizontal anchors of Pillow for matplotlib's alignments (texts on their baseline).
+_PIL_ANCHOR = {"left": "ls", "center": "ms", "right": "rs"}
+
+
+class _Stamp(NamedTuple):
+    """A text as Pillow draws it over a frame."""
+
+    xy: tuple[float, float]
+    """Its anchor in the frame's pixels (origin top left)."""
+    text: str
+    font: object
+    """The Pillow font: matplotlib's font file at matplotlib's size in pixels."""
+    fill: tuple[int, int, int, int]
+    anchor: str
+    """Pillow's anchor: horizontal alignment and ``"s"`` (the baseline)."""
+
+
+def _pillow_text(text, dpi: float):
+    """``text`` (a matplotlib Text) as a :class:`_Stamp` that Pillow draws as Agg
+    would; ``()`` when it draws nothing (empty or hidden); None when Pillow
+    cannot draw it alike: several lines, wrapped, rotated, clipped, boxed,
+    mathtext or TeX, not opaque, not ASCII, not on its baseline."""
+    from matplotlib.colors import to_rgba
+    from matplotlib.font_manager import findfont
+    from matplotlib.text import Text
+    from PIL import ImageFont
+
+    s = text.get_text()
+    if not s or not text.get_visible():
+        return ()
+    rgba = to_rgba(text.get_color(), text.get_alpha())
+    if (type(text) is not Text or "\n" in s or "$" in s or not s.isascii()
+            or text.get_usetex() or text.get_wrap() or text.get_rotation() % 360
+            or text.get_va() != "baseline" or text.get_ha() not in _PIL_ANCHOR
+            or text.get_bbox_patch() is not None or text.get_path_effects()
+            or text.get_clip_box() is not None or text.get_clip_path() is not None
+            or not text.get_antialiased() or rgba[3] != 1.0):
+        return None
+    try:
+        font = ImageFont.truetype(findfont(text.get_fontproperties()),
+                                  text.get_fontsize() * dpi / 72)
+    except (OSError, TypeError):   # a font Pillow cannot read; a size it cannot take
+        return None
+    x, y = text.get_transform().transform(text.get_unitless_position())
+    return _Stamp((float(x), float(text.figure.bbox.height - y)), s, font,
+                  tuple(round(255 * c) for c in rgba), _PIL_ANCHOR[text.get_ha()])
+
+
+class _Palette:
+    """One palette for every frame of a GIF, and the exact map of colours to it.
+
+    The palette is the most frequent colours (at most 255) of the first
+    frame; a colour of a later frame that is not in it maps to its nearest
+    palette colour, found once per colour.  Colours are ``R + G << 8 + B << 16``
+    keys, as an RGBA buffer read as little-endian 32-bit words gives them
+    (alpha masked off: the frames are opaque).
+    """
+
+    def __init__(self, keys: np.ndarray):
+        colours, counts = np.unique(keys, return_counts=True)
+        self.keys = colours[np.argsort(-counts, kind="stable")[:255]]
+        # index + 1 of every colour seen so far, 0 for one not seen (the zeros
+        # of the 2**24 table are only touched where there is a colour)
+        self._lut = np.zeros(1 << 24, np.uint8)
+        self._lut[self.keys] = np.arange(1, len(self.keys) + 1)
+        self._rgb = self._channels(self.keys)
+
+    @staticmethod
+    def _channels(keys: np.ndarray) -> np.ndarray:
+        return np.stack([keys & 255, (keys >> 8) & 255, (keys >> 16) & 255], 1).astype(np.int32)
+
+    def palette(self) -> bytes:
+        """The palette as Pillow takes it (RGB triples)."""
+        return self._rgb.astype(np.uint8).tobytes()
+
+    def indices(self, keys: np.ndarray) -> np.ndarray:
+        """The palette index (uint8) of each colour key."""
+        idx = np.take(self._lut, keys)
+        if not idx.all():                    # colours not seen yet
+            fresh = np.unique(keys[idx == 0])
+            d = ((self._channels(fresh)[:, None, :] - self._rgb[None]) ** 2).sum(2)
+            self._lut[fresh] = d.argmin(1) + 1
+            idx = np.take(self._lut, keys)
+        idx -= 1
+        return idx
+
+
+def _frame_keys(canvas, stamps) -> np.ndarray:
+    """The colour keys (h, w) of the canvas (see :class:`_Palette`), with the
+    texts ``stamps`` (:class:`_Stamp`) drawn over it by Pillow."""
+    from PIL import Image, ImageDraw
+
+    w, h = canvas.get_width_height()
+    buf = canvas.buffer_rgba()
+    if stamps:
+        im = Image.frombuffer("RGBA", (w, h), buf, "raw", "RGBA", 0, 1).copy()
+        pen = ImageDraw.Draw(im)
+        for st in stamps:
+            pen.text(st.xy, st.text, font=st.font, fill=st.fill, anchor=st.anchor)
+        buf = im.tobytes()
+    return np.frombuffer(buf, "<u4").reshape(h, w) & np.uint32(0xFFFFFF)
+
+
 def write_gif(fig, draw, frames: int, path_out, fps: float, progress, moving=None) -> str:
     """Render ``draw(i)`` for ``i < frames`` into a GIF at ``path_out``; returns the path.
 
     ``progress(done, frames)`` is called after each frame is rendered.
     ``moving``: the artists ``draw`` changes (all others stay as they are),
     or None.  With them, the still part of the figure is rendered once and
-    each frame draws only the moving artists over it (blitting), in zorder.
+    each frame draws only the moving artists over it (blitting), in zorder;
+    the moving texts that Pillow draws alike (see :func:`_pillow_text`: one
+    opaque line on its baseline, as titles are) are drawn last by Pillow,
+    with the same font, size and colour (matplotlib's text layout costs
+    more than the rest of a frame).  The frames share one palette (see
+    :class:`_Palette`); the figure is opaque.
     """
     if moving is None:
         from matplotlib.animation import PillowWriter
@@ -243,6 +352,7 @@ def write_gif(fig, draw, frames: int, path_out, fps: float, progress, moving=Non
                     progress(i + 1, frames)
         return str(path_out)
     from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.text import Text
     from PIL import Image
 
     canvas = FigureCanvasAgg(fig)
@@ -251,17 +361,24 @@ def write_gif(fig, draw, frames: int, path_out, fps: float, progress, moving=Non
         a.set_animated(True)
     canvas.draw()                            # the still part: animated artists are skipped
     still = canvas.copy_from_bbox(fig.bbox)
-    images = []
+    texts = [a for a in moving if isinstance(a, Text)]
+    palette, images = None, []
     for i in range(frames):
         draw(i)
         canvas.restore_region(still)
+        stamps = {a: _pillow_text(a, fig.dpi) for a in texts}
+        renderer = canvas.get_renderer()
         for a in moving:
-            fig.draw_artist(a)
-        w, h = canvas.get_width_height()
-        images.append(Image.frombuffer("RGBA", (w, h), bytes(canvas.buffer_rgba()), "raw",
-                                       "RGBA", 0, 1))
+            if stamps.get(a) is None:        # not a text, or one Pillow cannot draw alike
+                a.draw(renderer)
+        keys = _frame_keys(canvas, [st for st in stamps.values() if st])
+        if palette is None:
+            palette = _Palette(keys)
+        im = Image.fromarray(palette.indices(keys), "P")
+        im.putpalette(palette.palette())
+        images.append(im)
         if progress is not None:
             progress(i + 1, frames)
     images[0].save(str(path_out), save_all=True, append_images=images[1:],
-                   duration=int(1000 / fps), loop=0)
+                   duration=int(1000 / fps), loop=0, optimize=False)
     return str(path_out)
