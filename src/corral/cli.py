@@ -139,14 +139,15 @@ def _call(description: str, fn, *args, **kwargs):
         return fn(*args, **kwargs)
 
 
-def _picture(path: Path | None, draw) -> None:
-    """Write ``draw()``'s figure to ``path`` (after the verdict was printed)."""
+def _picture(path: Path | None, draw, *, tight: bool = True) -> None:
+    """Write ``draw()``'s figure to ``path`` (after the verdict was printed);
+    ``tight`` as in :func:`corral.plot.save`."""
     if path is None:
         return
     from .plot import save
 
     with _spinner(f"drawing {_shown(path)}"):
-        save(draw(), path)
+        save(draw(), path, tight=tight)
     _say(f"wrote {_shown(path)}")
 
 
@@ -1197,7 +1198,7 @@ def demo_cmd(out, gif, json_out):
     else:
         _table("corral demo", _demo_rows(res))
     out.mkdir(exist_ok=True)
-    _picture(out / "demo.png", lambda: draw_demo(res))
+    _picture(out / "demo.png", lambda: draw_demo(res), tight=False)   # laid out to its size
     if gif and res.plan:
         from .plot import animate_plan
 

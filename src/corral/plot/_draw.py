@@ -20,6 +20,7 @@ from ..shapes import as_points, as_shape, transform_points
 from ..width import width
 
 __all__ = [
+    "DPI",
     "OBJECT",
     "ROBOT",
     "add_key",
@@ -36,6 +37,9 @@ __all__ = [
     "shape_path",
     "write_gif",
 ]
+
+#: Dots per inch of the saved pictures (:func:`corral.plot.save`).
+DPI = 120
 
 #: Colours of the object and of the robots, shared by every picture.
 OBJECT = {"facecolor": "#c9d6e8", "edgecolor": "#1f3b63"}

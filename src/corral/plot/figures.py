@@ -8,6 +8,7 @@ it again to restyle it or to test it: ``artists(ax, "robot")``.
 from __future__ import annotations
 
 from .._checks import as_choice
+from ._draw import DPI
 
 __all__ = ["ROLES", "artists", "save"]
 
@@ -67,16 +68,19 @@ def artists(ax, role: str) -> list:
     return [a for a in ax.get_children() if a.get_gid() == role]
 
 
-def save(ax, path) -> str:
+def save(ax, path, *, tight: bool = True) -> str:
     """Save the figure of ``ax`` to ``path`` (PNG, SVG, PDF...) and close it.
-
-    The saved area grows to hold the legends beside the axes.
 
     Parameters
     ----------
     ax : matplotlib.axes.Axes
     path : str or os.PathLike
         The format follows the extension.
+    tight : bool
+        Fit the saved area to what is drawn, so that it holds the legends
+        beside the axes (this costs a drawing more).  False saves the
+        figure at its size, for a figure laid out to hold everything (as
+        :func:`corral.plot.draw_demo`'s is).
 
     Returns
     -------
@@ -95,6 +99,6 @@ def save(ax, path) -> str:
     import matplotlib.pyplot as plt
 
     fig = ax.figure
-    fig.savefig(path, dpi=120, bbox_inches="tight")
+    fig.savefig(path, dpi=DPI, bbox_inches="tight" if tight else None)
     plt.close(fig)
     return str(path)
