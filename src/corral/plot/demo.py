@@ -15,6 +15,7 @@ __all__ = ["draw_demo"]
 # Inches that each panel keeps for its y tick labels (left), its x tick labels
 # (below) and its title (above), and between its legend and the next panel.
 _LEFT, _BELOW, _ABOVE, _GAP = 0.6, 0.4, 0.35, 0.3
+_TICKS = 4   # at most this many intervals between the ticks of an axis
 
 
 def _arrange(fig, axes) -> None:
@@ -64,5 +65,7 @@ def draw_demo(result):
     axes[1, 0].set_title(f"maximal capturing discs (smallest {result.discs.min_radius:.3g})",
                          fontsize=9)
     plot_plan(result.plan, ax=axes[1, 1])
+    for ax in axes.flat:         # a map's scale needs few ticks (each label costs a text)
+        ax.locator_params(nbins=_TICKS)
     _arrange(fig, axes)
     return axes[0, 0]
