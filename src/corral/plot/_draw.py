@@ -27,6 +27,7 @@ __all__ = [
     "axes",
     "check_animation",
     "disc_key",
+    "draw_discs",
     "draw_shape",
     "draw_width",
     "line_key",
@@ -158,6 +159,30 @@ def draw_shape(ax, shape, *, facecolor=OBJECT["facecolor"], edgecolor=OBJECT["ed
     ax.add_patch(shape_patch(as_shape(shape), facecolor=facecolor, edgecolor=edgecolor,
                              gid="object", **kw))
     return patch_key(facecolor=facecolor, edgecolor=edgecolor, alpha=kw.get("alpha")), label
+
+
+def draw_discs(ax, centers, radii, **kw) -> list:
+    """Add a disc (a Circle patch) at each of ``centers`` ((n, 2) array) to
+    ``ax``, of radius ``radii`` ((n,) array, or one radius); returns them.
+
+    ``kw`` are their properties (``gid`` their role).  The data limits grow
+    once to the discs' boxes: what ``ax.add_patch`` finds for each circle,
+    for a tenth of its cost (the discs are added as ``ax.add_artist``
+    artists, which ``ax.relim()`` leaves out).
+
+    >>> from matplotlib.figure import Figure
+    >>> ax = Figure().add_subplot()
+    >>> len(draw_discs(ax, [[0, 0], [2, 1]], 0.5)), ax.dataLim.extents.tolist()
+    (2, [-0.5, -0.5, 2.5, 1.5])
+    """
+    from matplotlib.patches import Circle
+
+    c = np.asarray(centers, float).reshape(-1, 2)
+    r = np.broadcast_to(np.asarray(radii, float), (len(c),))
+    discs = [ax.add_artist(Circle(p, rho, **kw)) for p, rho in zip(c, r)]
+    if len(c):
+        ax.update_datalim(np.vstack([c - r[:, None], c + r[:, None]]))
+    return discs
 
 
 def draw_width(ax, points, *, color="#b5442b", extent=None, label=None, **kw):

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._draw import add_key, axes, disc_key, draw_shape, line_key, marker_size
+from ._draw import add_key, axes, disc_key, draw_discs, draw_shape, line_key, marker_size
 
 __all__ = ["plot_discs", "plot_formation"]
 
@@ -51,8 +51,6 @@ def plot_formation(shape, formation, ax=None):
     >>> [t.get_text().split(" ")[0] for t in ax.get_legend().get_texts()]
     ['object', 'convex', 'formation', 'robot', 'robots']
     """
-    from matplotlib.patches import Circle
-
     ax = axes(ax)
     entries = _object_and_subset(shape, formation.subset, ax)
     curve = formation.curve
@@ -65,9 +63,8 @@ def plot_formation(shape, formation, ax=None):
     cyc = np.vstack([P, P[:1]])
     ax.plot(cyc[:, 0], cyc[:, 1], "-", color="tab:blue", lw=0.8, gid="cycle")
     entries.append((line_key(color="tab:blue", lw=0.8), "robot cycle"))
-    rho = marker_size(P, formation.radius)
-    for p in P:
-        ax.add_patch(Circle(p, rho, fc="tab:blue", ec="navy", alpha=0.6, gid="robot"))
+    draw_discs(ax, P, marker_size(P, formation.radius), fc="tab:blue", ec="navy", alpha=0.6,
+               gid="robot")
     entries.append((disc_key("tab:blue", "navy", 0.6),
                     f"robots ({formation.n}, r = {formation.radius:.4g})"))
     ax.autoscale_view()
@@ -105,12 +102,10 @@ def plot_discs(shape, discs, ax=None):
     >>> [t.get_text().split(" ")[0] for t in ax.get_legend().get_texts()]
     ['object', 'convex', 'independent', 'robot']
     """
-    from matplotlib.patches import Circle
-
     ax = axes(ax)
     entries = _object_and_subset(shape, discs.subset, ax)
-    for c, rho in zip(discs.centers, discs.radii):
-        ax.add_patch(Circle(c, rho, fc="tab:orange", ec="tab:red", alpha=0.4, gid="icd"))
+    draw_discs(ax, discs.centers, discs.radii, fc="tab:orange", ec="tab:red", alpha=0.4,
+               gid="icd")
     kind = "maximal" if discs.maximal else "uniform"
     entries.append((disc_key("tab:orange", "tab:red", 0.4),
                     f"independent capturing discs ({kind})"))

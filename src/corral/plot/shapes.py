@@ -19,8 +19,8 @@ import numpy as np
 
 from .._checks import as_radius, as_robots
 from ..tolerance import as_tolerance
-from ._draw import OBJECT, ROBOT, add_key, axes, disc_key, draw_shape, draw_width, line_key, \
-    marker_size
+from ._draw import OBJECT, ROBOT, add_key, axes, disc_key, draw_discs, draw_shape, draw_width, \
+    line_key, marker_size
 
 __all__ = ["GAP_COLORS", "TIGHT", "plot_robots", "plot_shape", "plot_width"]
 
@@ -154,15 +154,12 @@ def plot_robots(robots, radius, ax=None, *, color=ROBOT["edgecolor"], margins=No
     >>> [t.get_text() for t in ax.get_legend().get_texts()][1:]
     ['gap < W + 2r', 'tight: gap < W + 2r by < 10%', 'too wide: gap >= W + 2r']
     """
-    from matplotlib.patches import Circle
-
     P = as_robots(robots)
     r = as_radius(radius)
     ax = axes(ax)
-    rho = marker_size(P, r)
+    draw_discs(ax, P, marker_size(P, r), facecolor=ROBOT["facecolor"], edgecolor=color, lw=1,
+               zorder=3, gid="robot")
     for k, c in enumerate(P):
-        ax.add_patch(Circle(c, rho, facecolor=ROBOT["facecolor"], edgecolor=color, lw=1,
-                            zorder=3, gid="robot"))
         ax.annotate(str(k), c, ha="center", va="center", fontsize=7, zorder=4,
                     gid="robot-number")
     entries = [(disc_key(ROBOT["facecolor"], color),

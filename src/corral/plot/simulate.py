@@ -13,8 +13,9 @@ import numpy as np
 
 from ..errors import InvalidParameterError
 from ..shapes import transform_points
-from ._draw import OBJECT, ROBOT, add_key, axes, check_animation, disc_key, draw_goal, \
-    draw_obstacles, line_key, patch_key, require_pillow, shape_patch, shape_path, write_gif
+from ._draw import OBJECT, ROBOT, add_key, axes, check_animation, disc_key, draw_discs, \
+    draw_goal, draw_obstacles, line_key, patch_key, require_pillow, shape_patch, shape_path, \
+    write_gif
 
 __all__ = ["animate_execution", "plot_execution"]
 
@@ -48,19 +49,15 @@ class _Frame:
     """The artists of one execution's picture; :meth:`show` sets them to record ``k``."""
 
     def __init__(self, ax, run):
-        from matplotlib.patches import Circle
-
         self.ax, self.run, plan = ax, run, run.plan
         scene_keys = _scene(ax, plan)
         self.object = ax.add_patch(shape_patch(plan.shape, run.poses[0], fc=OBJECT["facecolor"],
                                                ec=OBJECT["edgecolor"], zorder=2, gid="object"))
-        self.discs = [ax.add_patch(Circle(c, rho, facecolor=_ICD, alpha=0.2, zorder=3,
-                                          gid="icd"))
-                      for c, rho in zip(plan.disc_centers, plan.disc_radii)]
+        self.discs = draw_discs(ax, plan.disc_centers, plan.disc_radii, facecolor=_ICD,
+                                alpha=0.2, zorder=3, gid="icd")
         r = float(plan.radius)
-        self.robots = [ax.add_patch(Circle(p, r, facecolor=ROBOT["facecolor"],
-                                           edgecolor=ROBOT["edgecolor"], zorder=4, gid="robot"))
-                       for p in run.robots[0]]
+        self.robots = draw_discs(ax, run.robots[0], r, facecolor=ROBOT["facecolor"],
+                                 edgecolor=ROBOT["edgecolor"], zorder=4, gid="robot")
         self.keys = [(patch_key(fc=OBJECT["facecolor"], ec=OBJECT["edgecolor"]),
                       "object (actual pose)"),
                      (disc_key(_ICD, _ICD, 0.3), "current ICDs (anchored at the object)"),

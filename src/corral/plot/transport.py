@@ -14,8 +14,9 @@ import numpy as np
 from .._checks import as_int
 from ..errors import InvalidParameterError
 from ..shapes import transform_points
-from ._draw import GOAL, OBJECT, ROBOT, add_key, axes, check_animation, disc_key, draw_goal, \
-    draw_obstacles, line_key, patch_key, require_pillow, shape_patch, shape_path, write_gif
+from ._draw import GOAL, OBJECT, ROBOT, add_key, axes, check_animation, disc_key, draw_discs, \
+    draw_goal, draw_obstacles, line_key, patch_key, require_pillow, shape_patch, shape_path, \
+    write_gif
 
 __all__ = ["animate_plan", "plot_plan"]
 
@@ -59,15 +60,12 @@ def _plot_failure(plan, ax):
 
 def _draw_cages(ax, plan) -> list:
     """The ICDs at the start and at the end; their legend entries."""
-    from matplotlib.patches import Circle
-
     entries = []
     T = float(plan.duration)
     for t, col, name in ((0.0, _START, "start cage"), (T, _GOAL, "goal cage")):
         centers, radii = plan.discs_at(t)
-        role = name.replace(" ", "-")
-        for c, rho in zip(centers, radii):
-            ax.add_patch(Circle(c, rho, facecolor=col, alpha=0.25, edgecolor=col, gid=role))
+        draw_discs(ax, centers, radii, facecolor=col, alpha=0.25, edgecolor=col,
+                   gid=name.replace(" ", "-"))
         entries.append((disc_key(col, col, 0.4), f"{name} (ICDs at t = {t:.3g} s)"))
     return entries
 
@@ -158,7 +156,6 @@ class _PlanMovie:
 
     def __init__(self, plan, frames: int):
         from matplotlib.figure import Figure
-        from matplotlib.patches import Circle
 
         self.plan, self.frames = plan, frames
         self.times = t = np.linspace(0.0, float(plan.duration), frames)
@@ -180,13 +177,11 @@ class _PlanMovie:
         self.object = ax.add_patch(shape_patch(plan.shape, self.poses[0],
                                                fc=OBJECT["facecolor"], ec=OBJECT["edgecolor"],
                                                zorder=2, gid="object"))
-        self.discs = [ax.add_patch(Circle(c, rho, facecolor=_START, alpha=0.2, zorder=3,
-                                          gid="icd"))
-                      for c, rho in zip(self.disc_centers[0], radii)]
+        self.discs = draw_discs(ax, self.disc_centers[0], radii, facecolor=_START, alpha=0.2,
+                                zorder=3, gid="icd")
         r_draw = max(float(plan.radius), _GIF_DOT * float((hi - lo).max()))
-        self.robots = [ax.add_patch(Circle(p, r_draw, facecolor=ROBOT["facecolor"],
-                                           edgecolor=ROBOT["edgecolor"], zorder=4, gid="robot"))
-                       for p in self.robot_centers[0]]
+        self.robots = draw_discs(ax, self.robot_centers[0], r_draw, facecolor=ROBOT["facecolor"],
+                                 edgecolor=ROBOT["edgecolor"], zorder=4, gid="robot")
         add_key(ax, [(patch_key(fc=OBJECT["facecolor"], ec=OBJECT["edgecolor"]),
                       "object (pose of the step)"),
                      (disc_key(_START, _START, 0.3), "current ICDs"),

@@ -10,7 +10,7 @@ import numpy as np
 from .._checks import as_int, as_radius, as_robots
 from ..errors import InvalidParameterError
 from ..shapes import as_shape, transform_points
-from ._draw import add_key, axes, check_animation, disc_key, line_key, patch_key, \
+from ._draw import add_key, axes, check_animation, disc_key, draw_discs, line_key, patch_key, \
     require_pillow, shape_patch, shape_path, write_gif
 
 __all__ = ["animate_escape", "plot_verdict"]
@@ -53,12 +53,9 @@ class _Scene:
 
     def draw_robots(self, ax):
         """Robot discs (dots for r = 0); returns their legend entry."""
-        from matplotlib.patches import Circle
-
         P, r = self.robots, self.radius
         if r > 0:
-            for c in P:
-                ax.add_patch(Circle(c, r, fc="0.55", ec="0.2", lw=0.8, zorder=3, gid="robot"))
+            draw_discs(ax, P, r, fc="0.55", ec="0.2", lw=0.8, zorder=3, gid="robot")
             key = disc_key("0.55", "0.2")
         else:
             ax.scatter(P[:, 0], P[:, 1], s=14, c="0.2", zorder=3, gid="robot")
