@@ -99,6 +99,8 @@ def save(ax, path, *, tight: bool = True) -> str:
     import matplotlib.pyplot as plt
 
     fig = ax.figure
-    fig.savefig(path, dpi=DPI, bbox_inches="tight" if tight else None)
+    # zlib level 3 instead of 6: half the time to encode a PNG, a tenth bigger
+    png = {"pil_kwargs": {"compress_level": 3}} if str(path).lower().endswith(".png") else {}
+    fig.savefig(path, dpi=DPI, bbox_inches="tight" if tight else None, **png)
     plt.close(fig)
     return str(path)
