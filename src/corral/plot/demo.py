@@ -65,7 +65,10 @@ def draw_demo(result):
     axes[1, 0].set_title(f"maximal capturing discs (smallest {result.discs.min_radius:.3g})",
                          fontsize=9)
     plot_plan(result.plan, ax=axes[1, 1])
-    for ax in axes.flat:         # a map's scale needs few ticks (each label costs a text)
-        ax.locator_params(nbins=_TICKS)
+    for ax in axes.flat:
+        ax.locator_params(nbins=_TICKS)   # a map's scale needs few ticks (each costs a text)
+        # a title at a fixed height (there are no ticks on top to clear): matplotlib
+        # measures the y axis to place an automatic one, at each drawing
+        ax.set_title(ax.get_title(), fontsize=ax.title.get_fontsize(), y=1.0)
     _arrange(fig, axes)
     return axes[0, 0]
