@@ -332,28 +332,38 @@ class _Palette:
         """The palette index (uint8) of each colour key."""
         idx = np.take(self._lut, keys)
         if not idx.all():                    # colours not seen yet
-            fresh = np.unique(keys[idx == 0])
+            at = np.flatnonzero(idx == 0)
+            new = keys.ravel()[at]
+            fresh = np.unique(new)
             d = ((self._channels(fresh)[:, None, :] - self._rgb[None]) ** 2).sum(2)
             self._lut[fresh] = d.argmin(1) + 1
-            idx = np.take(self._lut, keys)
+            idx.ravel()[at] = np.take(self._lut, new)
         idx -= 1
         return idx
 
 
 def _frame_keys(canvas, stamps) -> np.ndarray:
     """The colour keys (h, w) of the canvas (see :class:`_Palette`), with the
-    texts ``stamps`` (:class:`_Stamp`) drawn over it by Pillow."""
+    texts ``stamps`` (:class:`_Stamp`) drawn over it by Pillow (in the band
+    of rows that they cover, copied out of the canvas)."""
     from PIL import Image, ImageDraw
 
     w, h = canvas.get_width_height()
     buf = canvas.buffer_rgba()
-    if stamps:
-        im = Image.frombuffer("RGBA", (w, h), buf, "raw", "RGBA", 0, 1).copy()
-        pen = ImageDraw.Draw(im)
+    keys = np.frombuffer(buf, "<u4").reshape(h, w) & np.uint32(0xFFFFFF)
+    boxes = [st.font.getbbox(st.text, anchor=st.anchor) for st in stamps]
+    top = max(0, min((int(np.floor(st.xy[1] + b[1])) for st, b in zip(stamps, boxes)),
+                     default=h + 1) - 1)
+    bottom = min(h, max((int(np.ceil(st.xy[1] + b[3])) for st, b in zip(stamps, boxes)),
+                        default=0) + 1)
+    if top < bottom:                         # texts in the frame
+        band = Image.fromarray(np.frombuffer(buf, np.uint8).reshape(h, w, 4)[top:bottom])
+        pen = ImageDraw.Draw(band)
         for st in stamps:
-            pen.text(st.xy, st.text, font=st.font, fill=st.fill, anchor=st.anchor)
-        buf = im.tobytes()
-    return np.frombuffer(buf, "<u4").reshape(h, w) & np.uint32(0xFFFFFF)
+            pen.text((st.xy[0], st.xy[1] - top), st.text, font=st.font, fill=st.fill,
+                     anchor=st.anchor)
+        keys[top:bottom] = np.asarray(band).view("<u4")[..., 0] & np.uint32(0xFFFFFF)
+    return keys
 
 
 def write_gif(fig, draw, frames: int, path_out, fps: float, progress, moving=None) -> str:
