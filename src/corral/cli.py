@@ -139,15 +139,15 @@ def _call(description: str, fn, *args, **kwargs):
         return fn(*args, **kwargs)
 
 
-def _picture(path: Path | None, draw, *, tight: bool = True) -> None:
+def _picture(path: Path | None, draw, **options) -> None:
     """Write ``draw()``'s figure to ``path`` (after the verdict was printed);
-    ``tight`` as in :func:`corral.plot.save`."""
+    ``options`` of :func:`corral.plot.save`."""
     if path is None:
         return
     from .plot import save
 
     with _spinner(f"drawing {_shown(path)}"):
-        save(draw(), path, tight=tight)
+        save(draw(), path, **options)
     _say(f"wrote {_shown(path)}")
 
 
