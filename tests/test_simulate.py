@@ -397,3 +397,25 @@ def test_no_jump_when_the_object_turns_past_half_a_turn(l_plans):
         last = got
     assert abs(ctl._turn) > np.pi  # on the side it led on, past half a turn
     assert ctl.captures(last, seen)
+
+
+def test_a_cage_closed_by_a_wall_is_checked_with_the_wall():
+    """A slide along a wall (3 robots and the wall): open loop, every control
+    step's capture check takes the wall as a barrier (without it, each of the 80
+    checks was a lapse); feedback and the finish are refused with a reason."""
+    import corral
+
+    wall = [[-3, -1], [8, -1], [8, 0], [-3, 0]]
+    sq = [[0, 0], [1, 0], [1, 1], [0, 1]]
+    f = corral.formation(sq, R, obstacles=[wall], pose=(0, 0.05, 0))
+    d = corral.capturing_discs(sq, f, R, obstacles=[wall], pose=(0, 0.05, 0))
+    plan = plan_transport(sq, (2.0, 0.05, 0.0), R, discs=d, start=(0, 0.05, 0))
+    assert plan and len(plan.walls) and len(plan.disc_radii) == 3
+    run = simulate(plan, rng=0)
+    assert len(run.leads) == 80 and len(run.lapses) == 0
+    assert run.reason != "escaped" and run.obstacle_contacts.sum() == 0
+    _check_invariants(run)
+    with pytest.raises(InvalidParameterError, match="closed by walls"):
+        simulate(plan, feedback=True)
+    with pytest.raises(InvalidParameterError, match="closed by walls"):
+        simulate(plan, finish="squeeze")

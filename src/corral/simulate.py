@@ -859,6 +859,8 @@ class CageController:
         by a proof of :func:`corral.verify` (robots reaching deeper than ``margin``
         into the object do not capture)."""
         local = to_frame(np.asarray(robots, float), as_pose(pose))
+        if len(self.plan.walls):
+            return self._captures_with_walls(local, as_pose(pose))
         k = len(self.subsets)
         for j in range(k):  # B and its erosions, the one that certified last first
             sub = self.subsets[(self._certifier + j) % k]
@@ -871,6 +873,25 @@ class CageController:
             return False
         return bool(self.cache.covers(local[None], self.radius)[0]) \
             or self._proves(local, exact=True)
+
+    def _captures_with_walls(self, local: np.ndarray, pose: np.ndarray) -> bool:
+        """:meth:`captures` for a cage closed by walls: the robots (object frame)
+        and the plan's obstacles brought into the object's frame, judged by the
+        capture condition with the walls as barriers, else by :func:`corral.verify`
+        among the obstacles (:mod:`corral.barriers`)."""
+        from .barriers import check_capture as capture_with_walls
+        from .barriers import verify as verify_with_walls
+
+        walls = [to_frame(np.asarray(o, float), pose) for o in self.plan.obstacles]
+        if capture_with_walls(self.plan.shape, local, self.radius, obstacles=walls,
+                              subset=self.plan.subset, tolerance=self.tolerance):
+            return True
+        _, depth = self.pushed_out(local)
+        if not depth.max() <= self.margin:
+            return False
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return bool(verify_with_walls(self.plan.shape, local, self.radius, obstacles=walls,
+                                          tolerance=self.tolerance))
 
 
 _LEADS = np.unique(np.array(LEADS))
@@ -1488,6 +1509,10 @@ def simulate(
     if not float(plan.radius) > 0:
         raise InvalidParameterError("plan must have robots of radius > 0 to simulate, got "
                                     f"radius {float(plan.radius):g}")
+    if len(plan.walls) and (as_bool(feedback, "feedback") or finish is not None):
+        raise InvalidParameterError(
+            "feedback and finish are not available for a cage closed by walls (plan.walls): "
+            "the controller re-anchors and closes cages of robots alone; run it open loop")
     if isinstance(finish, str):
         if finish != "squeeze":
             raise InvalidParameterError(
