@@ -442,6 +442,19 @@ def _size(A) -> float:
     return float(math.hypot(x1 - x0, y1 - y0))
 
 
+def _placed_subset(A, B: np.ndarray, tol) -> np.ndarray:
+    """The convex subset ``B`` of the object, placed with it as ``A``: the
+    rounding of the placement may put a vertex of ``B`` a hair outside ``A``;
+    ``B`` is then shrunk toward its centroid by the relative margin of ``tol``
+    (a smaller convex subset serves the capture condition as well, Lemma 3)."""
+    import shapely
+
+    if A.filled.geometry.covers(shapely.Polygon(B)):
+        return B
+    c = B.mean(0)
+    return c + (B - c) * (1.0 - tol.rel)
+
+
 def formation_against(shape, radius, *, obstacles, pose=(0.0, 0.0, 0.0), clearance=0.0,
                       subset=None, tolerance=None):
     """The fewest robots that close the cage together with the walls (see the module notes).
@@ -488,7 +501,8 @@ def formation_against(shape, radius, *, obstacles, pose=(0.0, 0.0, 0.0), clearan
     polys = _polygons(obstacles)
     _check_scene(A, np.zeros((0, 2)), r, polys, tol)
     # B as the capture condition resolves it (the hull of the default subset), placed
-    B = convex_hull(transform_points(resolve_subset(A0.filled, subset), q))
+    B = _placed_subset(A, convex_hull(transform_points(resolve_subset(A0.filled, subset), q)),
+                       tol)
     base = formation(A, r, clearance=clearance, subset=B, tolerance=tol)
     union = shapely.union_all(polys)
     best, tried = None, base.n
