@@ -97,7 +97,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ._checks import as_bool, as_int, as_nonnegative, as_positive, as_rng, freeze, plain_fields
-from ._geometry import nearest_on_polygon, signed_area
+from ._geometry import geos_flags_dropped, nearest_on_polygon, signed_area
 from .capture import check_capture_batch, resolve_subset
 from .errors import InvalidParameterError, MissingDependencyError
 from .shapes import as_pose, to_frame, transform_points
@@ -883,13 +883,13 @@ class CageController:
         from .barriers import verify as verify_with_walls
 
         walls = [to_frame(np.asarray(o, float), pose) for o in self.plan.obstacles]
-        if capture_with_walls(self.plan.shape, local, self.radius, obstacles=walls,
-                              subset=self.plan.subset, tolerance=self.tolerance):
-            return True
-        _, depth = self.pushed_out(local)
-        if not depth.max() <= self.margin:
-            return False
-        with np.errstate(divide="ignore", invalid="ignore"):
+        with geos_flags_dropped():  # after physics steps GEOS may leave its flags raised
+            if capture_with_walls(self.plan.shape, local, self.radius, obstacles=walls,
+                                  subset=self.plan.subset, tolerance=self.tolerance):
+                return True
+            _, depth = self.pushed_out(local)
+            if not depth.max() <= self.margin:
+                return False
             return bool(verify_with_walls(self.plan.shape, local, self.radius, obstacles=walls,
                                           tolerance=self.tolerance))
 
