@@ -1192,8 +1192,7 @@ def _execution_line(e, seconds: float) -> str:
 @click.option("--gif/--no-gif", default=True, show_default=True,
               help="also write the transport animation (and the execution's)")
 @click.option("--simulate/--no-simulate", default=False, show_default=True,
-              help="also execute the plan in the physics engine (minutes more: the "
-                   "controller proves its pushing cages with verify)")
+              help="also execute the plan in the physics engine (about half a minute more)")
 @_JSON
 def demo_cmd(out, gif, simulate, json_out):
     """Run the whole pipeline on a built-in object; print a summary, write pictures.

@@ -5,8 +5,8 @@ convex subset of the object, fewest-robot formation, maximal capturing discs,
 an independent :func:`corral.verify` of the formation, a moving-cage
 transport among obstacles and, with ``simulate=True``, the transport executed
 in the physics engine (feedback and the closing squeeze at the goal, with
-sensing noise and disturbances; minutes of computing: the controller proves
-its pushing cages with :func:`corral.verify`, see :mod:`corral.simulate`).
+sensing noise and disturbances; it takes about as long as the plan's
+duration).
 """
 
 from __future__ import annotations
