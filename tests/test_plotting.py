@@ -461,30 +461,6 @@ def test_demo_figure_has_four_panels_with_legends_and_titles(plan):
         plt.close(ax.figure)
 
 
-def test_demo_figure_with_an_execution_has_six_panels(plan):
-    pytest.importorskip("pymunk")
-    from corral import simulate
-
-    f = formation(CENTERED, R, strategy="enclosing-circle", n=8)
-    run = simulate(plan, max_time=0.5)
-    demo = SimpleNamespace(shape=as_shape(CENTERED), subset=convex_subset(CENTERED),
-                           formation=f, capture=f.capture,
-                           discs=capturing_discs(CENTERED, f.robots, R, maximal=True),
-                           verdict=verify(CENTERED, f.robots, R), plan=plan, execution=run)
-    ax = corral.plot.draw_demo(demo)
-    try:
-        panels = ax.figure.axes
-        assert len(panels) == 6 and panels[0] is ax
-        assert all(p.get_legend() is not None for p in panels)
-        assert panels[3].get_title().startswith("moving cage: 8 robots")
-        assert panels[4].get_title() == ("executed in physics (feedback, squeeze): timeout, "
-                                         f"{len(run.lapses)} capture lapses")
-        assert len(artists(panels[4], "robot")) == 8
-        assert len(artists(panels[5], "robot")) == 8  # the verdict's picture of the formation
-    finally:
-        plt.close(ax.figure)
-
-
 # ----------------------------------------------------------------------------- animations
 
 

@@ -1174,41 +1174,25 @@ def _demo_rows(res) -> list[tuple[str, str]]:
         ("verify", f"{v.status}: {v.detail}  [{t['verify']:.2f} s]"),
         ("transport", f"{'reached the goal' if p else p.reason}: {p.steps} ICD sets, "
                       f"OMPL {p.ompl_time:.2f} s  [{t['transport']:.2f} s]"),
-    ] + ([] if res.execution is None else [("executed", _execution_line(res.execution,
-                                                                         t["simulate"]))])
-
-
-def _execution_line(e, seconds: float) -> str:
-    """One execution in a sentence: outcome, final error, lapses, speed."""
-    return (f"{e.reason} (physics, feedback + squeeze, noise and disturbances): final error "
-            f"{e.final_error[0]:.3g} and {np.degrees(e.final_error[1]):.2g} deg, "
-            f"{len(e.lapses)} capture lapses, {e.duration:.1f} s simulated in "
-            f"{e.wall_time:.1f} s  [{seconds:.2f} s]")
+    ]
 
 
 @cli.command("demo", short_help="the whole pipeline on a built-in object")
 @click.option("--out", type=_OutputFolder(), default="corral-demo", show_default=True,
-              metavar="FOLDER", help="folder for demo.png, transport.gif (and execution.gif)")
+              metavar="FOLDER", help="folder for demo.png and transport.gif")
 @click.option("--gif/--no-gif", default=True, show_default=True,
-              help="also write the transport animation (and the execution's)")
-@click.option("--simulate/--no-simulate", default=False, show_default=True,
-              help="also execute the plan in the physics engine (about half a minute more)")
+              help="also write the transport animation")
 @_JSON
-def demo_cmd(out, gif, simulate, json_out):
+def demo_cmd(out, gif, json_out):
     """Run the whole pipeline on a built-in object; print a summary, write pictures.
 
-    With --simulate the transport is executed in the physics engine too
-    (feedback, the closing squeeze at the goal, sensing noise, disturbances)
-    and the pictures show the execution beside the plan.  Exit 0 when the
-    formation captures and the transport reaches its goal (and, simulated,
-    arrives).
+    Exit 0 when the formation captures and the transport reaches its goal.
     """
     from .demo import run
     from .plot import draw_demo
 
-    steps = "subset, formation, discs, verify, transport" + (", execution" if simulate else "")
-    with _spinner(f"running the pipeline: {steps}..."):
-        res = run(simulate=simulate)
+    with _spinner("running the pipeline: subset, formation, discs, verify, transport..."):
+        res = run()
     if json_out:
         _print_json(res.to_dict())
     else:
@@ -1219,12 +1203,7 @@ def demo_cmd(out, gif, simulate, json_out):
         from .plot import animate_plan
 
         _animation(out / "transport.gif", animate_plan, res.plan)
-    if gif and res.execution is not None:
-        from .plot import animate_execution
-
-        _animation(out / "execution.gif", animate_execution, res.execution)
-    ok = res.capture and res.plan and (res.execution is None or res.execution)
-    _exit(EXIT_YES if ok else EXIT_NO)
+    _exit(EXIT_YES if res.capture and res.plan else EXIT_NO)
 
 
 @cli.command("serve", short_help="the interactive playground in the browser")

@@ -2,11 +2,8 @@
 
 :func:`run` computes and returns; the CLI prints and draws.  The steps:
 convex subset of the object, fewest-robot formation, maximal capturing discs,
-an independent :func:`corral.verify` of the formation, a moving-cage
-transport among obstacles and, with ``simulate=True``, the transport executed
-in the physics engine (feedback and the closing squeeze at the goal, with
-sensing noise and disturbances; it takes about as long as the plan's
-duration).
+an independent :func:`corral.verify` of the formation, and a moving-cage
+transport among obstacles.
 """
 
 from __future__ import annotations
@@ -19,7 +16,7 @@ import numpy as np
 from .capture import CaptureResult
 from .shapes import Shape
 
-__all__ = ["DEMO_DISTURBANCES", "DEMO_NOISE", "DEMO_OBSTACLES", "DemoResult", "demo_object", "run"]
+__all__ = ["DEMO_OBSTACLES", "DemoResult", "demo_object", "run"]
 
 #: The obstacles of the demo's transport: a wall with a door, and two posts.  The door
 #: leaves room for the jam-free cage (the region the object can rattle in keeps clear of
@@ -30,12 +27,6 @@ DEMO_OBSTACLES = (
     [[10.5, -5.0], [11.5, -5.0], [11.5, -4.0], [10.5, -4.0]],
     [[13.5, 4.0], [14.5, 4.0], [14.5, 5.0], [13.5, 5.0]],
 )
-
-
-#: The demo execution's sensing noise (a fraction of the object's size; radians) ...
-DEMO_NOISE = 0.01
-#: ... and its disturbance impulses per second.
-DEMO_DISTURBANCES = 0.5
 
 
 def demo_object() -> Shape:
@@ -65,8 +56,6 @@ class DemoResult:
         The verifier's judgement of the formation.
     plan : TransportPlan
         The moving-cage transport among :data:`DEMO_OBSTACLES`.
-    execution : Execution or None
-        The plan executed by :func:`corral.simulate` (``run(simulate=True)``).
     timings : dict
         Seconds per step.
     """
@@ -78,7 +67,6 @@ class DemoResult:
     discs: object
     verdict: object
     plan: object
-    execution: object = None
     timings: dict = field(default_factory=dict)
 
     def to_dict(self) -> dict:
@@ -91,23 +79,19 @@ class DemoResult:
             "discs": self.discs.to_dict(),
             "verdict": self.verdict.to_dict(),
             "plan": self.plan.to_dict(),
-            "execution": None if self.execution is None else self.execution.to_dict(),
             "timings": dict(self.timings),
         }
 
 
-def run(radius: float = 0.1, *, goal=(19.0, 0.0, np.pi / 2), rng: int = 0,
-        simulate: bool = False) -> DemoResult:
+def run(radius: float = 0.1, *, goal=(19.0, 0.0, np.pi / 2), rng: int = 0) -> DemoResult:
     """Run the demonstration pipeline and return every step's result (``rng``:
-    the seed of every randomized step; ``simulate``: also execute the plan)."""
-    from ._checks import as_bool
+    the seed of every randomized step)."""
     from .discs import best_cage
     from .formation import formation
     from .subsets import convex_subset
     from .transport import plan_transport
     from .verify import verify
 
-    simulate = as_bool(simulate, "simulate")
     timings = {}
     shape = demo_object()
     t = time.perf_counter()
@@ -126,13 +110,4 @@ def run(radius: float = 0.1, *, goal=(19.0, 0.0, np.pi / 2), rng: int = 0,
     plan = plan_transport(shape, goal, radius, discs=discs, obstacles=DEMO_OBSTACLES,
                           rng=rng, bounds=(-5, -9, 25, 9))
     timings["transport"] = time.perf_counter() - t
-    execution = None
-    if simulate and plan:
-        from .simulate import goal_squeeze
-        from .simulate import simulate as execute
-
-        t = time.perf_counter()
-        execution = execute(plan, rng=rng, feedback=True, finish=goal_squeeze(plan),
-                            sensing_noise=DEMO_NOISE, disturbances=DEMO_DISTURBANCES)
-        timings["simulate"] = time.perf_counter() - t
-    return DemoResult(shape, sub, f, f.capture, discs, verdict, plan, execution, timings)
+    return DemoResult(shape, sub, f, f.capture, discs, verdict, plan, timings)

@@ -39,9 +39,7 @@ def _arrange(fig, axes) -> None:
 
 
 def draw_demo(result):
-    """The demo's figure: subset, formation with its verdict, discs, transport
-    and, when the demo executed the plan, the execution and the verifier's
-    picture of the formation beside them.
+    """The demo's figure: subset, formation with its verdict, discs, transport.
 
     Parameters
     ----------
@@ -51,36 +49,22 @@ def draw_demo(result):
     Returns
     -------
     matplotlib.axes.Axes
-        The first panel (the convex subset); its figure holds all four (2 x 2)
-        or, with an execution, all six (2 x 3: subset, formation, discs / plan,
-        execution, verdict), each with its legend, within its size:
-        ``save(ax, path, tight=False)`` saves it as it is, for a drawing less.
+        The first panel (the convex subset); its figure holds all four,
+        each with its legend, within its size: ``save(ax, path,
+        tight=False)`` saves it as it is, for a drawing less.
     """
     import matplotlib.pyplot as plt
 
-    execution = getattr(result, "execution", None)
-    cols = 2 if execution is None else 3
-    fig, axes = plt.subplots(2, cols, figsize=(8 * cols, 10), dpi=DPI)
-    at = dict(zip(("subset", "formation", "discs", "plan", "execution", "verdict"),
-                  axes.flat))
-    plot_subset(result.shape, result.subset, ax=at["subset"])
+    fig, axes = plt.subplots(2, 2, figsize=(16, 10), dpi=DPI)
+    plot_subset(result.shape, result.subset, ax=axes[0, 0])
     plot_capture(result.shape, result.formation.robots, result.formation.radius,
-                 result.capture, ax=at["formation"])
-    at["formation"].set_title(f"fewest-robot formation: {result.capture.reason}; "
-                              f"verify: {result.verdict.status}", fontsize=9)
-    plot_discs(result.shape, result.discs, ax=at["discs"])
-    at["discs"].set_title(f"maximal capturing discs (smallest {result.discs.min_radius:.3g})",
-                          fontsize=9)
-    plot_plan(result.plan, ax=at["plan"])
-    if execution is not None:
-        from .simulate import plot_execution
-        from .verify import plot_verdict
-
-        plot_execution(execution, ax=at["execution"])
-        at["execution"].set_title(f"executed in physics (feedback, squeeze): {execution.reason}"
-                                  f", {len(execution.lapses)} capture lapses", fontsize=9)
-        plot_verdict(result.shape, result.formation.robots, result.formation.radius,
-                     result.verdict, ax=at["verdict"])
+                 result.capture, ax=axes[0, 1])
+    axes[0, 1].set_title(f"fewest-robot formation: {result.capture.reason}; "
+                         f"verify: {result.verdict.status}", fontsize=9)
+    plot_discs(result.shape, result.discs, ax=axes[1, 0])
+    axes[1, 0].set_title(f"maximal capturing discs (smallest {result.discs.min_radius:.3g})",
+                         fontsize=9)
+    plot_plan(result.plan, ax=axes[1, 1])
     for ax in axes.flat:
         ax.locator_params(nbins=_TICKS)   # a map's scale needs few ticks (each costs a text)
         # a title at a fixed height (there are no ticks on top to clear): matplotlib
