@@ -9,7 +9,7 @@ import shapely
 import corral
 from corral import examples
 from corral.errors import InvalidParameterError
-from corral.verified import escape_threshold, verified_formation
+from corral.verified import MAX_WORK, escape_threshold, verified_formation, work
 
 R = 0.1
 
@@ -46,11 +46,55 @@ def test_verified_robots_clear_the_object_and_each_other(cases):
 def test_fewer_robots_than_the_condition_where_the_verifier_proves_them(cases):
     fewest = {name: corral.formation(s, R).n for name, (s, _) in cases.items()}
     got = {name: f.n for name, (_, f) in cases.items()}
-    assert fewest["u"] == 6 and got["u"] == 2  # one robot in the notch, one under the bar
+    assert fewest["u"] == 6 and got["u"] == 4  # within the default budget
     assert got["l"] < fewest["l"] and got["T"] < fewest["T"]
     assert all(got[k] <= fewest[k] for k in got)
     u = cases["u"][1]
     assert u.strategy == "verified" and not u.capture  # the condition alone rejects it
+
+
+def test_more_work_proves_fewer_robots_around_the_u(cases):
+    """The default budget cuts the U's search at four robots; more work finds two,
+    one in the notch and one under the bar."""
+    shape, f = cases["u"]
+    assert f.search.cut and f.search.work <= MAX_WORK
+    more = verified_formation(shape, R, max_work=4 * MAX_WORK)
+    assert more.n == 2 and more.proof == "verify" and not more.search.cut
+    assert more.search.work <= 4 * MAX_WORK
+    assert corral.verify(shape, more.robots, R, resolution=48).status == "caged"
+
+
+@pytest.mark.parametrize("max_work, max_candidates", [(0.0, 40), (120.0, 40), (MAX_WORK, 3)])
+def test_the_search_stays_within_its_budget(max_work, max_candidates):
+    """Work and calls never exceed the budget; what comes back is still proven."""
+    shape = examples.glyph("T")
+    f = verified_formation(shape, R, max_work=max_work, max_candidates=max_candidates)
+    assert f.search.work <= max_work and f.search.calls <= max_candidates
+    assert f.search.max_work == max_work and bool(f)
+    if f.proof == "verify":
+        assert f.verdict.status == "caged"
+        assert corral.verify(shape, f.robots, R, resolution=48).status == "caged"
+    else:
+        assert f.n == corral.formation(shape, R).n and bool(f.capture)
+    if max_work == 0:  # no call fits: the fewest formation, and the record says so
+        assert f.search.calls == 0 and f.search.cut and f.proof == "capture-condition"
+        assert "budget ran out" in f.search.detail
+
+
+def test_the_same_input_gives_the_same_formation():
+    """Bounded by counts, not by time: two runs agree exactly."""
+    shape = examples.glyph("K")
+    a, b = (verified_formation(shape, 0.06) for _ in range(2))
+    assert a.n == b.n and np.array_equal(a.robots, b.robots) and a.proof == b.proof
+    assert a.search == b.search and a.verdict.slices == b.verdict.slices
+
+
+def test_work_counts_slices_weighted_by_robots_and_vertices():
+    assert work(2, 0, 100) == 132  # the first round is charged twice (its windows)
+    assert work(2, 256, 100) == 2 * 132  # 512 robot-vertex pairs: one more unit per slice
+    assert work(5, 1000, 0) == 0 and work(3, 10, 1) == pytest.approx(1 + 30 / 512)
+    with pytest.raises(InvalidParameterError, match="max_work"):
+        verified_formation(examples.glyph("T"), R, max_work=-1)
 
 
 def test_verified_through_formation_and_to_dict(cases):
@@ -60,8 +104,10 @@ def test_verified_through_formation_and_to_dict(cases):
     d = f.to_dict()
     assert d["proof"] == "verify" and d["verdict"]["status"] == "caged"
     assert "path" not in d["verdict"]
+    assert d["search"]["calls"] == f.search.calls and isinstance(d["search"]["cut"], bool)
     plain = corral.formation(shape, R).to_dict()
     assert plain["proof"] == "capture-condition" and plain["verdict"] is None
+    assert plain["search"] is None
     with pytest.raises(InvalidParameterError, match="n does not apply"):
         corral.formation(shape, R, strategy="verified", n=3)
 

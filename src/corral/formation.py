@@ -215,6 +215,9 @@ class Formation:
         condition needs, and ``verdict`` proves them).
     verdict : Verdict or None
         The verifier's proof when ``proof == "verify"``.
+    search : Search or None
+        ``strategy="verified"``: how its search went (verifier calls, work,
+        whether the budget cut it short; :class:`corral.verified.Search`).
     """
 
     robots: np.ndarray
@@ -228,6 +231,7 @@ class Formation:
     curve: np.ndarray = field(repr=False, default=None)
     proof: str = "capture-condition"
     verdict: object = field(repr=False, default=None)
+    search: object = field(repr=False, default=None)
 
     def __post_init__(self) -> None:
         freeze(self)
@@ -263,6 +267,7 @@ class Formation:
             "proof": self.proof,
             "verdict": None if self.verdict is None else {
                 k: v for k, v in self.verdict.to_dict().items() if k != "path"},
+            "search": None if self.search is None else self.search.to_dict(),
         }
 
 

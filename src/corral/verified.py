@@ -7,26 +7,34 @@ cage itself (a proof, or an escape path checked exactly), so it can accept
 placements the condition rejects.  Two uses of it:
 
 :func:`verified_formation` (``formation(..., strategy="verified")``)
-    Starts from the fewest-robot formation that passes the condition and
-    looks for placements with fewer robots, accepting only what ``verify``
-    proves caged.  Fewest first: for ``k = 2, 3, ...`` robots, in this
-    order, ``k`` robots at the points of the object's outline (grown by
-    ``r`` and a small clearance) deepest inside its convex hull, a
-    ``1/(2k)`` share of the outline apart (robots in the notches); ``k``
-    robots spread evenly by arc length along that outline, then along the
-    hull grown the same way, each at the :data:`PHASES` shifts; the first
-    ``k`` with a proven placement wins.  Then robots are removed one at a
-    time from that placement (or from the fewest-robot formation when none
-    was found) while the verifier proves what is left, trying first the
-    :data:`REMOVALS` robots whose neighbours are closest (the first part
-    spends at most half of the slices).  The search is
-    bounded by work, not time: at most ``max_candidates`` verifier calls
-    and ``max_total_slices`` orientation slices in all, so the same input
-    gives the same answer (a candidate the verifier cannot settle within
-    its budget is not accepted).
+    Starts from the fewest-robot formation that passes the condition (``n``
+    robots) and looks for placements with fewer robots, accepting only what
+    ``verify`` proves caged.  A *rung* ``k`` tries the first :data:`RUNG`
+    placements of ``k`` robots on the object's outline (grown by ``r`` and
+    a small clearance): at the points deepest inside its convex hull, a
+    ``1/(2k)`` share of the outline apart (robots in the notches), then
+    spread evenly by arc length along it (further placements, at the
+    :data:`PHASES` shifts and along the hull, follow in :func:`_candidates`).
+    Rung 2 comes first (a quick escape rejects most two-robot placements,
+    and a proof is the largest saving); then the fewest ``k`` with a proven
+    rung is bisected between 2 and ``n`` (a rung that escapes, or that the
+    verifier cannot settle, counts as failed: the search goes up).  Robots
+    are then removed one at a time from the best placement (or from the
+    fewest-robot formation when none was found) while the verifier proves
+    what is left, trying first the :data:`REMOVALS` robots whose neighbours
+    are closest.  Last, the placements of fewer robots the verifier could
+    not settle get a second try with :data:`RETRY_SLICES`, fewest first.
+    The search is bounded by work, not time: at most ``max_candidates``
+    verifier calls and ``max_work`` units of verifier work (:func:`work`:
+    orientation slices, weighted by the robots and the object's vertices
+    that each slice handles), so the same input gives the same answer.  A
+    call that would not fit is not made; the fewest robots proven by then
+    are returned, and :attr:`Search.cut` says so.  A candidate the verifier
+    cannot settle within its slices is not accepted.
     The result says which proof it rests on (``proof``: ``"verify"`` or
-    ``"capture-condition"`` when nothing fewer was proven) and carries the
-    verifier's verdict.  Robots never overlap the object or each other.
+    ``"capture-condition"`` when nothing fewer was proven), carries the
+    verifier's verdict and the :class:`Search` record.  Robots never overlap
+    the object or each other.
 
 :func:`escape_threshold`
     Scales a formation about a centre and brackets the scale at which the
@@ -48,34 +56,118 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
+from itertools import islice
 
 import numpy as np
 
-from ._checks import as_int, as_positive, as_radius, as_robots, freeze
+from ._checks import (as_int, as_nonnegative, as_positive, as_radius, as_robots, freeze,
+                      plain_fields)
 from ._geometry import close_pairs
 from .errors import InvalidParameterError
 
-__all__ = ["CANDIDATE_SLICES", "MAX_CANDIDATES", "PHASES", "REMOVALS", "RETRY_SLICES",
-           "Threshold", "escape_threshold", "verified_formation"]
+__all__ = ["CANDIDATE_SLICES", "MAX_CANDIDATES", "MAX_WORK", "PAIRS_PER_UNIT", "PHASES",
+           "REMOVALS", "RESOLUTION", "RETRY_SLICES", "RUNG", "Search", "Threshold",
+           "escape_threshold", "verified_formation", "work"]
 
 #: Shifts along the curve (fractions of one spacing) tried for each spread.
 PHASES = (0.0, 0.5)
+#: Placements tried per number of robots (the first of :func:`_candidates`:
+#: in the notches, then spread along the outline).
+RUNG = 2
 #: Robots tried for each removal (those whose neighbours are closest first).
 REMOVALS = 4
 #: The most verifier calls one verified formation makes.
 MAX_CANDIDATES = 40
 #: The verifier's slices per candidate of a verified formation: a tight
-#: candidate it cannot settle is dropped early, leaving the search's budget
-#: to other placements (fewer robots and less time than 400 on the glyphs
-#: of ``bench_fewer.py``).
+#: candidate it cannot settle is dropped, leaving the work to other placements.
 CANDIDATE_SLICES = 150
 #: ... and the slices of the second try of each placement of fewer robots it
 #: could not settle, once the search is done (fewest robots first).
 RETRY_SLICES = 400
+#: The verifier work (:func:`work`) one verified formation spends at most:
+#: about 2 s on the <= 200-vertex shapes of ``bench_fewer.py``.
+MAX_WORK = 700.0
+#: Robot-vertex pairs that cost the verifier about as much per slice as the
+#: slice itself (each robot's forbidden region is a copy of the object: a
+#: slice handles robots x vertices edges); measured on the shapes of
+#: ``bench_fewer.py``, the unit of :func:`work`.
+PAIRS_PER_UNIT = 512
+#: The verifier's orientation intervals of the first round (its default); the
+#: first round also builds its windows about the start, so :func:`work`
+#: charges it twice.
+RESOLUTION = 32
 # robots sit this fraction of r (plus the clearance) away from the object
 _CLEAR = 0.02
 # buffer arcs of this many segments per quarter circle
 _QUAD_SEGS = 16
+
+
+def work(robots: int, vertices: int, slices: int) -> float:
+    """The verifier work of one call: the unit of ``verified_formation``'s budget.
+
+    ``(1 + robots * vertices / PAIRS_PER_UNIT) * (slices + RESOLUTION)``
+    for a call that sliced (``slices >= RESOLUTION``); without slicing (a
+    quick escape: ``slices`` 0 or 1) the extra round is not charged.  A
+    count, not a time: the same input spends the same work on every machine
+    (a few milliseconds per unit on the shapes of ``bench_fewer.py``, within
+    a factor of about two either way).
+
+    Parameters
+    ----------
+    robots : int
+        The robots of the call.
+    vertices : int
+        The object's vertices.
+    slices : int
+        The orientation slices the verdict reports.
+
+    Returns
+    -------
+    float
+
+    Examples
+    --------
+    >>> work(4, 128, 100), work(4, 128, 1)
+    (264.0, 2.0)
+    """
+    extra = RESOLUTION if slices >= RESOLUTION else 0
+    return _per_slice(robots, vertices) * (slices + extra)
+
+
+def _per_slice(robots: int, vertices: int) -> float:
+    """The work of one slice of ``robots`` robots around ``vertices`` vertices."""
+    return 1 + robots * vertices / PAIRS_PER_UNIT
+
+
+@dataclass(frozen=True)
+class Search:
+    """How the search of :func:`verified_formation` went.
+
+    Attributes
+    ----------
+    calls : int
+        Verifier calls made.
+    work : float
+        Verifier work spent (:func:`work`).
+    max_work : float
+        The work budget.
+    cut : bool
+        True when the budget (``max_work`` or ``max_candidates``) ran out
+        before the search was done: the result is the fewest robots proven
+        by then, and a larger budget may find fewer.
+    detail : str
+        The same in words.
+    """
+
+    calls: int
+    work: float
+    max_work: float
+    cut: bool
+    detail: str
+
+    def to_dict(self) -> dict:
+        """Plain-JSON form."""
+        return plain_fields(self)
 
 
 def _spread(ring: np.ndarray, k: int, phase: float) -> np.ndarray:
@@ -132,7 +224,7 @@ def _clear(A, P: np.ndarray, r: float) -> bool:
 
 def verified_formation(shape, radius, *, clearance: float = 0.0,
                        max_slices: int = CANDIDATE_SLICES,
-                       max_candidates: int = MAX_CANDIDATES, max_total_slices: int = 2000,
+                       max_candidates: int = MAX_CANDIDATES, max_work: float = MAX_WORK,
                        subset=None, tolerance=None):
     """The fewest robots found that ``verify`` proves caged (see the module notes).
 
@@ -145,14 +237,15 @@ def verified_formation(shape, radius, *, clearance: float = 0.0,
     clearance : float
         Extra distance between the robot discs and the object.
     max_slices : int
-        The verifier's budget per candidate: a candidate it cannot settle is
+        The verifier's slices per candidate: a candidate it cannot settle is
         not accepted (those of fewer robots than found get a second try
         with :data:`RETRY_SLICES` at the end, while the budget lasts).
     max_candidates : int
         The most verifier calls.
-    max_total_slices : int
-        The most orientation slices over all verifier calls (the search's
-        budget, counted in work, not in seconds: the same answer every run).
+    max_work : float
+        The most verifier work over all calls (:func:`work`): the search's
+        budget, counted in slices, not in seconds, so the same answer every
+        run.  Each call gets at most the slices that still fit.
     subset, tolerance
         As for :func:`corral.formation` (the starting formation).
 
@@ -163,67 +256,62 @@ def verified_formation(shape, radius, *, clearance: float = 0.0,
         the proof) when fewer robots than the fewest-robot formation were
         proven, else ``"capture-condition"`` (the fewest-robot formation
         itself).  ``capture`` is the capture condition's verdict on these
-        robots (often false: that is the point).  ``bool`` is true either
-        way: the placement is caged, by one proof or the other.
+        robots (often false: that is the point).  ``search`` is the
+        :class:`Search` record (``search.cut``: the budget ran out).
+        ``bool`` is true either way: the placement is caged, by one proof
+        or the other.
 
     Examples
     --------
     A U-shaped bracket: the condition needs six robots around its convex
-    subset; the verifier proves two, one in the notch and one under the
-    bar (the bar cannot slip out between them).
+    subset; within the default budget the verifier proves four, and with
+    more work two, one in the notch and one under the bar (the bar cannot
+    slip out between them).
 
     >>> from corral.examples import u_shape
-    >>> f = verified_formation(u_shape(3.0, 2.0, 0.6), 0.2)
     >>> from corral.formation import formation
-    >>> formation(u_shape(3.0, 2.0, 0.6), 0.2).n, f.n, f.proof, f.verdict.status
-    (6, 2, 'verify', 'caged')
+    >>> u = u_shape(3.0, 2.0, 0.6)
+    >>> f = verified_formation(u, 0.2)
+    >>> formation(u, 0.2).n, f.n, f.proof, f.verdict.status, f.search.cut
+    (6, 4, 'verify', 'caged', True)
+    >>> f = verified_formation(u, 0.2, max_work=2000)
+    >>> f.n, f.search.cut, f.search.work <= 2000
+    (2, False, True)
     """
     from .capture import check_capture
     from .formation import formation
     from .shapes import as_shape
-    from .verify import verify
 
     A = as_shape(shape)
     r = as_radius(radius)
     c = as_radius(clearance, name="clearance")
-    max_slices = as_int(max_slices, "max_slices", low=32)
-    budget = as_int(max_candidates, "max_candidates", low=0)
-    total = as_int(max_total_slices, "max_total_slices", low=0)
+    max_slices = as_int(max_slices, "max_slices", low=RESOLUTION)
+    max_calls = as_int(max_candidates, "max_candidates", low=0)
+    max_work = as_nonnegative(max_work, "max_work")
     f0 = formation(A, r, strategy="fewest", clearance=c, subset=subset, tolerance=tolerance)
-    Af = A.filled
-    curves = dict(_curves(Af, r, c))
-    calls = spent = 0
-    undecided = []  # (robots, curve) the verifier ran out of slices on
+    curves = dict(_curves(A.filled, r, c))
+    s = _Search(A, r, tolerance, max_calls, max_work)
 
-    def proven(P, cap, curve=None, slices=None):
-        """The verifier's proof for robots P, or None (also when the budget is
-        spent); ``slices``: a retry with that many slices."""
-        nonlocal calls, spent
-        if calls >= budget or spent >= cap or not (_apart(P, r) and _clear(Af, P, r)):
-            return None
-        calls += 1
-        try:
-            v = verify(A, P, r, max_slices=min(slices or max_slices, max(32, cap - spent)),
-                       tolerance=tolerance)
-        except InvalidParameterError:  # a robot touches the object within the tolerance
-            return None
-        spent += v.slices
-        if slices is None and v.reason == "budget-spent":
-            undecided.append((P, curve))
-        return v if v.status == "caged" else None
+    def rung(k):
+        """The first proven of the rung's placements of k robots, or None."""
+        for curve, P in islice(_candidates(curves, k), RUNG):
+            v = s.proven(P, max_slices, curve)
+            if v is not None:
+                return P, v, curve
+        return None
 
     def removals(best):
         """Robots removed one by one from ``best`` (or the fewest formation)
         while the verifier proves the rest."""
         current = np.asarray(f0.robots) if best is None else best[0]
-        while len(current) > 2 and calls < budget and spent < total:
+        while len(current) > 2 and not s.exhausted():
             step = None
             # the robots whose neighbours are closest first: the gap their removal opens
             # is the narrowest (at most REMOVALS tries per robot removed)
             opened = np.hypot(*(np.roll(current, -1, axis=0) - np.roll(current, 1, axis=0)).T)
             for i in np.argsort(opened, kind="stable")[:REMOVALS]:
                 fewer = np.delete(current, i, axis=0)
-                v = proven(fewer, total)
+                v = s.proven(fewer, max_slices)
                 if v is not None:
                     step = (fewer, v)
                     break
@@ -234,33 +322,89 @@ def verified_formation(shape, radius, *, clearance: float = 0.0,
         return best
 
     best = None  # (robots, verdict, curve name)
-    # fewest first: k robots in the notches, spread along the outline, along the hull
-    # (half the slices at most: the other half is kept for the removals)
-    for k in range(2, f0.n):
-        for curve, P in _candidates(curves, k):
-            v = proven(P, total // 2, curve)
-            if v is not None:
-                best = (P, v, curve)
-                break
-        if best is not None or calls >= budget or spent >= total // 2:
-            break
-    # then robots removed one by one from the fewest formation (or from what was found)
+    # rung 2 first, then bisection: lo failed, hi proven (n: by the condition)
+    lo, hi, k = 1, f0.n, 2
+    while lo < k < hi and not s.exhausted():
+        found = rung(k)
+        if found is not None:
+            best, hi = found, k
+        else:
+            lo = k
+        k = (lo + hi) // 2
     best = removals(best)
     # the placements of fewer robots the verifier could not settle, fewest first,
     # again with RETRY_SLICES each while the budget lasts
-    for P, curve in sorted(undecided, key=lambda t: len(t[0])):
+    for P, curve in sorted(s.undecided, key=lambda t: len(t[0])):
         if len(P) >= (f0.n if best is None else len(best[0])):
             continue
-        v = proven(P, total, curve, slices=RETRY_SLICES)
+        v = s.proven(P, RETRY_SLICES, curve, retry=True)
         if v is not None:
             best = removals((P, v, curve))
+    search = s.record()
     if best is None:
-        return replace(f0, strategy="verified")
+        return replace(f0, strategy="verified", search=search)
     P, v, curve = best
     cap = check_capture(A, P, r, subset=f0.subset, tolerance=tolerance)
     return replace(f0, robots=P, strategy="verified", capture=cap,
                    curve=curves[curve] if curve is not None else f0.curve,
-                   proof="verify", verdict=v)
+                   proof="verify", verdict=v, search=search)
+
+
+class _Search:
+    """The verifier calls of one verified formation, within its budget.
+
+    Counts the calls and the work (:func:`work`), keeps the placements the
+    verifier could not settle, and notes when a call did not fit (``cut``).
+    """
+
+    def __init__(self, A, r: float, tolerance, max_calls: int, max_work: float):
+        self.A, self.Af, self.r, self.tolerance = A, A.filled, r, tolerance
+        self.max_calls, self.max_work = max_calls, max_work
+        self.calls, self.work, self.cut = 0, 0.0, False
+        self.undecided: list[tuple[np.ndarray, str | None]] = []
+
+    def exhausted(self) -> bool:
+        """No further call fits (a call needs one round of slices); the search
+        stops there, so it is marked cut."""
+        out = self.calls >= self.max_calls or self._fits(2) < RESOLUTION
+        self.cut |= out
+        return out
+
+    def _fits(self, robots: int) -> int:
+        """The most slices a call with ``robots`` robots may still spend."""
+        per = _per_slice(robots, self.A.n_vertices)
+        return int((self.max_work - self.work) / per) - RESOLUTION
+
+    def proven(self, P: np.ndarray, slices: int, curve: str | None = None, *,
+               retry: bool = False):
+        """The verifier's proof for robots ``P`` within ``slices`` (fewer if
+        the budget is short), or None: not proven, or no call fits."""
+        from .verify import verify
+
+        if not (_apart(P, self.r) and _clear(self.Af, P, self.r)):
+            return None
+        cap = min(slices, self._fits(len(P)))
+        if self.calls >= self.max_calls or cap < RESOLUTION:
+            self.cut = True
+            return None
+        self.calls += 1
+        try:
+            v = verify(self.A, P, self.r, resolution=RESOLUTION, max_slices=cap,
+                       tolerance=self.tolerance)
+        except InvalidParameterError:  # a robot touches the object within the tolerance
+            return None
+        self.work += work(len(P), self.A.n_vertices, v.slices)
+        if not retry and v.reason == "budget-spent":
+            self.undecided.append((P, curve))
+        return v if v.status == "caged" else None
+
+    def record(self) -> Search:
+        """The :class:`Search` of the calls made."""
+        why = ("the budget ran out before the search was done: the fewest robots proven "
+               "by then" if self.cut else "the search was done within the budget")
+        return Search(calls=self.calls, work=float(self.work), max_work=float(self.max_work),
+                      cut=self.cut, detail=f"{self.calls} verifier calls, work "
+                      f"{self.work:.0f} of {self.max_work:.0f}; {why}")
 
 
 def _candidates(curves: dict, k: int):
