@@ -9,7 +9,9 @@ diagonal of 2) and robot radii ``r`` = 0.03 and 0.06 of that diagonal:
 * ``verif``: robots of ``strategy="verified"`` (fewer robots while
   :func:`corral.verify` proves the cage) and the proof it rests on;
 * ``t verif``: seconds for the verified formation (target <= 2 s for
-  shapes of <= 200 vertices);
+  shapes of <= 200 vertices); ``cut``: its work budget ran out
+  (:attr:`corral.verified.Search.cut`: a larger ``max_work`` may prove
+  fewer robots);
 * ``ratio``: :func:`corral.escape_threshold` of the fewest formation, the
   largest scale proven caged over the scale at which the condition stops
   holding (the paper's conservativeness per object; the verifier's budget
@@ -24,6 +26,9 @@ diagonal of 2) and robot radii ``r`` = 0.03 and 0.06 of that diagonal:
 Run::
 
     PYTHONPATH=src python benchmarks/bench_fewer.py [--glyphs 20] [--stars 4] [--no-threshold]
+        [--verified-only]
+
+(``--verified-only``: the verified column alone, no threshold, wall or corner.)
 
 Measured (the defaults; another job on the 2-core machine)::
 
@@ -97,10 +102,14 @@ def main() -> None:
     ap.add_argument("--glyphs", type=int, default=20)
     ap.add_argument("--stars", type=int, default=4)
     ap.add_argument("--no-threshold", action="store_true", help="skip escape_threshold")
+    ap.add_argument("--verified-only", action="store_true",
+                    help="only the verified formations (no threshold, wall or corner)")
     args = ap.parse_args()
+    if args.verified_only:
+        args.no_threshold = True
 
     print(f"{'shape':<10} {'verts':>5} {'r':>5} {'cond':>4} {'verif':>5} {'proof':<8} "
-          f"{'t verif':>7} {'wall':>5} {'corner':>6} {'ratio':>6} {'t thr':>6}")
+          f"{'t verif':>7} {'cut':>3} {'wall':>5} {'corner':>6} {'ratio':>6} {'t thr':>6}")
     times, saved, ratios, fewer_wall, fewer_corner = [], [], [], [], []
     for name, s in shapes(args.glyphs, args.stars).items():
         for rho in (0.03, 0.06):
@@ -124,18 +133,23 @@ def main() -> None:
                 ratio = th.ratio
                 ratios.append(ratio)
             proof = "verify" if fv.proof == "verify" else "cond"
-            wall, corner = (against(s, r, obs) for obs in walls(s))
-            fewer_wall.append(wall != "-" and int(wall) < f0.n)
-            fewer_corner.append(corner != "-" and int(corner) < f0.n)
+            search = getattr(fv, "search", None)  # None before the search record existed
+            cut = "cut" if search is not None and search.cut else ""
+            wall = corner = "."
+            if not args.verified_only:
+                wall, corner = (against(s, r, obs) for obs in walls(s))
+                fewer_wall.append(wall != "-" and int(wall) < f0.n)
+                fewer_corner.append(corner != "-" and int(corner) < f0.n)
             print(f"{name:<10} {s.n_vertices:>5} {r:5.2f} {f0.n:>4} {fv.n:>5} {proof:<8} "
-                  f"{tv:7.2f} {wall:>5} {corner:>6} {ratio:6.3f} {tt:6.2f}", flush=True)
-    print(f"against a wall: fewer robots than in free space on {sum(fewer_wall)} of "
-          f"{len(fewer_wall)}; in a corner: on {sum(fewer_corner)} of {len(fewer_corner)}")
+                  f"{tv:7.2f} {cut:>3} {wall:>5} {corner:>6} {ratio:6.3f} {tt:6.2f}", flush=True)
+    if fewer_wall:
+        print(f"against a wall: fewer robots than in free space on {sum(fewer_wall)} of "
+              f"{len(fewer_wall)}; in a corner: on {sum(fewer_corner)} of {len(fewer_corner)}")
     small = [t for v, t in times if v <= 200]
     print()
     print(f"verified formations: {sum(1 for d in saved if d > 0)} of {len(saved)} use fewer "
           f"robots than the condition (median saving {statistics.median(saved):g}, "
-          f"max {max(saved)})")
+          f"max {max(saved)}, {sum(saved)} in all)")
     if small:
         print(f"time per verified formation (<= 200 vertices): median "
               f"{statistics.median(small):.2f} s, max {max(small):.2f} s, "
