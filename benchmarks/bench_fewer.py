@@ -30,12 +30,20 @@ Run::
 
 (``--verified-only``: the verified column alone, no threshold, wall or corner.)
 
-Measured (the defaults; another job on the 2-core machine)::
+Measured (the defaults; the code before the work budget, 57ee8ca, ran beside it
+on the 2-core machine)::
 
-    against a wall: fewer robots than in free space on 25 of 52; in a corner: on 35 of 52
-    verified formations: 35 of 52 use fewer robots than the condition (median saving 2, max 11)
-    time per verified formation (<= 200 vertices): median 0.42 s, max 28.58 s, 36 of 48 within 2 s
-    escape threshold / condition threshold: median 1.062, range 1.000..2.062
+    against a wall: fewer robots than in free space on 23 of 52; in a corner: on 37 of 52
+    verified formations: 33 of 52 use fewer robots than the condition (median saving 2,
+        max 11; 123 robots in all)
+    time per verified formation (<= 200 vertices): median 0.32 s, max 1.76 s, 48 of 48 within 2 s
+    escape threshold / condition threshold: median 1.061, range 1.000..2.043
+
+The code before, in the same run: 35 of 52 use fewer robots (124 in all), median 0.35 s,
+max 14.12 s (glyph C, nothing fewer proven), 38 of 48 within 2 s.  The budget cuts the
+search of 16 of the 52 (``cut``).  Fewer robots than before on glyph C (14 -> 8, 10 -> 6);
+more on glyphs G (4 -> 6, 4 -> 5), R (3 -> 4 twice), S (4 -> 8 at r = 0.06), B and the
+horse (one each), whose proofs take more slices than the budget holds.
 """
 
 from __future__ import annotations
@@ -149,7 +157,7 @@ def main() -> None:
     print()
     print(f"verified formations: {sum(1 for d in saved if d > 0)} of {len(saved)} use fewer "
           f"robots than the condition (median saving {statistics.median(saved):g}, "
-          f"max {max(saved)}, {sum(saved)} in all)")
+          f"max {max(saved)}; {sum(saved)} robots in all)")
     if small:
         print(f"time per verified formation (<= 200 vertices): median "
               f"{statistics.median(small):.2f} s, max {max(small):.2f} s, "

@@ -13,12 +13,14 @@ placements the condition rejects.  Two uses of it:
     placements of ``k`` robots on the object's outline (grown by ``r`` and
     a small clearance): at the points deepest inside its convex hull, a
     ``1/(2k)`` share of the outline apart (robots in the notches), then
-    spread evenly by arc length along it (further placements, at the
-    :data:`PHASES` shifts and along the hull, follow in :func:`_candidates`).
+    spread evenly by arc length along it (from its first point, then shifted
+    by the :data:`PHASES`; then along the hull grown the same way).
     Rung 2 comes first (a quick escape rejects most two-robot placements,
     and a proof is the largest saving); then the fewest ``k`` with a proven
     rung is bisected between 2 and ``n`` (a rung that escapes, or that the
-    verifier cannot settle, counts as failed: the search goes up).  Robots
+    verifier cannot settle, counts as failed: the search goes up; placements
+    just short of enough robots are the ones the verifier rarely settles and
+    the most costly, where a fewest-first ladder would spend its budget).  Robots
     are then removed one at a time from the best placement (or from the
     fewest-robot formation when none was found) while the verifier proves
     what is left, trying first the :data:`REMOVALS` robots whose neighbours
@@ -408,8 +410,9 @@ class _Search:
 
 
 def _candidates(curves: dict, k: int):
-    """Placements of ``k`` robots, in the order they are tried: in the notches, spread
-    along the outline, spread along the hull (each at the :data:`PHASES`)."""
+    """Placements of ``k`` robots, most promising first: in the notches, spread along
+    the outline, spread along the hull (each at the :data:`PHASES`); a rung of
+    :func:`verified_formation` tries the first :data:`RUNG` of them."""
     ring = curves["outline"]
     notch = _notches(ring, k)
     if notch is not None:
