@@ -539,9 +539,10 @@ class CageController:
         With the object about half a turn off the nominal cage, the wrapped turn
         flips sign between calls, and with it every led cage: each robot would
         jump by up to the lead's turn times ``reach``.  When it flips while the
-        last cage led the turn by more than ``push`` at ``reach``, the turn stays
-        on the last side and the lead unwinds, ``push`` at ``reach`` a call, until
-        the switch to the short way costs no jump."""
+        last cage led the turn by more than ``TRACK * push`` at ``reach``, the turn
+        stays on the last side and the lead unwinds by that much a call (the rest
+        of ``push`` is left to the object's own motion), until the switch to the
+        short way costs no jump."""
         last, led = self._turn, self._turn_lead * abs(self._turn or 0.0)
         step = TRACK * self.push / max(reach, 1e-300)
         if last is not None and abs(turn - last) > math.pi and led > step:
@@ -912,11 +913,11 @@ def _lead_table(distance: float, push: float, around: float = 0.0) -> np.ndarray
         more = np.r_[fine[fine > 0], around + fine]
         values = np.unique(np.r_[values, more[(more >= 0) & (more <= LEADS[0])]])
     lam = np.repeat(values[::-1], 3)  # larger lambda first, then larger turn
-    turn = np.minimum(lam, np.tile(_TURNS, len(values)))
+    most = np.tile(_TURNS, len(values))
+    turn = np.minimum(lam, most)
     # each (lambda, turn) once: min(lambda, 1) is min(lambda, 2) for lambda <= 1,
     # and 0 is min(lambda, 1) for lambda = 0
-    once = np.tile(_TURNS, len(values)) == 2.0
-    once |= turn < np.r_[np.inf, turn[:-1]]
+    once = (most == 2.0) | (turn < np.r_[np.inf, turn[:-1]])
     lam, turn = lam[once], turn[once]
     return np.stack([lam, lam, turn], -1)
 
