@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 __all__ = [
+    "clear_flags",
     "close_pairs",
     "cross",
     "erode_verified",
@@ -42,6 +43,17 @@ def geos_flags_dropped():
     inf
     """
     return np.errstate(all="call", call=_drop_flags)
+
+
+def clear_flags() -> None:
+    """Read and drop the floating-point flags a foreign library left raised (the
+    physics engine and GEOS do): else the next numpy ufunc, anywhere, reports them
+    as a warning.
+
+    >>> clear_flags()
+    """
+    with geos_flags_dropped():
+        np.add(0.0, 0.0)
 
 
 def cross(o, a, b):

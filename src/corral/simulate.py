@@ -97,7 +97,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ._checks import as_bool, as_int, as_nonnegative, as_positive, as_rng, freeze, plain_fields
-from ._geometry import geos_flags_dropped, nearest_on_polygon, signed_area
+from ._geometry import clear_flags, geos_flags_dropped, nearest_on_polygon, signed_area
 from .capture import check_capture_batch, resolve_subset
 from .errors import InvalidParameterError, MissingDependencyError
 from .shapes import as_pose, to_frame, transform_points
@@ -825,15 +825,19 @@ class CageController:
         levels = [rho for rho in levels if rho < clear * (1.0 - 1e-9)]
         self._calls += 1
         probe = 1 if self._calls % 8 == 0 else 0
-        for k in range(min(max(self._level - probe, 0), max(len(levels) - 1, 0)), len(levels)):
-            with np.errstate(divide="ignore", invalid="ignore"):  # degenerate unions inside
-                if verify(self.plan.shape, local, levels[k], tolerance=self.tolerance):
-                    if levels[k] < self.radius:
-                        self.cache.add(local, levels[k])
-                    self._level = k
-                    return True
-        self._level = 0
-        return False
+        try:
+            for k in range(min(max(self._level - probe, 0), max(len(levels) - 1, 0)),
+                           len(levels)):
+                with np.errstate(divide="ignore", invalid="ignore"):  # degenerate unions
+                    if verify(self.plan.shape, local, levels[k], tolerance=self.tolerance):
+                        if levels[k] < self.radius:
+                            self.cache.add(local, levels[k])
+                        self._level = k
+                        return True
+            self._level = 0
+            return False
+        finally:
+            clear_flags()  # the flags verify's GEOS calls leave raised stay here
 
     def pushed_out(self, local: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Robots (..., n, 2) in the object's frame, those closer than ``r`` to the
@@ -858,7 +862,15 @@ class CageController:
         """Whether ``robots`` (n, 2, world) capture the object at ``pose`` (radii
         ``radius``): by the capture condition with ``B`` or an erosion of it, or else
         by a proof of :func:`corral.verify` (robots reaching deeper than ``margin``
-        into the object do not capture)."""
+        into the object do not capture).  The floating-point flags its GEOS calls
+        leave raised are dropped (:func:`corral._geometry.clear_flags`)."""
+        try:
+            return self._captures(robots, pose)
+        finally:
+            clear_flags()
+
+    def _captures(self, robots, pose) -> bool:
+        """:meth:`captures` itself."""
         local = to_frame(np.asarray(robots, float), as_pose(pose))
         if len(self.plan.walls):
             return self._captures_with_walls(local, as_pose(pose))
@@ -1535,4 +1547,5 @@ def simulate(
         controller.smoothing = SMOOTHING
     run = _Run(plan, controller, s, gen)
     reason, detail = run.run()
+    clear_flags()  # the physics engine's flags stay here, not in the caller's next ufunc
     return run.execution(reason, detail, clock)
