@@ -373,10 +373,10 @@ def barrier_cycle(shape, robots, radius, *, obstacles, subset=None, tolerance=No
 def _judge(shape, robots, radius, obstacles, subset, tolerance):
     """The verdict of the cycle with the walls, and that cycle."""
     from .capture import check_capture as capture
-    from .capture import resolve_subset
+    from .capture import resolve_subset, subset_width
 
     A, P, r, tol, polys = _scene(shape, robots, radius, obstacles, tolerance)
-    W = _width(resolve_subset(A.filled, subset))
+    W = subset_width(resolve_subset(A.filled, subset))
     X = _cycle(A, P, _rings(polys, r), W + 2 * r) if polys else P
     if len(X) < 3:  # no closing cycle with the walls: the robots' own verdict
         X = P
@@ -429,12 +429,6 @@ def _repaired(A, P: np.ndarray, X: np.ndarray, r: float, subset, tol, res):
         res, X, i = next((t for t in good if t[0]), good[0])
         robot = np.delete(robot, i)
     return (res, X) if res else first
-
-
-def _width(B: np.ndarray) -> float:
-    from .width import width
-
-    return float(width(B).value)
 
 
 def _size(A) -> float:

@@ -367,24 +367,24 @@ def _local(A: Shape, B: np.ndarray, P: np.ndarray):
     return J, B - o, P - o
 
 
-def _subset_width(B: np.ndarray) -> float:
-    """The width of the convex subset ``B`` (local coordinates), once per array."""
+def subset_width(B: np.ndarray) -> float:
+    """The width of the convex subset ``B`` (a float array), computed once per array."""
     key = (B.shape, B.tobytes())
     W = _WIDTHS.get(key)
     if W is None:
         W = float(width(B).value)
-        _remember(_WIDTHS, key, W)
+        _remember(_WIDTHS, key, W, _RESOLVED_SIZE)
     return W
 
 
-def _remember(cache: dict, key, value, size: int = 256) -> None:
+def _remember(cache: dict, key, value, size: int) -> None:
     """Store ``value`` in one of the small caches, dropping the oldest entry when full."""
     if len(cache) >= size:
         cache.pop(next(iter(cache)))
     cache[key] = value
 
 
-#: Moved objects and subset widths of :func:`_local` and :func:`_subset_width` (few
+#: Moved objects and subset widths of :func:`_local` and :func:`subset_width` (few
 #: moved objects: each may be a big outline with its geometry).
 _MOVED: dict = {}
 _MOVED_SIZE = 8
@@ -408,7 +408,7 @@ class _Cycles:
     def __init__(self, A: Shape, B: np.ndarray, P: np.ndarray, r: float, tol: Tolerance):
         self.A, self.B, self.P, self.r, self.tol = A, B, P, r, tol
         self.k, self.n = P.shape[:2]
-        self.W = _subset_width(B)
+        self.W = subset_width(B)
         self.scale = self.W + 2 * r
         self.m = tol.margin(self.scale)
         self.code = np.zeros(self.k, dtype=np.int8)
@@ -602,7 +602,7 @@ def _hull_cycle_captures(A: Shape, B: np.ndarray, P: np.ndarray, r: float, tol: 
     if idx is None:
         return None
     if r > 0 and len(P) > 1:
-        m = tol.margin(_subset_width(B) + 2 * r)
+        m = tol.margin(subset_width(B) + 2 * r)
         d = np.hypot(*(P[:, None] - P[None]).transpose(2, 0, 1))
         np.fill_diagonal(d, np.inf)
         if (d < 2 * r - m).any():
