@@ -174,12 +174,36 @@ def _glyph_on_a_floor(char: str):
 
 
 def test_no_closing_placement_is_an_error_naming_the_robots_tried():
-    """The C on a floor at r = 0.12: no placement of the robots that fit
-    around it closes the cage with the wall (the error says so, not that a
-    robot count could not be placed)."""
-    shape, floor = _glyph_on_a_floor("C")
+    """A thin bar in a cavity of a block whose only way out is a channel
+    narrower than a robot (2r) but wider than the bar: no robot fits near the
+    bar, the bar can leave through the channel, so no placement closes the
+    cage (the error says so, not that a robot count could not be placed)."""
+    bar = np.array([[-0.5, -0.025], [0.5, -0.025], [0.5, 0.025], [-0.5, 0.025]])
+    cavity = shapely.Polygon(bar).buffer(0.03, join_style="mitre")
+    block = shapely.box(-5, -5, 5, 5).difference(cavity.union(shapely.box(0.4, 0, 0.5, 6)))
     with pytest.raises(InfeasibleError, match=r"closes the cage with the walls \(tried \d+ to"):
-        corral.formation(shape, 0.12, obstacles=floor)
+        corral.formation(bar, 0.1, obstacles=[np.asarray(block.exterior.coords)[:-1]])
+
+
+@pytest.mark.parametrize("char, obstacles", [("C", "floor"), ("J", "floor"), ("C", "corner")])
+def test_robots_close_the_cage_where_the_wall_cuts_the_free_formation(char, obstacles):
+    """Glyphs whose free-space formation loses robots to the walls and whose
+    remaining robots stand too far from them (before the robots followed the
+    curves past the walls: no placement at all).  The placement closes the
+    cage with the walls, its robots clear the object and the obstacles."""
+    shape, floor = _glyph_on_a_floor(char)
+    r = 0.12 if char == "C" else 0.06
+    walls = floor
+    if obstacles == "corner":
+        x = shape.bounds[0] - 0.005
+        walls = floor + [[[x - 2, -10], [x, -10], [x, 10], [x - 2, 10]]]
+    f = corral.formation(shape, r, obstacles=walls)
+    res = corral.check_capture(shape, f.robots, r, obstacles=walls)
+    assert res and res.reason == "captured"
+    union = shapely.union_all([shapely.Polygon(w) for w in walls])
+    assert (shapely.distance(union, shapely.points(f.robots)) >= r).all()
+    assert (shapely.distance(shape.geometry, shapely.points(f.robots)) >= r).all()
+    assert f.n <= corral.formation(shape, r).n + 1
 
 
 def test_a_glyph_on_a_floor_needs_fewer_robots():

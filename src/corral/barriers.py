@@ -80,10 +80,17 @@ overlap one: such a scene is an error (:class:`~corral.errors.InvalidParameterEr
 naming the robot or the obstacle).
 
 :func:`formation_against` places the fewest robots that close the cage
-together with the walls: from the fewest-robot formation around the object at
-its pose (more robots when needed), robots that would overlap an obstacle are
-dropped, then robots are removed one at a time while the capture condition
-with the walls holds.
+together with the walls, from two kinds of candidates: robots along the
+curves of the fewest-robot formation (:mod:`corral.formation`) with the
+stretches near the walls left to the walls (the robots at both ends of such
+a stretch stand next to the wall, every other gap obeys the formation's gap
+rule), and the fewest-robot formation around the object at its pose (more
+robots when needed) without the robots that would overlap an obstacle.  From
+each candidate that passes the capture condition with the walls, robots are
+removed one at a time while it holds; the fewest robots win, then the
+smallest largest gap (the most room for the capturing discs).  Only a
+search: every placement returned passes :func:`check_capture` with the
+obstacles, and ``InfeasibleError`` means that none of the candidates did.
 """
 
 from __future__ import annotations
@@ -103,6 +110,10 @@ __all__ = ["barrier_cycle", "check_capture", "formation_against", "verify", "wal
 _APART = 1.0 + 1e-9
 # robots the formation adds (beyond the free-space fewest) looking for a closing cycle
 _EXTRA = 8
+# candidate laps past the walls judged (fewest first), and the robots the free-space
+# formation adds once one of them closes the cage
+_WALL_LAPS = 6
+_EXTRA_AFTER_LAP = 2
 # obstacle sets whose wall discs are kept (see _rings)
 _RING_CACHE = 8
 # failed rules of the cycle with the walls that dropping a wall disc may repair
@@ -499,8 +510,25 @@ def formation_against(shape, radius, *, obstacles, pose=(0.0, 0.0, 0.0), clearan
                        tol)
     base = formation(A, r, clearance=clearance, subset=B, tolerance=tol)
     union = shapely.union_all(polys)
-    best, tried = None, base.n
+    best = None  # (robots, largest gap) of the best placement: fewest robots, then widest slack
+
+    def consider(P: np.ndarray) -> None:
+        nonlocal best
+        if not check_capture(A, P, r, obstacles=polys, subset=B, tolerance=tol):
+            return
+        P = _thin(A, P, r, polys, B, tol)
+        cap = check_capture(A, P, r, obstacles=polys, subset=B, tolerance=tol)
+        key = (len(P), float(np.max(cap.gaps)))
+        if best is None or key < best[1]:
+            best = (P, key, cap)
+
+    for P in _wall_laps(A, r, union, clearance, B, tol)[:_WALL_LAPS]:
+        if best is None or len(P) <= best[1][0]:
+            consider(P)
+    tried = base.n
     for extra in range(0, _EXTRA + 1):
+        if best is not None and extra > _EXTRA_AFTER_LAP:
+            break
         tried = base.n + extra
         try:
             f = base if extra == 0 else formation(A, r, n=base.n + extra, clearance=clearance,
@@ -511,19 +539,83 @@ def formation_against(shape, radius, *, obstacles, pose=(0.0, 0.0, 0.0), clearan
         P = np.asarray(f.robots)
         keep = shapely.distance(union, shapely.points(P)) >= r + clearance + tol.margin(
             max(1.0, _size(A)))
-        P = P[keep]
-        if not check_capture(A, P, r, obstacles=polys, subset=B, tolerance=tol):
-            continue
-        P = _thin(A, P, r, polys, B, tol)
-        if best is None or len(P) < len(best):
-            best = P
-        if extra >= 2 and best is not None:
-            break
+        if not keep.any():
+            break  # every robot around the object would stand in an obstacle
+        consider(P[keep])
     if best is None:
         raise InfeasibleError("no placement of robots closes the cage with the walls (tried "
                               f"{base.n} to {tried} robots around the object)")
-    cap = check_capture(A, best, r, obstacles=polys, subset=B, tolerance=tol)
+    best, _, cap = best
     return replace(base, robots=best, capture=cap, n_min_bound=0, subset=B)
+
+
+def _wall_laps(A, r: float, union, clearance: float, B: np.ndarray, tol) -> list:
+    """Robots along the curves of the fewest-robot formation (:mod:`corral.formation`:
+    offsets of ``B`` and of the hull of ``A``, circles about ``B``) that leave the
+    stretches near the walls to them, fewest first.  On each sampled curve the
+    samples within reach of an obstacle are taken out and the two allowed
+    samples around such a stretch joined by a free jump (the wall closes it);
+    every other jump obeys the formation's gap rule, and the formation's search
+    (greedy farthest jumps, the exact search) finds the fewest robots.
+    Candidates only: each is judged by :func:`check_capture` with the obstacles."""
+    import shapely
+
+    from .formation import _curve_family, _greedy
+    from .formation import _scene as formation_scene
+
+    S = formation_scene(A, r, clearance, B, tol)
+    laps = []
+    for fallback in (False, True):
+        for kind in ("hull", "ahull", "subset-circle"):
+            for X in _curve_family(S, kind, fallback):
+                gap = shapely.distance(union, shapely.points(X))
+                near = gap < S.need
+                if not near.any() or near.all():
+                    continue
+                cv = _past_walls(S, X, near, gap + 2 * r < S.Dp)
+                lap = None if cv is None else _greedy(cv, S.Dp)
+                if lap is not None:
+                    laps.append((lap.count, len(laps), cv.X[np.sort(lap.idx)]))
+        if laps:
+            break
+    return [P for _, _, P in sorted(laps, key=lambda t: t[:2])]
+
+
+def _past_walls(S, X: np.ndarray, near: np.ndarray, reach: np.ndarray):
+    """The sampled curve ``X`` without its samples ``near`` the walls (a
+    formation ``_Curve``), each stretch of them a free jump between the allowed
+    samples around it when both are within ``reach`` of a wall disc; it starts
+    just past a wall.  None if nothing is allowed."""
+    from .formation import _allowed, _Curve, _requirements
+
+    M = len(X)
+    ok = _allowed(S.A, X, S.need) & ~near
+    req = _requirements(X, ok, S)
+    w = req.shape[1]
+    keep = np.flatnonzero(~near)
+    first = np.flatnonzero(ok[keep] & near[keep - 1])
+    if not len(first):
+        return None
+    keep = np.roll(keep, -int(first[0]))
+    m = len(keep)
+    wc = min(w, m - 1)
+    if wc < 1:
+        return None
+    kc = np.arange(m)[:, None]
+    dc = np.arange(1, wc + 1)[None, :]
+    kf, jf = keep[kc], keep[(kc + dc) % m]
+    dfull = (jf - kf) % M
+    okk = ok[keep]
+    cum = np.concatenate([[0], np.cumsum(np.concatenate([okk, okk]))])
+    between = cum[kc + dc] - cum[kc + 1]  # allowed samples strictly between
+    plain = dfull == dc  # no wall sample skipped
+    inner = req[kf, np.clip(dfull - 1, 0, w - 1)]
+    out = np.where(plain & (dfull <= w), inner, np.inf)
+    rk = okk & reach[keep]
+    out = np.where(~plain & (between == 0) & rk[kc] & rk[(kc + dc) % m], 0.0, out)
+    seg = np.hypot(*(X[keep] - X[np.roll(keep, -1)]).T)
+    length = float(seg[np.roll(keep, -1) == (keep + 1) % M].sum())
+    return _Curve(X[keep], okk, out, length, S.sep)
 
 
 def _thin(A, P: np.ndarray, r: float, polys, B, tol) -> np.ndarray:
