@@ -26,14 +26,17 @@ The reduction
       again: a sub-cycle of barriers that captures proves the capture,
       since fewer barriers can only free the object less.
     * the verifier with obstacles (:func:`verify` with ``obstacles=``) proves
-      a cage with the wall discs as extra robots, spaced ``r / 2`` along the
-      eroded boundaries (the union of the discs is a subset of the obstacles,
-      so the free space only grows: a proof of the cage holds for the true
-      obstacles).  An escape found that way is checked again on the true
+      a cage with the wall discs as extra robots, spaced ``1.5 r`` along the
+      eroded boundaries (neighbours overlap, so no object passes between
+      them), those within reach of the object and its robots only (the union
+      of the discs kept is a subset of the obstacles, so the free space only
+      grows: a proof of the cage holds for the true obstacles).  An escape found that way is checked again on the true
       obstacle polygons: the whole motion (clearances at sampled poses, with
       the certified bound between samples that :func:`corral.check_path`
       uses) and a straight exit separated from every robot and every
-      obstacle vertex by a line; if that fails, the answer is ``"unknown"``.
+      obstacle vertex by a line; if that fails, the verifier runs again with
+      every wall disc (the escape may have passed a wall left out), and if
+      that escape fails too, the answer is ``"unknown"``.
 
 Capturing discs with walls
     :func:`corral.capturing_discs` with ``obstacles=`` (computed in
@@ -114,6 +117,11 @@ _EXTRA = 8
 # formation adds once one of them closes the cage
 _WALL_LAPS = 6
 _EXTRA_AFTER_LAP = 2
+# the verifier among obstacles keeps the wall discs within the reach of the object
+# and its robots and this fraction of the object's size beyond (see _near_walls)
+_WALL_REACH = 0.25
+# ... spaced this many r along the eroded boundaries (below 2: neighbours overlap)
+_WALL_SPACING = 1.5
 # obstacle sets whose wall discs are kept (see _rings)
 _RING_CACHE = 8
 # failed rules of the cycle with the walls that dropping a wall disc may repair
@@ -648,24 +656,43 @@ def verify(shape, robots, radius, *, obstacles, resolution: int = 32, max_slices
     from .verify import verify as judge
 
     A, P, r, tol, polys = _scene(shape, robots, radius, obstacles, tolerance)
-    spacing = 0.5 * r if r > 0 else 0.01 * _size(A)
-    walls = wall_discs(polys, r, spacing=spacing)
-    X = np.concatenate([P, walls]) if len(walls) else P
-    v = judge(A, X, r, resolution=resolution, max_slices=max_slices, rng=rng,
-              progress=progress, tolerance=tol)
-    note = f" [{len(P)} robots and {len(walls)} wall discs inside {len(polys)} obstacles]"
-    if v.status != "escapes":
-        return replace(v, detail=v.detail + note)
-    robots_ok = check_path(A, P, r, v.path, tolerance=tol, require_exit=False)
-    clear = _clear_of_obstacles(A, polys, np.asarray(v.path), tol)
-    exits = _exits_all(A, P, r, polys, np.asarray(v.path)[-1])
-    if robots_ok and clear and exits:
-        return replace(v, detail=v.detail + note + "; re-checked on the obstacle polygons")
+    spacing = _WALL_SPACING * r if r > 0 else 0.01 * _size(A)
+    every = wall_discs(polys, r, spacing=spacing)
+    near = _near_walls(A, P, r, every)
+    for walls in (near, every) if len(near) < len(every) else (every,):
+        X = np.concatenate([P, walls]) if len(walls) else P
+        v = judge(A, X, r, resolution=resolution, max_slices=max_slices, rng=rng,
+                  progress=progress, tolerance=tol)
+        note = f" [{len(P)} robots and {len(walls)} wall discs inside {len(polys)} obstacles]"
+        if v.status != "escapes":
+            return replace(v, detail=v.detail + note)
+        robots_ok = check_path(A, P, r, v.path, tolerance=tol, require_exit=False)
+        clear = _clear_of_obstacles(A, polys, np.asarray(v.path), tol)
+        exits = _exits_all(A, P, r, polys, np.asarray(v.path)[-1])
+        if robots_ok and clear and exits:
+            return replace(v, detail=v.detail + note + "; re-checked on the obstacle polygons")
+        # an escape past the walls left out may be blocked by them: again with all of them
     why = ("touches an obstacle" if not clear else "has no straight exit past the obstacles"
            if not exits else "fails the robots' check")
     return replace(v, status="unknown", reason="lost", path=np.zeros((0, 3)), check=None,
                    detail=f"the escape found with the wall discs {why} on the true obstacles; "
                           "undecided" + note)
+
+
+def _near_walls(A, P: np.ndarray, r: float, walls: np.ndarray) -> np.ndarray:
+    """The wall discs that can take part in a cage about the object: within the
+    object's or the robots' reach from its centroid, grown by ``2r`` and
+    :data:`_WALL_REACH` of its size.  Fewer discs only free the object more, so a
+    proof with these holds with all of them (and an escape is re-checked on the
+    true obstacles anyway); the verifier's work grows with every disc."""
+    if not len(walls):
+        return walls
+    c = np.asarray(A.geometry.centroid.coords[0])
+    reach = float(np.hypot(*(A.exterior - c).T).max())
+    if len(P):
+        reach = max(reach, float(np.hypot(*(P - c).T).max()))
+    keep = np.hypot(*(walls - c).T) <= reach + 2 * r + _WALL_REACH * _size(A)
+    return walls[keep]
 
 
 def _moved(A, q) -> object:
