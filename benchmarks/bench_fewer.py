@@ -22,11 +22,14 @@ diagonal of 2) and robot radii ``r`` = 0.03 and 0.06 of that diagonal:
   in the corner of that wall and a second one ``0.005`` left of it (the
   walls close the cage beside the robots, :mod:`corral.barriers`); ``-``
   where no placement closing the cage with the walls was found.
+* ``wall v`` / ``corn v``: robots of ``strategy="verified"`` in the same two
+  scenes (fewer robots proven by the verifier among the walls), ``t wv`` the
+  longer of the two times.
 
 Run::
 
     PYTHONPATH=src python benchmarks/bench_fewer.py [--glyphs 20] [--stars 4] [--no-threshold]
-        [--verified-only]
+        [--verified-only] [--no-walls-verified]
 
 (``--verified-only``: the verified column alone, no threshold, wall or corner.)
 
@@ -99,12 +102,14 @@ def walls(s) -> tuple[list, list]:
     return [floor], [floor, side]
 
 
-def against(s, r: float, obstacles) -> str:
-    """Robots of the formation closed by the walls, or "-"."""
+def against(s, r: float, obstacles, strategy: str = "fewest") -> tuple[str, float]:
+    """Robots of the formation closed by the walls, or "-", and its seconds."""
+    t0 = time.perf_counter()
     try:
-        return str(corral.formation(s, r, obstacles=obstacles).n)
+        n = str(corral.formation(s, r, obstacles=obstacles, strategy=strategy).n)
     except corral.InfeasibleError:
-        return "-"
+        n = "-"
+    return n, time.perf_counter() - t0
 
 
 def main() -> None:
@@ -114,13 +119,17 @@ def main() -> None:
     ap.add_argument("--no-threshold", action="store_true", help="skip escape_threshold")
     ap.add_argument("--verified-only", action="store_true",
                     help="only the verified formations (no threshold, wall or corner)")
+    ap.add_argument("--no-walls-verified", action="store_true",
+                    help="skip the verified formations against the wall and in the corner")
     args = ap.parse_args()
     if args.verified_only:
         args.no_threshold = True
 
     print(f"{'shape':<10} {'verts':>5} {'r':>5} {'cond':>4} {'verif':>5} {'proof':<8} "
-          f"{'t verif':>7} {'cut':>3} {'wall':>5} {'corner':>6} {'ratio':>6} {'t thr':>6}")
+          f"{'t verif':>7} {'cut':>3} {'wall':>5} {'corner':>6} {'wall v':>6} {'corn v':>6} "
+          f"{'t wv':>5} {'ratio':>6} {'t thr':>6}")
     times, saved, ratios, fewer_wall, fewer_corner = [], [], [], [], []
+    wall_saved, wall_times = [], []
     for name, s in shapes(args.glyphs, args.stars).items():
         for rho in (0.03, 0.06):
             r = 2.0 * rho
@@ -145,16 +154,33 @@ def main() -> None:
             proof = "verify" if fv.proof == "verify" else "cond"
             search = getattr(fv, "search", None)  # None before the search record existed
             cut = "cut" if search is not None and search.cut else ""
-            wall = corner = "."
+            wall = corner = wv = cv = "."
+            twv = 0.0
             if not args.verified_only:
-                wall, corner = (against(s, r, obs) for obs in walls(s))
+                (wall, _), (corner, _) = (against(s, r, obs) for obs in walls(s))
                 fewer_wall.append(wall != "-" and int(wall) < f0.n)
                 fewer_corner.append(corner != "-" and int(corner) < f0.n)
+                if not args.no_walls_verified:
+                    for cond, obs in zip((wall, corner), walls(s)):
+                        n, t = against(s, r, obs, "verified")
+                        wall_times.append((s.n_vertices, t))
+                        twv = max(twv, t)
+                        if cond != "-" and n != "-":
+                            wall_saved.append(int(cond) - int(n))
+                        wv, cv = (n, cv) if wv == "." else (wv, n)
             print(f"{name:<10} {s.n_vertices:>5} {r:5.2f} {f0.n:>4} {fv.n:>5} {proof:<8} "
-                  f"{tv:7.2f} {cut:>3} {wall:>5} {corner:>6} {ratio:6.3f} {tt:6.2f}", flush=True)
+                  f"{tv:7.2f} {cut:>3} {wall:>5} {corner:>6} {wv:>6} {cv:>6} {twv:5.2f} "
+                  f"{ratio:6.3f} {tt:6.2f}", flush=True)
     if fewer_wall:
         print(f"against a wall: fewer robots than in free space on {sum(fewer_wall)} of "
               f"{len(fewer_wall)}; in a corner: on {sum(fewer_corner)} of {len(fewer_corner)}")
+    if wall_saved:
+        wt = [t for v, t in wall_times if v <= 200]
+        print(f"verified among the walls: fewer robots than the condition with the walls on "
+              f"{sum(d > 0 for d in wall_saved)} of {len(wall_saved)} scenes "
+              f"({sum(wall_saved)} robots in all); time (<= 200 vertices) median "
+              f"{statistics.median(wt):.2f} s, max {max(wt):.2f} s, "
+              f"{sum(t <= 2 for t in wt)} of {len(wt)} within 2 s")
     small = [t for v, t in times if v <= 200]
     print()
     print(f"verified formations: {sum(1 for d in saved if d > 0)} of {len(saved)} use fewer "

@@ -154,3 +154,52 @@ def test_escape_threshold_checks_its_arguments():
     with pytest.raises(InvalidParameterError, match="center"):
         escape_threshold([[0, 0], [1, 0], [0, 1]], [[2, 2], [-1, 2], [0, -1]], 0.1,
                          center=[np.nan, 0])
+
+
+def _l_in_a_corner():
+    floor = [[-3, -3], [5, -3], [5, -0.02], [-3, -0.02]]
+    side = [[-3, -3], [-0.02, -3], [-0.02, 5], [-3, 5]]
+    return corral.examples.l_shape(), [floor, side]
+
+
+def test_verified_among_walls_is_proven_again_and_uses_fewer_robots():
+    """The L bracket in a corner: one robot in its notch, proven among the walls;
+    an independent verify (more slices, every wall disc) agrees, and the robot
+    clears the object and both walls."""
+    L, walls = _l_in_a_corner()
+    cond = corral.formation(L, 0.1, obstacles=walls)
+    f = corral.formation(L, 0.1, obstacles=walls, strategy="verified")
+    assert cond.n == 2 and f.n == 1 and f.proof == "verify"
+    assert f.verdict.status == "caged" and f.search.work <= MAX_WORK
+    again = corral.verify(L, f.robots, 0.1, obstacles=walls, max_slices=3000)
+    assert again.status == "caged"
+    union = shapely.union_all([shapely.Polygon(w) for w in walls])
+    assert (shapely.distance(union, shapely.points(f.robots)) >= 0.1).all()
+    assert (shapely.distance(L.geometry, shapely.points(f.robots)) >= 0.1).all()
+    # without the side wall the same robot does not cage it: the bracket slides away
+    assert corral.verify(L, f.robots, 0.1, obstacles=walls[:1]).status == "escapes"
+
+
+@pytest.mark.parametrize("char, corner", [("K", True), ("K", False), ("A", True)])
+def test_verified_among_walls_never_returns_an_unproven_placement(char, corner):
+    """Glyphs on a floor (and in a corner): whatever the search returns is
+    caged among the walls by an independent verify with a larger budget, or
+    rests on the capture condition with the walls."""
+    g = corral.examples.glyph(char)
+    x0, y0, x1, y1 = g.bounds
+    k = 2.0 / np.hypot(x1 - x0, y1 - y0)
+    shape = corral.as_shape((g.exterior - [(x0 + x1) / 2, (y0 + y1) / 2]) * k)
+    x0, y0, _, _ = shape.bounds
+    walls = [[[-10, y0 - 2.005], [10, y0 - 2.005], [10, y0 - 0.005], [-10, y0 - 0.005]]]
+    if corner:
+        walls.append([[x0 - 2.005, y0 - 2.005], [x0 - 0.005, y0 - 2.005], [x0 - 0.005, 10],
+                      [x0 - 2.005, 10]])
+    f = corral.formation(shape, 0.12, obstacles=walls, strategy="verified")
+    cond = corral.formation(shape, 0.12, obstacles=walls)
+    assert f.n <= cond.n
+    if f.proof == "verify":
+        assert corral.verify(shape, f.robots, 0.12, obstacles=walls,
+                             max_slices=3000).status == "caged"
+    else:
+        assert f.n == cond.n
+        assert corral.check_capture(shape, f.robots, 0.12, obstacles=walls)

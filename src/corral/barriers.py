@@ -652,6 +652,14 @@ def verify(shape, robots, radius, *, obstacles, resolution: int = 32, max_slices
         ``"escapes"`` (the path re-checked on the true obstacles and robots)
         or ``"unknown"``.
     """
+    return _verify(shape, robots, radius, obstacles, resolution, max_slices, rng, progress,
+                   tolerance, retry=True)
+
+
+def _verify(shape, robots, radius, obstacles, resolution, max_slices, rng, progress, tolerance,
+            retry: bool):
+    """:func:`verify`; ``retry``: an escape that fails its re-check is sought again
+    with every wall disc (else the answer is "unknown" at once)."""
     from .verify import check_path
     from .verify import verify as judge
 
@@ -659,7 +667,7 @@ def verify(shape, robots, radius, *, obstacles, resolution: int = 32, max_slices
     spacing = _WALL_SPACING * r if r > 0 else 0.01 * _size(A)
     every = wall_discs(polys, r, spacing=spacing)
     near = _near_walls(A, P, r, every)
-    for walls in (near, every) if len(near) < len(every) else (every,):
+    for walls in (near, every) if retry and len(near) < len(every) else (near,):
         X = np.concatenate([P, walls]) if len(walls) else P
         v = judge(A, X, r, resolution=resolution, max_slices=max_slices, rng=rng,
                   progress=progress, tolerance=tol)
@@ -695,46 +703,52 @@ def _near_walls(A, P: np.ndarray, r: float, walls: np.ndarray) -> np.ndarray:
     return walls[keep]
 
 
-def _moved(A, q) -> object:
-    return A.moved(q).geometry
-
-
 def _clear_of_obstacles(A, polys, path: np.ndarray, tol, max_samples: int = 20000) -> bool:
     """The motion (linear in x, y, theta) never overlaps an obstacle (certified).
 
     Between two poses no object point moves more than ``|dt| + rho |dtheta|``,
     so the distance to a fixed set changes by at most that; pieces whose
-    bound is not positive are halved, up to ``max_samples`` poses.
+    bound is not positive are halved, up to ``max_samples`` poses.  The
+    distances are those of the object's outline with its holes filled (never
+    larger than the object's own), all pieces of a round at once.
     """
     import shapely
 
     if not polys:
         return True
     union = shapely.union_all(polys)
-    rho = float(np.max(np.hypot(*A.exterior.T)))
+    shapely.prepare(union)
+    ring = np.asarray(A.exterior, dtype=float)
+    rho = float(np.max(np.hypot(*ring.T)))
     margin = -tol.margin(max(1.0, _size(A)))  # touching within the tolerance is allowed
 
-    def dist(q):
-        return float(shapely.distance(_moved(A, q), union))
+    def dist(Q: np.ndarray) -> np.ndarray:
+        c, s = np.cos(Q[:, 2])[:, None], np.sin(Q[:, 2])[:, None]
+        X = np.stack([ring[:, 0] * c - ring[:, 1] * s + Q[:, :1],
+                      ring[:, 0] * s + ring[:, 1] * c + Q[:, 1:2]], axis=-1)
+        return shapely.distance(shapely.polygons(X), union)
 
-    stack = [(path[i], path[i + 1], dist(path[i]), dist(path[i + 1]))
-             for i in range(len(path) - 1)] if len(path) > 1 else []
-    if len(path) and dist(path[0]) < margin:
+    path = np.asarray(path, dtype=float).reshape(-1, 3)
+    if not len(path):
+        return True
+    d = dist(path)
+    if d[0] < margin:
         return False
+    a, b, da, db = path[:-1], path[1:], d[:-1], d[1:]
     samples = len(path)
-    while stack:
-        a, b, da, db = stack.pop()
-        if min(da, db) < margin:
+    while len(a):
+        if (np.minimum(da, db) < margin).any():
             return False
-        move = float(np.hypot(*(b[:2] - a[:2])) + rho * abs(b[2] - a[2]))
-        if 0.5 * (da + db - move) > margin:
-            continue
-        samples += 1
+        move = np.hypot(*(b[:, :2] - a[:, :2]).T) + rho * np.abs(b[:, 2] - a[:, 2])
+        split = 0.5 * (da + db - move) <= margin
+        a, b, da, db = a[split], b[split], da[split], db[split]
+        samples += len(a)
         if samples > max_samples:
             return False
         m = 0.5 * (a + b)
-        dm = dist(m)
-        stack += [(a, m, da, dm), (m, b, dm, db)]
+        dm = dist(m) if len(m) else np.zeros(0)
+        a, b = np.concatenate([a, m]), np.concatenate([m, b])
+        da, db = np.concatenate([da, dm]), np.concatenate([dm, db])
     return True
 
 

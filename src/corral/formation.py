@@ -1474,7 +1474,9 @@ def formation(shape, radius, *, strategy: str = "fewest", n: int | None = None,
     obstacles : sequence of (m, 2) array_like, optional
         Static obstacles (world coordinates) that close the cage together
         with the robots (walls, corners; :func:`corral.barriers.formation_against`):
-        the fewest robots for the object at ``pose``, in world coordinates.
+        the fewest robots for the object at ``pose``, in world coordinates
+        (with ``strategy="verified"``: fewer robots proven among the obstacles
+        by :func:`corral.barriers.verify`).
     pose : (3,) array_like, optional
         With ``obstacles``: the object's pose among them (default the
         identity).
@@ -1524,9 +1526,14 @@ def formation(shape, radius, *, strategy: str = "fewest", n: int | None = None,
     (14, True)
     """
     if obstacles is not None and len(obstacles):
-        if strategy != "fewest" or n is not None:
+        if strategy not in ("fewest", VERIFIED) or n is not None:
             raise InvalidParameterError("with obstacles, formation places the fewest robots "
-                                        "(strategy='fewest', no n)")
+                                        "(strategy 'fewest' or 'verified', no n)")
+        if strategy == VERIFIED:
+            from .verified import verified_formation
+
+            return verified_formation(shape, radius, clearance=clearance, subset=subset,
+                                      tolerance=tolerance, obstacles=obstacles, pose=pose)
         from .barriers import formation_against
 
         return formation_against(shape, radius, obstacles=obstacles,

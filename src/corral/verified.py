@@ -38,6 +38,16 @@ placements the condition rejects.  Two uses of it:
     verifier's verdict and the :class:`Search` record.  Robots never overlap
     the object or each other.
 
+    *Among obstacles* (``obstacles=``, ``pose=``): the search starts from the
+    fewest robots that close the cage with the walls
+    (:func:`corral.barriers.formation_against`), candidates are spread only
+    along the parts of the curves where a robot clears the obstacles (and the
+    rungs start at one robot: a wall may do the rest), and the proofs are
+    :func:`corral.barriers.verify`'s, with the wall discs inside the obstacles
+    (an escape that fails its re-check on the obstacles just leaves the
+    candidate unproven).  The wall discs count :data:`WALL_WEIGHT` robots each
+    in the work.
+
 :func:`escape_threshold`
     Scales a formation about a centre and brackets the scale at which the
     cage opens, both ends certified: the largest scale found that ``verify``
@@ -58,6 +68,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
+from functools import partial
 from itertools import islice
 
 import numpy as np
@@ -68,7 +79,7 @@ from ._geometry import close_pairs
 from .errors import InvalidParameterError
 
 __all__ = ["CANDIDATE_SLICES", "MAX_CANDIDATES", "MAX_WORK", "PAIRS_PER_UNIT", "PHASES",
-           "REMOVALS", "RESOLUTION", "RETRY_SLICES", "RUNG", "Search", "Threshold",
+           "REMOVALS", "RESOLUTION", "RETRY_SLICES", "RUNG", "Search", "Threshold", "WALL_WEIGHT",
            "escape_threshold", "verified_formation", "work"]
 
 #: Shifts along the curve (fractions of one spacing) tried for each spread.
@@ -94,6 +105,11 @@ MAX_WORK = 700.0
 #: slice handles robots x vertices edges); measured on the shapes of
 #: ``bench_fewer.py``, the unit of :func:`work`.
 PAIRS_PER_UNIT = 512
+#: What a wall disc of a verifier call among obstacles counts in :func:`work`, in
+#: robots: the wall discs overlap, so their forbidden copies cost the slice's
+#: union more than separate robots do (measured on the wall and corner scenes
+#: of ``bench_fewer.py``: about 8x per unit of work at weight 1).
+WALL_WEIGHT = 8
 #: The verifier's orientation intervals of the first round (its default); the
 #: first round also builds its windows about the start, so :func:`work`
 #: charges it twice.
@@ -172,10 +188,16 @@ class Search:
         return plain_fields(self)
 
 
-def _spread(ring: np.ndarray, k: int, phase: float) -> np.ndarray:
-    """``k`` points evenly spaced by arc length along a closed ring, shifted by ``phase``."""
+def _spread(ring: np.ndarray, free, k: int, phase: float) -> np.ndarray:
+    """``k`` points evenly spaced by arc length along a closed ring, shifted by
+    ``phase``; with a mask ``free`` of the ring's points, along its free pieces only
+    (the edges between two free points)."""
     seg = np.roll(ring, -1, axis=0) - ring
     length = np.hypot(seg[:, 0], seg[:, 1])
+    if free is not None:
+        length = np.where(free & np.roll(free, -1), length, 0.0)
+        if not length.any():
+            return np.zeros((0, 2))
     cum = np.concatenate([[0.0], np.cumsum(length)])
     s = (np.arange(k) + phase) * cum[-1] / k
     i = np.clip(np.searchsorted(cum, s, side="right") - 1, 0, len(ring) - 1)
@@ -227,7 +249,7 @@ def _clear(A, P: np.ndarray, r: float) -> bool:
 def verified_formation(shape, radius, *, clearance: float = 0.0,
                        max_slices: int = CANDIDATE_SLICES,
                        max_candidates: int = MAX_CANDIDATES, max_work: float = MAX_WORK,
-                       subset=None, tolerance=None):
+                       subset=None, tolerance=None, obstacles=None, pose=None):
     """The fewest robots found that ``verify`` proves caged (see the module notes).
 
     Parameters
@@ -250,6 +272,16 @@ def verified_formation(shape, radius, *, clearance: float = 0.0,
         run.  Each call gets at most the slices that still fit.
     subset, tolerance
         As for :func:`corral.formation` (the starting formation).
+    obstacles : sequence of (m, 2) array_like, optional
+        Static obstacles (world coordinates) that close the cage beside the
+        robots (:mod:`corral.barriers`): the search starts from the fewest
+        robots that close it with the walls (:func:`corral.formation` with
+        ``obstacles``), places candidates only where their discs clear the
+        obstacles, and accepts what :func:`corral.barriers.verify` proves
+        caged among them.
+    pose : (3,) array_like, optional
+        With ``obstacles``: the object's pose among them (default
+        ``(0, 0, 0)``); the robots are in world coordinates.
 
     Returns
     -------
@@ -279,10 +311,23 @@ def verified_formation(shape, radius, *, clearance: float = 0.0,
     >>> f = verified_formation(u, 0.2, max_work=2000)
     >>> f.n, f.search.cut, f.search.work <= 2000
     (2, False, True)
+
+    The L bracket in a corner: the condition with the walls needs two robots;
+    the verifier proves one, in the notch (the walls keep the bracket from
+    turning, the robot from sliding out).
+
+    >>> from corral.examples import l_shape
+    >>> floor = [[-3, -3], [5, -3], [5, -0.02], [-3, -0.02]]
+    >>> side = [[-3, -3], [-0.02, -3], [-0.02, 5], [-3, 5]]
+    >>> formation(l_shape(), 0.1, obstacles=[floor, side]).n
+    2
+    >>> f = verified_formation(l_shape(), 0.1, obstacles=[floor, side])
+    >>> f.n, f.proof, f.verdict.status, f.robots.round(2).tolist()
+    (1, 'verify', 'caged', [[1.1, 1.1]])
     """
     from .capture import check_capture
     from .formation import formation
-    from .shapes import as_shape
+    from .shapes import as_pose, as_shape
 
     A = as_shape(shape)
     r = as_radius(radius)
@@ -290,9 +335,24 @@ def verified_formation(shape, radius, *, clearance: float = 0.0,
     max_slices = as_int(max_slices, "max_slices", low=RESOLUTION)
     max_calls = as_int(max_candidates, "max_candidates", low=0)
     max_work = as_nonnegative(max_work, "max_work")
-    f0 = formation(A, r, strategy="fewest", clearance=c, subset=subset, tolerance=tolerance)
-    curves = dict(_curves(A.filled, r, c))
-    s = _Search(A, r, tolerance, max_calls, max_work)
+    polys = []
+    if obstacles is not None and len(obstacles):
+        from .barriers import _polygons
+        from .barriers import check_capture as check_with_walls
+
+        polys = _polygons(obstacles)
+        f0 = formation(A, r, clearance=c, subset=subset, tolerance=tolerance,
+                       obstacles=polys, pose=pose)
+        A = A.moved(as_pose((0.0, 0.0, 0.0) if pose is None else pose))
+        check_capture = partial(check_with_walls, obstacles=polys)
+    else:
+        if pose is not None:
+            raise InvalidParameterError("pose applies only with obstacles (the object's pose "
+                                        "among them)")
+        f0 = formation(A, r, strategy="fewest", clearance=c, subset=subset,
+                       tolerance=tolerance)
+    s = _Search(A, r, tolerance, max_calls, max_work, polys, c)
+    curves = {name: s.free_on(ring) for name, ring in _curves(A.filled, r, c)}
 
     def rung(k):
         """The first proven of the rung's placements of k robots, or None."""
@@ -306,7 +366,7 @@ def verified_formation(shape, radius, *, clearance: float = 0.0,
         """Robots removed one by one from ``best`` (or the fewest formation)
         while the verifier proves the rest."""
         current = np.asarray(f0.robots) if best is None else best[0]
-        while len(current) > 2 and not s.exhausted():
+        while len(current) > fewest and not s.exhausted():
             step = None
             # the robots whose neighbours are closest first: the gap their removal opens
             # is the narrowest (at most REMOVALS tries per robot removed)
@@ -324,8 +384,9 @@ def verified_formation(shape, radius, *, clearance: float = 0.0,
         return best
 
     best = None  # (robots, verdict, curve name)
-    # rung 2 first, then bisection: lo failed, hi proven (n: by the condition)
-    lo, hi, k = 1, f0.n, 2
+    # rung 2 (with walls 1) first, then bisection: lo failed, hi proven (n: by the condition)
+    fewest = 1 if polys else 2
+    lo, hi, k = fewest - 1, f0.n, fewest
     while lo < k < hi and not s.exhausted():
         found = rung(k)
         if found is not None:
@@ -348,7 +409,7 @@ def verified_formation(shape, radius, *, clearance: float = 0.0,
     P, v, curve = best
     cap = check_capture(A, P, r, subset=f0.subset, tolerance=tolerance)
     return replace(f0, robots=P, strategy="verified", capture=cap,
-                   curve=curves[curve] if curve is not None else f0.curve,
+                   curve=curves[curve][0] if curve is not None else f0.curve,
                    proof="verify", verdict=v, search=search)
 
 
@@ -359,11 +420,49 @@ class _Search:
     verifier could not settle, and notes when a call did not fit (``cut``).
     """
 
-    def __init__(self, A, r: float, tolerance, max_calls: int, max_work: float):
+    def __init__(self, A, r: float, tolerance, max_calls: int, max_work: float,
+                 polys: list = (), clearance: float = 0.0):
         self.A, self.Af, self.r, self.tolerance = A, A.filled, r, tolerance
         self.max_calls, self.max_work = max_calls, max_work
         self.calls, self.work, self.cut = 0, 0.0, False
         self.undecided: list[tuple[np.ndarray, str | None]] = []
+        self.polys = list(polys)
+        self.walls = np.zeros((0, 2))
+        if self.polys:
+            import shapely
+
+            from .barriers import _WALL_SPACING, wall_discs
+
+            self.union = shapely.union_all(self.polys)
+            # robots keep r and the clearance (and the robots' margin from the object) away
+            self.need = r + clearance + _CLEAR * max(r, 1e-3 * _size(A))
+            self.walls = wall_discs(self.polys, r, spacing=_WALL_SPACING * r if r > 0 else
+                                    0.01 * _size(A))
+
+    def free_on(self, ring: np.ndarray):
+        """``ring`` and which of its points a robot may take: without obstacles
+        the ring as it is and None (all); with them, the ring split into edges of
+        at most ``r / 2`` and the points clear of the obstacles."""
+        if not self.polys:
+            return ring, None
+        import shapely
+
+        step = 0.5 * self.r if self.r > 0 else 0.005 * _size(self.A)
+        ring = np.asarray(shapely.segmentize(shapely.LinearRing(ring), step).coords)[:-1]
+        return ring, self._clear_of_walls(ring)
+
+    def _clear_of_walls(self, P: np.ndarray) -> np.ndarray:
+        import shapely
+
+        return shapely.distance(self.union, shapely.points(P)) >= self.need
+
+    def _robots(self, P: np.ndarray) -> int:
+        """The discs the verifier handles for robots ``P``: with the wall discs it keeps."""
+        if not self.polys:
+            return len(P)
+        from .barriers import _near_walls
+
+        return len(P) + WALL_WEIGHT * len(_near_walls(self.A, P, self.r, self.walls))
 
     def exhausted(self) -> bool:
         """No further call fits (a call needs one round of slices); the search
@@ -383,9 +482,20 @@ class _Search:
         the budget is short), or None: not proven, or no call fits."""
         from .verify import verify
 
-        if not (_apart(P, self.r) and _clear(self.Af, P, self.r)):
+        if len(P) == 0 or not (_apart(P, self.r) and _clear(self.Af, P, self.r)):
             return None
-        cap = min(slices, self._fits(len(P)))
+        if self.polys:
+            if not self._clear_of_walls(P).all():
+                return None
+            from .barriers import _verify
+
+            def verify(A, P, r, *, resolution, max_slices, tolerance):
+                # an escape that fails its re-check on the obstacles is not sought again
+                # with every wall disc: the placement is not proven either way
+                return _verify(A, P, r, self.polys, resolution, max_slices, 0, None, tolerance,
+                               retry=False)
+        robots = self._robots(P)
+        cap = min(slices, self._fits(robots))
         if self.calls >= self.max_calls or cap < RESOLUTION:
             self.cut = True
             return None
@@ -395,7 +505,7 @@ class _Search:
                        tolerance=self.tolerance)
         except InvalidParameterError:  # a robot touches the object within the tolerance
             return None
-        self.work += work(len(P), self.A.n_vertices, v.slices)
+        self.work += work(robots, self.A.n_vertices, v.slices)
         if not retry and v.reason == "budget-spent":
             self.undecided.append((P, curve))
         return v if v.status == "caged" else None
@@ -412,22 +522,25 @@ class _Search:
 def _candidates(curves: dict, k: int):
     """Placements of ``k`` robots, most promising first: in the notches, spread along
     the outline, spread along the hull (each at the :data:`PHASES`); a rung of
-    :func:`verified_formation` tries the first :data:`RUNG` of them."""
-    ring = curves["outline"]
-    notch = _notches(ring, k)
+    :func:`verified_formation` tries the first :data:`RUNG` of them.  ``curves``
+    maps a name to its ring and the mask of the points robots may take (None:
+    all), and only those are used."""
+    ring, free = curves["outline"]
+    notch = _notches(ring, k, free)
     if notch is not None:
         yield "outline", notch
     for name in ("outline", "hull"):
         for ph in PHASES:
-            yield name, _spread(curves[name], k, ph)
+            yield name, _spread(*curves[name], k, ph)
 
 
-def _notches(ring: np.ndarray, k: int):
+def _notches(ring: np.ndarray, k: int, free=None):
     """``k`` points of the grown outline deepest inside its convex hull, apart.
 
     Greedy: the deepest point, then the deepest point farther than a ``1 / (2k)``
     share of the ring's length (along it) from those taken, and so on; returned
-    in ring order.  None when the ring has fewer than ``k`` pocket points.
+    in ring order.  None when the ring has fewer than ``k`` pocket points (among
+    the ``free`` ones, when a mask is given).
     """
     import shapely
 
@@ -440,7 +553,7 @@ def _notches(ring: np.ndarray, k: int):
     if scale <= 0:
         return None
     taken = []
-    free = depth > 1e-3 * scale
+    free = (depth > 1e-3 * scale) & (True if free is None else free)
     while len(taken) < k and free.any():
         i = int(np.argmax(np.where(free, depth, -np.inf)))
         taken.append(i)
