@@ -39,6 +39,9 @@ on the 2-core machine)::
     against a wall: fewer robots than in free space on 23 of 52; in a corner: on 37 of 52
         (since the robots follow the formation's curves past the walls: 26 and 40 of 52,
         and a placement in each of the 104 wall and corner scenes, 8 had none)
+    verified among the walls: fewer robots than the condition with the walls on 27 of 104
+        scenes (79 robots in all); time (<= 200 vertices) median 0.67 s, max 2.95 s,
+        86 of 96 within 2 s (beside a simulation benchmark on the other core)
     verified formations: 33 of 52 use fewer robots than the condition (median saving 2,
         max 11; 123 robots in all)
     time per verified formation (<= 200 vertices): median 0.32 s, max 1.76 s, 48 of 48 within 2 s
