@@ -253,3 +253,41 @@ def test_what_cannot_slide_is_an_error_naming_the_argument():
         corral.plan_transport(UNIT, (1.0, 0.05, 0.0), R, discs=d, start=start, jam_free=True)
     with pytest.raises(InvalidParameterError, match="n must match"):
         corral.plan_transport(UNIT, (1.0, 0.05, 0.0), R, discs=d, start=start, n=5)
+
+
+def test_cli_discs_with_walls_and_the_slide(tmp_path):
+    """``discs --obstacles --pose`` gives the discs of the cage closed by the floor
+    (drawn with the obstacles and the wall discs); ``transport --slide`` slides
+    that cage along the floor (validated), and refuses a goal off the floor or a
+    slide without obstacles."""
+    from click.testing import CliRunner
+    from matplotlib.figure import Figure
+
+    from corral.cli import cli
+    from corral.plot import plot_discs
+
+    (tmp_path / "unit.json").write_text(json.dumps(UNIT))
+    (tmp_path / "floor.json").write_text(json.dumps([LONG]))
+    shape, floor = str(tmp_path / "unit.json"), str(tmp_path / "floor.json")
+    run = CliRunner()
+    d = run.invoke(cli, ["discs", shape, "--radius", "0.1", "--obstacles", floor,
+                         "--pose", "0,0.05,0", "--json"])
+    assert d.exit_code == 0, d.output
+    out = json.loads(d.stdout)
+    assert len(out["radii"]) == 3 and len(out["walls"]) > 0 and min(out["radii"]) > 0.01
+    walls = corral.capturing_discs(UNIT, np.asarray(out["robots"]), R, obstacles=[LONG],
+                                   pose=(0, 0.05, 0))
+    ax = plot_discs(corral.as_shape(UNIT).moved((0, 0.05, 0)), walls, ax=Figure().add_subplot())
+    roles = {a.get_gid() for a in [*ax.patches, *ax.artists, *ax.collections]}
+    assert {"obstacle", "wall-disc", "icd"} <= roles
+    args = ["transport", shape, "--radius", "0.1", "--obstacles", floor, "--start", "0,0.05,0"]
+    ok = run.invoke(cli, [*args, "--goal", "3,0.05,0", "--slide", "--json"])
+    assert ok.exit_code == 0, ok.output
+    plan = json.loads(ok.stdout)
+    assert plan["reason"] == "ok" and len(plan["walls"]) == len(out["walls"])
+    off = run.invoke(cli, [*args, "--goal", "3,1,0", "--slide"])
+    assert off.exit_code == 1 and "leave the obstacles" in off.stdout
+    bare = run.invoke(cli, ["transport", shape, "--radius", "0.1", "--goal", "3,0,0", "--slide"])
+    assert bare.exit_code == 2 and "--slide needs --obstacles" in bare.stderr
+    nopose = run.invoke(cli, ["discs", shape, "--radius", "0.1", "--pose", "1,0,0"])
+    assert nopose.exit_code == 2 and "--pose applies only with --obstacles" in nopose.stderr

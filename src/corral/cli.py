@@ -701,12 +701,21 @@ def formation_cmd(shape, radius, strategy, n, clearance, obstacles, pose, json_o
 @click.option("--maximal", is_flag=True, help="unequal, maximal discs (default: equal discs)")
 @click.option("--n", type=click.IntRange(min=1), metavar="N",
               help="without --robots: the number of robots")
+@click.option("--obstacles", type=_INPUT, metavar="FILE",
+              help=f"static obstacles that close the cage with the robots (uniform discs; "
+                   f"default robots: the fewest that close it with the walls), "
+                   f"{_OBSTACLES_SCHEMA}")
+@click.option("--pose", type=_Pose(), metavar="X,Y,THETA",
+              help="with --obstacles: the object's pose among them (default 0,0,0)")
 @_JSON
 @_PLOT
 @_reader_options
-def discs_cmd(shape, robots, radius, maximal, n, json_out, plot, reader):
+def discs_cmd(shape, robots, radius, maximal, n, obstacles, pose, json_out, plot, reader):
     """Independent capturing discs: each robot may move anywhere in its disc.
 
+    With --obstacles the discs keep the cage closed with the walls (the robots
+    in world coordinates, the object at --pose); give the result to
+    transport --slide to slide the cage along its wall.
     Exit 0 found, 1 infeasible, 2 bad input.
     """
     from .discs import best_cage, capturing_discs
@@ -714,9 +723,19 @@ def discs_cmd(shape, robots, radius, maximal, n, json_out, plot, reader):
     if robots is not None and n is not None:
         raise _BadOption("--n applies only without --robots (the robots file fixes the number)",
                          click.get_current_context())
+    obs = _read_obstacles(obstacles)
+    if pose is not None and not obs:
+        raise _BadOption("--pose applies only with --obstacles (the object's pose among them)",
+                         click.get_current_context())
+    if obs and n is not None:
+        raise _BadOption("--n does not apply with --obstacles (the fewest robots that close "
+                         "the cage with the walls are placed)", click.get_current_context())
     P = None if robots is None else _read_robots(robots)
     obj = _read_shape(shape, reader)
-    if P is None:
+    if obs:
+        d = _wall_cage(obj, radius, obs, (0.0, 0.0, 0.0) if pose is None else pose, P,
+                       maximal)
+    elif P is None:
         d = _call("choosing the cage", best_cage, obj, radius, n=n, maximal=maximal)
     else:
         d = _call("capturing discs", capturing_discs, obj, P, radius, maximal=maximal)
@@ -726,6 +745,7 @@ def discs_cmd(shape, robots, radius, maximal, n, json_out, plot, reader):
         _table("capturing discs", [
             ("kind", "maximal" if maximal else "uniform"),
             ("robots", str(len(d.radii))),
+            *([("wall discs", f"{len(d.walls)} in the cycle")] if obs else []),
             ("smallest radius", f"{d.min_radius:.6g}"),
             ("sum of radii", f"{float(np.sum(d.radii)):.6g}"),
         ])
@@ -733,9 +753,22 @@ def discs_cmd(shape, robots, radius, maximal, n, json_out, plot, reader):
     def draw():
         from .plot import plot_discs
 
-        return plot_discs(obj, d)
+        return plot_discs(obj.moved(d.pose) if obs else obj, d)
 
     _picture(plot, draw)
+
+
+def _wall_cage(obj, radius, obs, pose, robots=None, maximal=False):
+    """The capturing discs of a cage closed by the walls (a ``WallDiscs``): around
+    ``robots`` (world coordinates), else the fewest robots that close it."""
+    from .discs import capturing_discs
+    from .formation import formation
+
+    if robots is None:
+        robots = _call("formation against the walls", formation, obj, radius, obstacles=obs,
+                       pose=pose)
+    return _call("capturing discs with the walls", capturing_discs, obj, robots, radius,
+                 obstacles=obs, pose=pose, maximal=maximal)
 
 
 @cli.command("verify", short_help="prove a cage, or find an escape")
@@ -827,12 +860,15 @@ def _cage_request(fn):
               help="planner iterations per attempt among obstacles (the reproducible budget)")
 @click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True,
               help="planner seed")
+@click.option("--slide", is_flag=True,
+              help="with --obstacles: a cage closed by the walls at --start (the fewest robots "
+                   "that close it with them) slides along its wall to --goal (a translation)")
 @_JSON
 @_PLOT
 @_gif_option("write an animation of the plan")
 @_reader_options
 def transport_cmd(shape, goal, start, radius, n, obstacles, speed, planner_time,
-                  planner_iterations, seed, json_out, plot, gif, reader):
+                  planner_iterations, seed, slide, json_out, plot, gif, reader):
     """Carry SHAPE from --start to --goal inside a moving cage of capturing discs.
 
     Poses are x,y,theta with theta in radians: the object's point p is at
@@ -842,11 +878,22 @@ def transport_cmd(shape, goal, start, radius, n, obstacles, speed, planner_time,
     from .transport import plan_transport
 
     obs = _read_obstacles(obstacles)
+    if slide and not obs:
+        raise _BadOption("--slide needs --obstacles (the walls that close the cage)",
+                         click.get_current_context())
+    if slide and n is not None:
+        raise _BadOption("--n does not apply with --slide (the fewest robots that close the "
+                         "cage with the walls are placed)", click.get_current_context())
     obj = _read_shape(shape, reader)
     cap = {} if planner_time is None else {"planner_time": planner_time}
-    plan = _call("moving cage", plan_transport, obj, goal, radius, n=n,
-                 start=start, obstacles=obs, speed=speed, rng=seed,
-                 max_iterations=planner_iterations, **cap)
+    if slide:
+        walls = _wall_cage(obj, radius, obs, start)
+        plan = _call("sliding cage", plan_transport, obj, goal, radius, discs=walls,
+                     start=start, speed=speed)
+    else:
+        plan = _call("moving cage", plan_transport, obj, goal, radius, n=n,
+                     start=start, obstacles=obs, speed=speed, rng=seed,
+                     max_iterations=planner_iterations, **cap)
     check = None
     if plan:
         with _spinner("validating the plan..."):

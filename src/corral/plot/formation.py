@@ -4,9 +4,28 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._draw import add_key, axes, disc_key, draw_discs, draw_shape, line_key, marker_size
+from ._draw import (add_key, axes, disc_key, draw_discs, draw_obstacles, draw_shape, line_key,
+                    marker_size)
 
 __all__ = ["plot_discs", "plot_formation"]
+
+
+def _walls(ax, discs) -> list:
+    """The obstacles and the wall discs of a cage closed by walls, the view kept
+    on the cage (the obstacles may reach far); their legend entries."""
+    x0, x1 = ax.get_xlim()
+    y0, y1 = ax.get_ylim()
+    pad = 2.0 * float(discs.radius) + 0.05 * max(x1 - x0, y1 - y0)
+    entries = draw_obstacles(ax, discs.obstacles)
+    W = np.asarray(discs.walls, float).reshape(-1, 2)
+    if len(W):
+        draw_discs(ax, W, float(discs.radius), fc="none", ec="0.15", lw=0.6, ls=":",
+                   gid="wall-disc")
+        entries.append((disc_key("none", "0.15", 1.0),
+                        "wall discs of the cycle (inside the obstacles)"))
+    ax.set_xlim(x0 - pad, x1 + pad)
+    ax.set_ylim(y0 - pad, y1 + pad)
+    return entries
 
 
 def _object_and_subset(shape, subset, ax) -> list:
@@ -114,6 +133,9 @@ def plot_discs(shape, discs, ax=None):
     entries.append((line_key(marker=".", ls="none", color="k", ms=3),
                     f"robot centers of the formation (r = {discs.radius:.4g})"))
     ax.autoscale_view()
+    obstacles = getattr(discs, "obstacles", None)  # a cage closed by walls (WallDiscs)
+    if obstacles is not None and len(obstacles):
+        entries += _walls(ax, discs)
     # the strategy the robots came from, when the discs record it
     strategy = getattr(discs, "strategy", None)
     source = f" ({strategy} formation)" if strategy else ""
