@@ -100,7 +100,6 @@ def test_a_convex_object_in_a_right_angle_corner():
     _check_choices(d, [FLOOR, SIDE], choices)
 
 
-@pytest.mark.slow
 @pytest.mark.parametrize("scene", [_corner, _wall, _hexagon])
 def test_the_verifier_finds_no_escape_from_choices_in_the_discs(scene):
     """Two choices per scene (a corner of the disc product, a random one)."""

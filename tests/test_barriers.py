@@ -51,7 +51,6 @@ def test_a_square_in_a_corner_needs_fewer_robots_than_in_free_space():
     assert 2 < g.n < free.n
 
 
-@pytest.mark.slow
 @pytest.mark.parametrize("trials", [10])
 def test_captured_with_walls_is_never_an_escape(trials):
     """Random convex objects near a wall or in a corner, robots of the formation
@@ -216,7 +215,6 @@ def test_a_glyph_on_a_floor_needs_fewer_robots():
     assert (shapely.distance(shape.geometry, shapely.points(f.robots)) >= 0.06).all()
 
 
-@pytest.mark.slow
 def test_a_glyph_on_a_floor_is_proven_by_the_verifier():
     shape, floor = _glyph_on_a_floor("S")
     f = corral.formation(shape, 0.12, obstacles=floor)
