@@ -664,8 +664,7 @@ def _verify(shape, robots, radius, obstacles, resolution, max_slices, rng, progr
     from .verify import verify as judge
 
     A, P, r, tol, polys = _scene(shape, robots, radius, obstacles, tolerance)
-    spacing = _WALL_SPACING * r if r > 0 else 0.01 * _size(A)
-    every = wall_discs(polys, r, spacing=spacing)
+    every = _verifier_walls(A, polys, r)
     near = _near_walls(A, P, r, every)
     for walls in (near, every) if retry and len(near) < len(every) else (near,):
         X = np.concatenate([P, walls]) if len(walls) else P
@@ -685,6 +684,12 @@ def _verify(shape, robots, radius, obstacles, resolution, max_slices, rng, progr
     return replace(v, status="unknown", reason="lost", path=np.zeros((0, 3)), check=None,
                    detail=f"the escape found with the wall discs {why} on the true obstacles; "
                           "undecided" + note)
+
+
+def _verifier_walls(A, polys, r: float) -> np.ndarray:
+    """Every wall disc the verifier among ``polys`` may use: :data:`_WALL_SPACING`
+    ``r`` apart (a hundredth of the object's size for point robots)."""
+    return wall_discs(polys, r, spacing=_WALL_SPACING * r if r > 0 else 0.01 * _size(A))
 
 
 def _near_walls(A, P: np.ndarray, r: float, walls: np.ndarray) -> np.ndarray:

@@ -431,13 +431,12 @@ class _Search:
         if self.polys:
             import shapely
 
-            from .barriers import _WALL_SPACING, wall_discs
+            from .barriers import _verifier_walls
 
             self.union = shapely.union_all(self.polys)
             # robots keep r and the clearance (and the robots' margin from the object) away
             self.need = r + clearance + _CLEAR * max(r, 1e-3 * _size(A))
-            self.walls = wall_discs(self.polys, r, spacing=_WALL_SPACING * r if r > 0 else
-                                    0.01 * _size(A))
+            self.walls = _verifier_walls(A, self.polys, r)
 
     def free_on(self, ring: np.ndarray):
         """``ring`` and which of its points a robot may take: without obstacles
