@@ -30,7 +30,8 @@ The reduction
       eroded boundaries (neighbours overlap, so no object passes between
       them), those within reach of the object and its robots only (the union
       of the discs kept is a subset of the obstacles, so the free space only
-      grows: a proof of the cage holds for the true obstacles).  An escape found that way is checked again on the true
+      grows: a proof of the cage holds for the true obstacles).  An escape
+      found that way is checked again on the true
       obstacle polygons: the whole motion (clearances at sampled poses, with
       the certified bound between samples that :func:`corral.check_path`
       uses) and a straight exit separated from every robot and every
@@ -283,8 +284,8 @@ def _cycle(A, P: np.ndarray, rings: list, D: float) -> np.ndarray:
     where two consecutive robots are ``D`` or more apart, the wall chain between them
     (from the disc nearest the first, along its ring, to the disc nearest the second,
     each attached by a gap below ``D``; a chain that would turn the cycle the wrong
-    way is left to the capture rule, which then says "not captured").  Without robots: a ring around the object.
-    Returns the centres in cycle order (empty when no cycle closes)."""
+    way is left to the capture rule, which then says "not captured").  Without
+    robots: a ring around the object.  Returns the centres in cycle order (empty when no cycle closes)."""
     import shapely
 
     c = np.asarray(A.geometry.centroid.coords[0])
@@ -518,7 +519,7 @@ def formation_against(shape, radius, *, obstacles, pose=(0.0, 0.0, 0.0), clearan
                        tol)
     base = formation(A, r, clearance=clearance, subset=B, tolerance=tol)
     union = shapely.union_all(polys)
-    best = None  # (robots, largest gap) of the best placement: fewest robots, then widest slack
+    best = None  # (robots, (count, largest gap), capture): fewest robots, then widest slack
 
     def consider(P: np.ndarray) -> None:
         nonlocal best
