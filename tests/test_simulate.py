@@ -419,3 +419,17 @@ def test_a_cage_closed_by_a_wall_is_checked_with_the_wall():
         simulate(plan, feedback=True)
     with pytest.raises(InvalidParameterError, match="closed by walls"):
         simulate(plan, finish="squeeze")
+
+
+def test_the_engine_is_freed_when_simulate_returns(plan):
+    """The physics engine's objects refer to each other, so only the cyclic
+    garbage collector frees them, and their C destructors raise floating-point
+    flags: freed at some later allocation inside a numpy or shapely ufunc, they
+    made that ufunc report a stray "divide by zero" (a later test failed so in
+    CI).  simulate frees them before it returns: none is left for later."""
+    import gc
+
+    import pymunk
+
+    simulate(plan, rng=0)
+    assert not [o for o in gc.get_objects() if isinstance(o, (pymunk.Space, pymunk.Body))]

@@ -89,6 +89,7 @@ References
 
 from __future__ import annotations
 
+import gc
 import math
 import time
 from dataclasses import dataclass, field
@@ -1547,5 +1548,18 @@ def simulate(
         controller.smoothing = SMOOTHING
     run = _Run(plan, controller, s, gen)
     reason, detail = run.run()
-    clear_flags()  # the physics engine's flags stay here, not in the caller's next ufunc
-    return run.execution(reason, detail, clock)
+    execution = run.execution(reason, detail, clock)
+    del run, s
+    _free_engine()
+    return execution
+
+
+def _free_engine() -> None:
+    """Free the physics engine's objects of a finished run now and drop the
+    floating-point flags their C destructors raise.  The engine's bodies, shapes
+    and space refer to each other, so only the cyclic garbage collector frees
+    them; left to it, they are freed at some later allocation, possibly inside a
+    numpy or shapely ufunc, which then reports a stray "divide by zero" (seen in
+    the test suite, in the first ufunc of a later test)."""
+    gc.collect()
+    clear_flags()
