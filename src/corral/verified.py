@@ -214,8 +214,7 @@ def _curves(A, r: float, clearance: float) -> list[tuple[str, np.ndarray]]:
     """
     import shapely
 
-    d = r + clearance + _CLEAR * max(r, 1e-3 * _size(A))
-    d /= math.cos(math.pi / (4 * _QUAD_SEGS))
+    d = _standoff(A, r, clearance) / math.cos(math.pi / (4 * _QUAD_SEGS))
     out = []
     for name, geom in (("outline", shapely.Polygon(A.exterior)),
                        ("hull", shapely.Polygon(A.exterior).convex_hull)):
@@ -225,6 +224,12 @@ def _curves(A, r: float, clearance: float) -> list[tuple[str, np.ndarray]]:
             ring = ring[::-1]
         out.append((name, ring))
     return out
+
+
+def _standoff(A, r: float, clearance: float) -> float:
+    """How far a candidate robot's centre keeps from the object (and from the
+    obstacles): ``r``, the clearance and :data:`_CLEAR` of ``r``."""
+    return r + clearance + _CLEAR * max(r, 1e-3 * _size(A))
 
 
 def _size(A) -> float:
@@ -434,8 +439,8 @@ class _Search:
             from .barriers import _verifier_walls
 
             self.union = shapely.union_all(self.polys)
-            # robots keep r and the clearance (and the robots' margin from the object) away
-            self.need = r + clearance + _CLEAR * max(r, 1e-3 * _size(A))
+            # robots keep from the obstacles what they keep from the object
+            self.need = _standoff(A, r, clearance)
             self.walls = _verifier_walls(A, self.polys, r)
 
     def free_on(self, ring: np.ndarray):
