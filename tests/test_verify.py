@@ -732,3 +732,50 @@ def test_thinned_subset_that_escapes_falls_back_to_every_robot(monkeypatch):
     assert (v.status, v.reason) == ("caged", "caged-proof")
     assert "proven with" not in v.detail
     assert seen == sorted(seen) and seen[-1] == 1.0
+
+
+def _partition_reaches(A, P, r, rounds):
+    """The lazy linked set and the whole partition's, after ``rounds`` refinements."""
+    V = importlib.import_module("corral.verify")
+    tol = Tolerance()
+    sc, _ = V._scene_at(as_shape(A), P, r, 16, tol, V._SLICE_VERTICES[0])
+    slicer = V._Slicer(sc, V._Judge(as_shape(A), P, r, tol), max_slices=10 ** 6,
+                       rng=np.random.default_rng(0), progress=None)
+    for _ in range(rounds):  # a mixed partition: every other interval halved
+        slicer._split(set(range(0, len(slicer.active), 2)))
+    lazy = V._lazy_reach(sc, slicer.active, slicer.slice)
+    whole = [slicer.slice(key) for key in slicer.active]
+    return lazy, whole, V._outer_reach(sc, whole)
+
+
+@settings(max_examples=30, deadline=None, derandomize=True)
+@given(n=st.integers(5, 14), gap=st.floats(0.005, 0.3), r=st.floats(0.0, 0.15),
+       phase=st.floats(0.0, 1.0), rounds=st.integers(0, 2),
+       shape=st.sampled_from(["L", "square", "R"]))
+def test_the_lazy_reach_is_the_whole_partitions(n, gap, r, phase, rounds, shape):
+    """The breadth-first reach that builds only the slices it needs finds the
+    start's linked set of the whole partition, component for component (robots
+    spread along the object's outline grown by ``r + gap``: tight cages that
+    hold the turn, loose ones that let it go round, and escapes)."""
+    A = as_shape({"L": L_SHAPE, "square": np.array([[0.0, 0], [1, 0], [1, 1], [0, 1]]),
+                  "R": glyph("R")}[shape])
+    size = float(np.hypot(*(A.exterior.max(0) - A.exterior.min(0))))
+    ring = shapely.Polygon(A.exterior).buffer(r + gap * size).exterior
+    P = shapely.get_coordinates(shapely.line_interpolate_point(
+        ring, (phase + np.arange(n)) / n, normalized=True))
+    lazy, whole, full = _partition_reaches(A, P, r, rounds)
+    assert (lazy is None) == (full is None)
+    if full is None:
+        return
+    escapes, built, reach = lazy
+    assert escapes == full.escapes
+    if escapes:
+        return  # the search stopped at its first unbounded component
+    index = {(s.level, s.k): i for i, s in enumerate(whole)}
+    for j, s in enumerate(built):
+        i = index[(s.level, s.k)]
+        np.testing.assert_array_equal(reach.linked[reach.offs[j]:reach.offs[j + 1]],
+                                      full.linked[full.offs[i]:full.offs[i + 1]])
+    shown = {(s.level, s.k) for s in built}
+    for s, i in ((s, index[(s.level, s.k)]) for s in whole if (s.level, s.k) not in shown):
+        assert not full.linked[full.offs[i]:full.offs[i + 1]].any()

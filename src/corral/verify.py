@@ -54,6 +54,14 @@ distance of ``A`` from its reference point.
   does not exceed the nearest one's clearance are measured
   (:func:`_min_clearances`).
 
+* **Only the slices the start reaches** (a shortcut, same proofs).  A round
+  first searches the start's linked set breadth first, building a slice only
+  when a linked component of a neighbouring interval may link into it
+  (:func:`_lazy_reach`).  Links join only consecutive intervals, so this is
+  the linked set of the whole partition; when it holds no unbounded
+  component the object is caged at the cost of the intervals it spans (a
+  squeezed cage that holds the turn to a few degrees needs a few slices of
+  a fine partition, not all of them).  Otherwise every slice is built.
 * **Big objects** (more than :data:`~corral.simplify.PIPELINE_ABOVE`
   vertices).  The slices are built from two certified outlines
   (:mod:`corral.simplify`): the outer approximation from an inner polygon
@@ -949,32 +957,38 @@ def _node_offsets(slices, which: str) -> np.ndarray:
         np.int64)
 
 
+def _pair_links(si: _Slice, sj: _Slice, which: str, strict: bool) -> tuple:
+    """The links between the components of ``si`` and those of the next interval's
+    slice ``sj``: index arrays ``(u, v)`` (memoized on ``si``)."""
+    import shapely
+
+    a, b = getattr(si, which), getattr(sj, which)
+    if not len(a) or not len(b):
+        return np.zeros(0, np.int64), np.zeros(0, np.int64)
+    key = (which, strict, sj.level, sj.k)
+    memo = si.links.get(key)
+    if memo is None:
+        if strict:
+            m = shapely.relate_pattern(a[:, None], b[None, :], "2********")
+        else:
+            m = shapely.intersects(a[:, None], b[None, :])
+        memo = si.links[key] = np.nonzero(m)
+    return memo
+
+
 def _links(slices, which: str, strict: bool):
     """Edges between components of consecutive intervals (wrapping).
 
     Returns the node offsets and a list of ``(u, v, i, j)``: global component
     indices and the two intervals.
     """
-    import shapely
-
     offs = _node_offsets(slices, which)
     edges = []
     N = len(slices)
     for i in range(N):
         j = (i + 1) % N
-        si, sj = slices[i], slices[j]
-        a, b = getattr(si, which), getattr(sj, which)
-        if not len(a) or not len(b):
-            continue
-        key = (which, strict, sj.level, sj.k)
-        memo = si.links.get(key)
-        if memo is None:
-            if strict:
-                m = shapely.relate_pattern(a[:, None], b[None, :], "2********")
-            else:
-                m = shapely.intersects(a[:, None], b[None, :])
-            memo = si.links[key] = np.nonzero(m)
-        edges.extend((offs[i] + u, offs[j] + v, i, j) for u, v in zip(*memo))
+        u, v = _pair_links(slices[i], slices[j], which, strict)
+        edges.extend((offs[i] + x, offs[j] + y, i, j) for x, y in zip(u, v))
     return offs, edges
 
 
@@ -997,20 +1011,92 @@ class _Decision(NamedTuple):
     reach: _Reach | None = None     #: the outer graph (``"caged"``: the proof's linked set)
 
 
+def _at_start(sc: _Scene, s: _Slice) -> np.ndarray:
+    """Which outer components of slice ``s`` hold the start (none unless its
+    interval holds the start orientation), (c,) bool."""
+    import shapely
+
+    if not (s.holds_start() and len(s.outer)):
+        return np.zeros(len(s.outer), bool)
+    return shapely.dwithin(s.outer, shapely.Point(*sc.t0), _START_REACH * sc.mu_out)
+
+
+def _lazy_reach(sc: _Scene, keys, get) -> tuple | None:
+    """The start's linked set in the outer graph of the partition ``keys`` (its
+    intervals ``(level, k)`` in order round the circle), building only the
+    slices it reaches: ``get(key)`` gives the slice of ``key``.
+
+    A breadth-first search from the start's components: a component's links
+    go only to the components of the two neighbouring intervals, so the
+    intervals searched are those of the linked set and their neighbours, and
+    the linked set is the one :func:`_outer_reach` finds on the whole
+    partition, component for component.  Returns None when the start is lost,
+    ``(escapes, slices, reach)`` otherwise: ``slices`` the slices built, in
+    the partition's order, ``reach`` the linked set over them (no edges); the
+    search stops at the first unbounded component (``escapes`` True, the
+    linked set then partial).
+    """
+    count = len(keys)
+    got: dict[int, _Slice] = {}
+
+    def sl(i: int) -> _Slice:
+        if i not in got:
+            got[i] = get(keys[i])
+        return got[i]
+
+    linked: dict[int, np.ndarray] = {}
+    queue: deque = deque()
+    for i, key in enumerate(keys):
+        a, b = sc.interval(*key)
+        if not (a <= 0.0 <= b or a <= 2 * np.pi <= b):  # as _Slice.holds_start
+            continue
+        near = _at_start(sc, sl(i))
+        if near.any():
+            linked[i] = near.copy()
+            queue.append(i)
+    if not linked:
+        return None
+    escapes = any(bool((linked[i] & sl(i).outer_unb).any()) for i in linked)
+    while queue and not escapes:
+        i = queue.popleft()
+        here = linked[i]
+        for j in ((i + 1) % count, (i - 1) % count):
+            if j == i:
+                continue
+            there = sl(j)
+            if j == (i + 1) % count:
+                u, v = _pair_links(sl(i), there, "outer", strict=False)
+                new = v[here[u]]
+            else:
+                u, v = _pair_links(there, sl(i), "outer", strict=False)
+                new = u[here[v]]
+            cur = linked.setdefault(j, np.zeros(len(there.outer), bool))
+            add = np.zeros(len(cur), bool)
+            add[new] = True
+            add &= ~cur
+            if add.any():
+                cur |= add
+                queue.append(j)
+                if (add & there.outer_unb).any():
+                    escapes = True
+                    break
+    order = sorted(got)
+    slices = [got[i] for i in order]
+    offs = _node_offsets(slices, "outer")
+    mask = np.concatenate([linked.get(i, np.zeros(len(got[i].outer), bool)) for i in order])
+    return escapes, slices, _Reach(offs, [], mask, escapes)
+
+
 def _outer_reach(sc: _Scene, slices) -> _Reach | None:
     """The start's linked set in the outer graph (None: the start is lost)."""
-    import shapely
     from scipy.sparse import coo_matrix
     from scipy.sparse.csgraph import connected_components
 
     offs, edges = _links(slices, "outer", strict=False)
     n = int(offs[-1])
-    pt = shapely.Point(*sc.t0)
     roots = []
     for i, s in enumerate(slices):
-        if s.holds_start() and len(s.outer):
-            near = shapely.dwithin(s.outer, pt, _START_REACH * sc.mu_out)
-            roots.extend((offs[i] + np.flatnonzero(near)).tolist())
+        roots.extend((offs[i] + np.flatnonzero(_at_start(sc, s))).tolist())
     if not roots:
         return None
     e = np.array([(u, v) for u, v, _, _ in edges], dtype=np.int64).reshape(-1, 2)
@@ -1171,11 +1257,19 @@ class _Slicer:
                      or self.sc.interval(*key)[0] <= 2 * np.pi <= self.sc.interval(*key)[1]]
             if any(s.outer_unb.all() for s in first):
                 continue          # a start slice free up to the window's edge
-            slices = [self.window_slice(key, h) for key in self.active]
-            reach = _outer_reach(self.sc, slices)
-            if reach is not None and not reach.escapes:
-                return slices, reach
+            found = _lazy_reach(self.sc, self.active, partial(self.window_slice, h=h))
+            if found is not None and not found[0]:
+                return found[1:]
         return None
+
+    def lazy_proof(self) -> tuple | None:
+        """``(slices, reach)`` of a caging proof built from the slices the start's
+        linked set reaches (:func:`_lazy_reach`), or None (then every slice of
+        the partition decides).  The linked set is the whole partition's, so the
+        proof is the same; a cage that holds the object's turn to a few
+        intervals costs those intervals, not the circle."""
+        found = _lazy_reach(self.sc, self.active, self.slice)
+        return found[1:] if found is not None and not found[0] else None
 
     def with_inner(self, sl: _Slice) -> _Slice:
         """The slice with its inner free space (computed on first need)."""
@@ -1219,6 +1313,9 @@ class _Slicer:
             if proof is not None:
                 return self._caged(*proof)
         self.rounds += 1
+        proof = self.lazy_proof()
+        if proof is not None:
+            return self._caged(*proof)
         slices = [self.slice(key) for key in self.active]
         dec = self.decide(slices)
         if dec.status == "lost":
@@ -1922,8 +2019,10 @@ def _wrapped_extent(a: float, b: float) -> float:
     return float(max(abs(a), abs(b)))
 
 
-def _region(A: Shape, sc: _Scene, slices, reach: _Reach, computed: int) -> CagedRegion:
-    """The caged region from the proof's linked set."""
+def _region(A: Shape, sc: _Scene, slices, reach: _Reach, computed: int,
+            intervals: int) -> CagedRegion:
+    """The caged region from the proof's linked set (``slices``: those of the
+    proof, of a partition of ``intervals`` orientation intervals)."""
     import shapely
 
     rows, trans, hulls, eps = [], [], [], []
@@ -1950,7 +2049,7 @@ def _region(A: Shape, sc: _Scene, slices, reach: _Reach, computed: int) -> Caged
                          2 * sc.mu_out)
     return CagedRegion(
         caged=True, reason="caged-proof",
-        detail=(f"caged: the component of the start spans {len(rows)} of {len(slices)} "
+        detail=(f"caged: the component of the start spans {len(rows)} of {intervals} "
                 f"orientation intervals, translations within {reach_t:.6g} and rotations "
                 f"within {turn:.6g} rad of the start (outer bounds)"),
         center=sc.ref.copy(), intervals=rows, translations=trans, max_translation=reach_t,
@@ -2020,4 +2119,4 @@ def caged_region(shape, robots, radius, *, resolution: int = 32, max_slices: int
                            intervals=np.zeros((0, 2)), translations=(), max_translation=np.inf,
                            max_rotation=np.inf, slices=outcome.slices)
     slices, reach = slicer.proof
-    return _region(A, slicer.sc, slices, reach, slicer.computed)
+    return _region(A, slicer.sc, slices, reach, slicer.computed, len(slicer.active))
