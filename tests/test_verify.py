@@ -420,6 +420,26 @@ def test_proof_margin_is_taken_from_the_tolerance():
         "caged", "unknown")
 
 
+@pytest.mark.parametrize("level", [0, 2])
+def test_a_thinned_outer_shape_lies_inside_the_true_sum(level):
+    """The proof's outer shape of a glyph (hundreds of vertices once grown) is
+    thinned to at most half the vertices where a fiftieth of ``eps`` allows it
+    (the coarse level), still inside ``A (+) D(r - eps)`` less the proof margin,
+    and within that of the unthinned one; else it is kept."""
+    A = as_shape(GLYPH)
+    sc = _Scene(A, ring(16, 3.0) + 1.5, 0.2, 32, Tolerance())
+    s = sc.r - sc.eps(level) - sc.mu_out
+    assert s > 0
+    full = _grown_inside(sc.geom, s)
+    E = sc.shapes(level).outer
+    n, m = shapely.get_num_coordinates(E), shapely.get_num_coordinates(full)
+    assert 2 * n <= m if level == 0 else n in (m, *range(m // 2 + 1))
+    pts = _sample_inside(E, 4000)
+    assert shapely.covers(full, shapely.points(pts)).all()
+    assert (shapely.distance(sc.geom, shapely.points(pts)) <= s * (1 + 1e-12)).all()
+    assert shapely.hausdorff_distance(E.exterior, full.exterior) <= 0.021 * sc.eps(level)
+
+
 def _sample_inside(G, k):
     rng = np.random.default_rng(0)
     x0, y0, x1, y1 = G.bounds

@@ -168,6 +168,12 @@ PATH_REASONS = ("ok", "collision", "ends-inside", "undecided", "empty")
 _QUAD_SEGS = 16
 #: Segments per quarter circle of the inner (escape) buffers.
 _QUAD_SEGS_IN = 8
+#: An outer (proof) shape of more vertices than this is thinned: replaced by a
+#: polygon exactly inside it (:func:`corral.simplify.inner`) within this many
+#: ``eps`` of the interval (any subset of the outer shape keeps the proof; the
+#: free space grows by at most that much, and each slice's overlay gets cheaper).
+_FEWER_ABOVE = 64
+_FEWER_EPS = 0.02
 #: Intervals are halved at most this often: at most ``resolution * 2**10``.
 _MAX_LEVEL = 10
 #: Inner (escape) margin, relative to the interval's ``eps`` ...
@@ -767,6 +773,21 @@ def _grown_inside(A, s: float):
     return shapely.union_all(np.array(pieces, dtype=object))
 
 
+def _fewer_vertices(geom, h: float):
+    """``geom`` itself, or, when it is a polygon of more than :data:`_FEWER_ABOVE`
+    vertices, a polygon of at most half as many exactly inside it, within
+    ``h`` of it (:func:`corral.simplify.inner`)."""
+    import shapely
+
+    from .simplify import inner
+
+    n = int(shapely.get_num_coordinates(geom))
+    if n <= _FEWER_ABOVE or not h > 0 or shapely.get_type_id(geom) != 3 or geom.is_empty:
+        return geom
+    thin = inner(as_shape(geom), h).shape
+    return thin.geometry if 2 * thin.n_vertices <= n else geom
+
+
 # ============================================================================ the scene
 
 
@@ -841,6 +862,7 @@ class _Scene:
                 outer = _grown_inside(self.geom, s)
             else:
                 outer = erode_verified(self.geom, -s, quad_segs=_QUAD_SEGS)
+            outer = _fewer_vertices(outer, _FEWER_EPS * eps)
             grow = _circumscribing(self.r + eps + self.mu_in(level), _QUAD_SEGS_IN)
             inner = self.geom_high.buffer(grow, quad_segs=_QUAD_SEGS_IN)
             self._shapes[level] = _Shapes(outer, inner)
