@@ -4,7 +4,10 @@ For a fixed set of scenes (convex and nonconvex objects of 3 to 100 vertices,
 4 to 16 robots, caged and escaping placements, some narrow passages) it
 prints, per scene, corral's time to a verdict and, for the escaping scenes,
 the time OMPL 2.0.1 (RRTConnect, shapely-based validity checker, the same
-escape question) needs to find a path, with the ratio.  A second table gives,
+escape question) needs to find a path, with the ratio.  A second table does the
+same for full-resolution glyph outlines (DejaVu "g", "e", "a", "&", "S": 80 to
+170 vertices), robots spread along the outline at 0.9 and 1.3 times ``W + 2r``
+(``W``: the width of the glyph's convex hull).  A third table gives,
 for rings around convex polygons, the largest gap that ``verify`` still proves
 caged and the smallest it shows escaping, relative to the capture bound
 ``W + 2r`` of Sudsang's condition.
@@ -88,6 +91,32 @@ def scenes(quick: bool, seed: int):
              "holes": [[[-1, -1], [1, -1], [1, 1], [-1, 1]]]}
     out.append(("frame+hole robot in hole", frame, np.array([[0.2, 0.1]]), 0.3))
     out.append(("frame+hole robots outside", frame, _regular(5, 3.2, 3.2), 0.3))
+    return out
+
+
+#: Full-resolution DejaVu glyph outlines (about 80 to 170 vertices at their natural scale).
+GLYPHS = "gea&S"
+
+
+def glyph_scenes(quick: bool):
+    """Glyph outlines with robots spread along the outline grown by ``r + 0.3 W``,
+    consecutive robots ``0.9`` or ``1.3`` times ``W + 2r`` apart along it, where
+    ``W`` is the width of the glyph's convex hull (no convex subset is wider,
+    and the glyph itself is at least that wide in every direction): the first
+    are caged, the second may let the glyph out.  (name, shape, robots, r)."""
+    from corral import examples
+
+    out = []
+    for ch in GLYPHS[:2] if quick else GLYPHS:
+        A = as_shape(examples.glyph(ch))
+        W = width(A.exterior).value
+        for r in (0.05, 0.1):
+            ring = shapely.Polygon(A.exterior).buffer(r + 0.3 * W).exterior
+            for ratio in (0.9, 1.3):
+                n = max(3, int(np.ceil(ring.length / (ratio * (W + 2 * r)))))
+                P = shapely.get_coordinates(shapely.line_interpolate_point(
+                    ring, np.arange(n) / n, normalized=True))
+                out.append((f"glyph {ch} n={n} r={r:g} gap {ratio:.1f}", A, P, r))
     return out
 
 
@@ -213,6 +242,7 @@ def main(argv=None):
         print(f"OMPL / corral on escapes: median {statistics.median(ratios):.1f}x, "
               f"min {min(ratios):.1f}x over {len(ratios)} scenes")
 
+    glyph_table(args, timeout)
     if args.no_threshold:
         return 0
     print()
@@ -245,6 +275,25 @@ def main(argv=None):
         print(f"{name:12s} {n:3d} {r:5.2f} {lo:12.4f} {ehi:13.4f} "
               f"{time.perf_counter() - t0:7.1f}", flush=True)
     return 0
+
+
+def glyph_table(args, timeout: float) -> None:
+    """verify on full-resolution glyph outlines, OMPL on the escapes."""
+    print()
+    print("Full-resolution glyph outlines (robots along the grown outline)")
+    times, ratios = [], []
+    for name, A, P, r in glyph_scenes(args.quick):
+        v = verify(A, P, r, rng=args.seed)
+        times.append(v.elapsed)
+        o_txt, ratio = ompl_peer(A, P, r, v, v.elapsed, timeout)
+        if ratio is not None:
+            ratios.append(ratio)
+        ratio_txt = "" if ratio is None else f"{ratio:7.1f}"
+        print(f"{name:42s} {A.n_vertices:5d} {v.status:>8s} {v.slices:6d} {v.elapsed:9.3f} "
+              f"{o_txt:>9s} {ratio_txt:>7s}", flush=True)
+    print(f"glyph outlines: median {statistics.median(times):.3f} s, max {max(times):.3f} s"
+          + (f"; OMPL / corral on escapes: median {statistics.median(ratios):.1f}x over "
+             f"{len(ratios)} scenes" if ratios else "; no escapes"))
 
 
 def ring_status(S, W, r, n, ratio):
