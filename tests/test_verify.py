@@ -440,6 +440,23 @@ def test_a_thinned_outer_shape_lies_inside_the_true_sum(level):
     assert shapely.hausdorff_distance(E.exterior, full.exterior) <= 0.021 * sc.eps(level)
 
 
+def test_an_outer_shape_corral_does_not_accept_is_kept_as_it_is():
+    """A grown outline can come out of GEOS with a hole touching the outline at
+    a vertex: valid for GEOS, refused by corral's shapes; it is used unthinned
+    (the horse's squeeze once failed here)."""
+    from corral.errors import InvalidShapeError
+    from corral.verify import _fewer_vertices
+
+    t = np.linspace(0, 2 * np.pi, 100, endpoint=False)
+    hole = [(2.0, 0.0), (1.0, 0.3), (1.0, -0.3)]
+    g = shapely.Polygon(np.c_[2 * np.cos(t), 2 * np.sin(t)], [hole])
+    assert g.is_valid
+    with pytest.raises(InvalidShapeError):
+        as_shape(g)
+    assert _fewer_vertices(g, 0.01) is g
+    assert _fewer_vertices(shapely.Polygon(np.c_[2 * np.cos(t), 2 * np.sin(t)]), 0.01).area > 0
+
+
 def _sample_inside(G, k):
     rng = np.random.default_rng(0)
     x0, y0, x1, y1 = G.bounds

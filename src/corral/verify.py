@@ -112,7 +112,7 @@ import numpy as np
 
 from ._checks import as_bool, as_int, as_radius, as_rng, as_robots, freeze, plain_fields
 from ._geometry import close_pairs, erode_verified, geos_flags_dropped
-from .errors import InvalidParameterError
+from .errors import InvalidParameterError, InvalidShapeError
 from .shapes import TREE_EDGES, Shape, as_shape, to_frame
 from .simplify import for_pipeline
 from .tolerance import Tolerance, as_tolerance
@@ -784,7 +784,11 @@ def _fewer_vertices(geom, h: float):
     n = int(shapely.get_num_coordinates(geom))
     if n <= _FEWER_ABOVE or not h > 0 or shapely.get_type_id(geom) != 3 or geom.is_empty:
         return geom
-    thin = inner(as_shape(geom), h).shape
+    try:
+        shape = as_shape(geom)
+    except InvalidShapeError:  # valid for GEOS, not for corral (a hole touching the outline)
+        return geom
+    thin = inner(shape, h).shape
     return thin.geometry if 2 * thin.n_vertices <= n else geom
 
 
