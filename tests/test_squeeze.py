@@ -6,6 +6,7 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
+import shapely
 
 import corral
 from corral import examples
@@ -62,8 +63,10 @@ def test_every_step_captures_and_is_caged(runs, name, strategy, r):
     A, P, _, s = _run(runs, name, strategy, r)
     assert s.robots.shape == (s.steps, len(P), 2) and s.steps >= 7
     np.testing.assert_array_equal(s.robots[0], P)
-    for X in s.robots:
-        assert corral.check_capture(A, X, r), X
+    assert s.certifier.shape == (s.steps,) and s.certifier[0] == 0
+    for X, k in zip(s.robots, s.certifier):
+        assert corral.check_capture(A, X, r, subset=s.subsets[k]), X
+        assert corral.as_shape(A).geometry.covers(shapely.Polygon(s.subsets[k]))
     assert s.caged.all()
     assert corral.verify(A, s.robots[0], r).caged and corral.verify(A, s.robots[-1], r).caged
 
@@ -75,7 +78,7 @@ def test_midpoints_capture_and_nothing_overlaps(runs, name, strategy, r):
     for k in range(s.steps - 1):
         for u in (0.25, 0.5, 0.75):
             X = (1 - u) * s.robots[k] + u * s.robots[k + 1]
-            assert corral.check_capture(A, X, r)
+            assert corral.check_capture(A, X, r, subset=s.subsets[s.certifier[k + 1]])
             assert (shape.signed_distance(X) >= r - 1e-12).all()
             d = np.hypot(*(X[:, None] - X[None]).transpose(2, 0, 1))
             assert (d[np.triu_indices(len(X), 1)] >= 2 * r - 1e-12).all()
@@ -227,3 +230,19 @@ def test_bad_robots_and_radius(square):
         squeeze(square, [1.0, 2.0], R_SQUARE)
     with pytest.raises(corral.InvalidParameterError, match="radius must be a number >= 0"):
         squeeze(square, [[1.3, 0.5], [0.5, 1.3], [-0.3, 0.5], [0.5, -0.3]], True)
+
+
+def test_robots_pressing_on_the_subset_are_certified_through_its_erosion():
+    """Eight robots round a square close in on it: near contact the robots at the
+    edges press on ``B`` (the square itself) and fail its surrounding rule;
+    through ``B`` eroded by a few per cent of its width every step is certified,
+    all eight robots touch and the square is held (through ``B`` alone they
+    stopped 0.04-0.08 short, free play 0.1 and 21 degrees)."""
+    square = [[-1, -1], [1, -1], [1, 1], [-1, 1]]
+    a = np.linspace(0, 2 * np.pi, 8, endpoint=False)
+    s = squeeze(square, 1.9 * np.c_[np.cos(a), np.sin(a)], 0.1)
+    assert s.reason == "held" and s.contacts == 8
+    assert s.certifier.max() >= 1  # an erosion certified the last steps
+    for X, k in zip(s.robots, s.certifier):
+        assert corral.check_capture(square, X, 0.1, subset=s.subsets[k])
+    assert corral.verify(square, s.robots[-1], 0.1).caged

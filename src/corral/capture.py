@@ -82,6 +82,7 @@ __all__ = [
     "as_robots",
     "check_capture",
     "check_capture_batch",
+    "eroded_subsets",
     "judged_shape",
     "resolve_subset",
 ]
@@ -219,6 +220,40 @@ def _angular_order(P: np.ndarray) -> np.ndarray:
     """Robot indices sorted by angle around their centroid (CCW)."""
     d = P - P.mean(axis=0)
     return np.argsort(np.arctan2(d[:, 1], d[:, 0]), kind="stable")
+
+
+#: The erosions of a convex subset ``B`` (fractions of its width) that
+#: :func:`eroded_subsets` adds.  A robot pressing on ``B`` fails the
+#: surrounding rule for ``B`` itself (the smooth boundary of ``B + D(r)``
+#: cannot sit in a corner of a convex cycle), but it passes for ``B`` shrunk
+#: by ``delta`` when the gaps leave room for a width ``W - 2 delta``: any
+#: convex subset of the object will do (Lemma 3).
+EROSIONS = (0.01, 0.03, 0.1)
+
+
+def eroded_subsets(shape, subset=None, fractions=EROSIONS) -> tuple[np.ndarray, ...]:
+    """``B`` (:func:`resolve_subset`) and its erosions by ``fractions`` of its width.
+
+    Each is a convex subset of the object, so each may stand in for ``B`` in
+    the capture condition (Lemma 3); those that vanish are left out.
+
+    Examples
+    --------
+    >>> B, *rest = eroded_subsets([[0, 0], [2, 0], [2, 2], [0, 2]])
+    >>> len(rest), rest[0].min(0).round(3).tolist(), rest[0].max(0).round(3).tolist()
+    (3, [0.02, 0.02], [1.98, 1.98])
+    """
+    import shapely
+
+    A = as_shape(shape)
+    B = resolve_subset(A, subset)
+    W = float(width(B).value)
+    out = [B]
+    for f in fractions:
+        g = shapely.Polygon(B).buffer(-f * W, join_style="mitre")
+        if not g.is_empty and g.geom_type == "Polygon":
+            out.append(resolve_subset(A, np.asarray(g.exterior.coords, float)[:-1]))
+    return tuple(out)
 
 
 def resolve_subset(shape: Shape, subset) -> np.ndarray:

@@ -99,14 +99,14 @@ import numpy as np
 
 from ._checks import as_bool, as_int, as_nonnegative, as_positive, as_rng, freeze, plain_fields
 from ._geometry import clear_flags, geos_flags_dropped, nearest_on_polygon, signed_area
-from .capture import check_capture_batch, resolve_subset
+from .capture import check_capture_batch, eroded_subsets
 from .errors import InvalidParameterError, MissingDependencyError
 from .shapes import as_pose, to_frame, transform_points
 from .subsets import convex_pieces
 from .tolerance import as_tolerance
 from .verify import verify
 
-__all__ = ["EROSIONS", "GRAVITY", "OUTCOMES", "CageController", "Execution", "ProofCache",
+__all__ = ["GRAVITY", "OUTCOMES", "CageController", "Execution", "ProofCache",
            "goal_squeeze", "simulate"]
 
 #: Every value of :attr:`Execution.reason`, see the module's Outcomes.
@@ -119,14 +119,6 @@ GRAVITY = 9.81
 #: from the observed pose to the nominal one, finer near 0 (the largest that
 #: captures wins; 0 keeps the robots in the ICDs of the observed pose).
 LEADS = tuple(float(v) for v in 16.0 * (np.arange(64, -1, -1) / 64.0) ** 2)
-
-#: Erosions of the plan's convex subset ``B`` (as fractions of its width) that
-#: a :class:`CageController` also judges with.  A robot pressing on ``B``
-#: fails the surrounding rule for ``B`` itself (the smooth boundary of
-#: ``B + D(r)`` cannot sit in a corner of a convex cycle), but it passes for
-#: ``B`` shrunk by ``delta`` when the gaps leave room for a width
-#: ``W - 2 delta``: any convex subset of the object will do (Lemma 3).
-EROSIONS = (0.01, 0.03, 0.1)
 
 #: The smoothing gain :func:`simulate` gives a feedback controller under
 #: sensing noise (the finish's estimate has 0.4 times the noise).
@@ -342,7 +334,7 @@ class CageController:
     into the object.  The robots thus reach at most ``push`` into the
     object and push it.  Capture is judged by the capture condition
     (:func:`corral.check_capture_batch`, radii ``radius - margin``) with the
-    plan's subset ``B`` or one of its erosions (:data:`EROSIONS`), a robot
+    plan's subset ``B`` or one of its erosions (:data:`corral.capture.EROSIONS`), a robot
     that would reach into the object pushed back onto its boundary for the
     check, so the certified formation is the one the robots take when they
     push.  ``lambda = 1`` is the plan itself; ``lambda = 0`` keeps every
@@ -441,7 +433,7 @@ class CageController:
         self.outline = np.asarray(plan.shape.exterior)
         self.solid = plan.shape.filled.geometry
         self.tolerance = as_tolerance(plan.tolerance)
-        self.subsets = _eroded(plan.shape, plan.subset)
+        self.subsets = eroded_subsets(plan.shape, plan.subset)
         c = plan.shape.geometry.centroid
         self.center = np.array([c.x, c.y])  # the object turns about its centroid
         self.push = (0.1 * float(plan.speed) if push is None  # a 20 Hz step at twice its speed
@@ -955,22 +947,6 @@ def _as_smoothing(value) -> float:
     return float(a)
 
 
-def _eroded(shape, subset) -> tuple[np.ndarray, ...]:
-    """The plan's convex subset ``B`` and its erosions by :data:`EROSIONS` of its width."""
-    import shapely
-
-    from .width import width
-
-    B = resolve_subset(shape, subset)
-    W = float(width(B).value)
-    out = [B]
-    for f in EROSIONS:
-        g = shapely.Polygon(B).buffer(-f * W, join_style="mitre")
-        if not g.is_empty and g.geom_type == "Polygon":
-            out.append(resolve_subset(shape, np.asarray(g.exterior.coords, float)[:-1]))
-    return tuple(out)
-
-
 def _as_range(value, name: str) -> tuple[float, float]:
     """A number ``v`` as ``(v, v)``, or a pair ``(lo, hi)`` with ``0 <= lo <= hi``."""
     if isinstance(value, (tuple, list)):
@@ -1384,8 +1360,8 @@ class _Run:
 
 def goal_squeeze(plan, **options):
     """The closing cage at the goal of ``plan``: :func:`corral.squeeze` of its last
-    robots in the goal's frame (robot radius and speed of the plan; ``options``
-    go to :func:`corral.squeeze`).
+    robots in the goal's frame (robot radius, speed and convex subset of the
+    plan; ``options`` go to :func:`corral.squeeze`).
 
     Examples
     --------
@@ -1395,8 +1371,8 @@ def goal_squeeze(plan, **options):
     >>> plan = plan_transport(sq, (3.0, 0.0, 0.0), 0.1,
     ...                       discs=(1.9 * np.c_[np.cos(a), np.sin(a)], np.full(8, 0.2)))
     >>> closing = goal_squeeze(plan)
-    >>> closing.reason, closing.robots.shape[1:]
-    ('caged', (8, 2))
+    >>> closing.reason, closing.robots.shape[1:], closing.contacts
+    ('held', (8, 2), 8)
     """
     from .squeeze import squeeze
 
@@ -1404,6 +1380,7 @@ def goal_squeeze(plan, **options):
     goal = as_pose(plan.goal)
     local = to_frame(np.asarray(plan.robots_at(plan.duration), float), goal)
     options.setdefault("speed", float(plan.speed))
+    options.setdefault("subset", plan.subset)
     return squeeze(plan.shape, local, float(plan.radius), **options)
 
 

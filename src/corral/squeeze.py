@@ -16,7 +16,12 @@ radii pass corral's exact test of independent capturing discs
 (:func:`corral.is_capturing`): then *every* choice of robot centers, one in
 each disc, captures the object, in particular every point of the straight
 motion (a segment lies in the disc around its midpoint).  A robot that stays
-has a disc of radius 0.  When the formation's capture rests on a subcycle of
+has a disc of radius 0.  A robot that comes to press on the convex subset
+``B`` fails the capture condition's surrounding rule for ``B`` itself, though
+the object is no less caged: then the same test runs with ``B`` eroded by 1,
+3 or 10 % of its width, a smaller convex subset of the object, which serves
+as well (Lemma 3); :attr:`Squeeze.certifier` records which subset certified
+each step.  When the formation's capture rests on a subcycle of
 its robots (:attr:`corral.CaptureResult.cycle`: the robots of a non-convex
 cycle on its convex hull), only that subcycle goes through the disc test and
 the other robots are extra obstacles: they cannot free the object, and they
@@ -59,7 +64,7 @@ import numpy as np
 
 from ._checks import as_int, as_positive, as_radius, as_robots, freeze, plain_fields
 from ._geometry import nearest_on_polygon
-from .capture import check_capture
+from .capture import check_capture, eroded_subsets
 from .discs import is_capturing
 from .errors import InfeasibleError, InvalidParameterError
 from .shapes import Shape, as_shape
@@ -122,6 +127,14 @@ class Squeeze:
         Robots whose clearance is at most this count as touching: the disc
         test keeps a slack of ``Tolerance.disc_slack`` (relative to the
         object's size plus ``2r``), so robots stop a hair short of contact.
+    subsets : tuple of (k, 2) float arrays
+        The convex subsets the steps were certified through: ``B`` first,
+        then its erosions (:func:`corral.capture.eroded_subsets`).
+    certifier : (S,) int array
+        Per formation, the index into :attr:`subsets` of the subset whose
+        capture condition certified it and the move into it (0 for the
+        given formation): ``check_capture(shape, robots[k], radius,
+        subset=subsets[certifier[k]])`` holds.
     """
 
     robots: np.ndarray
@@ -135,6 +148,8 @@ class Squeeze:
     speed: float
     radius: float
     touch: float
+    subsets: tuple = field(repr=False)
+    certifier: np.ndarray = field(repr=False)
     times: np.ndarray = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -234,39 +249,48 @@ def _closest_approach(P: np.ndarray, Q: np.ndarray) -> np.ndarray:
 class _Stepper:
     """Certifies straight moves of a formation (see the module docstring)."""
 
-    def __init__(self, A: Shape, r: float, cycle: np.ndarray, tol: Tolerance, scale: float):
+    def __init__(self, A: Shape, r: float, cycle: np.ndarray, tol: Tolerance, scale: float,
+                 subsets: tuple):
         self.A, self.r, self.cycle, self.tol, self.scale = A, r, cycle, tol, scale
+        self.subsets = subsets
 
-    def safe(self, P: np.ndarray, Q: np.ndarray) -> bool:
-        """Whether every configuration of the straight motion P -> Q captures
-        and keeps the robots off the object and each other."""
+    def safe(self, P: np.ndarray, Q: np.ndarray) -> int:
+        """The index of the first of :attr:`subsets` through which every
+        configuration of the straight motion P -> Q captures, the robots kept
+        off the object and each other; -1 when none does."""
         tol, r = self.tol, self.r
         if not tol.at_least(_closest_approach(P, Q), 2 * r, self.scale).all():
-            return False
+            return -1
         if not tol.at_least(_clearance(self.A, Q, r), 0.0, self.scale).all():
-            return False
+            return -1
         c = self.cycle
         centers = 0.5 * (P[c] + Q[c])
         rho = 0.5 * np.hypot(*(Q[c] - P[c]).T) * (1 + _DISC_GROWTH) + _DISC_PAD * self.scale
         rho[(Q[c] == P[c]).all(axis=1)] = 0.0
-        return bool(is_capturing(self.A, centers, rho, r, tolerance=tol)
-                    and check_capture(self.A, Q, r, tolerance=tol))
+        for k, sub in enumerate(self.subsets):
+            if (is_capturing(self.A, centers, rho, r, subset=sub, tolerance=tol)
+                    and check_capture(self.A, Q, r, subset=sub, tolerance=tol)):
+                return k
+        return -1
 
     def step(self, P: np.ndarray, want: np.ndarray, halvings: int, stuck: np.ndarray):
         """The largest certified move toward ``want`` (n, 2): all robots at a
         halved share, else robot by robot; marks robots that cannot move at
-        all in ``stuck``.  None when nothing moves."""
+        all in ``stuck``.  ``(Q, k)`` with the index of the certifying subset,
+        None when nothing moves."""
         share = 1.0
         for _ in range(halvings + 1):
             Q = P + share * np.where(stuck[:, None], 0.0, want - P)
-            if self.safe(P, Q):
-                return Q
+            k = self.safe(P, Q)
+            if k >= 0:
+                return Q, k
             share *= 0.5
         for i in np.flatnonzero(~stuck):
             Q = P.copy()
             Q[i] = want[i]
-            if self.safe(P, Q):
-                return Q
+            k = self.safe(P, Q)
+            if k >= 0:
+                return Q, k
             stuck[i] = True
         return None
 
@@ -321,9 +345,9 @@ def _as_target(target) -> np.ndarray:
     return t
 
 
-def _start(A: Shape, P: np.ndarray, r: float, tol: Tolerance) -> np.ndarray:
-    """The capture cycle of the start formation; InfeasibleError if none."""
-    res = check_capture(A, P, r, tolerance=tol)
+def _start(A: Shape, P: np.ndarray, r: float, B: np.ndarray, tol: Tolerance) -> np.ndarray:
+    """The capture cycle of the start formation (through ``B``); InfeasibleError if none."""
+    res = check_capture(A, P, r, subset=B, tolerance=tol)
     if not res:
         raise InfeasibleError(
             f"formation_robots do not capture the object ({res.reason}: {res.detail})")
@@ -331,25 +355,27 @@ def _start(A: Shape, P: np.ndarray, r: float, tol: Tolerance) -> np.ndarray:
 
 
 def _run(A: Shape, P: np.ndarray, r: float, steps: int, stepper: _Stepper,
-         stop: float) -> list:
-    """The certified formations, from P until every robot touches or is stuck."""
+         stop: float) -> tuple[list, list]:
+    """The certified formations, from P until every robot touches or is stuck,
+    and the index of the subset that certified each (0 for P itself)."""
     c0 = np.maximum(_clearance(A, P, r) - stop, 0.0)
     length = c0 / steps
     stuck = np.zeros(len(P), dtype=bool)
-    path = [P]
+    path, by = [P], [0]
     for _ in range(_STEP_BUDGET * steps):
         stuck |= _clearance(A, path[-1], r) <= _TOUCH * stop
         if stuck.all():
             break
         want = _inward(A, path[-1], r, length, stop)
-        Q = stepper.step(path[-1], want, halvings=3, stuck=stuck)
-        if Q is None:
+        got = stepper.step(path[-1], want, halvings=3, stuck=stuck)
+        if got is None:
             break
-        path.append(Q)
-    return path
+        path.append(got[0])
+        by.append(got[1])
+    return path, by
 
 
-def squeeze(shape, formation_robots, radius, *, steps: int = 8, tolerance=None,
+def squeeze(shape, formation_robots, radius, *, steps: int = 8, subset=None, tolerance=None,
             target=(0.02, math.radians(2)), speed: float = 1.0,
             resolution: int = 32, max_resolution: int = 8192,
             max_slices: int = 6000) -> Squeeze:
@@ -367,6 +393,11 @@ def squeeze(shape, formation_robots, radius, *, steps: int = 8, tolerance=None,
     steps : int
         Each robot covers its clearance in this many equal moves (more
         when moves have to be halved, at most ``4 * steps`` in all).
+    subset : (k, 2) array_like, optional
+        The convex subset ``B`` the formation captures through (default as
+        in :func:`corral.check_capture`); its erosions
+        (:func:`corral.capture.eroded_subsets`) certify the moves that ``B``
+        itself cannot, robots pressing on ``B``.
     tolerance : Tolerance or float, optional
         The margins of every capture and disc test.
     target : (2,) array_like
@@ -419,11 +450,13 @@ def squeeze(shape, formation_robots, radius, *, steps: int = 8, tolerance=None,
     max_resolution = as_int(max_resolution, "max_resolution", low=resolution)
     max_slices = as_int(max_slices, "max_slices", low=1)
     size = _diameter(A)
-    cycle = _start(A, P, r, tol)
+    subsets = eroded_subsets(A, subset)
+    cycle = _start(A, P, r, subsets[0], tol)
     scale = size + 2 * r
-    stepper = _Stepper(A, r, cycle, tol, scale)
+    stepper = _Stepper(A, r, cycle, tol, scale, subsets)
     stop = _STOP * tol.disc_slack * scale
-    R = np.stack(_run(A, P, r, steps, stepper, stop))
+    path, by = _run(A, P, r, steps, stepper, stop)
+    R = np.stack(path)
     goal = tgt * np.array([size, 1.0])
     plays = [_free_play(A, X, r, resolution, max_slices) for X in R]
     plays[-1] = _final_play(A, R[-1], r, plays[-1], goal, resolution, max_resolution, max_slices)
@@ -433,7 +466,7 @@ def squeeze(shape, formation_robots, radius, *, steps: int = 8, tolerance=None,
     reason, detail = _verdict(R, free, clear, goal, _TOUCH * stop)
     return Squeeze(robots=R, free_play=free, caged=caged, clearance=clear, reason=reason,
                    detail=detail, target=goal, size=size, speed=speed, radius=r,
-                   touch=_TOUCH * stop)
+                   touch=_TOUCH * stop, subsets=subsets, certifier=np.array(by, np.int64))
 
 
 def _verdict(R, free, clear, goal, touch) -> tuple[str, str]:
