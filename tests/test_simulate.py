@@ -321,6 +321,32 @@ def test_proof_cache_covers_by_containment():
     assert verify(SQUARE, X, 0.05) and verify(SQUARE, moved, 0.1)
 
 
+#: Robots round the L bracket (object frame) pushing it during a feedback run of
+#: the free-space plan: robot 5 presses on the convex subset's corner.
+PUSHING = [[3.515, 0.72], [2.983, 1.857], [1.85, 2.399], [0.632, 2.1], [-0.099, 1.073],
+           [0.02, -0.18], [0.911, -1.066], [2.159, -1.192], [3.204, -0.496]]
+
+
+def test_a_robot_pressing_on_the_subset_is_certified_by_a_deeper_erosion(l_plans):
+    """B and the fixed erosions fail (robot 5 presses on B), B eroded by the depth
+    the bisection finds passes, and the verifier agrees that the robots cage."""
+    from corral import check_capture, verify
+
+    plan, _ = l_plans[0]
+    ctl = CageController(plan, margin=0.01)
+    local = np.array(PUSHING)
+    fixed = [check_capture(plan.shape, local, ctl.radius, subset=b).reason for b in ctl.subsets]
+    assert fixed[0] == "not-surrounding" and "captured" not in fixed
+    assert ctl.by_erosion(local)
+    assert ctl.captures(local, (0.0, 0.0, 0.0)) and len(ctl.cache) == 0  # no proof asked
+    assert verify(plan.shape, local, ctl.radius)
+    # robots spread 30 % farther apart: the gaps are too wide for B, so for any erosion
+    wide = 1.3 * (local - local.mean(0)) + local.mean(0)
+    assert check_capture(plan.shape, wide, ctl.radius, subset=plan.subset).reason == \
+        "gap-too-wide"
+    assert not ctl.by_erosion(wide)
+
+
 def test_the_finish_brings_the_cage_to_the_object_without_jumps(l_plans):
     """The plan leaves the object turned in its loose last cage: the finish brings
     the cage to the object first, no target faster than ``push`` a control step

@@ -36,9 +36,10 @@ cage on it: it places the plan's robot formation at a *cage pose* on the
 line from the observed pose toward the plan's nominal one (and beyond it, up
 to 16 times the way), as far as the robots still capture the object at its
 observed pose -- by the capture condition (:func:`corral.check_capture_batch`,
-with the plan's subset or an erosion of it), a cached proof, or a new proof
-of :func:`corral.verify` for the pushing formations the condition cannot
-judge (a robot pressing on a flat side of the subset) -- and no robot
+with the plan's subset or an erosion of it: those of
+:data:`corral.capture.EROSIONS`, then the depth a pushing robot needs, found
+by bisection), a cached proof, or a new proof of :func:`corral.verify` for
+the pushing formations the condition cannot judge at all -- and no robot
 reaches deeper than one control step's reach into the object.  Robots that
 would reach into the object are pushed back onto its boundary for the
 check, so the certified formation is the one the robots take when they
@@ -99,7 +100,7 @@ import numpy as np
 
 from ._checks import as_bool, as_int, as_nonnegative, as_positive, as_rng, freeze, plain_fields
 from ._geometry import clear_flags, geos_flags_dropped, nearest_on_polygon, signed_area
-from .capture import check_capture_batch, eroded_subsets
+from .capture import check_capture, check_capture_batch, eroded_subsets
 from .errors import InvalidParameterError, MissingDependencyError
 from .shapes import as_pose, to_frame, transform_points
 from .subsets import convex_pieces
@@ -133,6 +134,10 @@ STALL = 8
 #: a step, which the robots follow at their top speed: the rest is left to
 #: the closing or the carrying).
 TRACK = 0.5
+
+#: Bisection steps of :meth:`CageController.by_erosion`, the erosion of ``B``
+#: sought between 0 and the largest the gaps allow.
+ERODE_STEPS = 8
 
 _OBJECT, _ROBOT, _OBSTACLE = 1, 2, 3  # collision types
 _SLOP = 1e-3          # the engine's collision slop, as a fraction of the object's size
@@ -334,10 +339,10 @@ class CageController:
     into the object.  The robots thus reach at most ``push`` into the
     object and push it.  Capture is judged by the capture condition
     (:func:`corral.check_capture_batch`, radii ``radius - margin``) with the
-    plan's subset ``B`` or one of its erosions (:data:`corral.capture.EROSIONS`), a robot
-    that would reach into the object pushed back onto its boundary for the
-    check, so the certified formation is the one the robots take when they
-    push.  ``lambda = 1`` is the plan itself; ``lambda = 0`` keeps every
+    plan's subset ``B`` or one of its erosions (:data:`corral.capture.EROSIONS`,
+    then :meth:`by_erosion`), a robot that would reach into the object pushed
+    back onto its boundary for the check, so the certified formation is the
+    one the robots take when they push.  ``lambda = 1`` is the plan itself; ``lambda = 0`` keeps every
     robot in its ICD of the observed pose, which captures by the ICD
     property.
 
@@ -434,6 +439,7 @@ class CageController:
         self.solid = plan.shape.filled.geometry
         self.tolerance = as_tolerance(plan.tolerance)
         self.subsets = eroded_subsets(plan.shape, plan.subset)
+        self._width = None  # B's width, measured when first needed
         c = plan.shape.geometry.centroid
         self.center = np.array([c.x, c.y])  # the object turns about its centroid
         self.push = (0.1 * float(plan.speed) if push is None  # a 20 Hz step at twice its speed
@@ -738,10 +744,52 @@ class CageController:
         if 0 <= i <= enough:
             return i
         for j in self._worth_proving(near, i):  # candidates beyond the certified, best first
+            if self.by_erosion(local[j]):
+                return j
             self.proved += 1
             if self._proves(local[j]):
                 return j
         return i
+
+    def by_erosion(self, local: np.ndarray) -> bool:
+        """Whether the capture condition certifies robots ``local`` (n, 2; object
+        frame, in cycle order) with ``B`` eroded by some ``delta`` (Lemma 3: any
+        convex subset will do), found by bisection in :data:`ERODE_STEPS` steps.
+
+        A robot pressing on ``B`` fails the surrounding rule for ``B`` and passes
+        for ``B`` eroded by about its depth, while the gaps must stay below the
+        eroded width plus ``2 r``: a wide gap says ``delta`` is too large, a
+        robot on the wrong side of a gap line that it is too small.  The
+        search starts below ``(W + 2 r - g) / 2`` for the largest gap ``g``
+        (erosion by ``delta`` takes at least ``2 delta`` off the width).
+        """
+        B = self.subsets[0]
+        W = self._width if self._width is not None else self._measure_width(B)
+        gap = float(np.hypot(*(np.roll(local, -1, 0) - local).T).max())
+        lo, hi = 0.0, (W + 2 * self.radius - gap) / (2 * W)
+        for _ in range(ERODE_STEPS if hi > 0 else 0):
+            f = 0.5 * (lo + hi)
+            sub = eroded_subsets(self.plan.shape, B, (f,))[1:]
+            if not sub:  # B vanished
+                hi = f
+                continue
+            got = check_capture(self.plan.shape, local, self.radius, subset=sub[0],
+                                tolerance=self.tolerance, order="given")
+            if got:
+                return True
+            if got.reason == "gap-too-wide":
+                hi = f
+            elif got.reason == "not-surrounding":
+                lo = f
+            else:  # erosion does not help
+                return False
+        return False
+
+    def _measure_width(self, B: np.ndarray) -> float:
+        from .width import width
+
+        self._width = float(width(B).value)
+        return self._width
 
     def step(self, observed_pose, period: float) -> np.ndarray:
         """Robot targets (n, 2) for the control period ahead, on the controller's clock.
@@ -878,7 +926,7 @@ class CageController:
         if not depth.max() <= self.margin:
             return False
         return bool(self.cache.covers(local[None], self.radius)[0]) \
-            or self._proves(local, exact=True)
+            or self.by_erosion(local) or self._proves(local, exact=True)
 
     def _captures_with_walls(self, local: np.ndarray, pose: np.ndarray) -> bool:
         """:meth:`captures` for a cage closed by walls: the robots (object frame)
