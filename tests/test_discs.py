@@ -390,6 +390,24 @@ def test_implied_rows_are_implied(seed, which):
         assert discs_module._feasible(pruned, rho) == discs_module._feasible(full, rho)
 
 
+@settings(max_examples=30, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), which=st.sampled_from(["L", "hexagon", "64-gon"]),
+       k=st.integers(2, 12))
+def test_many_center_sets_in_one_pass_allow_what_each_allows_alone(seed, which, k):
+    # _looks stacks k cycles into one pass over the rules (the search's
+    # gradients and scans): each cycle's allowances must be those of _look
+    # bit for bit, robots-apart rows never pairing robots of two cycles
+    shape = {"L": ex.l_shape(), "hexagon": ex.regular_polygon(6),
+             "64-gon": ex.regular_polygon(64)}[which]
+    g = np.random.default_rng(seed)
+    n = int(g.integers(6, 13))
+    F, P = _frame_and_robots(shape, 0.1, n)
+    Cs = np.stack([_wobbled(P, 0.3 * F.D, seed + s) for s in range(k)])
+    Cs[0] = Cs[1]  # two cycles on the same spot: their robots overlap each other's
+    for one, many in zip([discs_module._look(F, C) for C in Cs], discs_module._looks(F, Cs)):
+        assert np.array_equal(one.allow, many.allow) and one.t == many.t
+
+
 def test_windows_read_the_same_rows_as_all_vertices():
     # a 1024-gon: rows from windows of B's vertices near each gap line (found by
     # edge-normal angles) against rows from every vertex

@@ -141,6 +141,7 @@ References
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
@@ -493,12 +494,12 @@ class _Constraints(NamedTuple):
     two_gaps: np.ndarray  # (k,) the gaps with option II rows, sorted
 
 
-def _common_rows(F: _Frame, C, g, nxt, prv):
+def _common_rows(F: _Frame, C, g, nxt, prv, j, p, block):
     """Rules b, c, d and o (module docstring), and the upper bound ``U`` (n,)
-    they put on each radius (for ``rho >= 0``)."""
+    they put on each radius (for ``rho >= 0``); ``j``, ``p`` index each
+    robot's successor and predecessor, ``block`` its cycle (:func:`_cycles`)."""
     n, r, m, D = len(C), F.r, F.m, F.D
     i = np.arange(n)
-    j, p = _shift(i, 1), _shift(i, -1)
     gap_b = D - g - m
     # d. C[i] right of prv -> nxt; where it is not, the row cannot hold (b < 0)
     # but its allowance still tells the search how far off it is
@@ -517,19 +518,25 @@ def _common_rows(F: _Frame, C, g, nxt, prv):
             _rows([p, i, j], [np.maximum(h / L + np.abs(1 - t), 0.0), 1.0,
                               np.maximum(h / L + np.abs(t), 0.0)], conv_b)]
     if r > 0:
-        apart = _apart_rows(C, U, F)
+        apart = _apart_rows(C, U, F, block)
         if apart is not None:
             rows.append(apart)
     return _Rows.join(rows), U
 
 
-def _apart_rows(C, U, F: _Frame) -> _Rows | None:
+def _apart_rows(C, U, F: _Frame, block=None) -> _Rows | None:
     """Rule o: ``rho_i + rho_j <= |c_i - c_j| - 2r`` (and the contact hair)
-    for every pair the bounds ``U`` leave room to bind, or None."""
+    for every pair the bounds ``U`` leave room to bind, or None; only pairs
+    of one cycle when ``block`` (n,) says which cycle each robot is in.  (A
+    reach from the largest bound of all cycles finds every pair that one
+    cycle's bounds let bind, and the bounds drop the others.)"""
     contact = F.tol.disc_contact * F.D
     u = min(float(U.max(initial=0.0)), F.D)
     reach = 2 * F.r + contact + 2 * u * (1 + _REACH_GROWTH) + _REACH_ROUNDING * F.D
     pi_, pj_, dij = close_pairs(C, reach)
+    if block is not None:
+        same = block[pi_] == block[pj_]
+        pi_, pj_, dij = pi_[same], pj_[same], dij[same]
     b = dij - 2 * F.r - contact
     keep = _binds(U[pi_] + U[pj_], b)
     if not keep.any():
@@ -543,14 +550,12 @@ def _binds(most, b):
     return ~(most * (1 + _IMPLIED) <= b)
 
 
-def _option_one(F: _Frame, C, d, lam, g, U, S):
+def _option_one(F: _Frame, C, d, lam, g, U, S, j):
     """Rule e, option I: every vertex of ``B`` left of every gap line by more
     than ``r``, only the rows the bounds do not imply.  Returns the rows,
     their gaps, the gaps that need option II (option I cannot hold or has
-    rows)."""
+    rows).  ``j`` indexes each robot's successor."""
     B, r, m = F.B, F.r, F.m
-    n = len(C)
-    j = _shift(np.arange(n), 1)
     # the largest rho_i, rho_j the bounds allow, and their largest sum
     Ui, Uj = U, U[j]
     x1 = np.minimum(Ui, S)
@@ -600,13 +605,12 @@ def _nearest(P, V, cyclic: bool):
     return q[np.arange(len(P)), k]
 
 
-def _option_two(F: _Frame, C, nxt, d, lam, g, gaps, bis):
+def _option_two(F: _Frame, C, nxt, d, lam, g, gaps, bis, j):
     """Rule e, option II for the given gaps, with the pair of candidate
     normals whose rows allow the largest common radius: eight rows per gap
     (gap-major).  The candidates at each disc: toward the nearest point of
-    ``B`` and the bisector."""
+    ``B`` and the bisector.  ``j`` indexes each robot's successor."""
     B, r, m, D = F.B, F.r, F.m, F.D
-    j = _shift(np.arange(len(C)), 1)
     Cs, Ns, ds, ls, gs = C[gaps], nxt[gaps], d[gaps], lam[gaps], g[gaps]
     k = np.arange(len(gaps))
     # the nearest points lie among the vertices near the line and near both discs
@@ -669,20 +673,37 @@ def _option_two(F: _Frame, C, nxt, d, lam, g, gaps, bis):
     return _rows([ii, j[ii]], [ci.ravel(), cj.ravel()], bnd.ravel())
 
 
-def _constraints(F: _Frame, C: np.ndarray) -> _Constraints:
-    """The rows of every rule for centers C (n, 2) CCW, in the frame ``F``."""
-    n = len(C)
-    i = np.arange(n)
-    j, p = _shift(i, 1), _shift(i, -1)
+@functools.lru_cache(maxsize=64)
+def _cycles(k: int, n: int):
+    """Successor and predecessor indices of ``k`` cycles of ``n`` robots stored
+    one after the other, and each robot's cycle: (k n,) each (read-only,
+    shared between calls)."""
+    i = np.arange(k * n)
+    block, at = np.divmod(i, n)
+    out = block * n + (at + 1) % n, block * n + (at - 1) % n, block
+    for a in out:
+        a.flags.writeable = False
+    return out
+
+
+def _constraints(F: _Frame, C: np.ndarray, cycles=None) -> _Constraints:
+    """The rows of every rule for centers C (n, 2) CCW, in the frame ``F``;
+    with ``cycles`` (:func:`_cycles`), C holds several cycles one after the
+    other and the rows of each involve its own robots only."""
+    if cycles is None:
+        cycles = _cycles(1, len(C))
+    j, p, block = cycles
     nxt, prv = C[j], C[p]
     e = nxt - C
     g = np.hypot(e[:, 0], e[:, 1])
     d = e / np.maximum(g, _TINY)[:, None]
     lam = -_right(d)  # toward the inner side
-    common, U = _common_rows(F, C, g, nxt, prv)
-    one, one_owner, needs_two = _option_one(F, C, d, lam, g, U, np.maximum(F.D - g - F.m, 0.0))
+    common, U = _common_rows(F, C, g, nxt, prv, j, p, block if block[-1] > 0 else None)
+    one, one_owner, needs_two = _option_one(F, C, d, lam, g, U, np.maximum(F.D - g - F.m, 0.0),
+                                            j)
     gaps = np.flatnonzero(needs_two)
-    two = (_option_two(F, C, nxt, d, lam, g, gaps, _bisectors(C)) if len(gaps)
+    bis = _unit(_right(_unit(C - prv)) + _right(d))  # the outer bisectors (_bisectors)
+    two = (_option_two(F, C, nxt, d, lam, g, gaps, bis, j) if len(gaps)
            else _rows([], [], np.zeros(0)))
     return _Constraints(common=common, one=one, one_owner=one_owner, two=two, two_gaps=gaps)
 
@@ -756,6 +777,19 @@ def _look(F: _Frame, C: np.ndarray) -> _Look:
     return _Look(C, E, float(E.min()))
 
 
+def _looks(F: _Frame, Cs: np.ndarray) -> list[_Look]:
+    """:func:`_look` of each of the center sets Cs (k, n, 2), in one pass over
+    the rules (the same allowances, a k-th of the calls)."""
+    k, n = Cs.shape[:2]
+    if k == 1:
+        return [_look(F, Cs[0])]
+    C = np.ascontiguousarray(Cs.reshape(k * n, 2))
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        E = _allowances(_constraints(F, C, _cycles(k, n)), k * n)
+    E = np.where(np.isnan(E), -np.inf, E).reshape(5, k, n).transpose(1, 0, 2)
+    return [_Look(Cs[s], E[s], float(E[s].min())) for s in range(k)]
+
+
 def _uniform(F: _Frame, P: np.ndarray, rel: float = _UNIFORM_PRECISION) -> _Discs:
     """The paper's uniform discs: the largest common radius ``rho`` (to the
     relative precision ``rel``), each disc touching its robot from outside
@@ -816,7 +850,7 @@ def _line_search(F: _Frame, base, dirs, top: float, best: _Look, points: int,
     if not top > 0:
         return best
     grid = top * np.arange(1, points + 1) / (points + 1)
-    looks = [_look(F, base + s * dirs) for s in grid]
+    looks = _looks(F, base + grid[:, None, None] * dirs)
     k = int(np.argmax([lk.t for lk in looks]))
     if looks[k].t > best.t:
         best = looks[k]
@@ -899,19 +933,19 @@ def _gradients(F: _Frame, base: _Look, step: float):
     coordinate it depends on: (part, variable, slope) triplets, ``part``
     indexing the flattened (5, n) allowances and ``variable`` ``2 i + c``."""
     n = len(base.centers)
+    moves = [(group, c) for group in _groups(n) for c in (0, 1)]
+    Cs = np.repeat(base.centers[None], len(moves), 0)
+    for s, (group, c) in enumerate(moves):
+        Cs[s, group, c] += step
     parts, vars_, slopes = [], [], []
-    for group in _groups(n):
+    for (group, c), look in zip(moves, _looks(F, Cs)):
         who = _responsible(group, n).ravel()
-        for c in (0, 1):
-            C = base.centers.copy()
-            C[group, c] += step
-            E = _look(F, C).allow.ravel()
-            with np.errstate(invalid="ignore"):
-                slope = (E - base.allow.ravel()) / step
-            keep = (who >= 0) & np.isfinite(slope) & (slope != 0)
-            parts.append(np.flatnonzero(keep))
-            vars_.append(2 * who[keep] + c)
-            slopes.append(slope[keep])
+        with np.errstate(invalid="ignore"):
+            slope = (look.allow.ravel() - base.allow.ravel()) / step
+        keep = (who >= 0) & np.isfinite(slope) & (slope != 0)
+        parts.append(np.flatnonzero(keep))
+        vars_.append(2 * who[keep] + c)
+        slopes.append(slope[keep])
     return np.concatenate(parts), np.concatenate(vars_), np.concatenate(slopes)
 
 

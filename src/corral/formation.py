@@ -693,6 +693,9 @@ def _farthest(cv: _Curve, Dp: float):
     dd = np.arange(1, w + 1)
     hist = [pos.copy()]
     rS = np.arange(S)
+    if cv.sep > 0:  # which samples a jump may land on: not within sep of its lap's start
+        off = cv.X[None, :, :] - cv.X[starts % M][:, None, :]
+        clear = np.hypot(off[..., 0], off[..., 1]) >= cv.sep  # (S, M)
     for _ in range(M):
         rows = adm[pos % M]
         limit = end - pos
@@ -701,8 +704,7 @@ def _farthest(cv: _Curve, Dp: float):
         alive &= ~can_close
         valid = rows & (dd[None, :] < limit[:, None])
         if cv.sep > 0:
-            land = cv.X[(pos[:, None] + dd[None, :]) % M] - cv.X[starts % M][:, None, :]
-            valid &= np.hypot(land[..., 0], land[..., 1]) >= cv.sep
+            valid &= clear[rS[:, None], (pos[:, None] + dd[None, :]) % M]
         alive &= valid.any(1)
         if not alive.any():
             break
