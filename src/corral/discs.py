@@ -969,12 +969,16 @@ def _ascent_step(base: _Look, grads, radius: float, scale: float):
     row[live] = np.arange(len(live))
     use = row[part] >= 0
     # t - slope . move <= E  for every live part
-    M = sp.csr_matrix((np.r_[-slope[use], np.ones(len(live))],
-                       (np.r_[row[part[use]], np.arange(len(live))],
-                        np.r_[var[use], np.full(len(live), 2 * n)])),
-                      shape=(len(live), 2 * n + 1))
+    vals = np.r_[-slope[use], np.ones(len(live))]
+    rows_ = np.r_[row[part[use]], np.arange(len(live))]
+    cols = np.r_[var[use], np.full(len(live), 2 * n)]
     small = n <= _SIMPLEX_ROBOTS  # small programs: dense, no presolve (less overhead)
-    res = linprog(np.r_[np.zeros(2 * n), -1.0], A_ub=M.toarray() if small else M, b_ub=E[live],
+    if small:
+        M = np.zeros((len(live), 2 * n + 1))
+        np.add.at(M, (rows_, cols), vals)  # duplicates summed, as the sparse matrix does
+    else:
+        M = sp.csr_matrix((vals, (rows_, cols)), shape=(len(live), 2 * n + 1))
+    res = linprog(np.r_[np.zeros(2 * n), -1.0], A_ub=M, b_ub=E[live],
                   bounds=[(-step, step)] * (2 * n) + [(None, cap)],
                   method="highs" if small else "highs-ipm",
                   options={"presolve": False} if small else None)
