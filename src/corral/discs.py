@@ -90,7 +90,10 @@ in at most three radii with every ``a_k >= 0`` (rule d keeps a bound below
   smallest value in a trust region, and a step is kept when the true
   smallest value rises; (3) for the final centers one linear program for the
   largest sum with the smallest radius kept, pulled back toward the equal
-  radii until every row holds.  The search is deterministic.
+  radii until every row holds.  The search is deterministic.  The center
+  sets of a grid or of one round of finite differences are judged in one
+  pass over the rules, their cycles stacked (``_looks``): the same
+  allowances as one set at a time, for a fraction of the calls.
 
 Every disc set returned is checked by :func:`is_capturing`'s own test
 (shrunk by rounding hairs if needed).
