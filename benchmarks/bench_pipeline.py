@@ -40,6 +40,18 @@ them, CPU time included; before -> now, target)::
     verify, 2000 robots (bar ring)   133      -> caged 1.31 | 2.04, escapes 1.07 | 1.71   2
     corral demo (whole process)      13       -> 5.45 | 7.91                 5
 
+A later run (another benchmark on the second core), after the center search
+of maximal discs learnt to judge many center sets in one pass::
+
+    best_cage, 7 shapes, warm        2-5      -> 0.28-0.55, median 0.38      0.3
+    best_cage, cold (subset too)     2-5      -> 0.41-1.61
+    transport, square, slalom of 10  -        -> 0.73                        1
+    transport, glyph R, 3 obstacles  4.4-5.2  -> 1.46
+    transport, 4 objects x 3 scenes  5-17     -> median 0.94, max 3.17
+    maximal discs, 1000 robots       29 / 320 -> 0.58 / 0.57                 2
+    verify, 2000 robots (bar ring)   133      -> caged 1.45, escapes 1.28    2
+    corral demo (whole process)      13       -> 4.20                        5
+
 Against the code before this work in the same run (interleaved, two rounds):
 best_cage warm L 0.77 -> 0.65, horse 0.78 -> 0.55, glyph G 1.14 -> 0.64;
 the slalom 1.38 -> 1.02; the demo's pipeline 3.4 -> 2.3; verify of 1000
