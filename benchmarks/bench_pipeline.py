@@ -65,6 +65,7 @@ import resource
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -200,12 +201,12 @@ def many_robots() -> None:
 
 def demo() -> None:
     header("corral demo (a subprocess: imports, pipeline, picture, GIF)")
-    out = Path("bench-pipeline-demo")
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    w = time.perf_counter()
-    done = subprocess.run([sys.executable, "-m", "corral.cli", "demo", "--out", str(out)],
-                          capture_output=True, text=True)
-    w = time.perf_counter() - w
+    with tempfile.TemporaryDirectory() as out:
+        w = time.perf_counter()
+        done = subprocess.run([sys.executable, "-m", "corral.cli", "demo", "--out", out],
+                              capture_output=True, text=True)
+        w = time.perf_counter() - w
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     row("corral demo", cpu, w, BEFORE["corral demo"], "5",
