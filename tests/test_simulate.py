@@ -459,3 +459,31 @@ def test_the_engine_is_freed_when_simulate_returns(plan):
 
     simulate(plan, rng=0)
     assert not [o for o in gc.get_objects() if isinstance(o, (pymunk.Space, pymunk.Body))]
+
+
+@pytest.mark.parametrize("kick", [(0.3, 0.3, -0.8), (0.0, 0.0, 1.0), (0.0, 0.0, -1.2),
+                                  (0.5, 0.5, 0.6)])
+def test_no_target_jumps_when_the_object_is_kicked(l_plans, kick):
+    """The object suddenly seen turned in the cage (a kick): no cage within
+    ``push`` of the last targets captures it, and the robots used to be sent to
+    the nearest certified cage at once (0.23-1.5 here) -- in transit at their
+    own speeds they spread, and the L bracket spun on them in the slalom
+    (lapses).  Now every target moves at most ``push`` a call, the whole
+    formation the same share of its way, until a certified cage is reached."""
+    from corral.shapes import to_frame
+
+    plan = l_plans[0][0]
+    ctl = CageController(plan)
+    t = 1.0
+    for _ in range(5):  # the object as planned
+        last = ctl.targets(t, plan.pose_at(t))
+    seen = np.asarray(plan.pose_at(t), float) + kick
+    moves = []
+    for _ in range(40):
+        got = ctl.targets(t, seen)
+        moves.append(float(np.hypot(*(got - last).T).max()))
+        last = got
+    assert max(moves) <= ctl.push * (1 + 1e-9)
+    assert moves[0] == pytest.approx(ctl.push)  # it had to go farther than a step
+    local = ctl.pushed_out(to_frame(last, seen))[0]
+    assert ctl._choose(local[None], np.ones(1, bool)) == 0  # and reached a certified cage

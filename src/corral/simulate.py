@@ -53,7 +53,11 @@ so errors do not accumulate.  Three rules keep this stable:
   ``push`` (what a robot covers in a control step at its top speed) unless
   no such cage is certified: robots in transit between two distant cages
   form neither, and robots that lag far behind their targets push the object
-  around.  The finish obeys the same rule.
+  around.  When none is at the goal, the last targets are held while they
+  still capture the object at its observed pose (a noisy observation of an
+  object resting in a loose cage must not send the robots across it); only
+  else do they jump to the certified cage nearest to them.  The finish obeys
+  the same rule.
 * **A finish closes, then carries.**  With ``finish`` (e.g. ``"squeeze"``) the
   cage closes around the object: the closing cage starts where the plan's
   last cage stands (which may be far from the object: a loose cage holds it
@@ -68,8 +72,9 @@ so errors do not accumulate.  Three rules keep this stable:
 Every control step the robots' *actual* positions are checked against the
 object's *actual* pose in the same way (radii shrunk by the contact slop);
 a failure is recorded in :attr:`Execution.lapses`.  Sensing noise shrinks
-the controller's radii by one standard deviation, and the finish smooths
-the observed poses (:data:`SMOOTHING`).
+the controller's radii by one standard deviation, and once the plan's time
+is over (the finish, or the last cage held at the goal) the observed poses
+are smoothed (:data:`SMOOTHING`).
 
 Outcomes
 --------
@@ -382,8 +387,9 @@ class CageController:
 
     smoothing : float, optional
         The gain ``alpha`` in ``(0, 1]`` of the exponential smoothing that
-        :meth:`step` applies to the observed poses during the finish, where
-        the object is held and slow (``estimate += alpha (observed -
+        :meth:`step` applies to the observed poses once the plan's time is over
+        (the finish, or the last cage held at the goal), where the object is
+        held or at rest (``estimate += alpha (observed -
         estimate)``; with noise of standard deviation ``s`` the estimate's is
         ``s sqrt(alpha / (2 - alpha))``, 0.4 s for 0.3); default none.  No
         smoothing while the plan runs: a lagging estimate would let the cage
@@ -519,6 +525,8 @@ class CageController:
         else:  # no jumps: the robots in transit between two cages form no certified one
             move = np.hypot(*(P - self._last).transpose(2, 0, 1)).max(-1)
             i = self._choose(local, near & (move <= self.push), enough)
+            if i < 0 and t >= float(self.plan.duration) and self._holds(q_obs):
+                return self._last  # at the goal: else hold the last cage while it captures
             if i < 0:  # else the certified cage the robots reach with the least move
                 order = np.argsort(move, kind="stable")
                 k = self._choose(local[order], near[order])
@@ -527,9 +535,23 @@ class CageController:
         self.lead = float(leads[i, 0])
         self._turn_lead = float(leads[i, 2])
         self.behind = (1.0 - min(1.0, self.lead)) * float(length)
-        self._last = P[i]
         self._cage = (poses[i], q_nom)
-        return P[i]
+        goal = P[i]
+        if self._last is not None and move[i] > self.push:  # in transit
+            goal = self._last + (self.push / move[i]) * (P[i] - self._last)
+        self._last = goal
+        return goal
+
+    def _holds(self, q_obs: np.ndarray) -> bool:
+        """Whether the last targets, held where they are, capture the object at
+        ``q_obs`` and reach at most ``push`` into it."""
+        local, depth = self.pushed_out(to_frame(self._last, q_obs))
+        if not depth.max() <= self.push:
+            return False
+        asked = self.proved
+        held = self._choose(local[None], np.ones(1, bool)) == 0
+        self.proved += asked
+        return held
 
     def _unflipped(self, turn: float, reach: float) -> tuple[float, float]:
         """The turn toward the nominal cage, and the most the next cage may lead the
@@ -814,8 +836,10 @@ class CageController:
 
     def _filter(self, q: np.ndarray) -> np.ndarray:
         """The pose estimate after observing ``q``: ``q`` itself while the plan
-        runs, exponentially smoothed during the finish."""
-        if self.estimate is None or self.phase == "plan":
+        runs, exponentially smoothed once its time is over (the finish, or the
+        last cage held at the goal)."""
+        if self.estimate is None or (self.phase == "plan"
+                                     and self.clock < float(self.plan.duration)):
             self.estimate = q.copy()
             return q
         miss = q - self.estimate
