@@ -50,14 +50,16 @@ so errors do not accumulate.  Three rules keep this stable:
   which stops while the certified cage is a ``push`` or more behind the
   nominal one.
 * **No jumps.**  Between control steps no robot target moves more than
-  ``push`` (what a robot covers in a control step at its top speed) unless
-  no such cage is certified: robots in transit between two distant cages
-  form neither, and robots that lag far behind their targets push the object
-  around.  When none is at the goal, the last targets are held while they
-  still capture the object at its observed pose (a noisy observation of an
-  object resting in a loose cage must not send the robots across it); only
-  else do they jump to the certified cage nearest to them.  The finish obeys
-  the same rule.
+  ``push`` (what a robot covers in a control step at its top speed): robots
+  in transit between two distant cages form neither, and robots that lag far
+  behind their targets push the object around (sent across a turned L
+  bracket, they spun it).  When no cage within ``push`` is certified, the
+  formation moves toward the certified cage nearest to it, every robot the
+  same share of its way and none more than ``push``; at the goal the last
+  targets are first held while they still capture the object at its
+  observed pose (a noisy observation of an object resting in a loose cage
+  must not send the robots anywhere).  The finish prefers cages within
+  ``push`` too, but may still jump to the nearest certified one.
 * **A finish closes, then carries.**  With ``finish`` (e.g. ``"squeeze"``) the
   cage closes around the object: the closing cage starts where the plan's
   last cage stands (which may be far from the object: a loose cage holds it
@@ -353,8 +355,8 @@ class CageController:
 
     :meth:`step` does the same on the controller's own clock, which stops
     while the cage is far behind the nominal one (the plan waits for the
-    object), moves no target more than ``push`` between calls unless no such
-    cage is certified, and runs the finish (e.g. a :func:`corral.squeeze`):
+    object), moves no target more than ``push`` between calls (toward the
+    nearest certified cage when none within ``push`` is), and runs the finish (e.g. a :func:`corral.squeeze`):
     it brings the plan's last cage to the object, closes it there, then
     carries the closed cage to the goal (see the module's Control).  Usable
     outside the simulator: feed it any observed pose.
@@ -373,7 +375,8 @@ class CageController:
     push : float, optional
         How deep (``>= 0``) a target may reach into the observed object
         (the drive's push), and how far a target may move between calls
-        unless no such cage is certified; default a 20 Hz step at twice the
+        of :meth:`targets` (the finish may exceed it when no cage within it
+        is certified); default a 20 Hz step at twice the
         plan's speed (the simulator's robots' top speed).
     proofs : int
         Candidates beyond the best certified one that :func:`corral.verify` may
