@@ -52,6 +52,19 @@ of maximal discs learnt to judge many center sets in one pass::
     verify, 2000 robots (bar ring)   133      -> caged 1.45, escapes 1.28    2
     corral demo (whole process)      13       -> 4.20                        5
 
+A run on a quiet machine (nothing else running), after the same-cage speed-ups
+of the center search's small programs (cages section run twice: medians 0.24
+and 0.20)::
+
+    best_cage, 7 shapes, warm        2-5      -> 0.15-0.31, median 0.20      0.3
+    best_cage, cold (subset too)     2-5      -> 0.21-0.73
+    transport, square, slalom of 10  -        -> 0.50                        1
+    transport, glyph R, 3 obstacles  4.4-5.2  -> 0.95
+    transport, 4 objects x 3 scenes  5-17     -> median 0.61, max 2.93
+    maximal discs, 1000 robots       29 / 320 -> 0.52 / 0.59                 2
+    verify, 2000 robots (bar ring)   133      -> caged 1.24, escapes 1.20    2
+    corral demo (whole process)      13       -> 2.77 wall                   5
+
 Against the code before this work in the same run (interleaved, two rounds):
 best_cage warm L 0.77 -> 0.65, horse 0.78 -> 0.55, glyph G 1.14 -> 0.64;
 the slalom 1.38 -> 1.02; the demo's pipeline 3.4 -> 2.3; verify of 1000
