@@ -181,7 +181,7 @@ def test_walled_off_goal_is_a_failed_result():
                           max_iterations=30, bounds=(-6, -10, 12, 10), rng=1)
     assert not plan and plan.reason == "no-path"
     assert "30 iterations" in plan.detail and f"planner seed {plan.planner_seed}" in plan.detail
-    assert plan.planner_iterations == 3 * 30
+    assert plan.planner_iterations == 3 * 2 * 30  # keeping the heading, then turning
     assert plan.steps == 0 and plan.poses.shape == (0, 3)
 
 
@@ -681,3 +681,40 @@ def test_object_clearance_in_its_own_frame_equals_the_placed_object():
         placed = shapely.dwithin(union, shapely.polygons(transform_points(body, Q)), need)
         np.testing.assert_array_equal(fp._body_near(Q, need), placed)
         assert 50 < placed.sum() < 350
+
+
+def test_among_obstacles_the_path_keeps_the_heading():
+    """A loose cage cannot make the object follow a turn: among obstacles the
+    planner first looks for a path that keeps the start's heading, and turns
+    the object on the spot at the goal (RRTConnect in SE(2) turned it at random
+    on the way)."""
+    posts = [box(4.0, -4.0, 4.6, 0.8), box(9.0, -0.8, 9.6, 4.0)]
+    plan = plan_transport(SQUARE, (14.0, 0.0, 0.8), radius=R, discs=CAGE, obstacles=posts,
+                          bounds=(-4, -8, 18, 8))
+    assert plan, plan.detail
+    P = plan.poses
+    at_goal = np.hypot(P[:, 0] - 14.0, P[:, 1]) < 1e-9
+    assert np.all(P[~at_goal, 2] == 0.0)            # the heading kept on the way
+    assert P[-1, 2] == pytest.approx(0.8)           # the turn at the goal
+    assert np.ptp(P[:, 1]) > 1.0                    # and the way did go round the posts
+    assert plan.validate(samples=100)
+
+
+def test_a_turn_the_obstacles_force_is_planned_in_se2():
+    """A bar 4 long caged by 16 robots along its sides, to be parked upright in
+    a slot narrower than the cage is long: no path keeps the heading, and the
+    SE(2) search turns the cage before the slot."""
+    from corral import capturing_discs, formation
+
+    bar = np.array([[-2, -0.25], [2, -0.25], [2, 0.25], [-2, 0.25]])
+    cage = capturing_discs(bar, formation(bar, R, strategy="hull", n=16).robots, R,
+                           maximal=True)
+    slot = [box(-4.0, 4.0, -1.55, 9.0), box(1.55, 4.0, 4.0, 9.0)]
+    plan = plan_transport(bar, (0.0, 6.5, np.pi / 2), radius=R, discs=cage, obstacles=slot,
+                          bounds=(-6, -4, 6, 10))
+    assert plan, plan.detail
+    P = plan.poses
+    before = P[:, 1] < 4.0 - 1.2  # the footprint still below the slot
+    assert P[before, 2].max() > 1.0  # turned most of the way before it
+    assert P[-1, 2] == pytest.approx(np.pi / 2)
+    assert plan.validate(samples=100)

@@ -37,8 +37,12 @@ a small constant.  Plans longer than :data:`MAX_STEPS` ICD sets are refused
 
 Obstacles
 ---------
-Among obstacles the object's SE(2) path comes from OMPL (RRTConnect), with a
-state valid when the cage footprint -- the object at its nominal pose and
+Among obstacles the object's path comes from OMPL (RRTConnect): first a path
+that keeps the start's heading, searched in the plane (turning, if it must, on
+the spot at the goal), and only when none is found an SE(2) path.  A loose
+cage carries an object along but cannot make it follow a turn, and RRTConnect
+in SE(2) samples headings at random (an L bracket's slalom plan turned it by 5
+radians on the way).  A state is valid when the cage footprint -- the object at its nominal pose and
 every ICD grown by the robot radius -- is farther than ``clearance`` from the
 obstacles.  OMPL checks motions at a resolution, not continuously, so the
 planner asks for a little extra clearance; that margin grows from zero at the
@@ -1240,11 +1244,85 @@ def _motion_validator(ob, si, valid, lever: float, step: float):
 
 def _ompl_path(valid, lever, step, start, goal, bounds, max_iterations, deadline,
                seed) -> _Search:
-    """An SE(2) path from OMPL's RRTConnect, simplified, yaw unwrapped.
+    """An SE(2) path from OMPL's RRTConnect, simplified, yaw unwrapped; a
+    path that only translates the object (:func:`_translation_path`) when
+    one is found within the budget.
 
     ``valid(Q)`` tells which poses (k, 3) are valid; motions are checked by
     :func:`_motion_validator` at resolution ``step``.
     """
+    flat = _translation_path(valid, lever, step, start, goal, bounds, max_iterations,
+                             deadline, seed)
+    if flat.path is not None:
+        return flat
+    got = _turning_path(valid, lever, step, start, goal, bounds, max_iterations, deadline,
+                        seed)
+    return _Search(got.path, flat.iterations + got.iterations)
+
+
+def _straight_valid(valid, lever: float, step: float, a: np.ndarray, c: np.ndarray) -> bool:
+    """Whether the straight motion ``a -> c`` (yaw as given: no short way) is
+    valid at the motion validator's resolution, its ends included."""
+    d = c - a
+    k = max(1, math.ceil(float(np.hypot(d[0], d[1]) + lever * abs(d[2])) / step))
+    return bool(valid(a + np.arange(0, k + 1)[:, None] / k * d).all())
+
+
+def _translation_path(valid, lever, step, start, goal, bounds, max_iterations, deadline,
+                      seed) -> _Search:
+    """A path that keeps the start's heading (RRTConnect in the plane,
+    simplified) and turns the object, if it must, on the spot at the goal.
+
+    A loose cage carries an object along but cannot make it follow a turn
+    (it lags, and the plan waits for it), and RRTConnect in SE(2) samples
+    headings at random: an L bracket's slalom plan turned it by 5 radians on
+    the way.  None (``path``) when no such path is found within
+    ``max_iterations`` or the turn at the goal is blocked."""
+    ob, og, ou = _ompl()
+    ou.RNG.setSeed(int(seed) % (_SEED_RANGE - 2) + 1)
+    yaw = float(start[2])
+    turn = yaw + float(_wrap(goal[2] - start[2]))
+    end = np.array([goal[0], goal[1], yaw], float)
+    if turn != yaw and not _straight_valid(valid, lever, step, end, np.r_[end[:2], turn]):
+        return _Search(None, 0)
+    space = ob.RealVectorStateSpace(2)
+    b = ob.RealVectorBounds(2)
+    b.setLow(0, float(bounds[0]))
+    b.setLow(1, float(bounds[1]))
+    b.setHigh(0, float(bounds[2]))
+    b.setHigh(1, float(bounds[3]))
+    space.setBounds(b)
+    ss = og.SimpleSetup(space)
+    si = ss.getSpaceInformation()
+    ss.setStateValidityChecker(lambda s: bool(valid(np.array([[s[0], s[1], yaw]]))[0]))
+
+    class Motions(ob.MotionValidator):
+        def checkMotion(self, s1, s2):
+            return _straight_valid(valid, lever, step, np.array([s1[0], s1[1], yaw]),
+                                   np.array([s2[0], s2[1], yaw]))
+
+    si.setMotionValidator(Motions(si))
+    a, c = space.allocState(), space.allocState()
+    a[0], a[1], c[0], c[1] = float(start[0]), float(start[1]), float(goal[0]), float(goal[1])
+    ss.setStartAndGoalStates(a, c)
+    ss.setPlanner(og.RRTConnect(si))
+    budget = _IterationBudget(max_iterations, deadline)
+    ss.solve(ob.PlannerTerminationCondition(budget))
+    iterations = min(budget.used, max_iterations)
+    if not ss.haveExactSolutionPath():
+        return _Search(None, iterations)
+    ss.simplifySolution()
+    p = ss.getSolutionPath()
+    out = np.array([[p.getState(i)[0], p.getState(i)[1], yaw]
+                    for i in range(p.getStateCount())])
+    if turn != yaw:
+        out = np.vstack([out, np.r_[out[-1, :2], turn]])
+    return _Search(out, iterations)
+
+
+def _turning_path(valid, lever, step, start, goal, bounds, max_iterations, deadline,
+                  seed) -> _Search:
+    """An SE(2) path from OMPL's RRTConnect, simplified, yaw unwrapped."""
     ob, og, ou = _ompl()
     # before any state space, sampler or planner exists: each RNG they create
     # takes its seed from this one
@@ -1502,6 +1580,7 @@ class _Transport:
         cap = f" or {req.planner_time:g} s" if req.planner_time is not None else ""
         raise _Refused("no-path", f"no collision-free cage path found in {_ATTEMPTS} planner "
                                   f"attempts of {req.max_iterations} iterations{cap} each "
+                                  "for a path that keeps the heading and for one that turns "
                                   f"(planner seed {req.seed})")
 
     def _straight_path(self) -> np.ndarray:
@@ -1616,8 +1695,10 @@ def plan_transport(
         obstacles; the footprint must be strictly farther (touching counts
         as a collision).
     max_iterations : int
-        Planner iterations per attempt (``>= 1``) among obstacles; with
-        the seed, this budget makes the plan the same on every run.
+        Planner iterations per search (``>= 1``) among obstacles: each
+        attempt searches a path that keeps the heading, then, when none is
+        found, an SE(2) path; with the seed, this budget makes the plan the
+        same on every run.
     planner_time : float, optional
         An opt-in safety cap in seconds per planner attempt (``> 0``).
         When it cuts the search short, the outcome depends on the machine's
