@@ -356,10 +356,11 @@ class CageController:
     :meth:`step` does the same on the controller's own clock, which stops
     while the cage is far behind the nominal one (the plan waits for the
     object), moves no target more than ``push`` between calls (toward the
-    nearest certified cage when none within ``push`` is), and runs the finish (e.g. a :func:`corral.squeeze`):
-    it brings the plan's last cage to the object, closes it there, then
-    carries the closed cage to the goal (see the module's Control).  Usable
-    outside the simulator: feed it any observed pose.
+    nearest certified cage when none within ``push`` is), and runs the
+    finish (e.g. a :func:`corral.squeeze`): it brings the plan's last cage to
+    the object, closes it there, then carries the closed cage to the goal
+    (see the module's Control).  Usable outside the simulator: feed it any
+    observed pose.
 
     Parameters
     ----------

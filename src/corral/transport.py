@@ -42,9 +42,9 @@ that keeps the start's heading, searched in the plane (turning, if it must, on
 the spot at the goal), and only when none is found an SE(2) path.  A loose
 cage carries an object along but cannot make it follow a turn, and RRTConnect
 in SE(2) samples headings at random (an L bracket's slalom plan turned it by 5
-radians on the way).  A state is valid when the cage footprint -- the object at its nominal pose and
-every ICD grown by the robot radius -- is farther than ``clearance`` from the
-obstacles.  OMPL checks motions at a resolution, not continuously, so the
+radians on the way).  A state is valid when the cage footprint -- the object
+at its nominal pose and every ICD grown by the robot radius -- is farther than
+``clearance`` from the obstacles.  OMPL checks motions at a resolution, not continuously, so the
 planner asks for a little extra clearance; that margin grows from zero at the
 start and at the goal (which are checked exactly, without it) to its full
 value a short way from them.  The discrete cage of the final plan is then
@@ -1213,8 +1213,8 @@ def _se2_state(space, q):
     return st
 
 
-def _se2_space(ob, bounds):
-    space = ob.SE2StateSpace()
+def _bounded(ob, space, bounds):
+    """``space`` with its plane bounded by ``(xmin, ymin, xmax, ymax)``."""
     b = ob.RealVectorBounds(2)
     b.setLow(0, float(bounds[0]))
     b.setLow(1, float(bounds[1]))
@@ -1222,6 +1222,10 @@ def _se2_space(ob, bounds):
     b.setHigh(1, float(bounds[3]))
     space.setBounds(b)
     return space
+
+
+def _se2_space(ob, bounds):
+    return _bounded(ob, ob.SE2StateSpace(), bounds)
 
 
 def _motion_validator(ob, si, valid, lever: float, step: float):
@@ -1234,10 +1238,7 @@ def _motion_validator(ob, si, valid, lever: float, step: float):
             a, c = np.array(_state(s1)), np.array(_state(s2))
             d = c - a
             d[2] = _wrap(d[2])  # the short way, as OMPL interpolates SO(2)
-            move = float(np.hypot(d[0], d[1]) + lever * abs(d[2]))
-            k = max(1, math.ceil(move / step))
-            Q = a + np.arange(1, k + 1)[:, None] / k * d
-            return bool(valid(Q).all())
+            return _straight_valid(valid, lever, step, a, d)
 
     return Motions(si)
 
@@ -1260,12 +1261,26 @@ def _ompl_path(valid, lever, step, start, goal, bounds, max_iterations, deadline
     return _Search(got.path, flat.iterations + got.iterations)
 
 
-def _straight_valid(valid, lever: float, step: float, a: np.ndarray, c: np.ndarray) -> bool:
-    """Whether the straight motion ``a -> c`` (yaw as given: no short way) is
-    valid at the motion validator's resolution, its ends included."""
-    d = c - a
+def _straight_valid(valid, lever: float, step: float, a: np.ndarray, d: np.ndarray) -> bool:
+    """Whether the straight motion from ``a`` by ``d`` (yaw as given) is valid:
+    its poses after ``a``, spaced so that no footprint point moves more than
+    ``step`` between them (a point moves at most ``|dxy| + lever |dtheta|``),
+    one vectorized call."""
     k = max(1, math.ceil(float(np.hypot(d[0], d[1]) + lever * abs(d[2])) / step))
-    return bool(valid(a + np.arange(0, k + 1)[:, None] / k * d).all())
+    return bool(valid(a + np.arange(1, k + 1)[:, None] / k * d).all())
+
+
+def _solved(ob, og, ss, max_iterations: int, deadline):
+    """RRTConnect on the set-up problem ``ss`` within the budget: the
+    simplified solution path (or None) and the iterations used."""
+    ss.setPlanner(og.RRTConnect(ss.getSpaceInformation()))
+    budget = _IterationBudget(max_iterations, deadline)
+    ss.solve(ob.PlannerTerminationCondition(budget))
+    iterations = min(budget.used, max_iterations)
+    if not ss.haveExactSolutionPath():
+        return None, iterations
+    ss.simplifySolution()
+    return ss.getSolutionPath(), iterations
 
 
 def _translation_path(valid, lever, step, start, goal, bounds, max_iterations, deadline,
@@ -1283,15 +1298,9 @@ def _translation_path(valid, lever, step, start, goal, bounds, max_iterations, d
     yaw = float(start[2])
     turn = yaw + float(_wrap(goal[2] - start[2]))
     end = np.array([goal[0], goal[1], yaw], float)
-    if turn != yaw and not _straight_valid(valid, lever, step, end, np.r_[end[:2], turn]):
+    if turn != yaw and not _straight_valid(valid, lever, step, end, np.r_[0.0, 0.0, turn - yaw]):
         return _Search(None, 0)
-    space = ob.RealVectorStateSpace(2)
-    b = ob.RealVectorBounds(2)
-    b.setLow(0, float(bounds[0]))
-    b.setLow(1, float(bounds[1]))
-    b.setHigh(0, float(bounds[2]))
-    b.setHigh(1, float(bounds[3]))
-    space.setBounds(b)
+    space = _bounded(ob, ob.RealVectorStateSpace(2), bounds)
     ss = og.SimpleSetup(space)
     si = ss.getSpaceInformation()
     ss.setStateValidityChecker(lambda s: bool(valid(np.array([[s[0], s[1], yaw]]))[0]))
@@ -1299,20 +1308,15 @@ def _translation_path(valid, lever, step, start, goal, bounds, max_iterations, d
     class Motions(ob.MotionValidator):
         def checkMotion(self, s1, s2):
             return _straight_valid(valid, lever, step, np.array([s1[0], s1[1], yaw]),
-                                   np.array([s2[0], s2[1], yaw]))
+                                   np.array([s2[0] - s1[0], s2[1] - s1[1], 0.0]))
 
     si.setMotionValidator(Motions(si))
     a, c = space.allocState(), space.allocState()
     a[0], a[1], c[0], c[1] = float(start[0]), float(start[1]), float(goal[0]), float(goal[1])
     ss.setStartAndGoalStates(a, c)
-    ss.setPlanner(og.RRTConnect(si))
-    budget = _IterationBudget(max_iterations, deadline)
-    ss.solve(ob.PlannerTerminationCondition(budget))
-    iterations = min(budget.used, max_iterations)
-    if not ss.haveExactSolutionPath():
+    p, iterations = _solved(ob, og, ss, max_iterations, deadline)
+    if p is None:
         return _Search(None, iterations)
-    ss.simplifySolution()
-    p = ss.getSolutionPath()
     out = np.array([[p.getState(i)[0], p.getState(i)[1], yaw]
                     for i in range(p.getStateCount())])
     if turn != yaw:
@@ -1334,14 +1338,9 @@ def _turning_path(valid, lever, step, start, goal, bounds, max_iterations, deadl
     motions = _motion_validator(ob, si, valid, lever, step)
     si.setMotionValidator(motions)
     ss.setStartAndGoalStates(_se2_state(space, start), _se2_state(space, goal))
-    ss.setPlanner(og.RRTConnect(si))
-    budget = _IterationBudget(max_iterations, deadline)
-    ss.solve(ob.PlannerTerminationCondition(budget))
-    iterations = min(budget.used, max_iterations)
-    if not ss.haveExactSolutionPath():
+    p, iterations = _solved(ob, og, ss, max_iterations, deadline)
+    if p is None:
         return _Search(None, iterations)
-    ss.simplifySolution()
-    p = ss.getSolutionPath()
     out = np.array([_state(p.getState(i)) for i in range(p.getStateCount())])
     # unwrap yaw so straight interpolation follows the short way
     out[:, 2] = np.unwrap(out[:, 2])
