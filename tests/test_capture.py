@@ -357,3 +357,33 @@ def test_hull_robots_do_not_excuse_overlapping_robots():
     P[4] = 0.5 + 0.9 * (P[4] - 0.5)
     res = check_capture(SQUARE, P, radius=0.1)
     assert not res
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.floats(0.01, 0.45))
+def test_an_erosion_is_a_convex_subset_delta_inside(frac):
+    """``erosion`` skips the subset checks for the eroded polygon: it must be
+    convex, inside ``B`` by ``delta``, and the same polygon ``eroded_subsets``
+    gives; a ``B`` that is no subset of the object is still refused."""
+    import shapely
+
+    from corral import examples
+    from corral.capture import eroded_subsets, erosion, resolve_subset
+    from corral.shapes import as_shape
+
+    A = as_shape(examples.l_shape())
+    B = resolve_subset(A, None)
+    W = float(width(B).value)
+    got = erosion(A, B, frac * W)
+    if got is None:  # eroded to (almost) nothing: left out by eroded_subsets too
+        assert frac > 0.4 and len(eroded_subsets(A, B, (frac,))) == 1
+        return
+    assert np.array_equal(got, eroded_subsets(A, B, (frac,))[1])
+    assert not got.flags.writeable
+    inner, outer = shapely.Polygon(got), shapely.Polygon(B)
+    assert outer.covers(inner) and inner.convex_hull.equals(inner)
+    ring = shapely.LinearRing(B)
+    d = shapely.distance(ring, shapely.points(got))
+    assert d.min() >= frac * W * (1 - 1e-9)
+    with pytest.raises(InvalidParameterError, match="inside the object"):
+        erosion(A, B + 5.0, 0.1)

@@ -67,7 +67,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ._checks import as_choice, as_radius, as_robots, freeze
-from ._geometry import close_pairs, nearest_on_polygon
+from ._geometry import close_pairs, nearest_on_polygon, signed_area
 from .errors import InvalidParameterError
 from .shapes import Shape, as_shape
 from .subsets import default_subset
@@ -250,10 +250,42 @@ def eroded_subsets(shape, subset=None, fractions=EROSIONS) -> tuple[np.ndarray, 
     W = float(width(B).value)
     out = [B]
     for f in fractions:
-        g = shapely.Polygon(B).buffer(-f * W, join_style="mitre")
-        if not g.is_empty and g.geom_type == "Polygon":
-            out.append(resolve_subset(A, np.asarray(g.exterior.coords, float)[:-1]))
+        eroded = erosion(A, B, f * W)
+        if eroded is not None:
+            out.append(eroded)
     return tuple(out)
+
+
+def erosion(shape: Shape, B, delta: float) -> np.ndarray | None:
+    """The convex subset ``B`` of ``shape`` (resolved by :func:`resolve_subset`:
+    once per array) eroded by ``delta > 0``, as a CCW hull array; None when it
+    vanishes.
+
+    The erosion of a convex subset is a convex subset (it lies ``delta``
+    inside ``B``, far beyond rounding), so it is remembered as resolved for
+    ``shape`` without the checks of :func:`resolve_subset`: a controller
+    trying many depths pays for none of them.
+
+    Examples
+    --------
+    >>> sq = as_shape([[0, 0], [2, 0], [2, 2], [0, 2]])
+    >>> erosion(sq, resolve_subset(sq, None), 0.5).min(0).tolist()
+    [0.5, 0.5]
+    >>> erosion(sq, resolve_subset(sq, None), 1.5) is None
+    True
+    """
+    import shapely
+
+    B = resolve_subset(shape, B)
+    g = shapely.Polygon(B).buffer(-float(delta), join_style="mitre")
+    if g.is_empty or g.geom_type != "Polygon":
+        return None
+    hull = convex_hull(np.asarray(g.exterior.coords, float)[:-1])
+    if len(hull) < 3 or not signed_area(hull) > 0:
+        return None
+    hull.flags.writeable = False
+    _remember(_RESOLVED, (shape.digest, hull.shape, hull.tobytes()), hull, _RESOLVED_SIZE)
+    return hull
 
 
 def resolve_subset(shape: Shape, subset) -> np.ndarray:

@@ -107,7 +107,7 @@ import numpy as np
 
 from ._checks import as_bool, as_int, as_nonnegative, as_positive, as_rng, freeze, plain_fields
 from ._geometry import clear_flags, geos_flags_dropped, nearest_on_polygon, signed_area
-from .capture import check_capture, check_capture_batch, eroded_subsets
+from .capture import check_capture, check_capture_batch, eroded_subsets, erosion
 from .errors import InvalidParameterError, MissingDependencyError
 from .shapes import as_pose, to_frame, transform_points
 from .subsets import convex_pieces
@@ -795,11 +795,11 @@ class CageController:
         lo, hi = 0.0, (W + 2 * self.radius - gap) / (2 * W)
         for _ in range(ERODE_STEPS if hi > 0 else 0):
             f = 0.5 * (lo + hi)
-            sub = eroded_subsets(self.plan.shape, B, (f,))[1:]
-            if not sub:  # B vanished
+            sub = erosion(self.plan.shape, B, f * W)
+            if sub is None:  # B vanished
                 hi = f
                 continue
-            got = check_capture(self.plan.shape, local, self.radius, subset=sub[0],
+            got = check_capture(self.plan.shape, local, self.radius, subset=sub,
                                 tolerance=self.tolerance, order="given")
             if got:
                 return True
