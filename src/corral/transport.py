@@ -145,6 +145,10 @@ _SHRINK_FLOOR = 4 * np.finfo(float).eps
 #: ``[1, _SEED_RANGE - 1]``.
 _SEED_RANGE = 2**31
 
+#: A long motion's poses are first checked at this stride (a blocked motion
+#: usually shows there), then all of them.
+_COARSE_STRIDE = 16
+
 #: Jam-free plans keep every disc radius at most this fraction of the robot radius,
 #: so that each robot's body always covers a core about its disc's center.
 _JAM_DISC = 0.5
@@ -1267,7 +1271,10 @@ def _straight_valid(valid, lever: float, step: float, a: np.ndarray, d: np.ndarr
     ``step`` between them (a point moves at most ``|dxy| + lever |dtheta|``),
     one vectorized call."""
     k = max(1, math.ceil(float(np.hypot(d[0], d[1]) + lever * abs(d[2])) / step))
-    return bool(valid(a + np.arange(1, k + 1)[:, None] / k * d).all())
+    Q = a + np.arange(1, k + 1)[:, None] / k * d
+    if k > 4 * _COARSE_STRIDE and not valid(Q[_COARSE_STRIDE - 1::_COARSE_STRIDE]).all():
+        return False  # a blocked motion is seen in a coarse pass first
+    return bool(valid(Q).all())
 
 
 def _solved(ob, og, ss, max_iterations: int, deadline):
