@@ -65,6 +65,13 @@ and 0.20)::
     verify, 2000 robots (bar ring)   133      -> caged 1.24, escapes 1.20    2
     corral demo (whole process)      13       -> 2.77 wall                   5
 
+Transports again after the planner learnt to keep the heading (and to check
+long motions coarsely first)::
+
+    transport, square, slalom of 10  -        -> 0.31                        1
+    transport, glyph R, 3 obstacles  4.4-5.2  -> 1.02
+    transport, 4 objects x 3 scenes  5-17     -> median 0.53, max 3.06
+
 Against the code before this work in the same run (interleaved, two rounds):
 best_cage warm L 0.77 -> 0.65, horse 0.78 -> 0.55, glyph G 1.14 -> 0.64;
 the slalom 1.38 -> 1.02; the demo's pipeline 3.4 -> 2.3; verify of 1000
