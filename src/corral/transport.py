@@ -44,10 +44,10 @@ cage carries an object along but cannot make it follow a turn, and RRTConnect
 in SE(2) samples headings at random (an L bracket's slalom plan turned it by 5
 radians on the way).  A state is valid when the cage footprint -- the object
 at its nominal pose and every ICD grown by the robot radius -- is farther than
-``clearance`` from the obstacles.  OMPL checks motions at a resolution, not continuously, so the
-planner asks for a little extra clearance; that margin grows from zero at the
-start and at the goal (which are checked exactly, without it) to its full
-value a short way from them.  The discrete cage of the final plan is then
+``clearance`` from the obstacles.  OMPL checks motions at a resolution, not
+continuously, so the planner asks for a little extra clearance; that margin
+grows from zero at the start and at the goal (which are checked exactly,
+without it) to its full value a short way from them.  The discrete cage of the final plan is then
 re-checked exactly.  The planner's seed is drawn from ``rng`` and it stops
 after a number of iterations, so the same input gives the same plan on every
 run; a budget in seconds is only an opt-in safety cap.  Robots never overlap
@@ -1249,9 +1249,9 @@ def _motion_validator(ob, si, valid, lever: float, step: float):
 
 def _ompl_path(valid, lever, step, start, goal, bounds, max_iterations, deadline,
                seed) -> _Search:
-    """An SE(2) path from OMPL's RRTConnect, simplified, yaw unwrapped; a
-    path that only translates the object (:func:`_translation_path`) when
-    one is found within the budget.
+    """A path that keeps the start's heading (:func:`_translation_path`) when
+    one is found within the budget, else an SE(2) path
+    (:func:`_turning_path`); yaw unwrapped.
 
     ``valid(Q)`` tells which poses (k, 3) are valid; motions are checked by
     :func:`_motion_validator` at resolution ``step``.
