@@ -785,6 +785,17 @@ def _partition_reaches(A, P, r, rounds):
     return lazy, whole, V._outer_reach(sc, whole)
 
 
+def _along_outline(shape, n, r, gap, phase):
+    """The object named ``shape`` and ``n`` robots spread along its outline
+    grown by ``r + gap`` times its size, starting at ``phase`` of a spacing."""
+    A = as_shape({"L": L_SHAPE, "square": np.array([[0.0, 0], [1, 0], [1, 1], [0, 1]]),
+                  "R": glyph("R")}[shape])
+    size = float(np.hypot(*(A.exterior.max(0) - A.exterior.min(0))))
+    ring = shapely.Polygon(A.exterior).buffer(r + gap * size).exterior
+    return A, shapely.get_coordinates(shapely.line_interpolate_point(
+        ring, (phase + np.arange(n)) / n, normalized=True))
+
+
 @settings(max_examples=30, deadline=None, derandomize=True)
 @given(n=st.integers(5, 14), gap=st.floats(0.005, 0.3), r=st.floats(0.0, 0.15),
        phase=st.floats(0.0, 1.0), rounds=st.integers(0, 2),
@@ -794,12 +805,7 @@ def test_the_lazy_reach_is_the_whole_partitions(n, gap, r, phase, rounds, shape)
     start's linked set of the whole partition, component for component (robots
     spread along the object's outline grown by ``r + gap``: tight cages that
     hold the turn, loose ones that let it go round, and escapes)."""
-    A = as_shape({"L": L_SHAPE, "square": np.array([[0.0, 0], [1, 0], [1, 1], [0, 1]]),
-                  "R": glyph("R")}[shape])
-    size = float(np.hypot(*(A.exterior.max(0) - A.exterior.min(0))))
-    ring = shapely.Polygon(A.exterior).buffer(r + gap * size).exterior
-    P = shapely.get_coordinates(shapely.line_interpolate_point(
-        ring, (phase + np.arange(n)) / n, normalized=True))
+    A, P = _along_outline(shape, n, r, gap, phase)
     lazy, whole, full = _partition_reaches(A, P, r, rounds)
     assert (lazy is None) == (full is None)
     if full is None:
@@ -816,3 +822,55 @@ def test_the_lazy_reach_is_the_whole_partitions(n, gap, r, phase, rounds, shape)
     shown = {(s.level, s.k) for s in built}
     for s, i in ((s, index[(s.level, s.k)]) for s in whole if (s.level, s.k) not in shown):
         assert not full.linked[full.offs[i]:full.offs[i + 1]].any()
+
+
+@settings(max_examples=30, deadline=None, derandomize=True)
+@given(n=st.integers(4, 12), gap=st.floats(0.005, 0.4), r=st.floats(0.0, 0.15),
+       phase=st.floats(0.0, 1.0), rounds=st.integers(0, 2),
+       shape=st.sampled_from(["L", "square", "R"]))
+def test_the_lazy_inner_chain_is_a_shortest_one_of_the_whole_partition(n, gap, r, phase,
+                                                                     rounds, shape):
+    """The escape chain searched breadth first over the slices it reaches has
+    the length of the whole partition's shortest chain, links consecutive
+    intervals by components that overlap with positive area and ends at an
+    unbounded one; it is None exactly when the whole partition has none."""
+    V = importlib.import_module("corral.verify")
+    A, P = _along_outline(shape, n, r, gap, phase)
+    tol = Tolerance()
+    sc, _ = V._scene_at(A, P, r, 16, tol, V._SLICE_VERTICES[0])
+    slicer = V._Slicer(sc, V._Judge(A, P, r, tol), max_slices=10 ** 6,
+                       rng=np.random.default_rng(0), progress=None)
+    for _ in range(rounds):
+        slicer._split(set(range(0, len(slicer.active), 2)))
+    shells = [slicer.shell(key) for key in slicer.active]
+    lazy = V._lazy_inner_chain(sc, shells, slicer.with_inner)
+    whole = [slicer.with_inner(s) for s in shells]
+    full = V._inner_chain(sc, whole)
+    assert (lazy is None) == (full is None)
+    if full is None:
+        return
+    assert len(lazy) == len(full)
+    assert whole[lazy[-1][0]].inner_unb[lazy[-1][1]]
+    assert whole[lazy[0][0]].holds_start()
+    for (i, c), (j, d) in zip(lazy[:-1], lazy[1:]):
+        assert j in ((i + 1) % len(whole), (i - 1) % len(whole))
+        assert shapely.intersection(whole[i].inner[c], whole[j].inner[d]).area > 0
+
+
+def test_an_escape_that_turns_a_little_is_found_on_a_few_slices():
+    """Robots loosely along a glyph's outline: the object slips out after a
+    small turn, and the lazy chain finds it on fewer slices than the partition
+    holds (before, every slice's outer and inner free space was built); the
+    path passes the exact check on its own."""
+    A = as_shape(glyph("S"))
+    W = width(A.exterior).value
+    r = 0.05
+    ring = shapely.Polygon(A.exterior).buffer(r + 0.3 * W).exterior
+    n = int(np.ceil(ring.length / (0.9 * (W + 2 * r))))
+    P = shapely.get_coordinates(shapely.line_interpolate_point(
+        ring, np.arange(n) / n, normalized=True))
+    v = verify(A, P, r)
+    assert (v.status, v.reason) == ("escapes", "path-escape")
+    assert v.slices < 32
+    assert check_path(A, P, r, v.path).ok
+    assert np.ptp(v.path[:, 2]) > 0.01          # it turns on the way out

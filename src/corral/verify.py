@@ -61,7 +61,11 @@ distance of ``A`` from its reference point.
   the linked set of the whole partition; when it holds no unbounded
   component the object is caged at the cost of the intervals it spans (a
   squeezed cage that holds the turn to a few degrees needs a few slices of
-  a fine partition, not all of them).  Otherwise every slice is built.
+  a fine partition, not all of them).  When the linked set escapes, the
+  shortest chain of inner components from the start to an unbounded one is
+  searched the same way, building a slice's inner free space only when the
+  search reaches it (:func:`_lazy_inner_chain`); its path, if it checks, is
+  the escape.  Otherwise every slice is built.
 * **Big objects** (more than :data:`~corral.simplify.PIPELINE_ABOVE`
   vertices).  The slices are built from two certified outlines
   (:mod:`corral.simplify`): the outer approximation from an inner polygon
@@ -1234,14 +1238,20 @@ class _Slicer:
         """Orientation slices computed (each counted once, whole or windowed)."""
         return len(self.seen)
 
-    def slice(self, key: tuple[int, int]) -> _Slice:
-        """The slice of ``key = (level, k)``, its outer free space computed once."""
+    def shell(self, key: tuple[int, int]) -> _Slice:
+        """The slice of ``key = (level, k)``, free spaces computed or not."""
         sl = self.cache.get(key)
         if sl is None:
-            level, k = key
-            a, b = self.sc.interval(level, k)
-            outer = self.sc.free(self.sc.shapes(level).outer, 0.5 * (a + b))
-            sl = self.cache[key] = _Slice(level, k, a, b, outer=outer)
+            a, b = self.sc.interval(*key)
+            sl = self.cache[key] = _Slice(*key, a, b)
+        return sl
+
+    def slice(self, key: tuple[int, int]) -> _Slice:
+        """The slice of ``key = (level, k)``, its outer free space computed once."""
+        sl = self.shell(key)
+        if sl.outer is None:
+            sl.outer, sl.outer_unb = self.sc.free(self.sc.shapes(sl.level).outer,
+                                                  0.5 * (sl.a + sl.b))
             self.seen.add(key)
         return sl
 
@@ -1289,19 +1299,35 @@ class _Slicer:
         return None
 
     def lazy_proof(self) -> tuple | None:
-        """``(slices, reach)`` of a caging proof built from the slices the start's
-        linked set reaches (:func:`_lazy_reach`), or None (then every slice of
-        the partition decides).  The linked set is the whole partition's, so the
-        proof is the same; a cage that holds the object's turn to a few
-        intervals costs those intervals, not the circle."""
-        found = _lazy_reach(self.sc, self.active, self.slice)
-        return found[1:] if found is not None and not found[0] else None
+        """The start's linked set in the outer graph, built from the slices it
+        reaches (:func:`_lazy_reach`): ``(escapes, slices, reach)``, or None
+        (the start is lost).  When it does not escape, ``(slices, reach)`` is
+        a caging proof: the linked set is the whole partition's, so the proof
+        is the same; a cage that holds the object's turn to a few intervals
+        costs those intervals, not the circle."""
+        return _lazy_reach(self.sc, self.active, self.slice)
+
+    def lazy_escape(self) -> _Outcome | None:
+        """An escape along the shortest chain of inner components from the
+        start to an unbounded one, searched breadth first over the slices the
+        chain may reach, each slice's inner free space built when the search
+        first comes to it (:func:`_lazy_inner_chain`); None when the start's
+        inner linked set is bounded or the chain's path does not check.
+
+        Tried when the outer linked set escapes: every slice of the partition
+        then needs its inner free space anyway, and an escape that turns the
+        object a few intervals costs those intervals, not the circle twice.
+        """
+        shells = [self.shell(key) for key in self.active]
+        chain = _lazy_inner_chain(self.sc, shells, self.with_inner)
+        return None if chain is None else self._try_chain(shells, chain)
 
     def with_inner(self, sl: _Slice) -> _Slice:
         """The slice with its inner free space (computed on first need)."""
         if sl.inner is None:
             free = self.sc.free(self.sc.shapes(sl.level).inner, 0.5 * (sl.a + sl.b))
             sl.inner, sl.inner_unb = free
+            self.seen.add((sl.level, sl.k))
         return sl
 
     def decide(self, slices) -> _Decision:
@@ -1339,9 +1365,13 @@ class _Slicer:
             if proof is not None:
                 return self._caged(*proof)
         self.rounds += 1
-        proof = self.lazy_proof()
-        if proof is not None:
-            return self._caged(*proof)
+        found = self.lazy_proof()
+        if found is not None and not found[0]:
+            return self._caged(*found[1:])
+        if found is not None:
+            escape = self.lazy_escape()
+            if escape is not None:
+                return escape
         slices = [self.slice(key) for key in self.active]
         dec = self.decide(slices)
         if dec.status == "lost":
@@ -1464,6 +1494,56 @@ def _inner_chain(sc: _Scene, slices):
     if nodes is None:
         return None
     return [(int(owner[u]), int(u - offs[owner[u]])) for u in nodes]
+
+
+def _lazy_inner_chain(sc: _Scene, slices, inner):
+    """The chain of :func:`_inner_chain` found breadth first from the start,
+    building a slice's inner free space (``inner(slice)``) only when the
+    search reaches its interval: the same graph, so a shortest chain of it.
+
+    ``slices`` is the whole partition in order round the circle (their inner
+    free spaces computed or not).  Returns a list of (interval index,
+    component index), or None.
+    """
+    import shapely
+
+    count = len(slices)
+    pt = shapely.Point(*sc.t0)
+    roots = []
+    for i, s in enumerate(slices):
+        if s.holds_start():
+            inner(s)
+            if len(s.inner):
+                d = shapely.distance(s.inner, pt)
+                roots.append((float(d.min()), i, int(np.argmin(d))))
+    if not roots:
+        return None
+    dmin = min(d for d, _, _ in roots)
+    prev = {(i, c): None for d, i, c in roots if d <= dmin + _START_TIE * sc.L}
+    queue = deque(prev)
+    while queue:
+        node = queue.popleft()
+        i, c = node
+        if slices[i].inner_unb[c]:
+            chain = [node]
+            while prev[chain[-1]] is not None:
+                chain.append(prev[chain[-1]])
+            return chain[::-1]
+        for j in ((i + 1) % count, (i - 1) % count):
+            if j == i:
+                continue
+            there = inner(slices[j])
+            if j == (i + 1) % count:
+                u, v = _pair_links(slices[i], there, "inner", strict=True)
+                nxt = v[u == c]
+            else:
+                u, v = _pair_links(there, slices[i], "inner", strict=True)
+                nxt = u[v == c]
+            for d in nxt.tolist():
+                if (j, d) not in prev:
+                    prev[(j, d)] = node
+                    queue.append((j, d))
+    return None
 
 
 def _triangle_graph(tris):
