@@ -412,8 +412,10 @@ def test_proof_margin_is_taken_from_the_tolerance():
     A = as_shape(RECT)
     wide = _Scene(A, ring(8, 1.8), 0.1, 8, Tolerance(proof_margin=1e-3))
     default = _Scene(A, ring(8, 1.8), 0.1, 8, Tolerance())
-    assert wide.mu_out == pytest.approx(1e-3 * wide.L + 1e-12 * wide.R)
-    assert default.mu_out == pytest.approx(1e-8 * default.L + 1e-12 * default.R)
+    for sc, margin in ((wide, 1e-3), (default, 1e-8)):
+        # the rounding term is rounded up to a step of the margin (scenes share shapes)
+        assert margin * sc.L + 1e-12 * sc.R <= sc.mu_out
+        assert sc.mu_out <= margin * sc.L * (1 + verify_module._MARGIN_STEP) + 1e-12 * sc.R
     assert wide.shapes(3).outer.area < default.shapes(3).outer.area
     # a larger margin can only make the proof harder, never wrong
     assert verify(RECT, ring(12, 1.6), 0.0, tolerance=Tolerance(proof_margin=1e-3)).status in (
@@ -874,3 +876,36 @@ def test_an_escape_that_turns_a_little_is_found_on_a_few_slices():
     assert v.slices < 32
     assert check_path(A, P, r, v.path).ok
     assert np.ptp(v.path[:, 2]) > 0.01          # it turns on the way out
+
+
+def test_object_side_shapes_are_shared_between_scenes_and_change_nothing(monkeypatch):
+    """Two rings of robots around the same glyph: the second scene takes the
+    shapes the first one built (the same margin, so the same shapes) and
+    builds only levels the first did not reach, and its verdict equals the
+    one it gets alone with nothing kept."""
+    V = importlib.import_module("corral.verify")
+    A, near = _along_outline("R", 9, 0.05, 0.05, 0.0)
+    _, far = _along_outline("R", 7, 0.05, 0.12, 0.5)
+    built, asked = [], []
+    make, get = V._Scene._made_shapes, V._Scene.shapes
+    monkeypatch.setattr(V._Scene, "_made_shapes",
+                        lambda self, level: built.append(level) or make(self, level))
+    monkeypatch.setattr(V._Scene, "shapes",
+                        lambda self, level: asked.append(level) or get(self, level))
+    V._SHAPES.clear()
+    verify(A, near, 0.05)
+    first = set(built)
+    built.clear(), asked.clear()
+    shared = verify(A, far, 0.05)
+    assert first & set(asked) and not first & set(built)
+    V._SHAPES.clear()
+    alone = verify(A, far, 0.05)
+    assert (shared.status, shared.reason, shared.slices) == (alone.status, alone.reason,
+                                                              alone.slices)
+    if shared.path is not None:
+        np.testing.assert_array_equal(shared.path, alone.path)
+    tol = Tolerance()
+    sa, _ = V._scene_at(A, near, 0.05, 32, tol, V._SLICE_VERTICES[0])
+    sb, _ = V._scene_at(A, far, 0.05, 32, tol, V._SLICE_VERTICES[0])
+    assert sa.R != sb.R and sa.mu_out == sb.mu_out
+    assert sa.mu_out >= tol.proof_margin * sa.L + V._COORD_ROUNDING * sa.R

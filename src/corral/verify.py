@@ -66,6 +66,12 @@ distance of ``A`` from its reference point.
   searched the same way, building a slice's inner free space only when the
   search reaches it (:func:`_lazy_inner_chain`); its path, if it checks, is
   the escape.  Otherwise every slice is built.
+* **Shared shapes** (a shortcut, same proofs).  The object-side shapes of a
+  level depend on the object, the radius, the resolution and the margin
+  only; the margin's rounding term is rounded up so that scenes of robots
+  anywhere near the object share it, and the last :data:`_SHAPES_KEPT`
+  levels built are kept for the next scenes (a controller that verifies
+  the same object at every step builds them once).
 * **Big objects** (more than :data:`~corral.simplify.PIPELINE_ABOVE`
   vertices).  The slices are built from two certified outlines
   (:mod:`corral.simplify`): the outer approximation from an inner polygon
@@ -106,8 +112,9 @@ References
 
 from __future__ import annotations
 
+import threading
 import time
-from collections import deque
+from collections import OrderedDict, deque
 from dataclasses import dataclass, field
 from functools import partial
 from typing import NamedTuple
@@ -180,6 +187,13 @@ _FEWER_ABOVE = 64
 _FEWER_EPS = 0.02
 #: Intervals are halved at most this often: at most ``resolution * 2**10``.
 _MAX_LEVEL = 10
+#: The rounding term of the proof margin is rounded up to a multiple of this
+#: fraction of the tolerance's part, so that scenes of the same object and
+#: radius (robots anywhere within hundreds of sizes) get the same margin, the
+#: same object-side shapes, and can share them.
+_MARGIN_STEP = 1 / 16
+#: Object-side shapes kept for later scenes (least recently used dropped).
+_SHAPES_KEPT = 64
 #: Inner (escape) margin, relative to the interval's ``eps`` ...
 _REL_MU_IN = 0.05
 #: ... plus this much of the scene scale ``rho + r``.
@@ -819,6 +833,10 @@ def _forbidden(xy: np.ndarray, P: np.ndarray, Rt: np.ndarray) -> np.ndarray:
     return (P[:, None, :] - (xy.reshape(n, len(xy) // n, 2) @ Rt)).reshape(-1, 2)
 
 
+_SHAPES: OrderedDict = OrderedDict()
+_SHAPES_LOCK = threading.Lock()
+
+
 class _Scene:
     """Internal frame: the object about its bounding-box centre ``ref``,
     translations relative to the robots' centroid (small coordinates, small
@@ -848,9 +866,14 @@ class _Scene:
         self.box = shapely.box(-self.R, -self.R, self.R, self.R)
         self.corner = np.full(2, self.R - _CORNER_INSET * self.rho)
         self.corner_pt = shapely.Point(*self.corner)
-        self.mu_out = tol.proof_margin * self.L + _COORD_ROUNDING * self.R
+        margin = tol.proof_margin * self.L
+        step = _MARGIN_STEP * margin
+        self.mu_out = margin + step * np.ceil(_COORD_ROUNDING * self.R / step)
         self.N0 = int(resolution)
         self._shapes: dict[int, _Shapes] = {}
+        # everything the shapes of a level depend on besides the level
+        self._key = (shapely.to_wkb(self.geom), shapely.to_wkb(self.geom_high), self.r,
+                     self.rho, self.N0, self.mu_out)
 
     def half(self, level: int) -> float:
         return np.pi / (self.N0 * 2 ** level)
@@ -862,19 +885,36 @@ class _Scene:
         return _REL_MU_IN * self.eps(level) + _ABS_MU_IN * self.L
 
     def shapes(self, level: int) -> _Shapes:
-        """The outer and inner object-side shapes for intervals of this level."""
+        """The outer and inner object-side shapes for intervals of this level
+        (shared by the scenes of the same object, radius, resolution and
+        margin: :data:`_SHAPES_KEPT` of them are kept)."""
         if level not in self._shapes:
-            eps = self.eps(level)
-            s = self.r - eps - self.mu_out
-            if s > 0:
-                outer = _grown_inside(self.geom, s)
-            else:
-                outer = erode_verified(self.geom, -s, quad_segs=_QUAD_SEGS)
-            outer = _fewer_vertices(outer, _FEWER_EPS * eps)
-            grow = _circumscribing(self.r + eps + self.mu_in(level), _QUAD_SEGS_IN)
-            inner = self.geom_high.buffer(grow, quad_segs=_QUAD_SEGS_IN)
-            self._shapes[level] = _Shapes(outer, inner)
+            key = (*self._key, level)
+            with _SHAPES_LOCK:
+                got = _SHAPES.get(key)
+                if got is not None:
+                    _SHAPES.move_to_end(key)
+            if got is None:
+                got = self._made_shapes(level)
+                with _SHAPES_LOCK:
+                    _SHAPES[key] = got
+                    while len(_SHAPES) > _SHAPES_KEPT:
+                        _SHAPES.popitem(last=False)
+            self._shapes[level] = got
         return self._shapes[level]
+
+    def _made_shapes(self, level: int) -> _Shapes:
+        """The object-side shapes of a level, built."""
+        eps = self.eps(level)
+        s = self.r - eps - self.mu_out
+        if s > 0:
+            outer = _grown_inside(self.geom, s)
+        else:
+            outer = erode_verified(self.geom, -s, quad_segs=_QUAD_SEGS)
+        outer = _fewer_vertices(outer, _FEWER_EPS * eps)
+        grow = _circumscribing(self.r + eps + self.mu_in(level), _QUAD_SEGS_IN)
+        inner = self.geom_high.buffer(grow, quad_segs=_QUAD_SEGS_IN)
+        return _Shapes(outer, inner)
 
     def interval(self, level: int, k: int) -> tuple[float, float]:
         w = 2 * self.half(0) / 2 ** level
