@@ -487,3 +487,26 @@ def test_no_target_jumps_when_the_object_is_kicked(l_plans, kick):
     assert moves[0] == pytest.approx(ctl.push)  # it had to go farther than a step
     local = ctl.pushed_out(to_frame(last, seen))[0]
     assert ctl._choose(local[None], np.ones(1, bool)) == 0  # and reached a certified cage
+
+
+def test_the_noise_allowance_shrinks_once_observations_are_smoothed(plan):
+    """The checks give up one standard deviation of the judged pose: the
+    observation's while the plan runs, the smoothed estimate's (sqrt(alpha /
+    (2 - alpha)) of it) after the plan's time; without smoothing it stays."""
+    ctl = CageController(plan, margin=0.01, noise=(0.02, 0.005), smoothing=0.3)
+    assert ctl.sink == pytest.approx(0.03) and ctl.radius == pytest.approx(R - 0.03)
+    assert ctl.spread == pytest.approx((0.02, 0.005))
+    ctl.clock = float(plan.duration)
+    f = np.sqrt(0.3 / 1.7)
+    assert ctl.spread == pytest.approx((0.02 * f, 0.005 * f))
+    assert ctl.radius == pytest.approx(R - 0.01 - 0.02 * f)
+    raw = CageController(plan, margin=0.01, noise=(0.02, 0.005))
+    raw.clock = float(plan.duration)
+    assert raw.radius == pytest.approx(R - 0.03)
+    assert CageController(plan).spread == (0.0, 0.0)
+
+
+@pytest.mark.parametrize("noise", [(-0.1, 0.0), (0.1,), "big", (np.nan, 0.0)])
+def test_bad_noise_is_refused(plan, noise):
+    with pytest.raises(InvalidParameterError, match="noise"):
+        CageController(plan, noise=noise)

@@ -74,9 +74,10 @@ so errors do not accumulate.  Three rules keep this stable:
 Every control step the robots' *actual* positions are checked against the
 object's *actual* pose in the same way (radii shrunk by the contact slop);
 a failure is recorded in :attr:`Execution.lapses`.  Sensing noise shrinks
-the controller's radii by one standard deviation, and once the plan's time
-is over (the finish, or the last cage held at the goal) the observed poses
-are smoothed (:data:`SMOOTHING`).
+the controller's radii by one standard deviation of the pose it judges:
+the observation's while the plan runs, the estimate's once the plan's time
+is over (the finish, or the last cage held at the goal), when the observed
+poses are smoothed (:data:`SMOOTHING`; 0.42 of the observation's).
 
 Outcomes
 --------
@@ -373,6 +374,13 @@ class CageController:
     margin : float
         Robot radius (``>= 0``) given up in the checks: contacts may sink
         this deep, and smaller robots only capture less.
+    noise : (2,) float, optional
+        Standard deviations (``>= 0``) of the observed position and heading.
+        The checks give up one standard deviation of the pose they judge
+        besides ``margin``: the observation's, and once observations are
+        smoothed (see ``smoothing``) the estimate's, ``sqrt(alpha / (2 -
+        alpha))`` of it (0.42 for 0.3); the certified free play of the
+        finish is widened by as much.  Default none.
     push : float, optional
         How deep (``>= 0``) a target may reach into the observed object
         (the drive's push), and how far a target may move between calls
@@ -441,7 +449,7 @@ class CageController:
     """
 
     def __init__(self, plan, *, finish=None, margin: float = 0.0, push: float | None = None,
-                 proofs: int = 2, smoothing=None):
+                 proofs: int = 2, smoothing=None, noise=None):
         _check_plan(plan)
         self.plan, self.finish = plan, _as_finish(finish)
         self.margin = as_nonnegative(margin, "margin")
@@ -456,6 +464,7 @@ class CageController:
                      else as_nonnegative(push, "push"))
         self.proofs = as_int(proofs, "proofs", low=0)
         self.smoothing = None if smoothing is None else _as_smoothing(smoothing)
+        self.noise = _as_noise(noise)
         self.pose_margin = (0.0, 0.0)
         self.estimate = None
         self.cache = ProofCache()
@@ -477,8 +486,29 @@ class CageController:
 
     @property
     def radius(self) -> float:
-        """The robots' radius in the checks: the plan's less ``margin`` (at least 0)."""
-        return max(0.0, float(self.plan.radius) - self.margin)
+        """The robots' radius in the checks: the plan's less :attr:`sink` (at least 0)."""
+        return max(0.0, float(self.plan.radius) - self.sink)
+
+    @property
+    def sink(self) -> float:
+        """How deep a robot may reach into the object in the checks: ``margin``
+        plus one standard deviation of the judged position (:attr:`spread`)."""
+        return self.margin + self.spread[0]
+
+    @property
+    def spread(self) -> tuple[float, float]:
+        """The standard deviations of the judged pose (position, heading): the
+        observation's ``noise``, scaled by ``sqrt(alpha / (2 - alpha))`` once
+        observations are smoothed with gain ``alpha``."""
+        f = 1.0
+        if self.smoothing is not None and self._smoothed():
+            f = math.sqrt(self.smoothing / (2.0 - self.smoothing))
+        return (f * self.noise[0], f * self.noise[1])
+
+    def _smoothed(self) -> bool:
+        """Whether :meth:`step` smooths the observed poses now: once the plan's
+        time is over (the finish, or the last cage held at the goal)."""
+        return not (self.phase == "plan" and self.clock < float(self.plan.duration))
 
     @property
     def end(self) -> float:
@@ -634,8 +664,9 @@ class CageController:
         k = min(int(np.searchsorted(fin.times, tau - 1e-12)), len(fin.free_play) - 1)
         err = _pose_error(np.asarray(pose, float), np.asarray(anchor, float))
         play = fin.free_play[k]
-        return bool(err[0] <= play[0] + self.pose_margin[0]
-                    and err[1] <= play[1] + self.pose_margin[1])
+        spread = self.spread
+        return bool(err[0] <= play[0] + self.pose_margin[0] + spread[0]
+                    and err[1] <= play[1] + self.pose_margin[1] + spread[1])
 
     def _start_carry(self, anchor: np.ndarray) -> None:
         """The cage is closed around ``anchor``: carry it from there to the goal."""
@@ -842,8 +873,7 @@ class CageController:
         """The pose estimate after observing ``q``: ``q`` itself while the plan
         runs, exponentially smoothed once its time is over (the finish, or the
         last cage held at the goal)."""
-        if self.estimate is None or (self.phase == "plan"
-                                     and self.clock < float(self.plan.duration)):
+        if self.estimate is None or not self._smoothed():
             self.estimate = q.copy()
             return q
         miss = q - self.estimate
@@ -951,7 +981,7 @@ class CageController:
                 self._certifier = (self._certifier + j) % k
                 return True
         _, depth = self.pushed_out(local)
-        if not depth.max() <= self.margin:
+        if not depth.max() <= self.sink:
             return False
         return bool(self.cache.covers(local[None], self.radius)[0]) \
             or self.by_erosion(local) or self._proves(local, exact=True)
@@ -970,7 +1000,7 @@ class CageController:
                                   subset=self.plan.subset, tolerance=self.tolerance):
                 return True
             _, depth = self.pushed_out(local)
-            if not depth.max() <= self.margin:
+            if not depth.max() <= self.sink:
                 return False
             return bool(verify_with_walls(self.plan.shape, local, self.radius, obstacles=walls,
                                           tolerance=self.tolerance))
@@ -1014,6 +1044,18 @@ def _clear_ways(leads: np.ndarray, deep: np.ndarray) -> np.ndarray:
     np.minimum.at(shallowest, kind[deep], lam[deep])
     straight = lam[deep & (turn == lam)].min(initial=np.inf)
     return ~((shallowest[kind] <= lam) | (straight <= turn))
+
+
+def _as_noise(value) -> tuple[float, float]:
+    """``noise`` as two standard deviations (position, heading), (0, 0) for None."""
+    if value is None:
+        return (0.0, 0.0)
+    v = np.asarray(value, dtype=float) if not isinstance(value, str) else np.array([np.nan])
+    if v.shape != (2,) or not np.all(np.isfinite(v)) or np.any(v < 0):
+        raise InvalidParameterError(
+            f"noise must be two finite standard deviations >= 0 (position, heading), "
+            f"got {value!r}")
+    return (float(v[0]), float(v[1]))
 
 
 def _as_smoothing(value) -> float:
@@ -1595,8 +1637,9 @@ def simulate(
         sensing_noise=sensing_noise, disturbances=disturbances,
         disturbance_speed=disturbance_speed, arrive_within=arrive_within, jam_time=jam_time,
         dt=dt, substeps=substeps, max_time=max_time))
-    controller.margin = _PENETRATION * s.slop + s.noise[0]
-    controller.pose_margin = (_PENETRATION * s.slop + s.noise[0], s.noise[1])
+    controller.margin = _PENETRATION * s.slop
+    controller.noise = (float(s.noise[0]), float(s.noise[1]))
+    controller.pose_margin = (_PENETRATION * s.slop, 0.0)
     if s.noise[0] > 0 or s.noise[1] > 0:
         controller.smoothing = SMOOTHING
     run = _Run(plan, controller, s, gen)
