@@ -46,7 +46,7 @@ def test_verified_robots_clear_the_object_and_each_other(cases):
 def test_fewer_robots_than_the_condition_where_the_verifier_proves_them(cases):
     fewest = {name: corral.formation(s, R).n for name, (s, _) in cases.items()}
     got = {name: f.n for name, (_, f) in cases.items()}
-    assert fewest["u"] == 6 and got["u"] == 4  # within the default budget
+    assert fewest["u"] == 6 and got["u"] == 2  # within the default budget
     assert got["l"] < fewest["l"] and got["T"] < fewest["T"]
     assert all(got[k] <= fewest[k] for k in got)
     u = cases["u"][1]
@@ -54,14 +54,15 @@ def test_fewer_robots_than_the_condition_where_the_verifier_proves_them(cases):
 
 
 def test_more_work_proves_fewer_robots_around_the_u(cases):
-    """The default budget cuts the U's search at four robots; more work finds two,
-    one in the notch and one under the bar."""
+    """A budget of 300 cuts the U's search at four robots; the default budget
+    finds two, one in the notch and one under the bar, within it."""
     shape, f = cases["u"]
-    assert f.search.cut and f.search.work <= MAX_WORK
-    more = verified_formation(shape, R, max_work=4 * MAX_WORK)
-    assert more.n == 2 and more.proof == "verify" and not more.search.cut
-    assert more.search.work <= 4 * MAX_WORK
-    assert corral.verify(shape, more.robots, R, resolution=48).status == "caged"
+    less = verified_formation(shape, R, max_work=300.0)
+    assert less.n == 4 and less.proof == "verify" and less.search.cut
+    assert less.search.work <= 300.0
+    assert f.n == 2 and f.proof == "verify" and not f.search.cut
+    assert f.search.work <= MAX_WORK
+    assert corral.verify(shape, f.robots, R, resolution=48).status == "caged"
 
 
 @pytest.mark.parametrize("max_work, max_candidates", [(0.0, 40), (120.0, 40), (MAX_WORK, 3)])

@@ -859,18 +859,24 @@ def test_the_lazy_inner_chain_is_a_shortest_one_of_the_whole_partition(n, gap, r
         assert shapely.intersection(whole[i].inner[c], whole[j].inner[d]).area > 0
 
 
+def _glyph_ring(ch, r, ratio=0.9):
+    """A glyph and robots along its outline grown by ``r + 0.3 W``, consecutive
+    ones ``ratio (W + 2 r)`` apart (``W`` the width of its hull)."""
+    A = as_shape(glyph(ch))
+    W = width(A.exterior).value
+    ring = shapely.Polygon(A.exterior).buffer(r + 0.3 * W).exterior
+    n = int(np.ceil(ring.length / (ratio * (W + 2 * r))))
+    return A, shapely.get_coordinates(shapely.line_interpolate_point(
+        ring, np.arange(n) / n, normalized=True))
+
+
 def test_an_escape_that_turns_a_little_is_found_on_a_few_slices():
     """Robots loosely along a glyph's outline: the object slips out after a
     small turn, and the lazy chain finds it on fewer slices than the partition
     holds (before, every slice's outer and inner free space was built); the
     path passes the exact check on its own."""
-    A = as_shape(glyph("S"))
-    W = width(A.exterior).value
+    A, P = _glyph_ring("S", 0.05)
     r = 0.05
-    ring = shapely.Polygon(A.exterior).buffer(r + 0.3 * W).exterior
-    n = int(np.ceil(ring.length / (0.9 * (W + 2 * r))))
-    P = shapely.get_coordinates(shapely.line_interpolate_point(
-        ring, np.arange(n) / n, normalized=True))
     v = verify(A, P, r)
     assert (v.status, v.reason) == ("escapes", "path-escape")
     assert v.slices < 32
@@ -909,3 +915,15 @@ def test_object_side_shapes_are_shared_between_scenes_and_change_nothing(monkeyp
     sb, _ = V._scene_at(A, far, 0.05, 32, tol, V._SLICE_VERTICES[0])
     assert sa.R != sb.R and sa.mu_out == sb.mu_out
     assert sa.mu_out >= tol.proof_margin * sa.L + V._COORD_ROUNDING * sa.R
+
+
+def test_every_ambiguous_interval_is_refined_in_the_same_round():
+    """Robots along the "&" glyph let it out through a narrow passage: refining
+    every interval where the approximations disagree at once finds the escape
+    on 84 slices (426 when the intervals where an escape is won or lost went
+    first, one level per round); the path passes the exact check."""
+    A, P = _glyph_ring("&", 0.1)
+    v = verify(A, P, 0.1)
+    assert (v.status, v.reason) == ("escapes", "path-escape")
+    assert v.slices < 200
+    assert check_path(A, P, 0.1, v.path).ok

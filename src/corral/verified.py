@@ -303,19 +303,19 @@ def verified_formation(shape, radius, *, clearance: float = 0.0,
     Examples
     --------
     A U-shaped bracket: the condition needs six robots around its convex
-    subset; within the default budget the verifier proves four, and with
-    more work two, one in the notch and one under the bar (the bar cannot
-    slip out between them).
+    subset; within the default budget the verifier proves two, one in the
+    notch and one under the bar (the bar cannot slip out between them), and
+    with less work four.
 
     >>> from corral.examples import u_shape
     >>> from corral.formation import formation
     >>> u = u_shape(3.0, 2.0, 0.6)
     >>> f = verified_formation(u, 0.2)
     >>> formation(u, 0.2).n, f.n, f.proof, f.verdict.status, f.search.cut
-    (6, 4, 'verify', 'caged', True)
-    >>> f = verified_formation(u, 0.2, max_work=2000)
-    >>> f.n, f.search.cut, f.search.work <= 2000
-    (2, False, True)
+    (6, 2, 'verify', 'caged', False)
+    >>> f = verified_formation(u, 0.2, max_work=300)
+    >>> f.n, f.search.cut, f.search.work <= 300
+    (4, True, True)
 
     The L bracket in a corner: the condition with the walls needs two robots;
     the verifier proves one, in the notch (the walls keep the bracket from

@@ -38,9 +38,9 @@ distance of ``A`` from its reference point.
   :func:`check_path`; only a path that passes is reported.
 * **Refinement.**  Where the two approximations disagree (an outer component
   that holds several inner ones, none, or an unbounded one around a bounded
-  inner one; an outer link without an inner one), the interval is halved,
-  until the verdict is decided or ``max_slices`` slices are spent
-  ("unknown").
+  inner one; an outer link without an inner one), the interval is halved
+  (every such interval of a round at once), until the verdict is decided
+  or ``max_slices`` slices are spent ("unknown").
 
 * **Windows** (a shortcut, same proofs).  Before a round builds the whole
   free space of its slices, it builds them inside a square window about the
@@ -1076,7 +1076,6 @@ class _Decision(NamedTuple):
 
     status: str                     #: ``"caged"``, ``"open"`` or ``"lost"``
     reached: tuple[int, ...] = ()   #: intervals holding a linked outer component
-    primary: tuple[int, ...] = ()   #: intervals where an escape is won or lost
     ambiguous: tuple[int, ...] = ()  #: intervals where the approximations disagree
     reach: _Reach | None = None     #: the outer graph (``"caged"``: the proof's linked set)
 
@@ -1181,14 +1180,13 @@ def _mismatched_components(slices, reach: _Reach, reached):
     """Intervals whose linked outer components do not hold exactly one inner
     component of the same kind (bounded or not).
 
-    Returns ``(ambiguous, primary, inner_of)``: two sets of interval indices
-    (primary: an unbounded outer component around a bounded inner one, where
-    an escape is won or lost) and the inner components inside each linked
-    outer one, keyed by ``(interval, outer component)``.
+    Returns ``(ambiguous, inner_of)``: the set of those interval indices and
+    the inner components inside each linked outer one, keyed by ``(interval,
+    outer component)``.
     """
     import shapely
 
-    amb, primary, inner_of = set(), set(), {}
+    amb, inner_of = set(), {}
     for i in reached:
         s = slices[i]
         o_idx = np.flatnonzero(reach.linked[reach.offs[i]:reach.offs[i + 1]])
@@ -1202,9 +1200,7 @@ def _mismatched_components(slices, reach: _Reach, reached):
             inner_of[(i, o)] = set(kids.tolist())
             if len(kids) != 1 or bool(s.inner_unb[kids[0]]) != bool(s.outer_unb[o]):
                 amb.add(i)
-                if s.outer_unb[o] and not s.inner_unb[kids].all():
-                    primary.add(i)
-    return amb, primary, inner_of
+    return amb, inner_of
 
 
 def _unmatched_links(slices, reach: _Reach, inner_of) -> set:
@@ -1382,9 +1378,9 @@ class _Slicer:
         reached = sorted(set(owner[reach.linked].tolist()))
         for s in slices:                     # the inner approximation, only when needed
             self.with_inner(s)
-        amb, primary, inner_of = _mismatched_components(slices, reach, reached)
+        amb, inner_of = _mismatched_components(slices, reach, reached)
         amb |= _unmatched_links(slices, reach, inner_of)
-        return _Decision("open", tuple(reached), tuple(sorted(primary)), tuple(sorted(amb)))
+        return _Decision("open", tuple(reached), tuple(sorted(amb)))
 
     def _outcome(self, status, reason, detail, slices, **kw) -> _Outcome:
         return _Outcome(status, reason, detail, slices=self.computed, intervals=len(self.active),
@@ -1419,7 +1415,12 @@ class _Slicer:
                                  "approximation (numerical trouble); no claim", slices)
         if dec.status == "caged":
             return self._caged(slices, dec.reach)
-        refine = self._refinable(dec.primary) or self._refinable(dec.ambiguous)
+        # every interval where the approximations disagree, at once: refining
+        # first only those where an unbounded outer component holds a bounded
+        # inner one took a round per level down one narrow passage, each round
+        # deciding the whole partition again (3x the time of proofs of loose
+        # cages with small robots)
+        refine = self._refinable(dec.ambiguous)
         chain = _inner_chain(self.sc, slices)
         if chain is not None:
             escape = self._try_chain(slices, chain)
