@@ -6,8 +6,6 @@ import json
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
-from hypothesis import strategies as st
 
 pytest.importorskip("pymunk")
 
@@ -512,60 +510,3 @@ def test_the_noise_allowance_shrinks_once_observations_are_smoothed(plan):
 def test_bad_noise_is_refused(plan, noise):
     with pytest.raises(InvalidParameterError, match="noise"):
         CageController(plan, noise=noise)
-
-
-def _ring_proof(rho=0.1):
-    from corral.simulate import ProofCache
-    from corral.verify import caged_region
-
-    a = np.linspace(0, 2 * np.pi, 8, endpoint=False)
-    X = 1.6 * np.c_[np.cos(a), np.sin(a)]
-    region = caged_region(SQUARE, X, rho)
-    cache = ProofCache()
-    cache.add(X, rho, region)
-    return X, region, cache
-
-
-def test_a_proof_covers_its_robots_moved_while_the_object_stays_in_its_region():
-    """Robots of the proof turned and shifted together (the object rattles in an
-    unchanged cage): covered while the object, seen from them, stays in the
-    caged region; not once it would stand outside; the verifier agrees."""
-    from corral import verify
-
-    X, region, cache = _ring_proof()
-    assert region and region.max_translation > 0.1
-
-    def moved(turn, shift):
-        c, s = np.cos(turn), np.sin(turn)
-        return X @ np.array([[c, s], [-s, c]]) + shift
-
-    near = moved(0.2, (0.15, -0.1))
-    far = moved(0.0, (3.0, 0.0))                 # the object would stand outside the ring
-    got = cache.covers(np.stack([near, far]), 0.12).tolist()
-    assert got == [True, False]
-    assert verify(SQUARE, near, 0.12).status == "caged"
-    # the identity rule alone does not cover the moved ring
-    from corral.simulate import ProofCache
-    plain = ProofCache()
-    plain.add(X, 0.1)
-    assert not plain.covers(near[None], 0.12)[0]
-
-
-@settings(max_examples=25, deadline=None, derandomize=True)
-@given(turn=st.floats(-np.pi, np.pi), dx=st.floats(-0.2, 0.2), dy=st.floats(-0.2, 0.2),
-       jitter=st.floats(0.0, 0.03), seed=st.integers(0, 10 ** 6))
-def test_a_moved_cover_is_always_a_cage(turn, dx, dy, jitter, seed):
-    """Whatever turn, shift and jitter: robots the moved rule covers are caged
-    (the verifier, at their radius, proves it); most free placements are covered."""
-    from corral import verify
-
-    X, region, cache = _ring_proof()
-    c, s = np.cos(turn), np.sin(turn)
-    Y = X @ np.array([[c, s], [-s, c]]) + (dx, dy)
-    Y = Y + np.random.default_rng(seed).uniform(-jitter, jitter, Y.shape)
-    r = 0.1 + 0.04
-    clear = as_shape(SQUARE).signed_distance(Y)
-    if (clear <= r).any():
-        return  # robots overlapping the object: no claim either way
-    if cache.covers(Y[None], r)[0]:
-        assert verify(SQUARE, Y, r).status == "caged"

@@ -113,7 +113,7 @@ from .errors import InvalidParameterError, MissingDependencyError
 from .shapes import as_pose, to_frame, transform_points
 from .subsets import convex_pieces
 from .tolerance import as_tolerance
-from .verify import caged_region, verify
+from .verify import verify
 
 __all__ = ["GRAVITY", "OUTCOMES", "CageController", "Execution", "ProofCache",
            "goal_squeeze", "simulate"]
@@ -300,17 +300,6 @@ class ProofCache:
     (points first, at most ``radius - COVER * r``) so that a proof serves the
     next control steps too.
 
-    A proof recorded with its caged region (:func:`corral.verify.caged_region`:
-    an outer bound of every placement the object can reach from the start)
-    covers, besides, robots ``Y`` near the proven ones *moved*: when a rigid
-    motion ``g`` (the least-squares fit of ``X`` onto ``Y``) brings every
-    ``X_i`` within ``rho' - rho`` of ``Y_i``, the object seen from the proven
-    robots stands at ``g^-1``, a free placement (the new discs hold the
-    moved old ones and do not overlap the object); if that placement lies in
-    the region, its component is one of the proof's linked set, which holds
-    no way out.  This is the rule that serves an object rattling inside an
-    unchanged cage; ``moved=False`` in :meth:`covers` leaves it out.
-
     Examples
     --------
     >>> cache = ProofCache()
@@ -325,66 +314,25 @@ class ProofCache:
     def __init__(self):
         self.centers: list[np.ndarray] = []
         self.radii: list[float] = []
-        self.regions: list = []
 
     def __len__(self) -> int:
         return len(self.radii)
 
-    def add(self, centers, radius: float, region=None) -> None:
-        """Record a proof for robots of ``radius`` at ``centers`` (n, 2), with
-        its :class:`corral.verify.CagedRegion` when known."""
+    def add(self, centers, radius: float) -> None:
+        """Record a proof for robots of ``radius`` at ``centers`` (n, 2)."""
         self.centers.append(np.array(centers, float))
         self.radii.append(float(radius))
-        self.regions.append(region if region is not None and region.caged else None)
 
-    def covers(self, robots, radius: float, moved: bool = True) -> np.ndarray:
+    def covers(self, robots, radius: float) -> np.ndarray:
         """Which robot sets (k, n, 2), of ``radius`` and not overlapping the
-        object, a recorded proof covers (k,) bool; ``moved``: by the rule for
-        moved robots too."""
+        object, a recorded proof covers (k,) bool."""
         Y = np.asarray(robots, float)
         out = np.zeros(len(Y), bool)
-        for X, rho, region in zip(self.centers, self.radii, self.regions):
+        for X, rho in zip(self.centers, self.radii):
             room = (radius - rho) * (1.0 - 1e-9)
-            if not (room > 0 and X.shape == Y.shape[1:]):
-                continue
-            out |= np.hypot(*(Y - X).transpose(2, 0, 1)).max(-1) <= room
-            if moved and region is not None and not out.all():
-                todo = np.flatnonzero(~out)
-                out[todo] = _moved_cover(X, Y[todo], room, region)
+            if room > 0 and X.shape == Y.shape[1:]:
+                out |= np.hypot(*(Y - X).transpose(2, 0, 1)).max(-1) <= room
         return out
-
-
-def _moved_cover(X: np.ndarray, Y: np.ndarray, room: float, region) -> np.ndarray:
-    """Which robot sets ``Y`` (k, n, 2) a rigid motion ``g`` of the proven robots
-    ``X`` (n, 2) fits within ``room`` with the placement ``g^-1`` of the object
-    inside ``region`` (a :class:`corral.verify.CagedRegion` of ``X``), (k,) bool."""
-    import shapely
-
-    cx, cy = X.mean(0), Y.mean(1)                       # (2,), (k, 2)
-    Xc, Yc = X - cx, Y - cy[:, None, :]
-    phi = np.arctan2(np.sum(Xc[:, 0] * Yc[..., 1] - Xc[:, 1] * Yc[..., 0], axis=1),
-                     np.sum(Xc[:, 0] * Yc[..., 0] + Xc[:, 1] * Yc[..., 1], axis=1))
-    c, s = np.cos(phi), np.sin(phi)
-    gx = c[:, None] * Xc[:, 0] - s[:, None] * Xc[:, 1] + cy[:, :1]
-    gy = s[:, None] * Xc[:, 0] + c[:, None] * Xc[:, 1] + cy[:, 1:]
-    fits = np.hypot(Y[..., 0] - gx, Y[..., 1] - gy).max(-1) <= room
-    out = np.zeros(len(Y), bool)
-    if not fits.any():
-        return out
-    # the object seen from X: the pose g^-1 (turn -phi); where it takes the
-    # region's reference point: R(-phi) (center - cy) + cx
-    d = region.center - cy
-    px = c * d[:, 0] + s * d[:, 1] + cx[0]
-    py = -s * d[:, 0] + c * d[:, 1] + cx[1]
-    theta = -phi
-    for k, (a, b) in enumerate(region.intervals):
-        # the interval's angles, as given (a may lie below -pi, b above pi)
-        t = theta + 2 * np.pi * np.round((0.5 * (a + b) - theta) / (2 * np.pi))
-        hit = fits & ~out & (t >= a) & (t <= b)
-        if hit.any():
-            idx = np.flatnonzero(hit)
-            out[idx] = shapely.intersects_xy(region.translations[k], px[idx], py[idx])
-    return out
 
 
 class CageController:
@@ -848,12 +796,7 @@ class CageController:
         i = self.first_certified(local, near)
         self.proved = 0
         ahead = np.flatnonzero(near[: i if i >= 0 else None])
-        # the rule for moved robots certifies cages that stand well ahead of the
-        # object (a loose cage's region is large): chosen, they would leave the
-        # object at the back of the cage and drive it; the choice keeps to cages
-        # about the object, the judgement of a cage (captures) takes both rules
-        covered = (ahead[self.cache.covers(local[ahead], self.radius, moved=False)]
-                   if len(self.cache) else ())
+        covered = ahead[self.cache.covers(local[ahead], self.radius)] if len(self.cache) else ()
         i = int(covered[0]) if len(covered) else i
         if 0 <= i <= enough:
             return i
@@ -968,8 +911,7 @@ class CageController:
         """Whether :func:`corral.verify` proves that robots ``local`` (object frame)
         cage the object, trying radii that cover more first (see
         :class:`ProofCache`): points, half of ``radius``, ``radius - COVER * r``
-        (each proof recorded in :attr:`cache` with its caged region), and, ``exact``,
-        ``radius``.  A call
+        (each proof recorded in :attr:`cache`), and, ``exact``, ``radius``.  A call
         starts at the level that last succeeded, every eighth one level below."""
         import shapely
 
@@ -986,15 +928,9 @@ class CageController:
             for k in range(min(max(self._level - probe, 0), max(len(levels) - 1, 0)),
                            len(levels)):
                 with np.errstate(divide="ignore", invalid="ignore"):  # degenerate unions
-                    if levels[k] < self.radius:   # a proof that covers others: with its region
-                        region = caged_region(self.plan.shape, local, levels[k],
-                                              tolerance=self.tolerance)
-                        if region:
-                            self.cache.add(local, levels[k], region)
-                    else:
-                        region = verify(self.plan.shape, local, levels[k],
-                                        tolerance=self.tolerance)
-                    if region:
+                    if verify(self.plan.shape, local, levels[k], tolerance=self.tolerance):
+                        if levels[k] < self.radius:
+                            self.cache.add(local, levels[k])
                         self._level = k
                         return True
             self._level = 0
