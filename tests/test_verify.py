@@ -773,8 +773,8 @@ def test_thinned_subset_that_escapes_falls_back_to_every_robot(monkeypatch):
     assert seen == sorted(seen) and seen[-1] == 1.0
 
 
-def _partition_reaches(A, P, r, rounds):
-    """The lazy linked set and the whole partition's, after ``rounds`` refinements."""
+def _mixed_slicer(A, P, r, rounds):
+    """The scene and a slicer of 16 intervals, every other one halved ``rounds`` times."""
     V = importlib.import_module("corral.verify")
     tol = Tolerance()
     sc, _ = V._scene_at(as_shape(A), P, r, 16, tol, V._SLICE_VERTICES[0])
@@ -782,6 +782,13 @@ def _partition_reaches(A, P, r, rounds):
                        rng=np.random.default_rng(0), progress=None)
     for _ in range(rounds):  # a mixed partition: every other interval halved
         slicer._split(set(range(0, len(slicer.active), 2)))
+    return sc, slicer
+
+
+def _partition_reaches(A, P, r, rounds):
+    """The lazy linked set and the whole partition's, after ``rounds`` refinements."""
+    V = importlib.import_module("corral.verify")
+    sc, slicer = _mixed_slicer(A, P, r, rounds)
     lazy = V._lazy_reach(sc, slicer.active, slicer.slice)
     whole = [slicer.slice(key) for key in slicer.active]
     return lazy, whole, V._outer_reach(sc, whole)
@@ -838,12 +845,7 @@ def test_the_lazy_inner_chain_is_a_shortest_one_of_the_whole_partition(n, gap, r
     unbounded one; it is None exactly when the whole partition has none."""
     V = importlib.import_module("corral.verify")
     A, P = _along_outline(shape, n, r, gap, phase)
-    tol = Tolerance()
-    sc, _ = V._scene_at(A, P, r, 16, tol, V._SLICE_VERTICES[0])
-    slicer = V._Slicer(sc, V._Judge(A, P, r, tol), max_slices=10 ** 6,
-                       rng=np.random.default_rng(0), progress=None)
-    for _ in range(rounds):
-        slicer._split(set(range(0, len(slicer.active), 2)))
+    sc, slicer = _mixed_slicer(A, P, r, rounds)
     shells = [slicer.shell(key) for key in slicer.active]
     lazy = V._lazy_inner_chain(sc, shells, slicer.with_inner)
     whole = [slicer.with_inner(s) for s in shells]

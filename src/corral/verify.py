@@ -1505,13 +1505,30 @@ def _bfs(adj, starts, goal: np.ndarray) -> list[int] | None:
     return None
 
 
+def _inner_starts(sc: _Scene, slices) -> list[tuple[int, int]]:
+    """The inner components a chain starts from, (interval index, component
+    index): in each interval holding the start orientation (its inner free
+    space computed), the component nearest the start, those within a tie of
+    the nearest of all."""
+    import shapely
+
+    pt = shapely.Point(*sc.t0)
+    roots = []
+    for i, s in enumerate(slices):
+        if s.holds_start() and len(s.inner):
+            d = shapely.distance(s.inner, pt)
+            roots.append((float(d.min()), i, int(np.argmin(d))))
+    if not roots:
+        return []
+    dmin = min(d for d, _, _ in roots)
+    return [(i, c) for d, i, c in roots if d <= dmin + _START_TIE * sc.L]
+
+
 def _inner_chain(sc: _Scene, slices):
     """Shortest chain of inner components from the start to an unbounded one.
 
     Returns a list of (interval index, component index), or None.
     """
-    import shapely
-
     offs, edges = _links(slices, "inner", strict=True)
     n = int(offs[-1])
     if n == 0:
@@ -1521,16 +1538,9 @@ def _inner_chain(sc: _Scene, slices):
     for u, v, _, _ in edges:
         adj[u].append(v)
         adj[v].append(u)
-    pt = shapely.Point(*sc.t0)
-    roots = []
-    for i, s in enumerate(slices):
-        if s.holds_start() and len(s.inner):
-            d = shapely.distance(s.inner, pt)
-            roots.append((float(d.min()), offs[i] + int(np.argmin(d))))
-    if not roots:
+    starts = [int(offs[i]) + c for i, c in _inner_starts(sc, slices)]
+    if not starts:
         return None
-    dmin = min(d for d, _ in roots)
-    starts = [u for d, u in roots if d <= dmin + _START_TIE * sc.L]
     nodes = _bfs(adj, starts, np.concatenate([s.inner_unb for s in slices]))
     if nodes is None:
         return None
@@ -1546,21 +1556,11 @@ def _lazy_inner_chain(sc: _Scene, slices, inner):
     free spaces computed or not).  Returns a list of (interval index,
     component index), or None.
     """
-    import shapely
-
     count = len(slices)
-    pt = shapely.Point(*sc.t0)
-    roots = []
-    for i, s in enumerate(slices):
+    for s in slices:
         if s.holds_start():
             inner(s)
-            if len(s.inner):
-                d = shapely.distance(s.inner, pt)
-                roots.append((float(d.min()), i, int(np.argmin(d))))
-    if not roots:
-        return None
-    dmin = min(d for d, _, _ in roots)
-    prev = {(i, c): None for d, i, c in roots if d <= dmin + _START_TIE * sc.L}
+    prev = {node: None for node in _inner_starts(sc, slices)}
     queue = deque(prev)
     while queue:
         node = queue.popleft()
