@@ -653,6 +653,45 @@ def test_old_plan_rattle_hits_an_obstacle_the_jam_free_plan_refuses():
     assert not new and new.reason == "start-in-collision" and "rattle" in new.detail
 
 
+@pytest.fixture()
+def loose_default(monkeypatch):
+    """The default cage replaced by the loose 8-disc ring: a corner of the
+    square pokes out between two robots, to 2.62 from its center."""
+    monkeypatch.setattr(transport, "_default_cage",
+                        lambda *a: transport._Cage(CAGE[0].copy(), CAGE[1].copy(), SQUARE.copy()))
+
+
+def _door(half):
+    return [box(2.5, half, 3.0, 6.0), box(2.5, -6.0, 3.0, -half)]
+
+
+def test_a_door_too_narrow_for_the_default_cage_takes_a_tighter_one(loose_default):
+    kw = dict(obstacles=_door(1.9), bounds=(-4, -5, 8, 5), max_iterations=300)
+    given = plan_transport(SQUARE, (6.0, 0.0, 0.0), R, discs=CAGE, **kw)
+    assert not given and given.reason == "no-path"  # given discs are never replaced
+    assert np.hypot(*given.rattle.T).max() > 2.6
+    plan = plan_transport(SQUARE, (6.0, 0.0, 0.0), R, **kw)
+    assert plan, plan.detail
+    assert "a tighter cage of 4 robots" in plan.detail and "not 2.61842" in plan.detail
+    # the new footprint (rattle ring; discs grown by r), carried without a
+    # turn, fits through the door
+    assert np.allclose(plan.path[:, 2], 0.0)
+    discs = (np.abs(plan.disc_centers[:, 1]) + plan.disc_radii).max() + R
+    assert max(np.abs(plan.rattle[:, 1]).max(), discs) < 1.9
+    assert plan.min_rattle_clearance > plan.clearance
+    assert plan.disc_radii.min() >= transport._TIGHT_DISC * transport._JAM_DISC * R
+    check = plan.validate(samples=100)
+    assert check, check.detail
+    assert check.min_rattle_clearance == pytest.approx(plan.min_rattle_clearance)
+
+
+def test_no_cage_through_a_door_narrower_than_the_object(loose_default):
+    plan = plan_transport(SQUARE, (6.0, 0.0, 0.0), R, obstacles=_door(1.0),
+                          bounds=(-4, -5, 8, 5), max_iterations=300)
+    assert not plan and plan.reason == "no-path"
+    assert "then a tighter cage of 4 robots (footprint reach 1.96769)" in plan.detail
+
+
 def test_rattle_unbounded_for_point_robots():
     plan = plan_transport(SQUARE, (4.0, 0.0, 0.0), 0.0, discs=CAGE, obstacles=[box(9, 9, 10, 10)])
     assert not plan and plan.reason == "rattle-unbounded" and "core" in plan.detail

@@ -153,6 +153,19 @@ _COARSE_STRIDE = 16
 #: so that each robot's body always covers a core about its disc's center.
 _JAM_DISC = 0.5
 
+#: A jam-free plan whose default cage finds no way among the obstacles tries
+#: a tighter one: every strategy and clearance (fractions of ``W + 2r``) with
+#: up to this many robots beyond the strategy's fewest.
+_TIGHT_EXTRA = 6
+_TIGHT_CLEARANCES = (0.0, 0.1, 0.25)
+
+#: The tighter cage's smallest (uniform) disc, as a fraction of the jam-free
+#: radius ``_JAM_DISC r``: smaller discs would need many more ICD sets.
+_TIGHT_DISC = 0.5
+
+#: Rattle regions proved, at most, while choosing the tighter cage.
+_TIGHT_PROOFS = 12
+
 #: Orientation intervals of the first pass of the rattle region's proof.
 _RATTLE_RESOLUTION = 64
 
@@ -1405,6 +1418,88 @@ def _path_clear(fp: _Footprint, path, steps, clearance: float) -> bool:
 # ----------------------------------------------------------------------------- planner
 
 
+class _Rattle(NamedTuple):
+    """A jam-free cage: the discs shrunk, the robots' core radius, the
+    rattle ring and the sweep the planner adds to the clearance."""
+
+    cage: _Cage
+    core: float
+    ring: np.ndarray
+    sweep: float
+
+    @staticmethod
+    def of(req: _Request, cage: _Cage):
+        """The rattle of ``cage`` (see :func:`plan_transport`), or why none
+        (a str)."""
+        radii = np.minimum(cage.radii, _JAM_DISC * req.radius)
+        core = req.radius - float(radii.max()) - 0.5 * _STEP * float(radii.min())
+        if not core > 0:
+            return (f"robots of radius {req.radius:.6g} have no core: the rattle region "
+                    "cannot be bounded")
+        region = caged_region(req.shape, cage.centers, core, resolution=_RATTLE_RESOLUTION,
+                              tolerance=req.tolerance)
+        if not region:
+            return (f"the robots' cores (radius {core:.6g} at the disc centers) do not cage "
+                    f"the object: {region.detail}")
+        reach = float(np.hypot(*req.shape.exterior.T).max())
+        ring = _rattle_ring(region.footprint(), reach)
+        arm = float(np.hypot(*ring.T).max())
+        lever = max(float(np.hypot(*cage.centers.T).max()), reach)
+        sweep = 0.5 * _STEP * float(radii.min()) * max(1.0, arm / lever)
+        return _Rattle(cage._replace(radii=radii), core, ring, sweep)
+
+
+def _tight_cages(req: _Request, progress):
+    """Candidate cages for a jam-free plan, nearest the object first: every
+    formation strategy but ``"verified"``, at each of ``_TIGHT_CLEARANCES``,
+    with ``req.n`` robots or the strategy's fewest to ``_TIGHT_EXTRA``
+    more, with uniform discs whose smallest radius is at least
+    ``_TIGHT_DISC * _JAM_DISC * r``.  Yields ``(cage, reach)``, ``reach``
+    the farthest point of a robot in its shrunk disc, ascending (fewer
+    robots on ties)."""
+    from .discs import capturing_discs
+    from .formation import formation
+
+    A, r, tol = req.shape.filled, req.radius, req.tolerance
+    try:
+        plain = formation(A, r, n=req.n, subset=req.subset, tolerance=tol)
+    except InfeasibleError:
+        return
+    scale = float(plain.width + 2 * r)
+    combos = [(st, c) for st in ("enclosing-circle", "subset-circle", "hull", "fewest")
+              for c in _TIGHT_CLEARANCES]
+    found = []
+    for k, (strategy, c) in enumerate(combos):
+        progress(k, len(combos))
+        try:
+            f0 = formation(A, r, strategy=strategy, n=req.n, subset=plain.subset,
+                           clearance=c * scale, tolerance=tol)
+        except InfeasibleError:
+            continue
+        counts = (f0.n,) if req.n is not None else range(f0.n, f0.n + _TIGHT_EXTRA + 1)
+        for n in counts:
+            try:
+                f = f0 if n == f0.n else formation(A, r, strategy=strategy, n=n,
+                                                   subset=plain.subset, clearance=c * scale,
+                                                   tolerance=tol)
+            except InfeasibleError:
+                break
+            d = capturing_discs(A, f, r, subset=f.subset, maximal=False, tolerance=tol)
+            radii = np.minimum(np.asarray(d.radii, float), _JAM_DISC * r)
+            centers = np.asarray(d.centers, float)
+            if not radii.min() >= _TIGHT_DISC * _JAM_DISC * r:
+                continue
+            shrunk = _separate(centers, radii, r, tol)
+            if shrunk is None:  # pragma: no cover - formations keep robots apart
+                continue
+            reach = float((np.hypot(*centers.T) + shrunk).max()) + r
+            found.append((reach, len(shrunk), len(found),
+                          _Cage(centers, shrunk, np.asarray(d.subset, float))))
+    progress(len(combos), len(combos))
+    for reach, _, _, cage in sorted(found, key=lambda x: x[:3]):
+        yield cage, reach
+
+
 class _Refused(Exception):
     """Ends a planning run with a failed plan (never leaves this module)."""
 
@@ -1430,6 +1525,7 @@ class _Transport:
         self.body = req.shape.exterior     # the object, or its rattle ring when jam-free
         self.need = req.clearance          # the footprint's clearance, plus the sweep
         self.core = 0.0
+        self.tight = None                  # (default footprint reach, tighter one) if taken
         self.iterations, self.ompl_time = 0, 0.0
         with np.errstate(over="ignore"):
             self.shift = float(np.hypot(*(req.goal[:2] - req.start[:2])))
@@ -1444,13 +1540,32 @@ class _Transport:
             self._refuse_far_goal(self._disc_radius_bound())
             self._check_object_at_ends()
             self._take_cage()
-            if self.req.jam_free:
-                self._bound_rattle()
-            path = self._path()
+            try:
+                if self.req.jam_free:
+                    self._bound_rattle()
+                path = self._path()
+            except _Refused as first:
+                if not self._may_tighten(first):
+                    raise
+                self._tighter(first)
+                try:
+                    path = self._path()
+                except _Refused as second:
+                    raise _Refused(second.reason, (
+                        f"{first.detail}; then a tighter cage of {len(self.cage.radii)} robots "
+                        f"(footprint reach {self.tight[1]:.6g}): {second.detail}")) from None
             steps = self._cut(path)
         except _Refused as stop:
             return self._result(success=False, reason=stop.reason, detail=stop.detail)
         return self._finish(path, steps)
+
+    def _may_tighten(self, refused: _Refused) -> bool:
+        """Whether a jam-free plan with the default cage may try a tighter
+        one: the footprint (rattle region and discs) met the obstacles."""
+        req = self.req
+        return (req.jam_free and bool(req.obstacles) and req.given is None
+                and refused.reason in ("no-path", "start-in-collision", "goal-in-collision",
+                                       "rattle-unbounded"))
 
     # ---- the steps
     def _disc_radius_bound(self) -> float:
@@ -1496,24 +1611,38 @@ class _Transport:
     def _bound_rattle(self) -> None:
         """Shrink the discs to ``_JAM_DISC r`` and prove the rattle region
         with the robots' cores (see :func:`plan_transport`)."""
-        req, cage = self.req, self.cage
-        radii = np.minimum(cage.radii, _JAM_DISC * req.radius)
-        self.cage = cage._replace(radii=radii)
-        self.core = req.radius - float(radii.max()) - 0.5 * _STEP * float(radii.min())
-        if not self.core > 0:
-            raise _Refused("rattle-unbounded", f"robots of radius {req.radius:.6g} have no "
-                                               "core: the rattle region cannot be bounded")
-        region = caged_region(req.shape, cage.centers, self.core,
-                              resolution=_RATTLE_RESOLUTION, tolerance=req.tolerance)
-        if not region:
-            raise _Refused("rattle-unbounded", f"the robots' cores (radius {self.core:.6g} at "
-                                               f"the disc centers) do not cage the object: "
-                                               f"{region.detail}")
-        reach = float(np.hypot(*req.shape.exterior.T).max())
-        self.body = _rattle_ring(region.footprint(), reach)
-        arm = float(np.hypot(*self.body.T).max())
-        lever = max(float(np.hypot(*cage.centers.T).max()), reach)
-        self.need = req.clearance + 0.5 * _STEP * float(radii.min()) * max(1.0, arm / lever)
+        rattle = _Rattle.of(self.req, self.cage)
+        if isinstance(rattle, str):
+            raise _Refused("rattle-unbounded", rattle)
+        self._take_rattle(rattle)
+
+    def _take_rattle(self, rattle: _Rattle) -> None:
+        self.cage, self.body, self.core = rattle.cage, rattle.ring, rattle.core
+        self.need = self.req.clearance + rattle.sweep
+
+    def _tighter(self, first: _Refused) -> None:
+        """After the default cage found no way (``first``): the cage of
+        :func:`_tight_cages` whose footprint reaches least far, when it
+        reaches less far than the one that failed."""
+        req = self.req
+        reach = _Footprint(self.body, self.cage.centers, self.cage.radii, req.radius,
+                           req.obstacles).outer
+        best = None
+        for k, (cage, disc_reach) in enumerate(_tight_cages(req, partial(self.report,
+                                                                          stage=_CHOOSING))):
+            if k == _TIGHT_PROOFS or (best is not None and best[0] <= disc_reach):
+                break  # sorted by the discs' reach: no later cage can do better
+            rattle = _Rattle.of(req, cage)
+            if isinstance(rattle, str):
+                continue
+            foot = max(disc_reach, float(np.hypot(*rattle.ring.T).max()))
+            if best is None or (foot, len(cage.radii)) < (best[0], len(best[1].cage.radii)):
+                best = (foot, rattle)
+        if best is None or not best[0] < reach:
+            raise _Refused(first.reason, first.detail + "; no tighter cage reaches less far "
+                                                        f"than its footprint ({reach:.6g})")
+        self._take_rattle(best[1])
+        self.tight = (reach, best[0])
 
     def _choose_cage(self) -> None:
         req = self.req
@@ -1619,6 +1748,9 @@ class _Transport:
         if req.jam_free:
             rattle = _rattle_clearance(self.body, _obstacle_union(req.obstacles), path, steps)
             detail += f", rattle region at least {rattle:.6g} from the obstacles"
+        if self.tight is not None:
+            detail += (f"; a tighter cage of {len(cage.radii)} robots (footprint reach "
+                       f"{self.tight[1]:.6g}, not {self.tight[0]:.6g}): the default found no way")
         return self._result(success=True, reason="ok", detail=detail, path=path, steps=steps,
                             times=times, goal_error=error, rattle=rattle)
 
@@ -1728,7 +1860,8 @@ def plan_transport(
     progress : callable, optional
         ``progress(done, total, stage)``, for a progress bar; nothing is
         printed.  Stages, in order: ``"choosing the cage"`` (the steps of
-        :func:`corral.best_cage`, only when ``discs`` is None), ``"planning"`` (planner
+        :func:`corral.best_cage`, only when ``discs`` is None; again for a
+        tighter cage, see Notes), ``"planning"`` (planner
         attempts done out of 3 among obstacles; 1 of 1 in free space) and
         ``"building the cage sequence"`` (ICD sets scheduled out of all).
 
@@ -1778,6 +1911,21 @@ def plan_transport(
     plan fails with ``"rattle-unbounded"`` when ``r_c <= 0`` (point robots)
     or the cores do not cage the object.  The guarantee assumes the object
     starts at the start pose and the robots stay inside their discs.
+
+    **A tighter cage.**  The default cage has the largest discs, but a
+    jam-free plan shrinks them to ``r / 2`` anyway, and its rattle region
+    can reach far beyond the robots: a thin part of the object slips out
+    between two of them.  When such a plan finds no way among the obstacles
+    (or the footprint meets them at the start or goal, or the rattle region
+    cannot be bounded), and ``discs`` is None, it tries once more with the
+    cage whose footprint (the rattle ring and the discs grown by ``r``)
+    reaches least far from the object's reference point: every strategy of
+    :func:`corral.formation.formation` but ``"verified"``, with clearances
+    0, 0.1 and 0.25 of ``W + 2r`` and up to 6 robots beyond each strategy's
+    fewest (only ``n`` when given), uniform discs of radius at least
+    ``r / 4``; the rattle regions of at most 12 of them, nearest first, are
+    proved.  ``detail`` says so when it is taken.  It is a deterministic
+    second choice, not a search for the best cage for the obstacles.
 
     Examples
     --------
