@@ -120,7 +120,7 @@ def main() -> None:
                 if not plan:
                     print(f"{name:<18}no plan: {plan.reason} ({plan.detail})", flush=True)
                     continue
-                finish = goal_squeeze(plan)
+                finish = goal_squeeze(plan, sensing_noise=0.01)
                 print(f"{name:<18}plan {time.perf_counter() - clock:.1f} s, {plan.steps} sets, "
                       f"{len(plan.disc_radii)} robots, rattle clearance "
                       f"{plan.min_rattle_clearance:.3g}; squeeze {finish.reason}, final free "

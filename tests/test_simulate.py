@@ -256,13 +256,37 @@ def l_plans():
     through = plan_transport(shape, (9.0, 1.0, 0.0), R, rng=0, obstacles=obstacles,
                              bounds=(-6, -10, 16, 12))
     assert free and through
-    return [(plan, goal_squeeze(plan)) for plan in (free, through)]
+    return [(plan, goal_squeeze(plan, sensing_noise=0.01)) for plan in (free, through)]
+
+
+def test_goal_squeeze_certifies_the_robots_the_controller_checks(l_plans):
+    """Certified for the plan's radius less the contacts' sink and the smoothed
+    estimate's noise (1 % of the size): the controller can then judge every
+    closing formation at the object's exact pose; for the plan's own radius
+    the final formation holds the L bracket within the target."""
+    from corral.simulate import _PENETRATION, _SLOP, SMOOTHING, goal_squeeze
+
+    plan, closing = l_plans[0]
+    size = 2 * 2 ** 0.5
+    sink = size * (_PENETRATION * _SLOP + np.sqrt(SMOOTHING / (2 - SMOOTHING)) * 0.01)
+    assert closing.margin == pytest.approx(sink) and closing.radius == plan.radius
+    assert closing.caged.all()
+    ctl = CageController(plan, finish=closing, margin=_PENETRATION * _SLOP * size,
+                         noise=(0.01 * size, 0.01), smoothing=SMOOTHING)
+    ctl.phase = "close"  # past the plan: the smoothed estimate's noise
+    assert ctl.sink == pytest.approx(sink)
+    for robots in closing.robots:
+        local, _ = ctl.pushed_out(robots[None])
+        assert ctl._choose(local, np.ones(1, bool)) == 0
+    exact = goal_squeeze(plan, margin=0.0)
+    assert exact.reason == "held" and exact.margin == 0.0
+    assert (exact.free_play[-1] <= closing.free_play[-1]).all()
 
 
 @pytest.mark.parametrize("which", [0, 1], ids=["free space", "through a door"])
 def test_feedback_and_squeeze_arrive_precisely(l_plans, which):
     plan, closing = l_plans[which]
-    assert closing.reason == "held"
+    assert closing.caged.all()
     run = simulate(plan, rng=1, feedback=True, finish=closing, sensing_noise=0.01,
                    disturbances=0.5)
     _check_invariants(run)
@@ -274,6 +298,41 @@ def test_feedback_and_squeeze_arrive_precisely(l_plans, which):
     # closer than the plan alone gets it: the closed cage holds the object
     assert run.final_error[0] <= closing.free_play[-1, 0] + 4 * run.slop + 0.03 * size
     assert run.obstacle_contacts.sum() == 0
+
+
+@pytest.fixture(scope="module")
+def turn_plan():
+    """The L bracket carried 5 to the right among obstacles and turned a quarter
+    on the spot at the goal (the planner keeps the heading, then turns)."""
+    from corral import examples
+
+    plan = plan_transport(examples.l_shape(), (5.0, 0.0, np.pi / 2), R, rng=0,
+                          obstacles=[[[2, 6], [3, 6], [3, 7], [2, 7]]])
+    assert plan and np.allclose(plan.path[-2], [5.0, 0.0, 0.0])
+    return plan
+
+
+def test_the_finish_takes_over_the_turn_on_the_spot(turn_plan):
+    """A loose cage cannot turn the object on the spot; the closed cage can: with
+    a finish the controller hands over where the plan's last turn starts, and
+    the squeeze closes there and carries the closed cage through the turn."""
+    from corral.simulate import _handover, goal_squeeze
+
+    plan = turn_plan
+    closing = goal_squeeze(plan, sensing_noise=0.01)
+    k = int(plan.segment_steps[:-1].sum())
+    ctl = CageController(plan, finish=closing)
+    assert ctl.handover == pytest.approx(plan.times[k]) and ctl.handover < plan.duration
+    assert np.allclose(ctl._handover_pose, plan.path[-2])
+    assert _handover(plan, None) == (plan.duration, pytest.approx(plan.goal))
+    size = 2 * 2 ** 0.5
+    for seed in (0, 1):
+        run = simulate(plan, rng=seed, feedback=True, finish=closing, sensing_noise=0.01,
+                       disturbances=0.5)
+        _check_invariants(run)
+        assert len(run.lapses) == 0
+        assert run.reason == "arrived", run.detail
+        assert run.final_error[0] <= 0.02 * size and run.final_error[1] <= np.radians(2.0)
 
 
 def test_without_squeeze_the_angle_is_not_controlled(l_plans):

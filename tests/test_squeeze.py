@@ -218,6 +218,8 @@ def test_not_capturing_raises(square):
     ({"max_slices": 0}, "max_slices must be an int >= 1"),
     ({"resolution": 2}, "resolution must be an int >= 4"),
     ({"resolution": 64, "max_resolution": 32}, "max_resolution must be an int >= 64"),
+    ({"margin": -0.01}, "margin must be a finite number >= 0"),
+    ({"margin": 0.2}, "margin must be at most the radius 0.1"),
 ])
 def test_bad_parameters(square, kw, match):
     ring = [[1.3, 0.5], [0.5, 1.3], [-0.3, 0.5], [0.5, -0.3]]
@@ -230,6 +232,22 @@ def test_bad_robots_and_radius(square):
         squeeze(square, [1.0, 2.0], R_SQUARE)
     with pytest.raises(corral.InvalidParameterError, match="radius must be a number >= 0"):
         squeeze(square, [[1.3, 0.5], [0.5, 1.3], [-0.3, 0.5], [0.5, -0.3]], True)
+
+
+def test_margin_certifies_smaller_robots_placed_for_the_full_radius(square, runs):
+    """With a margin the robots still close in to contact at radius r, but every
+    formation is certified, and its free play bounded, for robots of r - margin:
+    the bound is looser than without the margin."""
+    A, P, r, exact = _run(runs, "square", "fewest", R_SQUARE)
+    s = squeeze(A, P, r, steps=6, margin=0.04)
+    assert s.margin == 0.04 and s.radius == r and s.caged.all()
+    small = r - 0.04
+    for X, k in zip(s.robots, s.certifier):
+        assert corral.check_capture(A, X, small, subset=s.subsets[k]), X
+    assert corral.verify(A, s.robots[-1], small).caged
+    assert (s.clearance[-1] <= s.touch).all()  # touching at the full radius
+    assert (s.free_play[-1] >= exact.free_play[-1]).all()
+    assert json.loads(json.dumps(s.to_dict()))["margin"] == 0.04
 
 
 def test_robots_pressing_on_the_subset_are_certified_through_its_erosion():

@@ -960,7 +960,8 @@ def simulate_cmd(shape, goal, start, radius, n, obstacles, runs, feedback, squee
         _table("simulate", _plan_rows(plan, seed))
         _exit(EXIT_NO)
     closing = feedback if squeeze is None else squeeze  # default: with feedback
-    finish = _call("squeeze", goal_squeeze, plan) if closing else None
+    finish = (_call("squeeze", goal_squeeze, plan, sensing_noise=noise if feedback else 0.0)
+              if closing else None)
     execs = []
     with _bar("executions") as update:
         for k in range(runs):

@@ -69,7 +69,11 @@ so errors do not accumulate.  Three rules keep this stable:
   approached (the cage following the object by at most :data:`TRACK`
   ``push`` a step), and the closed cage is carried to the goal (moved
   toward the object when it slips or stalls).  A loose transport cage cannot
-  turn the object to a precise angle; the closed one can.
+  turn the object to a precise angle; the closed one can.  So when the plan
+  ends with a turn on the spot (the planner among obstacles keeps the
+  heading, then turns at the goal), the finish takes over where that turn
+  starts (:attr:`CageController.handover`): the cage closes there and the
+  closed cage makes the turn.
 
 Every control step the robots' *actual* positions are checked against the
 object's *actual* pose in the same way (radii shrunk by the contact slop);
@@ -287,6 +291,20 @@ def _as_finish(finish):
                    play, times)
 
 
+def _handover(plan, finish) -> tuple[float, np.ndarray]:
+    """When :meth:`CageController.step` hands over to ``finish``, on the plan's
+    clock, and the plan's pose then: where the plan's last segment, a turn on
+    the spot, starts (a loose cage cannot turn the object; the closed cage
+    can), else at its end, at the goal."""
+    goal = np.asarray(plan.goal, float)
+    T = float(plan.duration)
+    path = np.asarray(plan.path, float)
+    if finish is None or len(path) < 2 or np.any(path[-1, :2] != path[-2, :2]):
+        return T, goal
+    k = int(np.sum(plan.segment_steps[:-1]))  # the set where the turn starts
+    return float(plan.times[k]), np.asarray(plan.set_pose(k), float)
+
+
 class ProofCache:
     """Cages proven by :func:`corral.verify`, each covering the robot sets near it.
 
@@ -432,6 +450,10 @@ class CageController:
         of the closed cage started (while carrying).
     cache : ProofCache
         The proofs found so far.
+    handover : float
+        The plan time at which :meth:`step` hands over to ``finish``: where
+        the plan's last segment, a turn on the spot, starts, else the plan's
+        end (always the end without a finish).
 
     Examples
     --------
@@ -483,6 +505,7 @@ class CageController:
         self.carry_time = 0.0
         self._held_reach = None  # the closed cage's reach from the centroid, once asked
         self.proved = 0
+        self.handover, self._handover_pose = _handover(plan, self.finish)
 
     @property
     def radius(self) -> float:
@@ -508,7 +531,7 @@ class CageController:
     def _smoothed(self) -> bool:
         """Whether :meth:`step` smooths the observed poses now: once the plan's
         time is over (the finish, or the last cage held at the goal)."""
-        return not (self.phase == "plan" and self.clock < float(self.plan.duration))
+        return not (self.phase == "plan" and self.clock < self.handover)
 
     @property
     def end(self) -> float:
@@ -645,8 +668,10 @@ class CageController:
     def _plan_cage(self) -> np.ndarray:
         """The pose at which the finish's first robots (goal frame) stand where the
         plan's last targets do: the last cage pose of :meth:`targets` with the
-        goal's frame in place of its ICD set's (the goal itself before any)."""
-        g = np.asarray(self.plan.goal, float)
+        frame of the set at :attr:`handover` (the goal's, or where the plan's
+        last turn on the spot starts: the same formation) in place of its ICD
+        set's (that pose itself before any)."""
+        g = self._handover_pose
         if self._cage is None:
             return g.copy()
         c, s = self._cage
@@ -863,7 +888,7 @@ class CageController:
         if self.smoothing is not None:
             q = self._filter(q)
         if self.finish is None or (self.phase == "plan"
-                                   and self.clock + period <= float(self.plan.duration)):
+                                   and self.clock + period <= self.handover):
             goal = self.targets(self.clock + period, q)
             self.clock += period * max(0.0, 1.0 - float(self.behind) / max(self.push, 1e-12))
             return goal
@@ -1476,10 +1501,20 @@ class _Run:
             max_speed=s.max_speed, slop=s.slop, plan=self.plan)
 
 
-def goal_squeeze(plan, **options):
+def goal_squeeze(plan, *, sensing_noise: float = 0.0, **options):
     """The closing cage at the goal of ``plan``: :func:`corral.squeeze` of its last
-    robots in the goal's frame (robot radius, speed and convex subset of the
-    plan; ``options`` go to :func:`corral.squeeze`).
+    robots in the goal's frame (speed and convex subset of the plan;
+    ``options`` go to :func:`corral.squeeze`).
+
+    The robots are placed for the plan's radius, but the formations are
+    certified (squeeze's ``margin``) for robots smaller by what
+    :func:`simulate`'s controller gives up in its checks after the plan (see
+    the module's Control): the contacts' sink and one standard deviation of
+    the smoothed pose estimate under ``sensing_noise`` (a fraction of the
+    object's size, as in :func:`simulate`).  Certified for the plan's own
+    radius, a closing formation whose proof has little room to spare would
+    fail the controller's check even with the object exactly in place, and
+    the closing would stall there.
 
     Examples
     --------
@@ -1490,7 +1525,14 @@ def goal_squeeze(plan, **options):
     ...                       discs=(1.9 * np.c_[np.cos(a), np.sin(a)], np.full(8, 0.2)))
     >>> closing = goal_squeeze(plan)
     >>> closing.reason, closing.robots.shape[1:], closing.contacts
-    ('held', (8, 2), 8)
+    ('caged', (8, 2), 8)
+    >>> bool(closing.radius == plan.radius > closing.margin > 0)
+    True
+
+    Certified for the full radius (no margin), the same robots hold the square:
+
+    >>> goal_squeeze(plan, margin=0.0).reason
+    'held'
     """
     from .squeeze import squeeze
 
@@ -1499,6 +1541,10 @@ def goal_squeeze(plan, **options):
     local = to_frame(np.asarray(plan.robots_at(plan.duration), float), goal)
     options.setdefault("speed", float(plan.speed))
     options.setdefault("subset", plan.subset)
+    noise = as_nonnegative(sensing_noise, "sensing_noise")
+    size = 2.0 * _circumscribed(plan.shape)[1]
+    sink = size * (_PENETRATION * _SLOP + math.sqrt(SMOOTHING / (2.0 - SMOOTHING)) * noise)
+    options.setdefault("margin", min(sink, float(plan.radius)))
     return squeeze(plan.shape, local, float(plan.radius), **options)
 
 
@@ -1627,7 +1673,7 @@ def simulate(
             raise InvalidParameterError(
                 f'finish must be "squeeze", None or an object with duration and robots_at, '
                 f"got {finish!r}")
-        finish = goal_squeeze(plan)
+        finish = goal_squeeze(plan, sensing_noise=sensing_noise if feedback else 0.0)
     controller = CageController(plan, finish=finish)
     gen = as_rng(rng)
     s = _setup(plan, controller, gen, dict(

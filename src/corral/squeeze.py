@@ -62,7 +62,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ._checks import as_int, as_positive, as_radius, as_robots, freeze, plain_fields
+from ._checks import (as_int, as_nonnegative, as_positive, as_radius, as_robots, freeze,
+                      plain_fields)
 from ._geometry import nearest_on_polygon
 from .capture import check_capture, eroded_subsets
 from .discs import is_capturing
@@ -123,6 +124,10 @@ class Squeeze:
         The robots' speed: a step lasts its longest robot move over ``speed``.
     radius : float
         The robot radius ``r``.
+    margin : float
+        The radius given up in the certificates: :attr:`caged`,
+        :attr:`free_play` and :attr:`certifier` hold for robots of radius
+        ``radius - margin`` (and so for those of ``radius``).
     touch : float
         Robots whose clearance is at most this count as touching: the disc
         test keeps a slack of ``Tolerance.disc_slack`` (relative to the
@@ -133,7 +138,7 @@ class Squeeze:
     certifier : (S,) int array
         Per formation, the index into :attr:`subsets` of the subset whose
         capture condition certified it and the move into it (0 for the
-        given formation): ``check_capture(shape, robots[k], radius,
+        given formation): ``check_capture(shape, robots[k], radius - margin,
         subset=subsets[certifier[k]])`` holds.
     """
 
@@ -150,6 +155,7 @@ class Squeeze:
     touch: float
     subsets: tuple = field(repr=False)
     certifier: np.ndarray = field(repr=False)
+    margin: float = 0.0
     times: np.ndarray = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -250,9 +256,9 @@ class _Stepper:
     """Certifies straight moves of a formation (see the module docstring)."""
 
     def __init__(self, A: Shape, r: float, cycle: np.ndarray, tol: Tolerance, scale: float,
-                 subsets: tuple):
+                 subsets: tuple, proof_radius: float):
         self.A, self.r, self.cycle, self.tol, self.scale = A, r, cycle, tol, scale
-        self.subsets = subsets
+        self.subsets, self.rc = subsets, proof_radius
 
     def safe(self, P: np.ndarray, Q: np.ndarray) -> int:
         """The index of the first of :attr:`subsets` through which every
@@ -268,8 +274,8 @@ class _Stepper:
         rho = 0.5 * np.hypot(*(Q[c] - P[c]).T) * (1 + _DISC_GROWTH) + _DISC_PAD * self.scale
         rho[(Q[c] == P[c]).all(axis=1)] = 0.0
         for k, sub in enumerate(self.subsets):
-            if (is_capturing(self.A, centers, rho, r, subset=sub, tolerance=tol)
-                    and check_capture(self.A, Q, r, subset=sub, tolerance=tol)):
+            if (is_capturing(self.A, centers, rho, self.rc, subset=sub, tolerance=tol)
+                    and check_capture(self.A, Q, self.rc, subset=sub, tolerance=tol)):
                 return k
         return -1
 
@@ -378,7 +384,7 @@ def _run(A: Shape, P: np.ndarray, r: float, steps: int, stepper: _Stepper,
 def squeeze(shape, formation_robots, radius, *, steps: int = 8, subset=None, tolerance=None,
             target=(0.02, math.radians(2)), speed: float = 1.0,
             resolution: int = 32, max_resolution: int = 8192,
-            max_slices: int = 6000) -> Squeeze:
+            max_slices: int = 6000, margin: float = 0.0) -> Squeeze:
     """Close a cage: move the robots inward to contact through proven cages.
 
     Parameters
@@ -416,6 +422,14 @@ def squeeze(shape, formation_robots, radius, *, steps: int = 8, subset=None, tol
         root of the interval width).
     max_slices : int
         Slice budget of each verifier call (at least the resolution).
+    margin : float
+        Robot radius given up in every certificate (``0 <= margin <= r``):
+        the robots are placed for radius ``r`` (they end touching the
+        object), but each formation and move is certified, and its free
+        play bounded, for robots of radius ``r - margin``.  A controller
+        that lets contacts sink that deep or judges a noisy pose checks
+        such smaller robots (see :class:`corral.simulate.CageController`);
+        the certificates hold for the robots of radius ``r`` too.
 
     Returns
     -------
@@ -442,6 +456,10 @@ def squeeze(shape, formation_robots, radius, *, steps: int = 8, subset=None, tol
     A = as_shape(shape)
     P = as_robots(formation_robots, name="formation_robots")
     r = as_radius(radius)
+    margin = as_nonnegative(margin, "margin")
+    if not margin <= r:
+        raise InvalidParameterError(f"margin must be at most the radius {r:g}, got {margin:g}")
+    rc = r - margin
     steps = as_int(steps, "steps", low=1)
     tol = as_tolerance(tolerance)
     tgt = _as_target(target)
@@ -451,22 +469,24 @@ def squeeze(shape, formation_robots, radius, *, steps: int = 8, subset=None, tol
     max_slices = as_int(max_slices, "max_slices", low=1)
     size = _diameter(A)
     subsets = eroded_subsets(A, subset)
-    cycle = _start(A, P, r, subsets[0], tol)
+    cycle = _start(A, P, rc, subsets[0], tol)
     scale = size + 2 * r
-    stepper = _Stepper(A, r, cycle, tol, scale, subsets)
+    stepper = _Stepper(A, r, cycle, tol, scale, subsets, rc)
     stop = _STOP * tol.disc_slack * scale
     path, by = _run(A, P, r, steps, stepper, stop)
     R = np.stack(path)
     goal = tgt * np.array([size, 1.0])
-    plays = [_free_play(A, X, r, resolution, max_slices) for X in R]
-    plays[-1] = _final_play(A, R[-1], r, plays[-1], goal, resolution, max_resolution, max_slices)
+    plays = [_free_play(A, X, rc, resolution, max_slices) for X in R]
+    plays[-1] = _final_play(A, R[-1], rc, plays[-1], goal, resolution, max_resolution,
+                            max_slices)
     caged = np.array([p[0] for p in plays])
     free = np.array([p[1:] for p in plays], dtype=np.float64)
     clear = np.maximum(np.stack([_clearance(A, X, r) for X in R]), 0.0)
     reason, detail = _verdict(R, free, clear, goal, _TOUCH * stop)
     return Squeeze(robots=R, free_play=free, caged=caged, clearance=clear, reason=reason,
                    detail=detail, target=goal, size=size, speed=speed, radius=r,
-                   touch=_TOUCH * stop, subsets=subsets, certifier=np.array(by, np.int64))
+                   touch=_TOUCH * stop, subsets=subsets, certifier=np.array(by, np.int64),
+                   margin=margin)
 
 
 def _verdict(R, free, clear, goal, touch) -> tuple[str, str]:
