@@ -509,6 +509,17 @@ def test_subset_json(tmp_path):
     assert lo <= d["width"] <= hi
 
 
+def test_demo_simulates_the_plan(tmp_path):
+    out = run("demo", "--out", tmp_path / "demo", "--simulate", "--no-gif", "--json")
+    assert out.returncode == 0, out.stderr
+    got = json.loads(out.stdout)["execution"]
+    assert got["reason"] == "arrived" and got["feedback"] and len(got["lapses"]) == 0
+    size = 2 * 2 ** 0.5  # the demo's L bracket, 2 x 2
+    assert got["final_error"][0] <= 0.02 * size and got["final_error"][1] <= np.radians(2)
+    assert (tmp_path / "demo" / "execution.png").stat().st_size > 1000
+    assert not (tmp_path / "demo" / "execution.gif").exists()
+
+
 def test_demo_writes_pictures(tmp_path):
     out = run("demo", "--out", tmp_path / "demo")
     assert out.returncode == 0, out.stderr + out.stdout

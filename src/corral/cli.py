@@ -1222,7 +1222,15 @@ def _demo_rows(res) -> list[tuple[str, str]]:
         ("verify", f"{v.status}: {v.detail}  [{t['verify']:.2f} s]"),
         ("transport", f"{'reached the goal' if p else p.reason}: {p.steps} ICD sets, "
                       f"OMPL {p.ompl_time:.2f} s  [{t['transport']:.2f} s]"),
-    ]
+    ] + ([] if res.execution is None else [_demo_execution_row(res.execution, t["simulate"])])
+
+
+def _demo_execution_row(e, seconds: float) -> tuple[str, str]:
+    """The demo's simulated execution: outcome, final error, lapses."""
+    return ("simulated execution",
+            f"{e.reason} (feedback and squeeze; sensing noise, disturbances): final error "
+            f"{e.final_error[0]:.3g} and {np.degrees(e.final_error[1]):.2f} deg, "
+            f"{len(e.lapses)} capture lapses, {e.duration:.1f} s simulated  [{seconds:.2f} s]")
 
 
 @cli.command("demo", short_help="the whole pipeline on a built-in object")
@@ -1230,17 +1238,22 @@ def _demo_rows(res) -> list[tuple[str, str]]:
               metavar="FOLDER", help="folder for demo.png and transport.gif")
 @click.option("--gif/--no-gif", default=True, show_default=True,
               help="also write the transport animation")
+@click.option("--simulate/--no-simulate", "execute", default=False, show_default=True,
+              help="also execute the plan in the physics engine (about 20 s more; "
+                   "execution.png, and execution.gif with --gif)")
 @_JSON
-def demo_cmd(out, gif, json_out):
+def demo_cmd(out, gif, execute, json_out):
     """Run the whole pipeline on a built-in object; print a summary, write pictures.
 
-    Exit 0 when the formation captures and the transport reaches its goal.
+    Exit 0 when the formation captures and the transport reaches its goal
+    (and, with --simulate, the execution arrives).
     """
     from .demo import run
     from .plot import draw_demo
 
-    with _spinner("running the pipeline: subset, formation, discs, verify, transport..."):
-        res = run()
+    steps = "subset, formation, discs, verify, transport" + (", simulation" if execute else "")
+    with _spinner(f"running the pipeline: {steps}..."):
+        res = run(simulate=execute)
     if json_out:
         _print_json(res.to_dict())
     else:
@@ -1251,7 +1264,16 @@ def demo_cmd(out, gif, json_out):
         from .plot import animate_plan
 
         _animation(out / "transport.gif", animate_plan, res.plan)
-    _exit(EXIT_YES if res.capture and res.plan else EXIT_NO)
+    if res.execution is not None:
+        from .plot import plot_execution
+
+        _picture(out / "execution.png", lambda: plot_execution(res.execution))
+        if gif:
+            from .plot import animate_execution
+
+            _animation(out / "execution.gif", animate_execution, res.execution)
+    arrived = res.execution is None or bool(res.execution)
+    _exit(EXIT_YES if res.capture and res.plan and arrived else EXIT_NO)
 
 
 @cli.command("serve", short_help="the interactive playground in the browser")

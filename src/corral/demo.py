@@ -2,8 +2,9 @@
 
 :func:`run` computes and returns; the CLI prints and draws.  The steps:
 convex subset of the object, fewest-robot formation, maximal capturing discs,
-an independent :func:`corral.verify` of the formation, and a moving-cage
-transport among obstacles.
+an independent :func:`corral.verify` of the formation, a moving-cage
+transport among obstacles and, on request, its execution in the physics
+engine (feedback and the closing squeeze, randomized as in the benchmark).
 """
 
 from __future__ import annotations
@@ -16,7 +17,8 @@ import numpy as np
 from .capture import CaptureResult
 from .shapes import Shape
 
-__all__ = ["DEMO_OBSTACLES", "DemoResult", "demo_object", "run"]
+__all__ = ["DEMO_DISTURBANCES", "DEMO_NOISE", "DEMO_OBSTACLES", "DemoResult", "demo_object",
+           "run"]
 
 #: The obstacles of the demo's transport: a wall with a door, and two posts.  The door
 #: leaves room for the jam-free cage (the region the object can rattle in keeps clear of
@@ -56,6 +58,9 @@ class DemoResult:
         The verifier's judgement of the formation.
     plan : TransportPlan
         The moving-cage transport among :data:`DEMO_OBSTACLES`.
+    execution : Execution or None
+        The plan executed by :func:`corral.simulate` (``simulate=True``),
+        else None.
     timings : dict
         Seconds per step.
     """
@@ -68,6 +73,7 @@ class DemoResult:
     verdict: object
     plan: object
     timings: dict = field(default_factory=dict)
+    execution: object = None
 
     def to_dict(self) -> dict:
         """Plain-JSON form."""
@@ -79,13 +85,25 @@ class DemoResult:
             "discs": self.discs.to_dict(),
             "verdict": self.verdict.to_dict(),
             "plan": self.plan.to_dict(),
+            "execution": None if self.execution is None else self.execution.to_dict(),
             "timings": dict(self.timings),
         }
 
 
-def run(radius: float = 0.1, *, goal=(19.0, 0.0, np.pi / 2), rng: int = 0) -> DemoResult:
+#: The demo execution's randomization: sensing noise (a fraction of the size) and
+#: disturbance impulses per second, as in the simulation benchmark.
+DEMO_NOISE, DEMO_DISTURBANCES = 0.01, 0.5
+
+
+def run(radius: float = 0.1, *, goal=(19.0, 0.0, np.pi / 2), rng: int = 0,
+        simulate: bool = False) -> DemoResult:
     """Run the demonstration pipeline and return every step's result (``rng``:
-    the seed of every randomized step)."""
+    the seed of every randomized step).
+
+    With ``simulate`` the plan is also executed in the physics engine:
+    feedback, :data:`DEMO_NOISE` sensing noise, :data:`DEMO_DISTURBANCES`
+    disturbances a second and the squeeze at the goal (about 20 s more).
+    """
     from .discs import best_cage
     from .formation import formation
     from .subsets import convex_subset
@@ -110,4 +128,14 @@ def run(radius: float = 0.1, *, goal=(19.0, 0.0, np.pi / 2), rng: int = 0) -> De
     plan = plan_transport(shape, goal, radius, discs=discs, obstacles=DEMO_OBSTACLES,
                           rng=rng, bounds=(-5, -9, 25, 9))
     timings["transport"] = time.perf_counter() - t
-    return DemoResult(shape, sub, f, f.capture, discs, verdict, plan, timings)
+    execution = None
+    if simulate and plan:
+        from .simulate import goal_squeeze
+        from .simulate import simulate as execute
+
+        t = time.perf_counter()
+        closing = goal_squeeze(plan, sensing_noise=DEMO_NOISE)
+        execution = execute(plan, rng=rng, feedback=True, finish=closing,
+                            sensing_noise=DEMO_NOISE, disturbances=DEMO_DISTURBANCES)
+        timings["simulate"] = time.perf_counter() - t
+    return DemoResult(shape, sub, f, f.capture, discs, verdict, plan, timings, execution)
