@@ -355,13 +355,47 @@ def test_controller_waits_for_the_object(plan):
     for _ in range(60):  # the object never moves: the cage leaves it what room the
         ctl.step(start, 0.05)  # cage has, then the plan clock stops
     clock = ctl.clock
-    assert 0.5 < clock < 1.5 and ctl.behind >= ctl.push
-    ctl.step(start, 0.05)
-    assert ctl.clock == clock
+    assert 0.5 < clock < 1.5 and ctl.behind >= 0.9 * ctl.push
+    for _ in range(20):  # a second more: the clock waits (the remaining plan turned
+        ctl.step(start, 0.05)  # toward the object's heading lets it creep a little)
+    assert ctl.clock - clock < 0.05 and ctl.behind >= 0.9 * ctl.push
+    nominal = plan.pose_at(ctl.clock)[2]
+    assert -nominal <= ctl.yaw <= 0.0  # toward the object's heading, never beyond it
     ctl2 = CageController(plan)
     for k in range(10):  # the object follows the plan: the clock runs with time
         ctl2.step(plan.pose_at(0.05 * k), 0.05)
     assert ctl2.clock == pytest.approx(0.5)
+
+
+def test_the_remaining_plan_turns_toward_a_spun_object(plan):
+    """An object turned 1 rad in its loose cage, held where the plan started: the
+    clock stops, and after STALL steps the remaining plan turns toward the
+    object's heading, at most TRACK push at the farthest robot a step; among
+    obstacles only where the turned footprint stays clear of them."""
+    from corral.simulate import STALL, TRACK
+
+    spun = np.asarray(plan.pose_at(0.0), float) + [0.0, 0.0, 1.0]
+    ctl = CageController(plan)
+    reach = np.hypot(*(DISCS[0] - ctl.center).T).max()
+    yaws = []
+    for _ in range(40):
+        ctl.step(spun, 0.05)
+        yaws.append(ctl.yaw)
+    assert yaws[STALL - 2] == 0.0 and 0.0 < yaws[-1] <= 1.0
+    assert np.diff(yaws).max() <= TRACK * ctl.push / reach * (1 + 1e-9)
+    # a post behind the start, in the gap between two discs: a turn of the cage by
+    # 22.5 degrees puts a disc on it
+    x, y = 2.05 * np.cos(np.radians(157.5)), 2.05 * np.sin(np.radians(157.5))
+    post = [[x - 0.05, y - 0.05], [x + 0.05, y - 0.05], [x + 0.05, y + 0.05], [x - 0.05, y + 0.05]]
+    walled = plan_transport(SQUARE, (2.0, 0.0, 0.0), R, discs=DISCS, obstacles=[post],
+                            jam_free=False)
+    assert walled, walled.detail
+    ctl = CageController(walled)
+    q0 = walled.set_pose(0)
+    assert ctl._clear(q0, 0.0) and not ctl._clear(q0, np.radians(22.5))
+    for _ in range(60):
+        ctl.step(np.asarray(q0, float) + [0.0, 0.0, 1.0], 0.05)
+    assert 0.0 < ctl.yaw < np.radians(22.5)  # it turned, but stopped short of the post
 
 
 def test_proof_cache_covers_by_containment():

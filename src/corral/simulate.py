@@ -450,6 +450,13 @@ class CageController:
         of the closed cage started (while carrying).
     cache : ProofCache
         The proofs found so far.
+    yaw : float
+        The turn (radians, about the object's centroid) that :meth:`step`
+        gave the remaining plan toward the object's heading: when the heading
+        kept the cage behind for :data:`STALL` control steps, by at most
+        :data:`TRACK` ``push`` at the farthest robot a step, where the turned
+        footprint keeps the plan's clearance from the obstacles (0: the
+        plan's own headings).
     handover : float
         The plan time at which :meth:`step` hands over to ``finish``: where
         the plan's last segment, a turn on the spot, starts, else the plan's
@@ -506,6 +513,9 @@ class CageController:
         self._held_reach = None  # the closed cage's reach from the centroid, once asked
         self.proved = 0
         self.handover, self._handover_pose = _handover(plan, self.finish)
+        self.yaw = 0.0  # the turn of the remaining plan toward the object's heading
+        self._stalled = 0  # control steps of the plan phase with the clock stopped
+        self._footprint = None  # the plan's footprint among its obstacles, once asked
 
     @property
     def radius(self) -> float:
@@ -562,7 +572,8 @@ class CageController:
     def targets(self, t: float, observed_pose) -> np.ndarray:
         """Robot targets (n, 2) at time ``t`` for the object observed at ``observed_pose``."""
         q_obs = as_pose(observed_pose, name="observed_pose")
-        v, q_nom = self.nominal(float(t))
+        v, q_set = self.nominal(float(t))
+        q_nom = self._turned(q_set) if self.yaw else q_set
         d = self._diff(q_obs, q_nom)
         reach = float(np.hypot(*(v - self.center).T).max())
         d[2], most = self._unflipped(d[2], reach)
@@ -592,7 +603,7 @@ class CageController:
         self.lead = float(leads[i, 0])
         self._turn_lead = float(leads[i, 2])
         self.behind = (1.0 - min(1.0, self.lead)) * float(length)
-        self._cage = (poses[i], q_nom)
+        self._cage = (poses[i], q_set)
         goal = P[i]
         if self._last is not None and move[i] > self.push:  # in transit
             goal = self._last + (self.push / move[i]) * (P[i] - self._last)
@@ -891,8 +902,50 @@ class CageController:
                                    and self.clock + period <= self.handover):
             goal = self.targets(self.clock + period, q)
             self.clock += period * max(0.0, 1.0 - float(self.behind) / max(self.push, 1e-12))
+            self._stalled = self._stalled + 1 if self.behind >= self.push else 0
+            if self._stalled >= STALL and self.clock + period < float(self.plan.duration):
+                self._follow_heading(q)
             return goal
         return self._finish_step(q, period)
+
+    def _turned(self, q: np.ndarray) -> np.ndarray:
+        """Pose ``q`` turned by :attr:`yaw` about the object's centroid."""
+        return self._move(q, np.r_[0.0, 0.0, self.yaw], 0.0, 1.0)
+
+    def _follow_heading(self, q: np.ndarray) -> None:
+        """Turn the remaining plan toward the object's heading ``q[2]``, by at most
+        :data:`TRACK` ``push`` at the farthest robot, when the heading keeps the
+        cage a ``push`` or more behind the nominal one.
+
+        A loose cage cannot turn back an object that spun inside it: the
+        certified cages near the nominal heading cannot push it on, and those at
+        the object's heading are a jump away, so the clock would stop.  The
+        turned plan is taken only where its footprint (the rattle ring or the
+        object, and the discs grown by ``r``) keeps the plan's clearance from its
+        obstacles; the capture checks judge every cage as before."""
+        v, q_set = self.nominal(self.clock)
+        reach = max(float(np.hypot(*(v - self.center).T).max()), 1e-300)
+        err = float(_wrap(q[2] - q_set[2] - self.yaw))
+        if abs(err) * reach <= self.push:
+            return  # the heading is not what holds the cage back
+        step = TRACK * self.push / reach
+        yaw = self.yaw + min(max(err, -step), step)
+        if self.plan.obstacles and not self._clear(q_set, yaw):
+            return
+        self.yaw = yaw
+
+    def _clear(self, q: np.ndarray, yaw: float) -> bool:
+        """Whether the plan's footprint at pose ``q`` turned by ``yaw`` about the
+        centroid keeps the plan's clearance from its obstacles."""
+        plan = self.plan
+        if self._footprint is None:
+            from .transport import _Footprint
+
+            body = plan.rattle if plan.jam_free and len(plan.rattle) else self.outline
+            self._footprint = _Footprint(np.asarray(body, float), plan.disc_centers,
+                                         plan.disc_radii, float(plan.radius), plan.obstacles)
+        pose = self._move(q, np.r_[0.0, 0.0, yaw], 0.0, 1.0)
+        return bool(self._footprint.clearance(pose[None])[0] > float(plan.clearance))
 
     def _filter(self, q: np.ndarray) -> np.ndarray:
         """The pose estimate after observing ``q``: ``q`` itself while the plan
