@@ -130,12 +130,10 @@ def run(radius: float = 0.1, *, goal=(19.0, 0.0, np.pi / 2), rng: int = 0,
     timings["transport"] = time.perf_counter() - t
     execution = None
     if simulate and plan:
-        from .simulate import goal_squeeze
         from .simulate import simulate as execute
 
         t = time.perf_counter()
-        closing = goal_squeeze(plan, sensing_noise=DEMO_NOISE)
-        execution = execute(plan, rng=rng, feedback=True, finish=closing,
+        execution = execute(plan, rng=rng, feedback=True, finish="squeeze",
                             sensing_noise=DEMO_NOISE, disturbances=DEMO_DISTURBANCES)
         timings["simulate"] = time.perf_counter() - t
     return DemoResult(shape, sub, f, f.capture, discs, verdict, plan, timings, execution)

@@ -535,7 +535,7 @@ class CageController:
         observations are smoothed with gain ``alpha``."""
         f = 1.0
         if self.smoothing is not None and self._smoothed():
-            f = math.sqrt(self.smoothing / (2.0 - self.smoothing))
+            f = _estimate_share(self.smoothing)
         return (f * self.noise[0], f * self.noise[1])
 
     def _smoothed(self) -> bool:
@@ -573,7 +573,7 @@ class CageController:
         """Robot targets (n, 2) at time ``t`` for the object observed at ``observed_pose``."""
         q_obs = as_pose(observed_pose, name="observed_pose")
         v, q_set = self.nominal(float(t))
-        q_nom = self._turned(q_set) if self.yaw else q_set
+        q_nom = self._turned(q_set, self.yaw) if self.yaw else q_set
         d = self._diff(q_obs, q_nom)
         reach = float(np.hypot(*(v - self.center).T).max())
         d[2], most = self._unflipped(d[2], reach)
@@ -908,9 +908,9 @@ class CageController:
             return goal
         return self._finish_step(q, period)
 
-    def _turned(self, q: np.ndarray) -> np.ndarray:
-        """Pose ``q`` turned by :attr:`yaw` about the object's centroid."""
-        return self._move(q, np.r_[0.0, 0.0, self.yaw], 0.0, 1.0)
+    def _turned(self, q: np.ndarray, yaw: float) -> np.ndarray:
+        """Pose ``q`` turned by ``yaw`` about the object's centroid."""
+        return self._move(q, np.r_[0.0, 0.0, yaw], 0.0, 1.0)
 
     def _follow_heading(self, q: np.ndarray) -> None:
         """Turn the remaining plan toward the object's heading ``q[2]``, by at most
@@ -944,7 +944,7 @@ class CageController:
             body = plan.rattle if plan.jam_free and len(plan.rattle) else self.outline
             self._footprint = _Footprint(np.asarray(body, float), plan.disc_centers,
                                          plan.disc_radii, float(plan.radius), plan.obstacles)
-        pose = self._move(q, np.r_[0.0, 0.0, yaw], 0.0, 1.0)
+        pose = self._turned(q, yaw)
         return bool(self._footprint.clearance(pose[None])[0] > float(plan.clearance))
 
     def _filter(self, q: np.ndarray) -> np.ndarray:
@@ -1134,6 +1134,12 @@ def _as_noise(value) -> tuple[float, float]:
             f"noise must be two finite standard deviations >= 0 (position, heading), "
             f"got {value!r}")
     return (float(v[0]), float(v[1]))
+
+
+def _estimate_share(alpha: float) -> float:
+    """The standard deviation of an exponentially smoothed estimate (gain
+    ``alpha``) of a fixed pose, as a share of the observations' own."""
+    return math.sqrt(alpha / (2.0 - alpha))
 
 
 def _as_smoothing(value) -> float:
@@ -1596,7 +1602,7 @@ def goal_squeeze(plan, *, sensing_noise: float = 0.0, **options):
     options.setdefault("subset", plan.subset)
     noise = as_nonnegative(sensing_noise, "sensing_noise")
     size = 2.0 * _circumscribed(plan.shape)[1]
-    sink = size * (_PENETRATION * _SLOP + math.sqrt(SMOOTHING / (2.0 - SMOOTHING)) * noise)
+    sink = size * (_PENETRATION * _SLOP + _estimate_share(SMOOTHING) * noise)
     options.setdefault("margin", min(sink, float(plan.radius)))
     return squeeze(plan.shape, local, float(plan.radius), **options)
 
