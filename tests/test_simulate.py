@@ -582,6 +582,34 @@ def test_no_target_jumps_when_the_object_is_kicked(l_plans, kick):
     assert ctl._choose(local[None], np.ones(1, bool)) == 0  # and reached a certified cage
 
 
+def test_a_held_back_robot_gets_its_target_from_where_it_is(l_plans):
+    """A robot observed more than ``push`` from its last target (held back by the
+    object) gets its next target within ``push`` of where it is, so its target
+    never gets more than ``2 push`` away; the others move within ``push`` of
+    their last targets.  Without the robots' positions the
+    targets ran on ``push`` a step, and in the R slalom a held-back robot's
+    target got 2 units away, the robots in between forming no cage (lapses)."""
+    plan = l_plans[0][0]
+    ctl = CageController(plan)
+    t = 1.0
+    for _ in range(3):
+        last = ctl.step(plan.pose_at(t), 0.05, robots=None)
+    robots = last.copy()
+    robots[0] += [5 * ctl.push, 0.0]  # robot 0 is five steps away from its target
+    seen = np.asarray(plan.pose_at(t), float) + [0.0, 0.0, 0.8]  # and the object turned
+    got = ctl.step(seen, 0.05, robots=robots)
+    assert np.hypot(*(got[0] - robots[0])) <= ctl.push * (1 + 1e-9)  # from where it is
+    last = got
+    for _ in range(5):
+        got = ctl.step(seen, 0.05, robots=robots)
+        assert np.hypot(*(got[0] - robots[0])) <= 2 * ctl.push * (1 + 1e-9)
+        assert np.hypot(*(got[1:] - last[1:]).T).max() <= ctl.push * (1 + 1e-9)
+        last = got
+        robots[1:] = got[1:]  # the others follow; robot 0 stays held back
+    with pytest.raises(InvalidParameterError, match="robots"):
+        ctl.step(seen, 0.05, robots=np.zeros((3, 2)))
+
+
 def test_the_noise_allowance_shrinks_once_observations_are_smoothed(plan):
     """The checks give up one standard deviation of the judged pose: the
     observation's while the plan runs, the smoothed estimate's (sqrt(alpha /

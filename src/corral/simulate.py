@@ -55,7 +55,11 @@ so errors do not accumulate.  Three rules keep this stable:
   behind their targets push the object around (sent across a turned L
   bracket, they spun it).  When no cage within ``push`` is certified, the
   formation moves toward the certified cage nearest to it, every robot the
-  same share of its way and none more than ``push``; at the goal the last
+  same share of its way and none more than ``push``.  A robot seen more than
+  ``push`` from its last target (held back by the object it would have to
+  pass through) is counted from where it is, so that its target stays within
+  ``2 push`` of it (in the R slalom the targets ran on and got 2 units ahead
+  of such a robot, the robots in between capturing nothing).  At the goal the last
   targets are first held while they still capture the object at its
   observed pose (a noisy observation of an object resting in a loose cage
   must not send the robots anywhere).  The finish prefers cages within
@@ -516,6 +520,7 @@ class CageController:
         self.yaw = 0.0  # the turn of the remaining plan toward the object's heading
         self._stalled = 0  # control steps of the plan phase with the clock stopped
         self._footprint = None  # the plan's footprint among its obstacles, once asked
+        self._robots = None  # the robots' observed positions of the last call, if given
 
     @property
     def radius(self) -> float:
@@ -569,9 +574,11 @@ class CageController:
         v, q = self.nominal(t)
         return transform_points(v, q)
 
-    def targets(self, t: float, observed_pose) -> np.ndarray:
-        """Robot targets (n, 2) at time ``t`` for the object observed at ``observed_pose``."""
+    def targets(self, t: float, observed_pose, robots=None) -> np.ndarray:
+        """Robot targets (n, 2) at time ``t`` for the object observed at ``observed_pose``
+        (``robots``: the robots' observed positions (n, 2), see :meth:`step`)."""
         q_obs = as_pose(observed_pose, name="observed_pose")
+        self._observe_robots(robots)
         v, q_set = self.nominal(float(t))
         q_nom = self._turned(q_set, self.yaw) if self.yaw else q_set
         d = self._diff(q_obs, q_nom)
@@ -588,10 +595,11 @@ class CageController:
         local, depth = self.pushed_out(to_frame(P, q_obs))
         near = _clear_ways(leads, depth.max(-1) > self.push)
         enough = int(np.sum(leads[:, 0] >= 1.0)) - 1
-        if self._last is None:
+        base = self._base()
+        if base is None:
             i = self._choose(local, near, enough)
         else:  # no jumps: the robots in transit between two cages form no certified one
-            move = np.hypot(*(P - self._last).transpose(2, 0, 1)).max(-1)
+            move = np.hypot(*(P - base).transpose(2, 0, 1)).max(-1)
             i = self._choose(local, near & (move <= self.push), enough)
             if i < 0 and t >= float(self.plan.duration) and self._holds(q_obs):
                 return self._last  # at the goal: else hold the last cage while it captures
@@ -605,10 +613,36 @@ class CageController:
         self.behind = (1.0 - min(1.0, self.lead)) * float(length)
         self._cage = (poses[i], q_set)
         goal = P[i]
-        if self._last is not None and move[i] > self.push:  # in transit
-            goal = self._last + (self.push / move[i]) * (P[i] - self._last)
+        if base is not None and move[i] > self.push:  # in transit
+            goal = base + (self.push / move[i]) * (P[i] - base)
         self._last = goal
         return goal
+
+    def _observe_robots(self, robots) -> None:
+        """Keep the robots' observed positions of this call (None: not observed)."""
+        if robots is None:
+            self._robots = None
+            return
+        robots = np.asarray(robots, float)
+        n = len(self.plan.disc_radii)
+        if robots.shape != (n, 2) or not np.all(np.isfinite(robots)):
+            raise InvalidParameterError(
+                f"robots must be a finite ({n}, 2) array of robot positions, got shape "
+                f"{robots.shape}")
+        self._robots = robots
+
+    def _base(self) -> np.ndarray | None:
+        """Where the next targets are measured from (no target more than ``push``
+        from it): the last targets, except that a robot observed more than ``push``
+        from its target (held back: by the object, which it would have to pass
+        through, or by another robot) counts from where it is.  Measured from
+        the last targets alone, the targets of a held-back robot ran on ``push``
+        a step and its lag grew to twice the object's size, the robots in
+        between forming no cage; None before the first targets."""
+        if self._last is None or self._robots is None:
+            return self._last
+        lag = np.hypot(*(self._robots - self._last).T)
+        return np.where((lag > self.push)[:, None], self._robots, self._last)
 
     def _holds(self, q_obs: np.ndarray) -> bool:
         """Whether the last targets, held where they are, capture the object at
@@ -649,10 +683,11 @@ class CageController:
         P = np.stack([transform_points(v, pose) for v, pose in options])
         local, depth = self.pushed_out(to_frame(P, q_obs))
         near = depth.max(-1) <= self.push
-        if self._last is None:
+        base = self._base()
+        if base is None:
             i = self._choose(local, near)
         else:
-            move = np.hypot(*(P - self._last).transpose(2, 0, 1)).max(-1)
+            move = np.hypot(*(P - base).transpose(2, 0, 1)).max(-1)
             i = self._choose(local, near & (move <= self.push * (1.0 + 1e-9)))
             if i < 0:
                 order = np.argsort(move, kind="stable")
@@ -884,8 +919,12 @@ class CageController:
         self._width = float(width(B).value)
         return self._width
 
-    def step(self, observed_pose, period: float) -> np.ndarray:
+    def step(self, observed_pose, period: float, robots=None) -> np.ndarray:
         """Robot targets (n, 2) for the control period ahead, on the controller's clock.
+
+        ``robots``: the robots' observed positions (n, 2), optional.  A robot
+        more than ``push`` from its last target (held back) then gets its next
+        target within ``push`` of where it is, not of that target.
 
         With ``smoothing``, the observed pose is first smoothed during the
         finish (:attr:`estimate`).  The targets are
@@ -898,9 +937,10 @@ class CageController:
         q = as_pose(observed_pose, name="observed_pose")
         if self.smoothing is not None:
             q = self._filter(q)
+        self._observe_robots(robots)
         if self.finish is None or (self.phase == "plan"
                                    and self.clock + period <= self.handover):
-            goal = self.targets(self.clock + period, q)
+            goal = self.targets(self.clock + period, q, self._robots)
             self.clock += period * max(0.0, 1.0 - float(self.behind) / max(self.push, 1e-12))
             self._stalled = self._stalled + 1 if self.behind >= self.push else 0
             if self._stalled >= STALL and self.clock + period < float(self.plan.duration):
@@ -1508,7 +1548,7 @@ class _Run:
             self.clock = t + period
             return self.ctl.open_loop(t + period)
         noise = self.gen.normal(0.0, 1.0, 3) * np.array([s.noise[0], s.noise[0], s.noise[1]])
-        goal = self.ctl.step(pose + noise, period)
+        goal = self.ctl.step(pose + noise, period, robots)
         self.clock = self.ctl.clock
         self.leads.append(self.ctl.lead)
         return goal
