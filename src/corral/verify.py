@@ -89,7 +89,8 @@ distance of ``A`` from its reference point.
 Before slicing, :func:`verify` tries the cheap escapes: the object already
 separated from the robots by a line, straight translations through the widest
 gaps between the robots, and a translation routed through the free space at
-``theta = 0``.
+``theta = 0`` or, after a turn in place at the start by an interval or two,
+at the turned orientation (:data:`_TURNS`).
 
 Poses act on the *given* coordinates, ``world = R(theta) @ p + (x, y)``;
 internally the object rotates about the centre of its bounding box (a smaller
@@ -149,8 +150,8 @@ STATUSES = ("caged", "escapes", "unknown")
 #: unbounded region); ``"separated"`` (escapes: a line already separates the
 #: object from the robots); ``"straight-escape"`` (escapes: a straight
 #: translation through a gap between the robots); ``"translation-escape"``
-#: (escapes: a translation at the start orientation, routed through the free
-#: space); ``"path-escape"`` (escapes: a motion through free regions of several
+#: (escapes: a translation at the start orientation, or after a small turn
+#: in place at the start, routed through the free space); ``"path-escape"`` (escapes: a motion through free regions of several
 #: orientation intervals); ``"budget-spent"`` (unknown: ``max_slices`` would
 #: be exceeded); ``"finest-resolution"`` (unknown: every open interval is as
 #: narrow as allowed); ``"lost"`` (unknown: numerical trouble, the start pose
@@ -214,6 +215,11 @@ _START_REACH = 10.0
 _START_TIE = 1e-12
 #: Inner margin of the translation-only escape, relative to the scene scale.
 _TRANSLATION_MU = 1e-4
+#: Orientations (in interval widths ``2 pi / resolution``) the translation
+#: escape is tried at, in this order, the object first turned in place at the
+#: start (an escape that needs a small turn before the slices, checked exactly
+#: like every escape).
+_TURNS = (0, 1, -1, 2, -2)
 #: Smallest step from the start into the first inner component, relative to the scale.
 _ENTRY_STEP = 1e-3
 #: Largest rotation (radians) between two poses of an escape path.
@@ -1644,20 +1650,27 @@ def _straight_candidates(A: Shape, P: np.ndarray, r: float):
         yield np.array([[0.0, 0.0, 0.0], [far * np.cos(mid), far * np.sin(mid), 0.0]])
 
 
-def _translation_escape(sc: _Scene):
-    """Poses of an escape by translation alone (theta = 0), or None."""
+def _translation_escapes(sc: _Scene):
+    """Escapes by a turn in place at the start and a translation: for each
+    orientation of :data:`_TURNS` where the start's free component is
+    unbounded, its poses and the number of orientations computed so far
+    (lazily, in that order)."""
     import shapely
 
     mu = _TRANSLATION_MU * sc.L
     grown = sc.geom_high.buffer(_circumscribing(sc.r + mu, _QUAD_SEGS_IN),
                                 quad_segs=_QUAD_SEGS_IN)
-    free = sc.free(grown, 0.0)
-    if not len(free.parts):
-        return None
-    k = int(np.argmin(shapely.distance(free.parts, shapely.Point(*sc.t0))))
-    if not free.unbounded[k]:
-        return None
-    return _build_path(sc, [_Slice(0, 0, 0.0, 0.0, inner=free)], [(0, k)], None, mu)
+    for count, turn in enumerate(_TURNS, 1):
+        theta = turn * 2 * np.pi / sc.N0
+        free = sc.free(grown, theta)
+        if not len(free.parts):
+            continue
+        k = int(np.argmin(shapely.distance(free.parts, shapely.Point(*sc.t0))))
+        if not free.unbounded[k]:
+            continue
+        pts = _waypoints(sc, [_Slice(0, 0, theta, theta, inner=free)], [(0, k)], None, theta)
+        if pts is not None:
+            yield _to_poses(sc, pts, mu), count
 
 
 def _interior_point(geom, rng):
@@ -1691,17 +1704,20 @@ def _entry(sc: _Scene, comp):
     return [cur, _interior_point(zone, None)]
 
 
-def _waypoints(sc: _Scene, slices, chain, rng):
+def _waypoints(sc: _Scene, slices, chain, rng, turn: float = 0.0):
     """Translations and orientations ``[(t, theta), ...]`` along a chain of
-    inner components (internal frame), or None."""
+    inner components (internal frame), or None; with ``turn``, the object
+    first turns in place at the start to that orientation (the first
+    component's)."""
     import shapely
 
     i0, c0 = chain[0]
     entry = _entry(sc, slices[i0].inner[c0])
     if entry is None:
         return None
-    pts = [(p, 0.0) for p in entry]
-    cur, theta = entry[-1], 0.0
+    pts = [(entry[0], 0.0)] if turn else []
+    pts.extend((p, turn) for p in entry)
+    cur, theta = entry[-1], turn
     for (i, c), (j, d) in zip(chain[:-1], chain[1:]):
         here = slices[i].inner[c]
         ov = shapely.intersection(here, slices[j].inner[d])
@@ -1785,19 +1801,22 @@ def _direct_escape(A: Shape, P: np.ndarray, r: float, judge: _Judge) -> _Outcome
 
 
 def _routed_translation(sc: _Scene, judge: _Judge) -> tuple[_Outcome | None, bool]:
-    """An escape by translation at the start orientation, routed through the
-    free space (or None), and whether a path was built (checked or not)."""
-    path = _translation_escape(sc)
-    if path is None:
-        return None, False
-    chk = judge.check(path, _SAMPLES_TRANSLATION)
-    if not chk.ok:
-        return None, True
-    out = _Outcome("escapes", "translation-escape",
-                    f"escape by translation, path of {len(path)} poses checked exactly "
-                    f"(certified clearance >= {chk.bound:.3g})", path=path, check=chk,
-                    slices=1, intervals=1)
-    return out, True
+    """An escape by a turn in place at the start (none first) and a
+    translation routed through the free space (or None), and whether a path
+    was built (checked or not)."""
+    built = 0
+    for path, count in _translation_escapes(sc):
+        built += 1
+        chk = judge.check(path, _SAMPLES_TRANSLATION)
+        if chk.ok:
+            turn = float(np.degrees(path[-1, 2]))
+            how = f"a turn of {turn:.3g} deg in place and " if turn else ""
+            out = _Outcome("escapes", "translation-escape",
+                           f"escape by {how}translation, path of {len(path)} poses checked "
+                           f"exactly (certified clearance >= {chk.bound:.3g})", path=path,
+                           check=chk, slices=count, intervals=1)
+            return out, True
+    return None, built > 0
 
 
 def verify(shape, robots, radius, *, resolution: int = 32, max_slices: int = 6000, rng=0,
