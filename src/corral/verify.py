@@ -1594,22 +1594,33 @@ def _lazy_inner_chain(sc: _Scene, slices, inner):
 
 
 def _triangle_graph(tris):
-    """Adjacency of triangles sharing an edge, and the midpoints of those edges."""
+    """Adjacency of triangles sharing an edge, and the midpoints of those edges.
+
+    Edges are keyed by their two end points (in either order); an edge of
+    exactly two triangles links them, in the order the edges first occur
+    (triangle by triangle), and each list of neighbours in that order.
+    """
     import shapely
 
     xy = shapely.get_coordinates(tris).reshape(len(tris), 4, 2)[:, :3]
-    edge_map: dict = {}
-    for t, vs in enumerate([[tuple(x) for x in t] for t in xy.tolist()]):
-        for a in range(3):
-            edge_map.setdefault(frozenset((vs[a], vs[(a + 1) % 3])), []).append(t)
+    ends = np.stack([xy, np.roll(xy, -1, axis=1)], axis=2).reshape(-1, 2, 2)  # (3t, 2, 2)
+    swap = (ends[:, 0, 0] > ends[:, 1, 0]) | ((ends[:, 0, 0] == ends[:, 1, 0])
+                                              & (ends[:, 0, 1] > ends[:, 1, 1]))
+    key = np.where(swap[:, None, None], ends[:, ::-1], ends).reshape(-1, 4)
+    occ = np.lexsort(key.T[::-1])                 # equal keys together, in order of occurrence
+    new = np.r_[True, (key[occ[1:]] != key[occ[:-1]]).any(1)]
+    start = np.flatnonzero(new)
+    count = np.diff(np.r_[start, len(occ)])
+    pairs = start[count == 2]
+    pairs = pairs[np.argsort(occ[pairs], kind="stable")]   # by first occurrence
+    ta, tb = occ[pairs] // 3, occ[pairs + 1] // 3
+    mid = (ends[occ[pairs], 0] + ends[occ[pairs], 1]) / 2
     adj = [[] for _ in range(len(tris))]
     mids = {}
-    for k, ts in edge_map.items():
-        if len(ts) == 2:
-            a, b = ts
-            mids[(a, b)] = mids[(b, a)] = np.mean(np.array(list(k)), axis=0)
-            adj[a].append(b)
-            adj[b].append(a)
+    for a, b, m in zip(ta.tolist(), tb.tolist(), mid):
+        mids[(a, b)] = mids[(b, a)] = m
+        adj[a].append(b)
+        adj[b].append(a)
     return adj, mids
 
 
