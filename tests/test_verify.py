@@ -115,9 +115,11 @@ def test_robot_outside_frame_escapes_immediately():
 
 @pytest.mark.parametrize("g, status, reason", [(1e-6, "caged", "caged-proof"),
                                                (0.18, "caged", "caged-proof"),
-                                               (0.22, "escapes", "path-escape")])
+                                               (0.22, "escapes", "translation-escape")])
 def test_disc_ring_with_narrow_openings(g, status, reason):
-    """Discs r = 0.5 whose rims are g apart around a 0.2 square (W = 0.2)."""
+    """Discs r = 0.5 whose rims are g apart around a 0.2 square (W = 0.2);
+    at g = 0.22 the square turns in place to face a gap (22.5 deg), then
+    slips out."""
     n, r = 8, 0.5
     robots = ring(n, (2 * r + g) / (2 * np.sin(np.pi / n)))
     sq = np.array([[-0.1, -0.1], [0.1, -0.1], [0.1, 0.1], [-0.1, 0.1]])
