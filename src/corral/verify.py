@@ -151,8 +151,9 @@ STATUSES = ("caged", "escapes", "unknown")
 #: object from the robots); ``"straight-escape"`` (escapes: a straight
 #: translation through a gap between the robots); ``"translation-escape"``
 #: (escapes: a translation at the start orientation, or after a small turn
-#: in place at the start, routed through the free space); ``"path-escape"`` (escapes: a motion through free regions of several
-#: orientation intervals); ``"budget-spent"`` (unknown: ``max_slices`` would
+#: in place at the start, routed through the free space); ``"path-escape"``
+#: (escapes: a motion through free regions of several orientation
+#: intervals); ``"budget-spent"`` (unknown: ``max_slices`` would
 #: be exceeded); ``"finest-resolution"`` (unknown: every open interval is as
 #: narrow as allowed); ``"lost"`` (unknown: numerical trouble, the start pose
 #: lies in no outer free region).
