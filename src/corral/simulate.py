@@ -164,6 +164,7 @@ _FORCE_FACTOR = 2.0   # default max_force: this many times the heaviest friction
 _SATURATED = 0.98     # a joint at this fraction of its force limit is saturated
 _STILL = 0.01         # "not moving": slower than this many sizes per second
 _SETTLE = 2.0         # default max_time: the plan, then this many seconds or half the plan
+_SPEED_SLACK = 1e-6   # robots this much (relative, squared) below max_speed get the exact test
 
 
 class _Finish(NamedTuple):
@@ -1313,6 +1314,7 @@ def _as_arrive(value, size: float) -> tuple[float, float]:
 def _pymunk():
     try:
         import pymunk
+        import pymunk.batch  # noqa: F401 - the robots' velocities in one call
     except ImportError:  # pragma: no cover - pymunk is installed for the tests
         raise MissingDependencyError(
             'simulate needs pymunk: pip install "corral[physics]"') from None
@@ -1342,17 +1344,6 @@ class _Contacts:
     def obstacle(self, arbiter, space, data) -> None:
         self.obstacle_count += 1
         self.obstacle_impulse = max(self.obstacle_impulse, arbiter.total_impulse.length)
-
-
-def _speed_limited(pm, vmax: float):
-    """A position update that first clamps the body's speed to ``vmax``."""
-    def update(body, dt):
-        v = body.velocity
-        s = v.length
-        if s > vmax:
-            body.velocity = v * (vmax / s)
-        pm.Body.update_position(body, dt)
-    return update
 
 
 class _World:
@@ -1406,13 +1397,11 @@ class _World:
         pm, s = self.pm, self.s
         m = _ROBOT_MASS * s.mass / len(robots)
         self.targets, self.robot_bodies, self.robot_shapes, self.joints = [], [], [], []
-        limit = _speed_limited(pm, s.max_speed)
         for p in robots:
             target = pm.Body(body_type=pm.Body.KINEMATIC)
             target.position = tuple(map(float, p))
             robot = pm.Body(m, pm.moment_for_circle(m, 0, r))
             robot.position = target.position
-            robot.position_func = limit
             disc = pm.Circle(robot, r)
             disc.friction, disc.collision_type = 1.0, _ROBOT
             joint = pm.PivotJoint(target, robot, (0, 0), (0, 0))
@@ -1422,6 +1411,12 @@ class _World:
             self.robot_bodies.append(robot)
             self.robot_shapes.append(disc)
             self.joints.append(joint)
+        # the robots' rows in the batches of _limit_speeds (the bodies keep their
+        # order: none is added or removed during a run, none sleeps)
+        self._velocities = pm.batch.Buffer()
+        pm.batch.get_space_bodies(self.space, pm.batch.BodyFields.BODY_ID, self._velocities)
+        ids = np.frombuffer(self._velocities.int_buf(), np.uintp).tolist()
+        self._robot_rows = np.array([ids.index(b.id) for b in self.robot_bodies])
 
     def drive(self, goal: np.ndarray, time_left: float) -> None:
         """Move the target bodies toward ``goal`` (n, 2), to arrive in ``time_left``
@@ -1438,6 +1433,29 @@ class _World:
         h = self.s.dt / self.s.substeps
         for _ in range(self.s.substeps):
             self.space.step(h)
+            self._limit_speeds()
+
+    def _limit_speeds(self) -> None:
+        """Clamp each robot's speed to ``max_speed`` (the drive's speed limit).
+
+        Done after each engine step, which leaves the velocities that the next
+        one integrates the positions with first: the same as a position update
+        that clamps the speed before integrating, without a Python callback per
+        robot and engine step.  The velocities of all bodies come in one batch;
+        the robots near the limit (:data:`_SPEED_SLACK`) are clamped exactly as
+        :class:`pymunk.Vec2d` arithmetic does.
+        """
+        buf, vmax = self._velocities, self.s.max_speed
+        buf.clear()
+        self.pm.batch.get_space_bodies(self.space, self.pm.batch.BodyFields.VELOCITY, buf)
+        v = np.frombuffer(buf.float_buf()).reshape(-1, 2)[self._robot_rows]
+        near = (v * v).sum(1) > (1.0 - _SPEED_SLACK) * vmax * vmax
+        for i in np.flatnonzero(near).tolist():
+            body = self.robot_bodies[i]
+            vel = body.velocity
+            speed = vel.length
+            if speed > vmax:
+                body.velocity = vel * (vmax / speed)
 
     def pose(self) -> np.ndarray:
         b = self.body
