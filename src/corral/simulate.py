@@ -164,6 +164,8 @@ _FORCE_FACTOR = 2.0   # default max_force: this many times the heaviest friction
 _SATURATED = 0.98     # a joint at this fraction of its force limit is saturated
 _STILL = 0.01         # "not moving": slower than this many sizes per second
 _SETTLE = 2.0         # default max_time: the plan, then this many seconds or half the plan
+_NEAR_GROWTH = 1.25   # pushed_out measures the robots within this many r of the object ...
+_NEAR_SLACK = 1e-9    # ... plus this much of its largest coordinate (GEOS's rounding)
 _SPEED_SLACK = 1e-6   # robots this much (relative, squared) below max_speed get the exact test
 
 
@@ -522,6 +524,7 @@ class CageController:
         self._stalled = 0  # control steps of the plan phase with the clock stopped
         self._footprint = None  # the plan's footprint among its obstacles, once asked
         self._robots = None  # the robots' observed positions of the last call, if given
+        self._zone = None  # the object grown beyond the robots' radius, once asked
 
     @property
     def radius(self) -> float:
@@ -1060,10 +1063,14 @@ class CageController:
     def pushed_out(self, local: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Robots (..., n, 2) in the object's frame, those closer than ``r`` to the
         object (or inside it) moved to distance ``r`` from its outline; and how deep
-        each reached into the object (..., n), 0 for robots clear of it."""
+        each reached into the object (..., n), 0 for robots clear of it.  Only the
+        robots in :meth:`_near_zone` are measured: the others stay as they are."""
         import shapely
 
-        x, y = local[..., 0], local[..., 1]
+        out = np.array(local, float)
+        depth = np.zeros(out.shape[:-1])
+        near = shapely.intersects_xy(self._near_zone(), out[..., 0], out[..., 1])
+        x, y = out[near, 0], out[near, 1]
         nx, ny = nearest_on_polygon(x, y, self.outline)
         dx, dy = x - nx, y - ny
         d = np.hypot(dx, dy)
@@ -1072,9 +1079,25 @@ class CageController:
         move = (inside | (d < r)) & (d > 0)
         sign = np.where(inside, -1.0, 1.0)
         scale = np.where(move, sign * r / np.where(d > 0, d, 1.0), 1.0)
-        out = np.stack([np.where(move, nx + scale * dx, x), np.where(move, ny + scale * dy, y)],
-                       -1)
-        return out, np.where(inside, r + d, np.maximum(r - d, 0.0))
+        out[near] = np.stack([np.where(move, nx + scale * dx, x),
+                              np.where(move, ny + scale * dy, y)], -1)
+        depth[near] = np.where(inside, r + d, np.maximum(r - d, 0.0))
+        return out, depth
+
+    def _near_zone(self):
+        """The object grown by :data:`_NEAR_GROWTH` ``r`` (prepared, built once): it
+        holds every point inside the object or closer than ``r`` to it, the only
+        robots that :meth:`pushed_out` moves (GEOS's buffer lies within 2 % of its
+        distance, its arcs cut by chords and its input simplified by 1 %)."""
+        if self._zone is None:
+            import shapely
+
+            r = float(self.plan.radius)
+            self._zone = (self.solid if r == 0 else
+                          self.solid.buffer(_NEAR_GROWTH * r
+                                            + _NEAR_SLACK * float(np.abs(self.outline).max())))
+            shapely.prepare(self._zone)
+        return self._zone
 
     def captures(self, robots, pose) -> bool:
         """Whether ``robots`` (n, 2, world) capture the object at ``pose`` (radii
