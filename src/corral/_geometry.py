@@ -108,14 +108,16 @@ def nearest_on_polygon(px: np.ndarray, py: np.ndarray, poly: np.ndarray):
     ([1.0], [0.5])
     """
     ax, ay = poly[:, 0], poly[:, 1]
-    ex, ey = (np.roll(poly, -1, axis=0) - poly).T
+    ex, ey = (np.concatenate([poly[1:], poly[:1]]) - poly).T
     ee = np.maximum(ex * ex + ey * ey, np.finfo(float).tiny)
     dx = px[..., None] - ax
     dy = py[..., None] - ay
     t = np.clip((dx * ex + dy * ey) / ee, 0.0, 1.0)
     qx, qy = ax + t * ex, ay + t * ey
-    k = np.argmin((px[..., None] - qx) ** 2 + (py[..., None] - qy) ** 2, axis=-1)[..., None]
-    return (np.take_along_axis(qx, k, -1)[..., 0], np.take_along_axis(qy, k, -1)[..., 0])
+    k = np.argmin((px[..., None] - qx) ** 2 + (py[..., None] - qy) ** 2, axis=-1)
+    rows = np.arange(k.size)  # each point's nearest of the (..., m) candidates
+    qx, qy = qx.reshape(-1, len(poly)), qy.reshape(-1, len(poly))
+    return qx[rows, k.ravel()].reshape(k.shape), qy[rows, k.ravel()].reshape(k.shape)
 
 
 def close_pairs(points: np.ndarray, reach: float):

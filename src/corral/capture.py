@@ -357,12 +357,12 @@ def _chords(hull: np.ndarray, r: float, p: np.ndarray, d: np.ndarray, nu: np.nda
         lo = np.where(ok, s - w, np.inf).min(-1)
         hi = np.where(ok, s + w, -np.inf).max(-1)
     # outward-offset edges (the edges themselves when r == 0)
-    e = np.roll(hull, -1, axis=0) - hull
+    e = np.concatenate([hull[1:], hull[:1]]) - hull
     ox, oy = (np.stack([e[:, 1], -e[:, 0]]) / np.hypot(e[:, 0], e[:, 1])) * r
     oh = ox * nx + oy * ny
     os_ = ox * dx + oy * dy
-    hu, hw = h + oh, np.roll(h, -1, axis=-1) + oh
-    su, sw = s + os_, np.roll(s, -1, axis=-1) + os_
+    hu, hw = h + oh, _shifted(h, 1) + oh
+    su, sw = s + os_, _shifted(s, 1) + os_
     hit = ((hu <= 0) != (hw <= 0)) | (hu == 0) | (hw == 0)
     diff = hu - hw
     lam = np.clip(np.divide(hu, diff, out=np.zeros_like(hu), where=diff != 0), 0.0, 1.0)
@@ -404,12 +404,10 @@ def _gap_fails(B, r, q0, d, nu, g, m, tol, scale) -> np.ndarray:
     wrong_side = hmax + r <= 0
     # side of a straddled gap: turning of the normal over the outer cap
     if r > tol.normal_resolution * scale:  # exact normals of B_r, well resolved
-        normals = []
-        for t in (np.nan_to_num(t0), np.nan_to_num(t1)):
-            ax, ay = q0[:, 0] + t * d[:, 0], q0[:, 1] + t * d[:, 1]
-            nx, ny = nearest_on_polygon(ax, ay, B)
-            normals.append(np.stack([ax - nx, ay - ny], -1))
-        n_a, n_b = normals
+        t = np.nan_to_num(np.stack([t0, t1]))  # both ends of each chord at once
+        ax, ay = q0[:, 0] + t * d[:, 0], q0[:, 1] + t * d[:, 1]
+        nx, ny = nearest_on_polygon(ax, ay, B)
+        n_a, n_b = np.stack([ax - nx, ay - ny], -1)
         all_cap = np.zeros(len(q0), dtype=bool)
     else:  # r too small to resolve: conservative normals from B's edges
         n_a, n_b, all_cap = _outer_turn_polygon(B, h, r + m)
@@ -459,8 +457,8 @@ _WIDTHS: dict = {}
 
 
 def _shifted(Z: np.ndarray, s: int) -> np.ndarray:
-    """``Z[:, (i + s) % n]`` for (k, n) arrays."""
-    return np.concatenate([Z[:, s:], Z[:, :s]], axis=1)
+    """``Z[..., (i + s) % n]`` for (..., n) arrays."""
+    return np.concatenate([Z[..., s:], Z[..., :s]], axis=-1)
 
 
 class _Cycles:
