@@ -17,12 +17,22 @@ __all__ = [
     "erode_verified",
     "geos_flags_dropped",
     "nearest_on_polygon",
+    "PolygonNearest",
     "point_segment_distance",
     "signed_area",
 ]
 
 #: Up to this many points, :func:`close_pairs` compares all pairs; above, a KD-tree.
 CLOSE_PAIRS_BRUTE_FORCE = 256
+
+#: :class:`PolygonNearest` widens each cell's reach by this fraction of its
+#: diagonal and of the coordinates' size (rounding of the measured distances).
+_GRID_SLACK = 1e-6
+#: The most cells of a :class:`PolygonNearest` grid along a side (larger cells beyond).
+_GRID_SIDE = 64
+#: The candidate counts of the passes of :class:`PolygonNearest` (cells with more:
+#: every edge).
+_GRID_TIERS = (4, 16)
 
 
 def _drop_flags(kind: str, flag: int) -> None:
@@ -107,17 +117,97 @@ def nearest_on_polygon(px: np.ndarray, py: np.ndarray, poly: np.ndarray):
     >>> x.tolist(), y.tolist()
     ([1.0], [0.5])
     """
-    ax, ay = poly[:, 0], poly[:, 1]
     ex, ey = (np.concatenate([poly[1:], poly[:1]]) - poly).T
+    return _nearest_of(px[..., None], py[..., None], poly[:, 0], poly[:, 1], ex, ey)
+
+
+def _nearest_of(px, py, ax, ay, ex, ey, valid=None):
+    """The nearest of the points of segments ``a -> a + e`` to points ``(px,
+    py)``, the segments along the last axis (broadcast against the points',
+    of length 1); ``valid``: which segments count (default all).  The first
+    of equally near segments wins."""
     ee = np.maximum(ex * ex + ey * ey, np.finfo(float).tiny)
-    dx = px[..., None] - ax
-    dy = py[..., None] - ay
+    dx, dy = px - ax, py - ay
     t = np.clip((dx * ex + dy * ey) / ee, 0.0, 1.0)
     qx, qy = ax + t * ex, ay + t * ey
-    k = np.argmin((px[..., None] - qx) ** 2 + (py[..., None] - qy) ** 2, axis=-1)
-    rows = np.arange(k.size)  # each point's nearest of the (..., m) candidates
-    qx, qy = qx.reshape(-1, len(poly)), qy.reshape(-1, len(poly))
+    dist = (px - qx) ** 2 + (py - qy) ** 2
+    if valid is not None:
+        dist = np.where(valid, dist, np.inf)
+    k = np.argmin(dist, axis=-1)
+    rows = np.arange(k.size)  # each point's nearest of its candidates
+    qx, qy = qx.reshape(k.size, qx.shape[-1]), qy.reshape(k.size, qy.shape[-1])
     return qx[rows, k.ravel()].reshape(k.shape), qy[rows, k.ravel()].reshape(k.shape)
+
+
+class PolygonNearest:
+    """:func:`nearest_on_polygon` for one polygon and many calls, the same points.
+
+    A grid of square cells of side ``cell`` covers ``box``; a point in a cell
+    is measured only against the edges that may be nearest to some point of
+    the cell: those within the cell's diagonal of the cell center's nearest
+    distance (a point ``p`` within half the diagonal ``h`` of the center
+    ``c`` is nearest to an edge ``e`` with ``d(c, e) <= d(p, e) + h <= d(p,
+    e_c) + h <= d(c, e_c) + 2 h``), with :data:`_GRID_SLACK` for rounding, in
+    the polygon's edge order (equally near edges: the first wins, as in
+    :func:`nearest_on_polygon`).  Points outside the grid are measured
+    against every edge.
+
+    >>> sq = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
+    >>> near = PolygonNearest(sq, (-1.0, -1.0, 2.0, 2.0), 0.25)
+    >>> px, py = np.array([2.0, 0.25, 5.0]), np.array([0.5, 0.5, 5.0])
+    >>> x, y = near(px, py)
+    >>> x.tolist(), y.tolist()
+    ([1.0, 0.0, 1.0], [0.5, 0.5, 1.0])
+    >>> all(np.array_equal(u, v) for u, v in zip((x, y), nearest_on_polygon(px, py, sq)))
+    True
+    """
+
+    def __init__(self, poly: np.ndarray, box, cell: float):
+        self.poly = poly
+        self.ax, self.ay = poly[:, 0], poly[:, 1]
+        self.ex, self.ey = (np.concatenate([poly[1:], poly[:1]]) - poly).T
+        x0, y0, x1, y1 = (float(v) for v in box)
+        self.cell = max(float(cell), (x1 - x0) / _GRID_SIDE, (y1 - y0) / _GRID_SIDE)
+        self.origin = np.array([x0, y0])
+        self.cols = max(1, int(np.ceil((x1 - x0) / self.cell)))
+        self.rows = max(1, int(np.ceil((y1 - y0) / self.cell)))
+        ij = np.indices((self.cols, self.rows)).reshape(2, -1).T
+        centers = self.origin + (ij + 0.5) * self.cell
+        d = point_segment_distance(centers, poly, np.concatenate([poly[1:], poly[:1]]))
+        scale = float(np.abs(poly).max()) + abs(x0) + abs(y0) + self.cell
+        reach = (d.min(1, keepdims=True) + np.sqrt(2.0) * self.cell * (1.0 + _GRID_SLACK)
+                 + _GRID_SLACK * scale)
+        cand = d <= reach
+        self.count = cand.sum(1)                            # (cells,) candidate edges
+        self.index = np.argsort(~cand, axis=1, kind="stable")[:, : int(self.count.max())]
+        self.valid = np.take_along_axis(cand, self.index, 1)
+
+    def __call__(self, px: np.ndarray, py: np.ndarray):
+        """Nearest points ``(x, y)`` of the polygon's boundary to ``(px, py)`` (any
+        common shape); the cells are taken in tiers of at most :data:`_GRID_TIERS`
+        candidates (each tier one pass), the points of the others and those
+        outside the grid against every edge."""
+        x, y = np.ravel(px), np.ravel(py)
+        i = np.floor((x - self.origin[0]) / self.cell)
+        j = np.floor((y - self.origin[1]) / self.cell)
+        grid = (i >= 0) & (i < self.cols) & (j >= 0) & (j < self.rows)
+        cell = np.where(grid, i * self.rows + j, 0).astype(np.int64)
+        count = np.where(grid, self.count[cell], _GRID_TIERS[-1] + 1)  # outside: every edge
+        qx, qy = np.empty(len(x)), np.empty(len(x))
+        low = 0
+        for top in _GRID_TIERS:
+            sel = np.flatnonzero((count > low) & (count <= top))
+            low = top
+            if not len(sel):
+                continue
+            c = cell[sel]
+            J = self.index[c, :top]
+            qx[sel], qy[sel] = _nearest_of(x[sel, None], y[sel, None], self.ax[J], self.ay[J],
+                                           self.ex[J], self.ey[J], self.valid[c, :top])
+        rest = count > low
+        if rest.any():
+            qx[rest], qy[rest] = nearest_on_polygon(x[rest], y[rest], self.poly)
+        return qx.reshape(np.shape(px)), qy.reshape(np.shape(px))
 
 
 def close_pairs(points: np.ndarray, reach: float):

@@ -110,12 +110,14 @@ import gc
 import math
 import time
 from dataclasses import dataclass, field
+from functools import partial
 from typing import NamedTuple
 
 import numpy as np
 
 from ._checks import as_bool, as_int, as_nonnegative, as_positive, as_rng, freeze, plain_fields
-from ._geometry import clear_flags, geos_flags_dropped, nearest_on_polygon, signed_area
+from ._geometry import (PolygonNearest, clear_flags, geos_flags_dropped, nearest_on_polygon,
+                        signed_area)
 from .capture import check_capture, check_capture_batch, eroded_subsets, erosion
 from .errors import InvalidParameterError, MissingDependencyError
 from .shapes import as_pose, to_frame, transform_points
@@ -166,6 +168,8 @@ _STILL = 0.01         # "not moving": slower than this many sizes per second
 _SETTLE = 2.0         # default max_time: the plan, then this many seconds or half the plan
 _NEAR_GROWTH = 1.25   # pushed_out measures the robots within this many r of the object ...
 _NEAR_SLACK = 1e-9    # ... plus this much of its largest coordinate (GEOS's rounding)
+_GRID_EDGES = 24      # outlines of more edges: pushed_out's nearest points from a grid ...
+_GRID_CELL = 0.25     # ... of cells of this many r (PolygonNearest)
 _SPEED_SLACK = 1e-6   # robots this much (relative, squared) below max_speed get the exact test
 
 
@@ -524,7 +528,8 @@ class CageController:
         self._stalled = 0  # control steps of the plan phase with the clock stopped
         self._footprint = None  # the plan's footprint among its obstacles, once asked
         self._robots = None  # the robots' observed positions of the last call, if given
-        self._zone = None  # the object grown beyond the robots' radius, once asked
+        self._zone = None  # the object grown beyond the robots' radius, once asked ...
+        self._nearest = partial(nearest_on_polygon, poly=self.outline)  # ... its nearest points
 
     @property
     def radius(self) -> float:
@@ -1071,7 +1076,7 @@ class CageController:
         depth = np.zeros(out.shape[:-1])
         near = shapely.intersects_xy(self._near_zone(), out[..., 0], out[..., 1])
         x, y = out[near, 0], out[near, 1]
-        nx, ny = nearest_on_polygon(x, y, self.outline)
+        nx, ny = self._nearest(x, y)
         dx, dy = x - nx, y - ny
         d = np.hypot(dx, dy)
         inside = shapely.contains_xy(self.solid, x, y)
@@ -1097,6 +1102,9 @@ class CageController:
                           self.solid.buffer(_NEAR_GROWTH * r
                                             + _NEAR_SLACK * float(np.abs(self.outline).max())))
             shapely.prepare(self._zone)
+            if len(self.outline) > _GRID_EDGES:
+                self._nearest = PolygonNearest(self.outline, self._zone.bounds,
+                                               _GRID_CELL * r)
         return self._zone
 
     def captures(self, robots, pose) -> bool:
