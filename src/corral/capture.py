@@ -902,7 +902,8 @@ def check_capture_batch(shape, robots, radius, *, subset=None, tolerance=None,
         step = max(1, int(chunk))
         for s in range(0, len(Q), step):
             code, index, gaps, _ = _evaluate(J_loc, B, Q[s:s + step], r, tol, first_reason=False)
-            for j in np.flatnonzero(np.isin(code, redo)):  # hull sub-cycles, cycle order
+            redone = (code == redo[0]) | (code == redo[1])  # hull sub-cycles, cycle order
+            for j in np.flatnonzero(redone):
                 code[j] = _decide(J_loc, B, Q[s + j], r, tol, order, int(code[j]),
                                   int(index[j]), gaps[j])[0]
             out[rows[s:s + step]] = code == 0

@@ -187,6 +187,8 @@ class Shape:
             out[idx[0]] = d
             return out
         parts = max(1, len(pts) * len(a) // _DISTANCE_CHUNK)
+        if parts == 1:
+            return point_segment_distance(pts, a, b).min(-1)
         return np.concatenate([point_segment_distance(c, a, b).min(-1)
                                for c in np.array_split(pts, parts)])
 
