@@ -101,8 +101,9 @@ REASONS = (
 _CODE = {name: k for k, name in enumerate(REASONS)}
 #: Up to this many robots, the pairwise robot test runs vectorized over all cycles.
 _PAIRWISE_VECTORIZED = 64
-#: Up to this many subset vertices, the surrounding fast path loops over them.
-_SUBSET_VERTEX_LOOP = 32
+#: Up to this many subset vertices, the surrounding fast path measures every
+#: gap line against every vertex at once ((lines, vertices) products).
+_SUBSET_VERTEX_BROADCAST = 32
 
 
 @dataclass(frozen=True, eq=False)
@@ -603,10 +604,8 @@ def _bad_gaps(B: np.ndarray, r: float, Q: np.ndarray, m: float, tol: Tolerance,
     dx /= g
     dy /= g
     c = dx * LY - dy * LX
-    if len(B) <= _SUBSET_VERTEX_LOOP:
-        hmin = np.full(len(LX), np.inf)
-        for bx, by in B:
-            np.minimum(hmin, dx * by - dy * bx, out=hmin)
+    if len(B) <= _SUBSET_VERTEX_BROADCAST:
+        hmin = (dx * B[:, 1, None] - dy * B[:, 0, None]).min(0)
     else:
         hmin = (np.stack([-dy, dx], -1) @ B.T).min(1)
     near = hmin - c <= r
