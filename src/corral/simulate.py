@@ -1093,7 +1093,10 @@ class CageController:
         """The object grown by :data:`_NEAR_GROWTH` ``r`` (prepared, built once): it
         holds every point inside the object or closer than ``r`` to it, the only
         robots that :meth:`pushed_out` moves (GEOS's buffer lies within 2 % of its
-        distance, its arcs cut by chords and its input simplified by 1 %)."""
+        distance, its arcs cut by chords and its input simplified by 1 %).  For an
+        outline of more than :data:`_GRID_EDGES` edges, the nearest outline points
+        (``_nearest``) then come from a :class:`corral._geometry.PolygonNearest`
+        grid over the zone: the same points."""
         if self._zone is None:
             import shapely
 
