@@ -610,35 +610,6 @@ def test_a_held_back_robot_gets_its_target_from_where_it_is(l_plans):
         ctl.step(seen, 0.05, robots=np.zeros((3, 2)))
 
 
-@pytest.mark.parametrize("kick", [(0.0, 0.0, 1.0), (0.0, 0.0, -1.2), (0.5, 0.5, 0.6)])
-def test_robots_in_transit_slide_along_the_object(l_plans, kick):
-    """The object seen turned in the cage, the robots where they physically are
-    (outside it): on their way to the certified cage no transit target reaches
-    into the object (a robot pressing on it on its way to the other side
-    pushed it ahead of the formation), and none moves more than ``push``."""
-    from corral.shapes import to_frame
-
-    plan = l_plans[0][0]
-    ctl = CageController(plan)
-    t = 1.0
-    for _ in range(5):
-        last = ctl.targets(t, plan.pose_at(t))
-    seen = np.asarray(plan.pose_at(t), float) + kick
-    robots = transform_points(ctl.pushed_out(to_frame(last, seen))[0], seen)  # outside
-    last = robots  # moves are measured from the robots: they lag their old targets
-    transit = 0
-    for _ in range(30):
-        got = ctl.step(seen, 0.05, robots=robots)
-        move = float(np.hypot(*(got - last).T).max())
-        depth = ctl.pushed_out(to_frame(got, seen))[1]
-        if move > 0.999 * ctl.push:  # in transit
-            transit += 1
-            assert depth.max() <= 1e-9
-        assert move <= ctl.push * (1 + 1e-9) and depth.max() <= ctl.push * (1 + 1e-9)
-        last = robots = got  # the robots follow
-    assert transit > 0
-
-
 def test_the_noise_allowance_shrinks_once_observations_are_smoothed(plan):
     """The checks give up one standard deviation of the judged pose: the
     observation's while the plan runs, the smoothed estimate's (sqrt(alpha /

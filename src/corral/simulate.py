@@ -623,30 +623,9 @@ class CageController:
         self._cage = (poses[i], q_set)
         goal = P[i]
         if base is not None and move[i] > self.push:  # in transit
-            goal = self._around(base + (self.push / move[i]) * (P[i] - base), base, q_obs)
+            goal = base + (self.push / move[i]) * (P[i] - base)
         self._last = goal
         return goal
-
-    def _around(self, goal: np.ndarray, base: np.ndarray, q_obs: np.ndarray) -> np.ndarray:
-        """Transit targets ``goal`` (n, 2) that keep off the object observed at
-        ``q_obs``: a target that would reach into it is moved onto its outline
-        (the robot slides along the object), or, when that is more than ``push``
-        from ``base``, the robot stays at ``base`` moved onto the outline (or,
-        when that too is farther than ``push``, as after a kick that put the
-        last targets deep into the object, goes straight on: no jumps).
-
-        In transit the robots form no certified cage, and a robot pressing on the
-        object on its way to the other side pushed it ahead of the formation: the
-        R glyph was chased 60 units, out of the slalom's bounds."""
-        out, depth = self.pushed_out(to_frame(goal, q_obs))
-        if not depth.max() > 0:
-            return goal
-        slid = transform_points(out, q_obs)
-        stay = transform_points(self.pushed_out(to_frame(base, q_obs))[0], q_obs)
-        slide = np.hypot(*(slid - base).T) <= self.push
-        wait = np.hypot(*(stay - base).T) <= self.push
-        fixed = np.where(slide[:, None], slid, np.where(wait[:, None], stay, goal))
-        return np.where((depth > 0)[:, None], fixed, goal)
 
     def _observe_robots(self, robots) -> None:
         """Keep the robots' observed positions of this call (None: not observed)."""
