@@ -610,6 +610,36 @@ def test_a_held_back_robot_gets_its_target_from_where_it_is(l_plans):
         ctl.step(seen, 0.05, robots=np.zeros((3, 2)))
 
 
+def test_a_pushing_robot_is_not_held_back(l_plans):
+    """A robot whose target lies inside the object stands where the target, pushed
+    out onto the object, is: it is not held back however deep its target lies
+    (counted as held back, one pushing robot kept pressing in the L bracket's
+    slalom while the clock stood still); a robot far from that place is."""
+    from corral.shapes import to_frame
+
+    plan = l_plans[0][0]
+    ctl = CageController(plan)
+    q = np.asarray(plan.pose_at(1.0), float)
+    last = ctl.targets(1.0, q)
+    local = to_frame(last, q)
+    inner = ctl.center + 0.3 * (local[0] - ctl.center)  # robot 0's target deep inside
+    ctl._last = last.copy()
+    ctl._last[0] = transform_points(inner[None], q)[0]
+    assert ctl.pushed_out(inner[None])[1][0] > 2 * ctl.push
+    stand = transform_points(ctl.pushed_out(inner[None])[0], q)[0]
+    robots = last.copy()
+    robots[0] = stand
+    ctl._observe_robots(robots)
+    assert np.array_equal(ctl._base(q), ctl._last)  # pushing, not held back
+    centroid = transform_points(ctl.center[None], q)[0]
+    out = (stand - centroid) / np.hypot(*(stand - centroid))
+    robots[0] = stand + 3 * ctl.push * out  # farther out: held back (by another robot)
+    assert ctl.pushed_out(to_frame(robots[:1], q))[1][0] == 0
+    ctl._observe_robots(robots)
+    base = ctl._base(q)
+    assert np.array_equal(base[0], robots[0]) and np.array_equal(base[1:], ctl._last[1:])
+
+
 def test_the_noise_allowance_shrinks_once_observations_are_smoothed(plan):
     """The checks give up one standard deviation of the judged pose: the
     observation's while the plan runs, the smoothed estimate's (sqrt(alpha /

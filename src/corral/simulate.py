@@ -604,7 +604,7 @@ class CageController:
         local, depth = self.pushed_out(to_frame(P, q_obs))
         near = _clear_ways(leads, depth.max(-1) > self.push)
         enough = int(np.sum(leads[:, 0] >= 1.0)) - 1
-        base = self._base()
+        base = self._base(q_obs)
         if base is None:
             i = self._choose(local, near, enough)
         else:  # no jumps: the robots in transit between two cages form no certified one
@@ -640,17 +640,24 @@ class CageController:
                 f"{robots.shape}")
         self._robots = robots
 
-    def _base(self) -> np.ndarray | None:
+    def _base(self, q_obs: np.ndarray) -> np.ndarray | None:
         """Where the next targets are measured from (no target more than ``push``
         from it): the last targets, except that a robot observed more than ``push``
         from its target (held back: by the object, which it would have to pass
         through, or by another robot) counts from where it is.  Measured from
         the last targets alone, the targets of a held-back robot ran on ``push``
         a step and its lag grew to twice the object's size, the robots in
-        between forming no cage; None before the first targets."""
+        between forming no cage; None before the first targets.
+
+        A pushing robot's target lies inside the object (up to ``push``): its
+        lag is measured from that target pushed out onto the object observed at
+        ``q_obs``, where the robot stands while it pushes (measured from the
+        target itself, every pushing robot counted as held back, and in the L
+        bracket's slalom one kept pressing while the clock stood still)."""
         if self._last is None or self._robots is None:
             return self._last
-        lag = np.hypot(*(self._robots - self._last).T)
+        stand = transform_points(self.pushed_out(to_frame(self._last, q_obs))[0], q_obs)
+        lag = np.hypot(*(self._robots - stand).T)
         return np.where((lag > self.push)[:, None], self._robots, self._last)
 
     def _holds(self, q_obs: np.ndarray) -> bool:
@@ -692,7 +699,7 @@ class CageController:
         P = np.stack([transform_points(v, pose) for v, pose in options])
         local, depth = self.pushed_out(to_frame(P, q_obs))
         near = depth.max(-1) <= self.push
-        base = self._base()
+        base = self._base(q_obs)
         if base is None:
             i = self._choose(local, near)
         else:
