@@ -57,7 +57,8 @@ so errors do not accumulate.  Three rules keep this stable:
   formation moves toward the certified cage nearest to it, every robot the
   same share of its way and none more than ``push``.  A robot seen more than
   ``push`` from its last target (held back by the object it would have to
-  pass through) is counted from where it is, so that its target stays within
+  pass through; for a pushing robot, from that target pushed out onto the
+  object) is counted from where it is, so that its target stays within
   ``2 push`` of it (in the R slalom the targets ran on and got 2 units ahead
   of such a robot, the robots in between capturing nothing).  At the goal the last
   targets are first held while they still capture the object at its
