@@ -940,8 +940,9 @@ class CageController:
         """Robot targets (n, 2) for the control period ahead, on the controller's clock.
 
         ``robots``: the robots' observed positions (n, 2), optional.  A robot
-        more than ``push`` from its last target (held back) then gets its next
-        target within ``push`` of where it is, not of that target.
+        more than ``push`` from where its last target puts it (that target pushed
+        out onto the object: a pushing robot stands there) is held back and gets
+        its next target within ``push`` of where it is (:meth:`_base`).
 
         With ``smoothing``, the observed pose is first smoothed during the
         finish (:attr:`estimate`).  The targets are
