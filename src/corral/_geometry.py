@@ -164,8 +164,9 @@ class PolygonNearest:
 
     def __init__(self, poly: np.ndarray, box, cell: float):
         self.poly = poly
+        nxt = np.concatenate([poly[1:], poly[:1]])
         self.ax, self.ay = poly[:, 0], poly[:, 1]
-        self.ex, self.ey = (np.concatenate([poly[1:], poly[:1]]) - poly).T
+        self.ex, self.ey = (nxt - poly).T
         x0, y0, x1, y1 = (float(v) for v in box)
         self.cell = max(float(cell), (x1 - x0) / _GRID_SIDE, (y1 - y0) / _GRID_SIDE)
         self.origin = np.array([x0, y0])
@@ -173,7 +174,7 @@ class PolygonNearest:
         self.rows = max(1, int(np.ceil((y1 - y0) / self.cell)))
         ij = np.indices((self.cols, self.rows)).reshape(2, -1).T
         centers = self.origin + (ij + 0.5) * self.cell
-        d = point_segment_distance(centers, poly, np.concatenate([poly[1:], poly[:1]]))
+        d = point_segment_distance(centers, poly, nxt)
         scale = float(np.abs(poly).max()) + abs(x0) + abs(y0) + self.cell
         reach = (d.min(1, keepdims=True) + np.sqrt(2.0) * self.cell * (1.0 + _GRID_SLACK)
                  + _GRID_SLACK * scale)
